@@ -1,0 +1,1 @@
+# firmware/control: filled by its issue (see docs/developing.md).

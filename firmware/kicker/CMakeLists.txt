@@ -1,0 +1,1 @@
+# firmware/kicker: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# firmware/motor: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# firmware/robot: filled by its issue (see docs/developing.md).

@@ -1,0 +1,67 @@
+# LCM message types of the project, generated with lcm-gen for C, C++, Java and Python.
+#   skuba_lcm_c     C library (the simulator's and tools' C code)
+#   skuba_lcm_cpp   header-only C++ types
+#   skuba_lcm_java  ${SKUBA_LCM_JAR}: the types for lcm-spy (tools/lcm-spy.sh)
+#   python          ${SKUBA_LCM_PYTHON_DIR}/skuba: put the directory on PYTHONPATH
+# Each .lcm file holds one struct named like the file (checked below).
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_package(Java 11 REQUIRED COMPONENTS Development)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java REQUIRED)
+
+file(GLOB lcm_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+set(gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(c_sources "")
+set(cpp_headers "")
+set(java_sources "")
+set(py_sources ${gen}/python/skuba/__init__.py)
+set(type_names "")
+foreach(f IN LISTS lcm_files)
+  get_filename_component(t ${f} NAME_WE)
+  file(READ ${f} text)
+  if(NOT text MATCHES "struct ${t}[ \t\r\n]")
+    message(FATAL_ERROR "${f}: must define struct ${t}")
+  endif()
+  list(APPEND type_names ${t})
+  list(APPEND c_sources ${gen}/c/skuba_${t}.c)
+  list(APPEND cpp_headers ${gen}/cpp/skuba/${t}.hpp)
+  list(APPEND java_sources ${gen}/java/skuba/${t}.java)
+  list(APPEND py_sources ${gen}/python/skuba/${t}.py)
+endforeach()
+string(REPLACE ".c" ".h" c_headers "${c_sources}")
+
+add_custom_command(
+  OUTPUT ${c_sources} ${c_headers} ${cpp_headers} ${java_sources} ${py_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/c ${gen}/cpp ${gen}/java ${gen}/python
+  COMMAND ${LCM_GEN} --lazy -c --c-cpath ${gen}/c --c-hpath ${gen}/c
+                     -x --cpp-hpath ${gen}/cpp
+                     -j --jpath ${gen}/java
+                     -p --ppath ${gen}/python
+                     ${lcm_files}
+  DEPENDS ${lcm_files}
+  COMMENT "lcm-gen: ${type_names}"
+  VERBATIM)
+
+add_library(skuba_lcm_c STATIC ${c_sources})
+target_include_directories(skuba_lcm_c PUBLIC ${gen}/c)
+target_link_libraries(skuba_lcm_c PUBLIC PkgConfig::LCM)
+target_compile_options(skuba_lcm_c PRIVATE -Wall -Wextra -Werror -Wno-unused-parameter)
+set_target_properties(skuba_lcm_c PROPERTIES C_STANDARD 11)
+
+add_library(skuba_lcm_cpp INTERFACE)
+target_include_directories(skuba_lcm_cpp INTERFACE ${gen}/cpp)
+target_link_libraries(skuba_lcm_cpp INTERFACE PkgConfig::LCM)
+add_custom_target(skuba_lcm_cpp_headers DEPENDS ${cpp_headers} ${py_sources})
+add_dependencies(skuba_lcm_cpp skuba_lcm_cpp_headers)
+
+set(SKUBA_LCM_JAR ${CMAKE_CURRENT_BINARY_DIR}/skuba_lcm_types.jar CACHE INTERNAL "")
+set(SKUBA_LCM_PYTHON_DIR ${gen}/python CACHE INTERNAL "")
+add_custom_command(
+  OUTPUT ${SKUBA_LCM_JAR}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/classes
+  COMMAND ${Java_JAVAC_EXECUTABLE} --release 8 -cp ${LCM_JAR}
+          -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_sources}
+  COMMAND ${Java_JAR_EXECUTABLE} cf ${SKUBA_LCM_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
+  DEPENDS ${java_sources}
+  COMMENT "javac: skuba_lcm_types.jar"
+  VERBATIM)
+add_custom_target(skuba_lcm_java ALL DEPENDS ${SKUBA_LCM_JAR})

@@ -1,0 +1,1 @@
+# tests/fuzz: filled by its issue (see docs/developing.md).

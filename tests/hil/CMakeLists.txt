@@ -1,0 +1,1 @@
+# tests/hil: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/pil/motor: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/pil/robot: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/unit/motor: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/unit/robot: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/unit/sim: filled by its issue (see docs/developing.md).
