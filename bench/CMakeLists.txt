@@ -1,1 +1,3 @@
-# bench: filled by its issue (see docs/developing.md).
+# Benchmarks: Google Benchmark programs and instruction-count reports (not tests).
+add_subdirectory(host_ai)
+add_subdirectory(sim)

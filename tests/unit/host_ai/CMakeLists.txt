@@ -1,1 +1,2 @@
-# tests/unit/host_ai: filled by its issue (see docs/developing.md).
+add_subdirectory(vision)
+add_subdirectory(control)

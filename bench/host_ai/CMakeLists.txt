@@ -1,0 +1,1 @@
+# bench/host_ai: filled by its issue (see docs/developing.md).

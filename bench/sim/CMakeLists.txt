@@ -1,0 +1,1 @@
+# bench/sim: filled by its issue (see docs/developing.md).

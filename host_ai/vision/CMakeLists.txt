@@ -1,0 +1,1 @@
+# host_ai/vision: filled by its issue (see docs/developing.md).

@@ -1,0 +1,1 @@
+# tests/unit/host_ai/vision: filled by its issue (see docs/developing.md).
