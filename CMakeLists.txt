@@ -58,6 +58,7 @@ if(SKUBA_ENABLE_PIL)
 endif()
 
 include(SkubaBuild)
+include(Hygiene)
 
 add_subdirectory(lcm_types)
 add_subdirectory(hal)

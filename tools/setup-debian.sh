@@ -19,7 +19,7 @@ packages=(
   # hygiene
   clang-format cppcheck
   # lcm-spy smoke test under a virtual display; multicast routes in a private namespace
-  xvfb iproute2 util-linux
+  xvfb x11-apps x11-utils imagemagick iproute2 util-linux
 )
 
 SUDO=""

@@ -35,8 +35,8 @@ typedef uint32_t time_us_t;
 
 /* Converts a compile-time real constant to a Q format (for constants only: the
  * arithmetic happens in the compiler, no floating point reaches the image). */
-#define Q16_CONST(x) ((q16_t)((x) * 65536.0 + ((x) >= 0 ? 0.5 : -0.5)))
-#define Q24_CONST(x) ((q24_t)((x) * 16777216.0 + ((x) >= 0 ? 0.5 : -0.5)))
+#define Q16_CONST(x) ((q16_t)((x)*65536.0 + ((x) >= 0 ? 0.5 : -0.5)))
+#define Q24_CONST(x) ((q24_t)((x)*16777216.0 + ((x) >= 0 ? 0.5 : -0.5)))
 
 static inline int32_t sat_i32(int64_t v)
 {
@@ -60,10 +60,7 @@ static inline int16_t sat_i16(int32_t v)
     return (int16_t)v;
 }
 
-static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
+static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 static inline int32_t abs_i32(int32_t v) { return v < 0 ? (v == INT32_MIN ? INT32_MAX : -v) : v; }
 
@@ -82,10 +79,7 @@ static inline int32_t mul_shift_sat(int32_t a, int32_t b, unsigned shift)
 static inline uint32_t time_elapsed_us(time_us_t now, time_us_t since) { return now - since; }
 
 /* True when `now` is at or after `deadline` (instants less than 2^31 us apart). */
-static inline bool time_reached(time_us_t now, time_us_t deadline)
-{
-    return (int32_t)(now - deadline) >= 0;
-}
+static inline bool time_reached(time_us_t now, time_us_t deadline) { return (int32_t)(now - deadline) >= 0; }
 
 #ifdef __cplusplus
 }

@@ -135,12 +135,16 @@ void hal_motor_write(skuba_hal_t *hal, unsigned motor, hal_drive_t drive, uint16
         duty_clocks = 0u;
     }
     hal->out.drive[motor] = drive;
-    hal->out.duty_clocks[motor] = duty_clocks > HAL_PWM_PERIOD_CLOCKS ? (uint16_t)HAL_PWM_PERIOD_CLOCKS : duty_clocks;
+    hal->out.duty_clocks[motor] =
+        duty_clocks > HAL_PWM_PERIOD_CLOCKS ? (uint16_t)HAL_PWM_PERIOD_CLOCKS : duty_clocks;
 }
 
 void hal_deadtime_write(skuba_hal_t *hal, uint16_t clocks) { hal->out.deadtime_clocks = clocks; }
 
-size_t hal_radio_read(skuba_hal_t *hal, uint8_t *buf, size_t cap) { return hal_sim_queue_pop(&hal->radio_rx, buf, cap); }
+size_t hal_radio_read(skuba_hal_t *hal, uint8_t *buf, size_t cap)
+{
+    return hal_sim_queue_pop(&hal->radio_rx, buf, cap);
+}
 
 size_t hal_radio_write(skuba_hal_t *hal, const uint8_t *buf, size_t len)
 {

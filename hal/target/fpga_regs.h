@@ -16,17 +16,17 @@
 #define FPGA_BASE 0x40000000u
 
 /* SYS */
-#define SYS_ID 0x000u            /* RO  0x534B4231 ("SKB1") */
-#define SYS_TIME_US 0x004u       /* RO  free-running microsecond counter */
-#define SYS_TICK 0x008u          /* R/W1C bit0 PENDING: a 600 Hz period began */
-#define SYS_TICK_OVERRUNS 0x00Cu /* RO  periods begun while PENDING was still set */
-#define SYS_TICK_CLOCKS 0x010u   /* RW  tick period in 30 MHz clocks (reset 50000) */
-#define SYS_WDT_KICK 0x014u      /* WO  write WDT_KICK_KEY to restart the watchdog */
+#define SYS_ID 0x000u             /* RO  0x534B4231 ("SKB1") */
+#define SYS_TIME_US 0x004u        /* RO  free-running microsecond counter */
+#define SYS_TICK 0x008u           /* R/W1C bit0 PENDING: a 600 Hz period began */
+#define SYS_TICK_OVERRUNS 0x00Cu  /* RO  periods begun while PENDING was still set */
+#define SYS_TICK_CLOCKS 0x010u    /* RW  tick period in 30 MHz clocks (reset 50000) */
+#define SYS_WDT_KICK 0x014u       /* WO  write WDT_KICK_KEY to restart the watchdog */
 #define SYS_WDT_TIMEOUT_US 0x018u /* RW timeout; 0 disables (reset 5000) */
-#define SYS_WDT_STATUS 0x01Cu    /* RO  bit0 EXPIRED (latched until reset), bit1 GATES_FORCED_OFF */
-#define SYS_LATCH 0x020u         /* WO  write 1: latch encoder, hall and ADC registers */
-#define SYS_SWITCHES 0x024u      /* RO  bits 3..0 robot id, bit 4 team (1 = yellow) */
-#define SYS_DEADTIME 0x028u      /* RW  dead-time in clocks, all phases (reset 15) */
+#define SYS_WDT_STATUS 0x01Cu     /* RO  bit0 EXPIRED (latched until reset), bit1 GATES_FORCED_OFF */
+#define SYS_LATCH 0x020u          /* WO  write 1: latch encoder, hall and ADC registers */
+#define SYS_SWITCHES 0x024u       /* RO  bits 3..0 robot id, bit 4 team (1 = yellow) */
+#define SYS_DEADTIME 0x028u       /* RW  dead-time in clocks, all phases (reset 15) */
 
 #define FPGA_ID_VALUE 0x534B4231u
 #define WDT_KICK_KEY 0x5AFEu
@@ -35,16 +35,16 @@
 
 /* MOTOR n at 0x100 + 0x40 * n */
 #define MOTOR_BLOCK(n) (0x100u + 0x40u * (unsigned)(n))
-#define MOTOR_CTRL 0x00u          /* RW  bits 1..0 DRIVE: 0 off, 1 forward, 2 reverse */
-#define MOTOR_DUTY 0x04u          /* RW  high time per PWM period in clocks, 0..1500 */
-#define MOTOR_HALL 0x08u          /* RO* bits 2..0 filtered hall, bit 8 INVALID (latched) */
-#define MOTOR_HALL_BAD 0x0Cu      /* RO* bits 15..0 impossible-transition count */
-#define MOTOR_HALL_EDGES 0x10u    /* RO* bits 15..0 valid edge count */
-#define MOTOR_HALL_LAST_US 0x14u  /* RO* time of the latest valid edge */
+#define MOTOR_CTRL 0x00u           /* RW  bits 1..0 DRIVE: 0 off, 1 forward, 2 reverse */
+#define MOTOR_DUTY 0x04u           /* RW  high time per PWM period in clocks, 0..1500 */
+#define MOTOR_HALL 0x08u           /* RO* bits 2..0 filtered hall, bit 8 INVALID (latched) */
+#define MOTOR_HALL_BAD 0x0Cu       /* RO* bits 15..0 impossible-transition count */
+#define MOTOR_HALL_EDGES 0x10u     /* RO* bits 15..0 valid edge count */
+#define MOTOR_HALL_LAST_US 0x14u   /* RO* time of the latest valid edge */
 #define MOTOR_HALL_PERIOD_US 0x18u /* RO* time between the latest two valid edges */
-#define MOTOR_ENC_COUNT 0x1Cu     /* RO* bits 15..0 quadrature count (wheels only) */
-#define MOTOR_ENC_ERRORS 0x20u    /* RO* bits 15..0 illegal-transition count */
-#define MOTOR_FAULT_CLEAR 0x24u   /* WO  write 1: clear INVALID */
+#define MOTOR_ENC_COUNT 0x1Cu      /* RO* bits 15..0 quadrature count (wheels only) */
+#define MOTOR_ENC_ERRORS 0x20u     /* RO* bits 15..0 illegal-transition count */
+#define MOTOR_FAULT_CLEAR 0x24u    /* WO  write 1: clear INVALID */
 /* RO*: value captured by the latest SYS_LATCH write */
 
 #define MOTOR_CTRL_DRIVE_MASK 0x3u
@@ -57,8 +57,8 @@
 /* UARTs at 0x400 (radio, 115200 8N1... see docs) and 0x500 (kicker link) */
 #define UART_RADIO 0x400u
 #define UART_KICKER 0x500u
-#define UART_DATA 0x00u   /* read: pops one received byte; write: pushes one byte to send */
-#define UART_STATUS 0x04u /* RO bit0 RX_AVAIL, bit1 TX_FULL, bit2 RX_OVERRUN (latched) */
+#define UART_DATA 0x00u    /* read: pops one received byte; write: pushes one byte to send */
+#define UART_STATUS 0x04u  /* RO bit0 RX_AVAIL, bit1 TX_FULL, bit2 RX_OVERRUN (latched) */
 #define UART_DIVISOR 0x08u /* RW clocks per bit */
 #define UART_RX_AVAIL 0x1u
 #define UART_TX_FULL 0x2u

@@ -43,7 +43,10 @@ uint32_t hal_tick_overruns(const skuba_hal_t *hal) { return rd(hal, SYS_TICK_OVE
 
 void hal_watchdog_kick(skuba_hal_t *hal) { wr(hal, SYS_WDT_KICK, WDT_KICK_KEY); }
 
-bool hal_watchdog_expired(const skuba_hal_t *hal) { return (rd(hal, SYS_WDT_STATUS) & SYS_WDT_EXPIRED) != 0u; }
+bool hal_watchdog_expired(const skuba_hal_t *hal)
+{
+    return (rd(hal, SYS_WDT_STATUS) & SYS_WDT_EXPIRED) != 0u;
+}
 
 void hal_inputs_latch(skuba_hal_t *hal) { wr(hal, SYS_LATCH, 1u); }
 
@@ -135,14 +138,20 @@ static size_t uart_write(skuba_hal_t *hal, uint32_t uart, const uint8_t *buf, si
     return n;
 }
 
-size_t hal_radio_read(skuba_hal_t *hal, uint8_t *buf, size_t cap) { return uart_read(hal, UART_RADIO, buf, cap); }
+size_t hal_radio_read(skuba_hal_t *hal, uint8_t *buf, size_t cap)
+{
+    return uart_read(hal, UART_RADIO, buf, cap);
+}
 
 size_t hal_radio_write(skuba_hal_t *hal, const uint8_t *buf, size_t len)
 {
     return uart_write(hal, UART_RADIO, buf, len);
 }
 
-size_t hal_kicker_read(skuba_hal_t *hal, uint8_t *buf, size_t cap) { return uart_read(hal, UART_KICKER, buf, cap); }
+size_t hal_kicker_read(skuba_hal_t *hal, uint8_t *buf, size_t cap)
+{
+    return uart_read(hal, UART_KICKER, buf, cap);
+}
 
 size_t hal_kicker_write(skuba_hal_t *hal, const uint8_t *buf, size_t len)
 {

@@ -26,15 +26,12 @@ void pil_result_u32hex(const char *name, uint32_t value)
 
 void pil_info(const char *text) { printf("# %s\n", text); }
 
-void pil_info_u32(const char *name, uint32_t value)
-{
-    printf("# %s %lu\n", name, (unsigned long)value);
-}
+void pil_info_u32(const char *name, uint32_t value) { printf("# %s %lu\n", name, (unsigned long)value); }
 
 int pil_finish(void)
 {
-    printf("%s: %u failed checks, %u results (%s)\n", pil_failures ? "FAILED" : "PASSED",
-           pil_failures, pil_results, pil_counts_instructions() ? "rv32" : "host");
+    printf("%s: %u failed checks, %u results (%s)\n", pil_failures ? "FAILED" : "PASSED", pil_failures,
+           pil_results, pil_counts_instructions() ? "rv32" : "host");
     fflush(stdout);
     return pil_failures ? 1 : 0;
 }

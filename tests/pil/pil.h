@@ -63,10 +63,7 @@ typedef struct {
     uint32_t h;
 } pil_digest_t;
 static inline void pil_digest_init(pil_digest_t *d) { d->h = 2166136261u; }
-static inline void pil_digest_u8(pil_digest_t *d, uint8_t b)
-{
-    d->h = (d->h ^ b) * 16777619u;
-}
+static inline void pil_digest_u8(pil_digest_t *d, uint8_t b) { d->h = (d->h ^ b) * 16777619u; }
 static inline void pil_digest_u32(pil_digest_t *d, uint32_t v)
 {
     for (int i = 0; i < 4; ++i) {

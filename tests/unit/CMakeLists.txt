@@ -4,13 +4,9 @@ skuba_gtest(test_hal_target SOURCES test_hal_target.cpp LIBS skuba_hal_target)
 skuba_gtest(test_hal_sim SOURCES test_hal_sim.cpp LIBS skuba_hal_sim)
 
 # LCM: a message encoded by the C bindings decodes to the same values in Python.
-add_executable(lcm_c_encoder lcm_c_encoder.c)
-target_link_libraries(lcm_c_encoder PRIVATE skuba_lcm_c)
-target_compile_options(lcm_c_encoder PRIVATE -Wall -Wextra -Werror)
-add_dependencies(lcm_c_encoder skuba_lcm_cpp_headers)
 add_test(NAME lcm.c_to_python
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_python_decode.py
-          $<TARGET_FILE:lcm_c_encoder> ${SKUBA_LCM_PYTHON_DIR})
+          $<TARGET_FILE:skuba-lcm-example> ${SKUBA_LCM_PYTHON_DIR})
 set_tests_properties(lcm.c_to_python PROPERTIES LABELS unit TIMEOUT 60)
 
 add_subdirectory(motor)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decodes the C bindings' output (lcm_c_encoder) with the Python bindings and checks
+"""Decodes the C bindings' output (skuba-lcm-example --hex) with the Python bindings and checks
 every field against the values the C program set. Exit code 0 when all match."""
 import math
 import subprocess
@@ -9,7 +9,7 @@ encoder, pydir = sys.argv[1], sys.argv[2]
 sys.path.insert(0, pydir)
 import skuba  # noqa: E402  (generated package)
 
-lines = subprocess.run([encoder], check=True, capture_output=True, text=True).stdout.split()
+lines = subprocess.run([encoder, "--hex"], check=True, capture_output=True, text=True).stdout.split()
 msgs = {lines[i]: bytes.fromhex(lines[i + 1]) for i in range(0, len(lines), 2)}
 failures = []
 

@@ -30,8 +30,8 @@ TEST(Crc16, DetectsEverySingleBitError)
 
 TEST(Fixed, MulShiftRoundsToNearestAndSaturates)
 {
-    EXPECT_EQ(mul_shift_sat(Q16_ONE / 2, 3, 16), 2);      // 1.5 rounds to 2
-    EXPECT_EQ(mul_shift_sat(-Q16_ONE / 2, 3, 16), -1);    // -1.5 rounds toward +inf
+    EXPECT_EQ(mul_shift_sat(Q16_ONE / 2, 3, 16), 2);   // 1.5 rounds to 2
+    EXPECT_EQ(mul_shift_sat(-Q16_ONE / 2, 3, 16), -1); // -1.5 rounds toward +inf
     EXPECT_EQ(mul_shift_sat(INT32_MAX, INT32_MAX, 1), INT32_MAX);
     EXPECT_EQ(mul_shift_sat(INT32_MIN, INT32_MAX, 1), INT32_MIN);
     EXPECT_EQ(Q16_CONST(1.25), 81920);

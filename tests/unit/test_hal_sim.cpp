@@ -8,7 +8,8 @@ extern "C" {
 #include "hal_sim.h"
 }
 
-namespace {
+namespace
+{
 
 skuba_hal_t powered(uint32_t t0_us = 0u)
 {
@@ -33,9 +34,9 @@ TEST(HalSim, SensorsChangeOnlyWhenLatched)
 
 TEST(HalSim, WatchdogForcesGatesOffFiveMillisecondsAfterTheLastKick)
 {
-    skuba_hal_t hal = powered(0xFFFFF000u);  // the counter wraps during the test
+    skuba_hal_t hal = powered(0xFFFFF000u); // the counter wraps during the test
     hal_motor_write(&hal, 0, HAL_DRIVE_FORWARD, 750u);
-    for (uint32_t t = 0; t <= 100000u; t += 1667u) {  // kicked every tick: stays on
+    for (uint32_t t = 0; t <= 100000u; t += 1667u) { // kicked every tick: stays on
         hal_sim_set_time(&hal, 0xFFFFF000u + t);
         hal_watchdog_kick(&hal);
     }
@@ -46,7 +47,7 @@ TEST(HalSim, WatchdogForcesGatesOffFiveMillisecondsAfterTheLastKick)
     hal_sim_set_time(&hal, last_kick + 5001u);
     EXPECT_TRUE(hal_sim_gates_forced_off(&hal));
     EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_OFF);
-    hal_watchdog_kick(&hal);  // too late: latched until power-up
+    hal_watchdog_kick(&hal); // too late: latched until power-up
     EXPECT_TRUE(hal_watchdog_expired(&hal));
 }
 
@@ -54,7 +55,7 @@ TEST(HalSim, TickOverrunsAreCounted)
 {
     skuba_hal_t hal = powered();
     hal_sim_tick(&hal);
-    hal_sim_tick(&hal);  // the firmware missed one period
+    hal_sim_tick(&hal); // the firmware missed one period
     EXPECT_TRUE(hal_tick_take(&hal));
     EXPECT_FALSE(hal_tick_take(&hal));
     EXPECT_EQ(hal_tick_overruns(&hal), 1u);
@@ -72,7 +73,7 @@ TEST(HalSim, QueuesAreBoundedFifos)
     std::vector<uint8_t> got(HAL_SIM_QUEUE_BYTES);
     EXPECT_EQ(hal_radio_read(&hal, got.data(), 100), 100u);
     EXPECT_EQ(got[99], 99u);
-    EXPECT_EQ(hal_sim_queue_push(&hal.radio_rx, bytes.data(), 50), 50u);  // wraps inside
+    EXPECT_EQ(hal_sim_queue_push(&hal.radio_rx, bytes.data(), 50), 50u); // wraps inside
     EXPECT_EQ(hal_radio_read(&hal, got.data(), got.size()), HAL_SIM_QUEUE_BYTES - 100 + 50);
     EXPECT_EQ(got[0], 100u);
     EXPECT_EQ(got[HAL_SIM_QUEUE_BYTES - 100], 0u);
@@ -88,4 +89,4 @@ TEST(HalSim, MotorWriteClampsAndRejectsUnknownModes)
     EXPECT_EQ(hal.out.duty_clocks[1], 0u);
 }
 
-}  // namespace
+} // namespace

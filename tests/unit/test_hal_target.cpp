@@ -10,7 +10,8 @@ extern "C" {
 #include "hal_target.h"
 }
 
-namespace {
+namespace
+{
 
 struct RegisterFile {
     std::array<uint32_t, 0x600 / 4> words{};
@@ -18,8 +19,9 @@ struct RegisterFile {
     uintptr_t base() { return reinterpret_cast<uintptr_t>(words.data()); }
 };
 
-class HalTarget : public ::testing::Test {
-protected:
+class HalTarget : public ::testing::Test
+{
+  protected:
     void SetUp() override
     {
         regs.at(SYS_ID) = FPGA_ID_VALUE;
@@ -58,7 +60,7 @@ TEST_F(HalTarget, MotorWriteClampsDutyToThePwmPeriodAndRejectsUnknownModes)
     EXPECT_EQ(regs.at(MOTOR_BLOCK(2) + MOTOR_CTRL), 0u);
     EXPECT_EQ(regs.at(MOTOR_BLOCK(2) + MOTOR_DUTY), 0u);
     regs.at(MOTOR_BLOCK(4) + MOTOR_DUTY) = 99u;
-    hal_motor_write(&hal, HAL_MOTOR_COUNT, HAL_DRIVE_FORWARD, 700u);  // no such motor
+    hal_motor_write(&hal, HAL_MOTOR_COUNT, HAL_DRIVE_FORWARD, 700u); // no such motor
     EXPECT_EQ(regs.at(MOTOR_BLOCK(4) + MOTOR_DUTY), 99u);
 }
 
@@ -66,13 +68,13 @@ TEST_F(HalTarget, ReadsLatchedHallEncoderAndAdcFields)
 {
     const uint32_t b = MOTOR_BLOCK(1);
     regs.at(b + MOTOR_HALL) = MOTOR_HALL_INVALID | 0x5u;
-    regs.at(b + MOTOR_HALL_BAD) = 0x12345u;  // only 16 bits are defined
+    regs.at(b + MOTOR_HALL_BAD) = 0x12345u; // only 16 bits are defined
     regs.at(b + MOTOR_HALL_EDGES) = 77u;
     regs.at(b + MOTOR_HALL_LAST_US) = 0xFFFFFFF0u;
     regs.at(b + MOTOR_HALL_PERIOD_US) = 1234u;
     regs.at(b + MOTOR_ENC_COUNT) = 0xFFFFu;
     regs.at(b + MOTOR_ENC_ERRORS) = 3u;
-    regs.at(ADC_RESULT(HAL_ADC_BATTERY)) = 0xF000u | 2960u;  // upper bits are reserved
+    regs.at(ADC_RESULT(HAL_ADC_BATTERY)) = 0xF000u | 2960u; // upper bits are reserved
     hal_inputs_latch(&hal);
     EXPECT_EQ(regs.at(SYS_LATCH), 1u);
 
@@ -89,7 +91,7 @@ TEST_F(HalTarget, ReadsLatchedHallEncoderAndAdcFields)
     hal_encoder_read(&hal, 1, &e);
     EXPECT_EQ(e.count, 0xFFFFu);
     EXPECT_EQ(e.errors, 3u);
-    hal_encoder_read(&hal, HAL_MOTOR_DRIBBLER, &e);  // the dribbler has no encoder
+    hal_encoder_read(&hal, HAL_MOTOR_DRIBBLER, &e); // the dribbler has no encoder
     EXPECT_EQ(e.count, 0u);
 
     // 2960 counts * 5 mV = 14.8 V
@@ -103,12 +105,12 @@ TEST_F(HalTarget, TickFlagIsTakenOnceAndClearedByWritingOne)
     EXPECT_FALSE(hal_tick_take(&hal));
     regs.at(SYS_TICK) = SYS_TICK_PENDING;
     EXPECT_TRUE(hal_tick_take(&hal));
-    EXPECT_EQ(regs.at(SYS_TICK), SYS_TICK_PENDING);  // the W1C write
+    EXPECT_EQ(regs.at(SYS_TICK), SYS_TICK_PENDING); // the W1C write
 }
 
 TEST_F(HalTarget, IdentityComesFromTheSwitches)
 {
-    regs.at(SYS_SWITCHES) = 0x1Bu;  // yellow, id 11
+    regs.at(SYS_SWITCHES) = 0x1Bu; // yellow, id 11
     hal_identity_t id;
     hal_identity_read(&hal, &id);
     EXPECT_EQ(id.robot_id, 11u);
@@ -131,4 +133,4 @@ TEST_F(HalTarget, UartReadStopsWhenTheFifoIsEmpty)
     EXPECT_EQ(hal_kicker_write(&hal, buf, 4), 4u);
 }
 
-}  // namespace
+} // namespace

@@ -32,11 +32,11 @@ extern "C" {
 typedef struct skuba_hal skuba_hal_t;
 
 /* ---- Fixed properties of the main board ----------------------------------------- */
-#define HAL_FPGA_CLOCK_HZ 30000000u      /* soft core and cores' clock (30 MIPS) */
-#define HAL_TICK_HZ 600u                 /* control loop rate */
+#define HAL_FPGA_CLOCK_HZ 30000000u                       /* soft core and cores' clock (30 MIPS) */
+#define HAL_TICK_HZ 600u                                  /* control loop rate */
 #define HAL_TICK_CLOCKS (HAL_FPGA_CLOCK_HZ / HAL_TICK_HZ) /* 50,000 clocks per tick */
-#define HAL_PWM_PERIOD_CLOCKS 1500u      /* edge-aligned PWM: 30 MHz / 1500 = 20 kHz */
-#define HAL_DEADTIME_DEFAULT_CLOCKS 15u  /* 500 ns at 30 MHz */
+#define HAL_PWM_PERIOD_CLOCKS 1500u                       /* edge-aligned PWM: 30 MHz / 1500 = 20 kHz */
+#define HAL_DEADTIME_DEFAULT_CLOCKS 15u                   /* 500 ns at 30 MHz */
 
 #define HAL_WHEEL_COUNT 4u
 #define HAL_MOTOR_COUNT 5u
