@@ -1,2 +1,3 @@
 add_subdirectory(vision)
 add_subdirectory(control)
+add_subdirectory(strategy)

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "game_state.hpp"
+
+namespace skuba::ai {
+namespace {
+
+void send(GameStateTracker &g, RefereeCommand c, int32_t counter)
+{
+    g.onReferee(static_cast<int8_t>(c), counter, Eigen::Vector2d(1.0, -0.5), 0);
+}
+
+TEST(GameState, KickoffForUsBecomesRunningOnceTheBallMoves5cm)
+{
+    GameStateTracker g(Team::Yellow);
+    send(g, RefereeCommand::PrepareKickoffYellow, 1);
+    EXPECT_EQ(g.state().play, Play::KickoffPrepare);
+    EXPECT_TRUE(g.state().ours);
+    send(g, RefereeCommand::NormalStart, 2);
+    EXPECT_EQ(g.state().play, Play::Kickoff);
+    g.onBall({0.0, 0.0});
+    g.onBall({0.04, 0.0});
+    EXPECT_EQ(g.state().play, Play::Kickoff);
+    g.onBall({0.051, 0.0});
+    EXPECT_EQ(g.state().play, Play::Running);
+}
+
+TEST(GameState, CommandsNameTheirTeamFromOurColour)
+{
+    GameStateTracker blue(Team::Blue);
+    send(blue, RefereeCommand::PrepareKickoffYellow, 1);
+    EXPECT_FALSE(blue.state().ours);
+    send(blue, RefereeCommand::IndirectFreeBlue, 2);
+    EXPECT_EQ(blue.state().play, Play::FreeKick);
+    EXPECT_TRUE(blue.state().ours);
+    EXPECT_TRUE(blue.state().indirect);
+    send(blue, RefereeCommand::BallPlacementYellow, 3);
+    EXPECT_EQ(blue.state().play, Play::BallPlacement);
+    EXPECT_FALSE(blue.state().ours);
+    EXPECT_DOUBLE_EQ(blue.state().placement_target_m.x(), 1.0);
+}
+
+TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
+{
+    GameStateTracker g(Team::Blue);
+    send(g, RefereeCommand::PreparePenaltyBlue, 7);
+    send(g, RefereeCommand::NormalStart, 8);
+    EXPECT_EQ(g.state().play, Play::Penalty);
+    send(g, RefereeCommand::NormalStart, 8);  // the same message again
+    EXPECT_EQ(g.state().play, Play::Penalty);
+    send(g, RefereeCommand::Halt, 9);
+    EXPECT_EQ(g.state().play, Play::Halt);
+    send(g, RefereeCommand::ForceStart, 10);
+    EXPECT_EQ(g.state().play, Play::Running);
+}
+
+TEST(GameState, AnUnknownCommandMeansStop)
+{
+    GameStateTracker g(Team::Blue);
+    g.onReferee(99, 1, Eigen::Vector2d::Zero(), 0);
+    EXPECT_EQ(g.state().play, Play::Stop);
+}
+
+}  // namespace
+}  // namespace skuba::ai

@@ -1,0 +1,263 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "strategy.hpp"
+
+namespace skuba::ai {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+StrategyInput sixRobots(Play play, bool ours = true)
+{
+    StrategyInput in;
+    const Eigen::Vector2d spots[6] = {{-4.2, 0.0}, {-1.0, 0.5}, {-2.0, -1.0}, {0.5, 1.5}, {-3.0, 1.0}, {1.0, -2.0}};
+    for (int i = 0; i < 6; ++i) {
+        in.own.push_back(RobotView{i, spots[i], 0.0, {0.0, 0.0}, false});
+    }
+    in.ball_m = {0.0, 0.0};
+    in.game.play = play;
+    in.game.ours = ours;
+    in.game.goalie_id = 0;
+    return in;
+}
+
+std::map<Role, int> countRoles(const std::vector<RobotTask> &tasks)
+{
+    std::map<Role, int> n;
+    for (const auto &t : tasks) {
+        ++n[t.role];
+    }
+    return n;
+}
+
+TEST(Strategy, SixRobotsGetOneGoalieOneAttackerAndDefendersAndSupporters)
+{
+    StrategyModule s;
+    const auto tasks = s.step(sixRobots(Play::Running));
+    ASSERT_EQ(tasks.size(), 6u);
+    auto n = countRoles(tasks);
+    EXPECT_EQ(n[Role::Goalie], 1);
+    EXPECT_EQ(n[Role::Attacker], 1);
+    EXPECT_EQ(n[Role::Defender], 2);
+    EXPECT_EQ(n[Role::SupportAttacker], 2);
+    EXPECT_EQ(tasks[0].role, Role::Goalie);    // the referee's goalie id
+    EXPECT_EQ(tasks[1].role, Role::Attacker);  // nearest to the ball (1.1 m)
+}
+
+TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.own[1].pos_m = {-1.0, 0.0};  // 1.00 m from the ball
+    in.own[3].pos_m = {1.05, 0.0};  // 1.05 m
+    EXPECT_EQ(s.step(in)[1].role, Role::Attacker);
+    in.own[3].pos_m = {0.95, 0.0};  // now 5 cm closer: within the hysteresis
+    EXPECT_EQ(s.step(in)[1].role, Role::Attacker);
+    in.own[3].pos_m = {0.5, 0.0};  // half the distance: hand over
+    EXPECT_EQ(s.step(in)[3].role, Role::Attacker);
+}
+
+TEST(Strategy, HaltStopsEveryRobot)
+{
+    StrategyModule s;
+    for (const auto &t : s.step(sixRobots(Play::Halt))) {
+        EXPECT_TRUE(t.stop);
+    }
+}
+
+TEST(Strategy, StopKeepsEveryTargetAtLeastHalfAMetreFromTheBallBelow1p5MetresPerSecond)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Stop);
+    in.ball_m = {-0.9, 0.4};  // next to robot 1
+    for (const auto &t : s.step(in)) {
+        EXPECT_GE((t.target_m - in.ball_m).norm(), 0.5) << roleName(t.role);
+        EXPECT_LE(t.max_speed_m_s, 1.5);
+        EXPECT_EQ(t.kick, Kick::None);
+    }
+}
+
+TEST(Strategy, KickoffPositionsAreInOwnHalfAndOutsideTheCentreCircleExceptOurKicker)
+{
+    for (const bool ours : {true, false}) {
+        StrategyModule s;
+        const auto tasks = s.step(sixRobots(Play::KickoffPrepare, ours));
+        for (const auto &t : tasks) {
+            EXPECT_LT(t.target_m.x(), 0.0) << roleName(t.role);
+            const bool kicker = ours && t.role == Role::Attacker;
+            if (!kicker) {
+                EXPECT_GE(t.target_m.norm(), 0.5 + 0.09) << roleName(t.role) << " ours=" << ours;
+            } else {
+                EXPECT_LT(t.target_m.norm(), 0.5);
+            }
+            EXPECT_EQ(t.kick, Kick::None);
+        }
+    }
+}
+
+TEST(Strategy, OurKickoffKickerKicksAfterNormalStartOthersHoldPositions)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Kickoff, true);
+    in.own[1].pos_m = {-0.2, 0.0};  // lined up behind the ball, facing +x
+    const auto tasks = s.step(in);
+    EXPECT_EQ(tasks[1].role, Role::Attacker);
+    EXPECT_NE(tasks[1].kick, Kick::None);
+    for (size_t i = 2; i < tasks.size(); ++i) {
+        EXPECT_EQ(tasks[i].kick, Kick::None);
+    }
+}
+
+TEST(Strategy, ShotAimsAtTheOpenSideOfTheGoal)
+{
+    FieldGeometry f;
+    // Their goalie covers the upper half of the goal mouth (goal at x = 4.5, |y| <= 0.5).
+    std::vector<RobotView> opp = {RobotView{0, {4.3, 0.2}, 0.0, {0.0, 0.0}, false}};
+    const auto shot = bestShot(f, Eigen::Vector2d(2.5, 0.0), opp);
+    ASSERT_TRUE(shot.has_value());
+    EXPECT_LT(shot->point_m.y(), -0.1);
+    EXPECT_DOUBLE_EQ(shot->point_m.x(), 4.5);
+    EXPECT_GT(shot->open_angle_rad, 0.05);
+    // A wall of three robots closes the goal.
+    opp = {RobotView{0, {4.3, 0.0}, 0, {0, 0}, false}, RobotView{1, {4.3, 0.22}, 0, {0, 0}, false},
+           RobotView{2, {4.3, -0.22}, 0, {0, 0}, false}, RobotView{3, {4.3, 0.42}, 0, {0, 0}, false},
+           RobotView{4, {4.3, -0.42}, 0, {0, 0}, false}};
+    EXPECT_FALSE(bestShot(f, Eigen::Vector2d(2.5, 0.0), opp).has_value());
+}
+
+TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.ball_m = {2.5, 0.0};
+    in.own[1].pos_m = {2.25, 0.0};  // behind the ball, facing +x: lined up
+    for (int k = 0; k < 5; ++k) {
+        in.opponents.push_back(RobotView{k, {4.3, -0.44 + 0.22 * k}, kPi, {0.0, 0.0}, false});
+    }
+    auto tasks = s.step(in);
+    ASSERT_EQ(tasks[1].role, Role::Attacker);
+    EXPECT_EQ(tasks[1].note, "pass (get behind ball)");
+    // Line up behind the ball towards the receiver, as the first task asked.
+    const double aim = tasks[1].target_theta_rad;
+    in.own[1].theta_rad = aim;
+    in.own[1].pos_m = in.ball_m - 0.14 * Eigen::Vector2d(std::cos(aim), std::sin(aim));
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[1].note, "pass");
+    EXPECT_EQ(tasks[1].kick, Kick::Flat);
+    // Sized so that the ball still rolls at about 1.5 m/s at the receiver.
+    EXPECT_GT(tasks[1].kick_speed_m_s, 1.5);
+    EXPECT_LT(tasks[1].kick_speed_m_s, 4.0);
+}
+
+TEST(Strategy, AttackerGetsBehindTheBallBeforeDrivingOntoIt)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.ball_m = {1.0, 0.0};
+    in.own[1].pos_m = {1.5, 0.0};  // on the wrong side of the ball
+    auto t = s.step(in)[1];
+    EXPECT_EQ(t.kick, Kick::None);
+    EXPECT_LT(t.target_m.x(), in.ball_m.x());  // goes round to the near side
+    in.own[1].pos_m = {0.8, 0.0};
+    t = s.step(in)[1];
+    EXPECT_EQ(t.kick, Kick::Flat);  // open goal: shoot
+    EXPECT_FALSE(t.avoid_ball);
+}
+
+TEST(Strategy, GoalieStaysBetweenBallAndGoalCentreInsideTheGoalMouth)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.ball_m = {-2.0, 2.0};
+    const auto t = s.step(in)[0];
+    EXPECT_EQ(t.role, Role::Goalie);
+    EXPECT_GT(t.target_m.y(), 0.0);
+    EXPECT_LE(t.target_m.y(), 0.5);
+    EXPECT_LT(t.target_m.x(), -4.2);
+    EXPECT_FALSE(t.avoid_defense_areas);
+}
+
+TEST(Strategy, GoalieInterceptsAShotWhereItCrossesTheGoalLine)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.ball_m = {-2.0, 0.0};
+    in.ball_vel_m_s = {-4.0, -0.8};  // crosses x = -4.36 at y = -0.47
+    const auto t = s.step(in)[0];
+    EXPECT_EQ(t.note, "intercept shot");
+    EXPECT_NEAR(t.target_m.y(), -0.455, 0.01);  // clamped to the goal mouth
+}
+
+TEST(Strategy, OnlyTheGoalieTargetsOurDefenceAreaAndNobodyTheirs)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::Running);
+    in.ball_m = {-4.0, 0.3};  // deep in our defence area
+    const FieldGeometry &f = s.config().field;
+    for (const auto &t : s.step(in)) {
+        if (t.role != Role::Goalie) {
+            EXPECT_FALSE(f.inDefenseArea(t.target_m, true)) << roleName(t.role);
+        }
+        EXPECT_FALSE(f.inDefenseArea(t.target_m, false));
+        EXPECT_TRUE(f.inField(t.target_m));
+    }
+}
+
+TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoal)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::FreeKick, false);
+    in.ball_m = {-1.0, 0.5};
+    for (const auto &t : s.step(in)) {
+        if (t.role == Role::Attacker) {
+            EXPECT_NEAR((t.target_m - in.ball_m).norm(), 0.55, 1e-9);
+            EXPECT_LT(t.target_m.x(), in.ball_m.x());
+        }
+        EXPECT_GE(t.ball_clearance_m, 0.5);
+        EXPECT_EQ(t.kick, Kick::None);
+    }
+}
+
+TEST(Strategy, OurBallPlacementCarriesTheBallAndOthersKeepClear)
+{
+    StrategyModule s;
+    StrategyInput in = sixRobots(Play::BallPlacement, true);
+    in.game.placement_target_m = {1.0, -1.0};
+    in.ball_m = {-0.9, 0.5};
+    auto tasks = s.step(in);
+    EXPECT_EQ(tasks[1].role, Role::Attacker);
+    EXPECT_EQ(tasks[1].note, "fetch ball for placement");
+    EXPECT_GT(tasks[1].dribbler, 0.5);
+    in.own[1].has_ball = true;
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[1].note, "carry ball to placement");
+    // The robot's centre goes where the ball will be at the target.
+    EXPECT_LT((tasks[1].target_m - in.game.placement_target_m).norm(), 0.12);
+    for (size_t i = 2; i < tasks.size(); ++i) {
+        EXPECT_GE((tasks[i].target_m - in.game.placement_target_m).norm(), 0.5);
+    }
+}
+
+TEST(Strategy, PenaltyPositionsPutTheOthersBehindTheBall)
+{
+    for (const bool ours : {true, false}) {
+        StrategyModule s;
+        StrategyInput in = sixRobots(Play::PenaltyPrepare, ours);
+        const double mark_x = ours ? 4.5 - 6.0 : -4.5 + 6.0;
+        in.ball_m = {mark_x, 0.0};
+        for (const auto &t : s.step(in)) {
+            if (t.role == Role::Goalie || (ours && t.role == Role::Attacker)) {
+                continue;
+            }
+            // Behind the ball, seen from the goal the kick goes at: at least 0.4 m.
+            const double behind = ours ? mark_x - t.target_m.x() : t.target_m.x() - mark_x;
+            EXPECT_GE(behind, 0.4) << "ours=" << ours;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace skuba::ai
