@@ -125,6 +125,8 @@ uint16_t hal_adc_read(const skuba_hal_t *hal, unsigned channel)
 
 void hal_identity_read(const skuba_hal_t *hal, hal_identity_t *out) { *out = hal->identity; }
 
+bool hal_estop_active(const skuba_hal_t *hal) { return hal->estop; }
+
 void hal_motor_write(skuba_hal_t *hal, unsigned motor, hal_drive_t drive, uint16_t duty_clocks)
 {
     if (motor >= HAL_MOTOR_COUNT) {

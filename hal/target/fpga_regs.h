@@ -25,13 +25,14 @@
 #define SYS_WDT_TIMEOUT_US 0x018u /* RW timeout; 0 disables (reset 5000) */
 #define SYS_WDT_STATUS 0x01Cu     /* RO  bit0 EXPIRED (latched until reset), bit1 GATES_FORCED_OFF */
 #define SYS_LATCH 0x020u          /* WO  write 1: latch encoder, hall and ADC registers */
-#define SYS_SWITCHES 0x024u       /* RO  bits 3..0 robot id, bit 4 team (1 = yellow) */
+#define SYS_SWITCHES 0x024u       /* RO  bits 3..0 robot id, bit 4 team (1 = yellow), bit 5 e-stop */
 #define SYS_DEADTIME 0x028u       /* RW  dead-time in clocks, all phases (reset 15) */
 
 #define FPGA_ID_VALUE 0x534B4231u
 #define WDT_KICK_KEY 0x5AFEu
 #define SYS_TICK_PENDING 0x1u
 #define SYS_WDT_EXPIRED 0x1u
+#define SYS_SWITCHES_ESTOP 0x20u
 
 /* MOTOR n at 0x100 + 0x40 * n */
 #define MOTOR_BLOCK(n) (0x100u + 0x40u * (unsigned)(n))

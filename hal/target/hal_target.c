@@ -100,6 +100,8 @@ void hal_identity_read(const skuba_hal_t *hal, hal_identity_t *out)
     out->team = (uint8_t)((sw >> 4) & 1u);
 }
 
+bool hal_estop_active(const skuba_hal_t *hal) { return (rd(hal, SYS_SWITCHES) & SYS_SWITCHES_ESTOP) != 0u; }
+
 void hal_motor_write(skuba_hal_t *hal, unsigned motor, hal_drive_t drive, uint16_t duty_clocks)
 {
     if (motor >= HAL_MOTOR_COUNT) {

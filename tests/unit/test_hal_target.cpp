@@ -115,6 +115,9 @@ TEST_F(HalTarget, IdentityComesFromTheSwitches)
     hal_identity_read(&hal, &id);
     EXPECT_EQ(id.robot_id, 11u);
     EXPECT_EQ(id.team, 1u);
+    EXPECT_FALSE(hal_estop_active(&hal));
+    regs.at(SYS_SWITCHES) = 0x3Bu;
+    EXPECT_TRUE(hal_estop_active(&hal));
 }
 
 TEST_F(HalTarget, UartReadStopsWhenTheFifoIsEmpty)

@@ -111,6 +111,9 @@ typedef struct {
 } hal_identity_t;
 void hal_identity_read(const skuba_hal_t *hal, hal_identity_t *out);
 
+/* True while the robot's emergency-stop switch is pressed. */
+bool hal_estop_active(const skuba_hal_t *hal);
+
 /* ---- Power stage ----------------------------------------------------------------- */
 
 typedef enum {
