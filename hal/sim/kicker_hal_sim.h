@@ -28,21 +28,21 @@ struct skuba_kicker_hal {
 
     uint32_t watchdog_timeout_us; /* 0 disables */
     uint32_t watchdog_last_kick_us;
-    bool watchdog_expired;   /* latched until kicker_hal_sim_init */
-    bool reset_by_watchdog;  /* set by the plant to model a restart after an expiry */
+    bool watchdog_expired;  /* latched until kicker_hal_sim_init */
+    bool reset_by_watchdog; /* set by the plant to model a restart after an expiry */
 
     /* plant -> sensors */
-    uint16_t cap_counts;     /* 0..KICKER_HAL_ADC_MAX */
-    uint16_t cap_seq;        /* the plant increments it with every conversion */
+    uint16_t cap_counts; /* 0..KICKER_HAL_ADC_MAX */
+    uint16_t cap_seq;    /* the plant increments it with every conversion */
     bool breakbeam_blocked;
 
     /* firmware -> power stage */
-    bool charger_cmd;        /* as written; see kicker_hal_sim_charger_on() */
+    bool charger_cmd; /* as written; see kicker_hal_sim_charger_on() */
     bool pulse_active;
     uint8_t pulse_coil;
     uint16_t pulse_width_us;
     uint32_t pulse_start_us;
-    uint32_t pulses[2];      /* pulses started per coil */
+    uint32_t pulses[2]; /* pulses started per coil */
     uint32_t pulses_refused;
 
     hal_sim_queue_t link_rx; /* main board -> kicker board */

@@ -11,8 +11,8 @@ static inline uint32_t rd(const skuba_kicker_hal_t *hal, uint32_t offset) { retu
 
 static inline void wr(skuba_kicker_hal_t *hal, uint32_t offset, uint32_t value) { *reg(hal, offset) = value; }
 
-kicker_hal_target_status_t kicker_hal_target_init(skuba_kicker_hal_t *hal, uintptr_t base, uint32_t uart_divisor,
-                                                  uint32_t watchdog_timeout_us)
+kicker_hal_target_status_t kicker_hal_target_init(skuba_kicker_hal_t *hal, uintptr_t base,
+                                                  uint32_t uart_divisor, uint32_t watchdog_timeout_us)
 {
     hal->base = base;
     if (rd(hal, KSYS_ID) != KFPGA_ID_VALUE) {
@@ -63,19 +63,26 @@ bool kicker_hal_breakbeam(const skuba_kicker_hal_t *hal)
     return (rd(hal, KOUT_BREAKBEAM) & KOUT_BEAM_BLOCKED) != 0u;
 }
 
-void kicker_hal_charger_enable(skuba_kicker_hal_t *hal, bool on) { wr(hal, KOUT_CHARGER, on ? KOUT_CHARGE_EN : 0u); }
+void kicker_hal_charger_enable(skuba_kicker_hal_t *hal, bool on)
+{
+    wr(hal, KOUT_CHARGER, on ? KOUT_CHARGE_EN : 0u);
+}
 
 bool kicker_hal_pulse_start(skuba_kicker_hal_t *hal, kicker_hal_coil_t coil, uint16_t width_us)
 {
     if ((coil != KICKER_HAL_COIL_KICK && coil != KICKER_HAL_COIL_CHIP) || width_us == 0u ||
-        width_us > KICKER_HAL_PULSE_CAP_US || kicker_hal_pulse_busy(hal) || kicker_hal_watchdog_expired(hal)) {
+        width_us > KICKER_HAL_PULSE_CAP_US || kicker_hal_pulse_busy(hal) ||
+        kicker_hal_watchdog_expired(hal)) {
         return false;
     }
     wr(hal, KPULSE_START, (uint32_t)width_us | ((uint32_t)coil << KPULSE_COIL_SHIFT));
     return (rd(hal, KPULSE_STATUS) & KPULSE_REFUSED) == 0u;
 }
 
-bool kicker_hal_pulse_busy(const skuba_kicker_hal_t *hal) { return (rd(hal, KPULSE_STATUS) & KPULSE_BUSY) != 0u; }
+bool kicker_hal_pulse_busy(const skuba_kicker_hal_t *hal)
+{
+    return (rd(hal, KPULSE_STATUS) & KPULSE_BUSY) != 0u;
+}
 
 size_t kicker_hal_link_read(skuba_kicker_hal_t *hal, uint8_t *buf, size_t cap)
 {

@@ -24,8 +24,8 @@ typedef enum {
 
 /* Binds `hal` to the cores at `base`, checks the identification, switches the charger
  * off, sets the link UART to `uart_divisor` clocks per bit and arms the watchdog. */
-kicker_hal_target_status_t kicker_hal_target_init(skuba_kicker_hal_t *hal, uintptr_t base, uint32_t uart_divisor,
-                                                  uint32_t watchdog_timeout_us);
+kicker_hal_target_status_t kicker_hal_target_init(skuba_kicker_hal_t *hal, uintptr_t base,
+                                                  uint32_t uart_divisor, uint32_t watchdog_timeout_us);
 
 #ifdef __cplusplus
 }

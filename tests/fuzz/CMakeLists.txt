@@ -1,1 +1,66 @@
-# tests/fuzz: filled by its issue (see docs/developing.md).
+# libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined) for the radio parser and
+# the kicker link + kicker board. The native build uses gcc, so the fuzzers are compiled
+# here with clang directly from the firmware sources. ctest label: fuzz.
+# Longer runs: docs/radio_protocol.md ("Fuzzing").
+if(NOT SKUBA_ENABLE_FUZZ)
+  return()
+endif()
+
+find_program(SKUBA_CLANG NAMES clang clang-14 clang-15 clang-16)
+if(NOT SKUBA_CLANG)
+  message(FATAL_ERROR "SKUBA_ENABLE_FUZZ needs clang with libFuzzer (Debian: apt-get install clang); "
+    "or configure with -DSKUBA_ENABLE_FUZZ=OFF")
+endif()
+
+set(SKUBA_FUZZ_SECONDS 30 CACHE STRING "Run time of each fuzz test in ctest, seconds")
+set(fw ${PROJECT_SOURCE_DIR}/firmware)
+set(fuzz_flags -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+  -fno-omit-frame-pointer -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+  -Wvla -Wundef -Wcast-align -Wpointer-arith -I${fw})
+set(radio_sources ${fw}/common/crc16.c ${fw}/robot/frame.c ${fw}/robot/radio.c)
+set(kicker_sources ${radio_sources} ${fw}/kicker/link.c ${fw}/kicker/kicker.c)
+
+# Headers the sources include (rebuild when they change).
+file(GLOB fuzz_headers CONFIGURE_DEPENDS ${fw}/common/*.h ${fw}/robot/*.h ${fw}/kicker/*.h)
+
+function(skuba_fuzzer name driver)
+  set(exe ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_custom_command(OUTPUT ${exe}
+    COMMAND ${SKUBA_CLANG} ${fuzz_flags} -o ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/${driver} ${ARGN}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${driver} ${ARGN} ${fuzz_headers}
+    COMMENT "clang libFuzzer: ${name}"
+    VERBATIM)
+  add_custom_target(${name}_build ALL DEPENDS ${exe})
+endfunction()
+
+skuba_fuzzer(fuzz_radio fuzz_radio.c ${radio_sources})
+skuba_fuzzer(fuzz_kicker_link fuzz_kicker_link.c ${kicker_sources})
+
+# Seed corpora from valid frames, encoded by the firmware codec itself.
+add_executable(fuzz_seed_gen fuzz_seed_gen.c)
+target_link_libraries(fuzz_seed_gen PRIVATE skuba_fw_kicker skuba_fw_robot skuba_fw_common)
+target_compile_options(fuzz_seed_gen PRIVATE -Wall -Wextra -Werror)
+set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+add_custom_command(OUTPUT ${seeds}/radio.stamp ${seeds}/kicker.stamp
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${seeds}/radio ${seeds}/kicker
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${seeds}/radio ${seeds}/kicker
+  COMMAND fuzz_seed_gen radio ${seeds}/radio
+  COMMAND fuzz_seed_gen kicker ${seeds}/kicker
+  COMMAND ${CMAKE_COMMAND} -E touch ${seeds}/radio.stamp ${seeds}/kicker.stamp
+  DEPENDS fuzz_seed_gen
+  COMMENT "fuzz seed corpora"
+  VERBATIM)
+add_custom_target(fuzz_seeds ALL DEPENDS ${seeds}/radio.stamp ${seeds}/kicker.stamp)
+
+# test name; fuzzer; seed corpus
+foreach(spec "radio_parser;fuzz_radio;radio" "kicker_link;fuzz_kicker_link;kicker")
+  list(GET spec 0 test)
+  list(GET spec 1 name)
+  list(GET spec 2 corpus)
+  add_test(NAME fuzz.${test}
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_CURRENT_BINARY_DIR}/${name}
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${corpus} -DSEEDS=${seeds}/${corpus}
+      -DARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${corpus}
+      -DTIME=${SKUBA_FUZZ_SECONDS} -DSEED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
+  set_tests_properties(fuzz.${test} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()

@@ -29,9 +29,9 @@ extern "C" {
 typedef struct skuba_kicker_hal skuba_kicker_hal_t;
 
 /* ---- Fixed properties of the kicker board ---------------------------------------- */
-#define KICKER_HAL_CLOCK_HZ 30000000u /* soft core and cores' clock */
-#define KICKER_HAL_TICK_HZ 1000u      /* firmware tick */
-#define KICKER_HAL_ADC_MAX 4095u      /* 12-bit capacitor voltage ADC */
+#define KICKER_HAL_CLOCK_HZ 30000000u   /* soft core and cores' clock */
+#define KICKER_HAL_TICK_HZ 1000u        /* firmware tick */
+#define KICKER_HAL_ADC_MAX 4095u        /* 12-bit capacitor voltage ADC */
 #define KICKER_HAL_CAP_MV_PER_COUNT 75u /* divider: 307.1 V full scale */
 #define KICKER_HAL_PULSE_CAP_US 10000u  /* hardware cap of the pulse timer */
 #define KICKER_HAL_WATCHDOG_DEFAULT_US 5000u
