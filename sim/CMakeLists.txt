@@ -1,1 +1,16 @@
-# sim: filled by its issue (see docs/developing.md).
+# skuba_sim: the simulator's physical plant (docs/simulator.md).
+add_library(skuba_sim STATIC
+  random.cpp
+  motor.cpp
+  power.cpp
+  drive.cpp
+  kicker.cpp
+  ode_handles.cpp
+  world.cpp
+  camera.cpp
+  radio_channel.cpp
+  hal_bridge.cpp)
+target_include_directories(skuba_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skuba_sim PUBLIC PkgConfig::ODE Eigen3::Eigen skuba_lcm_cpp skuba_hal_sim)
+target_compile_features(skuba_sim PUBLIC cxx_std_17)
+target_compile_options(skuba_sim PRIVATE -Wall -Wextra -Werror)

@@ -1,0 +1,92 @@
+#include "drive.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace skuba::sim {
+namespace {
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+}
+
+Eigen::Vector2d wheel_drive_direction(const ChassisParams& p, int wheel) {
+    const double a = p.wheel_angle_deg[static_cast<std::size_t>(wheel)] * kDegToRad;
+    return {-std::sin(a), std::cos(a)};
+}
+
+Eigen::Vector2d wheel_position(const ChassisParams& p, int wheel) {
+    const double a = p.wheel_angle_deg[static_cast<std::size_t>(wheel)] * kDegToRad;
+    return {p.wheel_distance_m * std::cos(a), p.wheel_distance_m * std::sin(a)};
+}
+
+TractionOutput solve_traction(const ChassisParams& p, const TractionInput& in) {
+    std::array<Eigen::Vector2d, 4> dirs;
+    for (int i = 0; i < 4; ++i) {
+        dirs[static_cast<std::size_t>(i)] = wheel_drive_direction(p, i);
+    }
+    return solve_traction(p, dirs, in);
+}
+
+TractionOutput solve_traction(const ChassisParams& p, const std::array<Eigen::Vector2d, 4>& drive_dirs,
+                              const TractionInput& in) {
+    TractionOutput out;
+    const double h = in.dt_s;
+    const double r = p.wheel_radius_m;
+    const double jw = in.wheel_inertia_kg_m2;
+    const double c = std::cos(in.heading_rad);
+    const double s = std::sin(in.heading_rad);
+
+    Eigen::Matrix<double, 4, 3> g;
+    for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector2d& u = drive_dirs[static_cast<std::size_t>(i)];
+        g(i, 0) = c * u.x() - s * u.y();
+        g(i, 1) = s * u.x() + c * u.y();
+        g(i, 2) = p.wheel_distance_m;
+    }
+    const Eigen::Vector3d minv(1.0 / p.mass_kg, 1.0 / p.mass_kg, 1.0 / p.inertia_kg_m2);
+    const Eigen::Vector3d qdot(in.velocity_m_s.x(), in.velocity_m_s.y(), in.omega_rad_s);
+
+    Eigen::Matrix4d a = h * g * minv.asDiagonal() * g.transpose();
+    Eigen::Vector4d b;
+    Eigen::Vector4d limit;
+    std::array<double, 4> free_torque{};
+    for (int i = 0; i < 4; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        const double w = in.wheel_speed_rad_s[k];
+        // Rolling resistance c_rr N at the rim, smoothed through zero speed (1 rad/s).
+        const double rr = in.rolling_resistance * in.normal_force_n[k] * r * std::clamp(w / 1.0, -1.0, 1.0);
+        free_torque[k] = in.drive_torque_nm[k] - rr;
+        a(i, i) += h * r * r / jw + p.creep_compliance_m_s_per_n;
+        b(i) = r * w + h * r * free_torque[k] / jw - g.row(i).dot(qdot);
+        limit(i) = in.mu * std::max(0.0, in.normal_force_n[k]);
+    }
+
+    Eigen::Vector4d f = Eigen::Vector4d::Zero();
+    for (int iter = 0; iter < 8; ++iter) {
+        for (int i = 0; i < 4; ++i) {
+            double rhs = b(i);
+            for (int j = 0; j < 4; ++j) {
+                if (j != i) {
+                    rhs -= a(i, j) * f(j);
+                }
+            }
+            f(i) = std::clamp(rhs / a(i, i), -limit(i), limit(i));
+        }
+    }
+
+    const Eigen::Vector3d qdot_new = qdot + h * minv.cwiseProduct(g.transpose() * f);
+    for (int i = 0; i < 4; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        out.force_n[k] = f(i);
+        out.wheel_speed_rad_s[k] = in.wheel_speed_rad_s[k] + h * (free_torque[k] - r * f(i)) / jw;
+        out.slip_m_s[k] = r * out.wheel_speed_rad_s[k] - g.row(i).dot(qdot_new);
+        out.sliding[k] = std::fabs(f(i)) >= limit(i) * (1.0 - 1e-9);
+    }
+    const Eigen::Vector3d gen = g.transpose() * f;
+    out.force_field_n = gen.head<2>();
+    out.torque_nm = gen(2);
+    return out;
+}
+
+}  // namespace skuba::sim

@@ -1,0 +1,17 @@
+#include "random.h"
+
+#include <cmath>
+
+namespace skuba::sim {
+
+double standard_normal(std::mt19937_64& rng) {
+    constexpr double kTwoPi = 6.283185307179586476925286766559;
+    double u1 = uniform01(rng);
+    const double u2 = uniform01(rng);
+    if (u1 < 1e-300) {
+        u1 = 1e-300;
+    }
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+}
+
+}  // namespace skuba::sim
