@@ -1,1 +1,9 @@
-# tests/unit/host_ai/control: filled by its issue (see docs/developing.md).
+# Tests of host_ai/control (docs/host_ai_control.md).
+skuba_gtest(test_ai_trajectory_1d SOURCES test_trajectory_1d.cpp LIBS skuba_ai_control)
+skuba_gtest(test_ai_trajectory_2d SOURCES test_trajectory_2d.cpp LIBS skuba_ai_control)
+skuba_gtest(test_ai_planners SOURCES test_planners.cpp LIBS skuba_ai_control)
+skuba_gtest(test_ai_control_module SOURCES test_control_module.cpp LIBS skuba_ai_control)
+# skuba-traj end to end (batch mode against the library, errors and exit codes).
+skuba_gtest(test_ai_skuba_traj SOURCES test_skuba_traj.cpp LIBS skuba_ai_control)
+target_compile_definitions(test_ai_skuba_traj PRIVATE SKUBA_TRAJ_EXE="$<TARGET_FILE:skuba-traj>")
+add_dependencies(test_ai_skuba_traj skuba-traj)
