@@ -5,7 +5,7 @@ namespace skuba::ai {
 bool GameStateTracker::isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const
 {
     const bool yellow = cmd == yellow_variant;
-    return yellow == (us_ == Team::Yellow);
+    return yellow == (us_ == Team::kYellow);
 }
 
 void GameStateTracker::onReferee(int8_t command, int32_t command_counter, const Eigen::Vector2d &placement_target_m,

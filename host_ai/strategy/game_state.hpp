@@ -9,9 +9,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "skuba/ai/vision/world_state.h"  // Team
+
 namespace skuba::ai {
 
-enum class Team : int8_t { Blue = 0, Yellow = 1 };
 
 enum class Play {
     Halt,            // no robot moves

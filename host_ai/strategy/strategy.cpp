@@ -56,7 +56,7 @@ const char *roleName(Role r)
     return "?";
 }
 
-bool FieldGeometry::inDefenseArea(const Eigen::Vector2d &p, bool own, double margin_m) const
+bool GameField::inDefenseArea(const Eigen::Vector2d &p, bool own, double margin_m) const
 {
     const double goal_x = own ? -length_m / 2.0 : length_m / 2.0;
     const double depth = std::abs(p.x() - goal_x);
@@ -64,12 +64,12 @@ bool FieldGeometry::inDefenseArea(const Eigen::Vector2d &p, bool own, double mar
     return in_front && depth <= defense_depth_m + margin_m && std::abs(p.y()) <= defense_width_m / 2.0 + margin_m;
 }
 
-bool FieldGeometry::inField(const Eigen::Vector2d &p, double margin_m) const
+bool GameField::inField(const Eigen::Vector2d &p, double margin_m) const
 {
     return std::abs(p.x()) <= length_m / 2.0 - margin_m && std::abs(p.y()) <= width_m / 2.0 - margin_m;
 }
 
-std::optional<ShotTarget> bestShot(const FieldGeometry &field, const Eigen::Vector2d &from,
+std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d &from,
                                    const std::vector<RobotView> &opponents)
 {
     const double gx = field.length_m / 2.0;
@@ -114,7 +114,7 @@ std::optional<ShotTarget> bestShot(const FieldGeometry &field, const Eigen::Vect
     return ShotTarget{Eigen::Vector2d(gx, y), widest->second - widest->first};
 }
 
-bool laneClear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
+bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents)
 {
     const double r = field.robot_radius_m + field.ball_radius_m;
@@ -135,7 +135,7 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
         return tasks;
     }
     assignRoles(in, tasks);
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const GameState &g = in.game;
 
     switch (g.play) {
@@ -322,7 +322,7 @@ void StrategyModule::normalPlay(const StrategyInput &in, std::vector<RobotTask> 
 
 void StrategyModule::goalieTask(const StrategyInput &in, RobotTask &t) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const Eigen::Vector2d goal = f.ownGoal();
     const double line_x = goal.x() + f.robot_radius_m + 0.05;
     const double max_y = f.goal_width_m / 2.0 - f.robot_radius_m * 0.5;
@@ -358,7 +358,7 @@ void StrategyModule::goalieTask(const StrategyInput &in, RobotTask &t) const
 
 void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     std::vector<size_t> who;
     for (size_t i = 0; i < tasks.size(); ++i) {
         if (tasks[i].role == Role::Defender) {
@@ -408,7 +408,7 @@ void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTas
 
 void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const double side = in.ball_m.y() >= 0.0 ? -1.0 : 1.0;  // the half away from the ball
     const std::vector<Eigen::Vector2d> spots = {
         {std::clamp(in.ball_m.x() + 1.5, 0.5, f.length_m / 2.0 - f.defense_depth_m - 0.5), side * f.width_m / 4.0},
@@ -432,7 +432,7 @@ void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask
 void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
                                   RobotTask &t, bool may_shoot) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const Eigen::Vector2d &b = in.ball_m;
     // Where to send the ball: an open shot, else a pass to a supporting attacker with a
     // clear lane (and a shot of his own), else a chip towards the goal.
@@ -500,7 +500,7 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me, 
 
 void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &tasks, bool ours) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const double keep = f.center_circle_radius_m + f.robot_radius_m + 0.1;
     // Own half, outside the centre circle; the kicker (ours) close behind the ball.
     const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0},  {-1.2, 1.2}, {-1.2, -1.2},
@@ -531,7 +531,7 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
 
 void StrategyModule::penaltyPositions(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const FieldGeometry &f = cfg_.field;
+    const GameField &f = cfg_.field;
     const bool ours = in.game.ours;
     const double gx = ours ? f.length_m / 2.0 : -f.length_m / 2.0;
     const Eigen::Vector2d mark(gx + (ours ? -1.0 : 1.0) * f.penalty_mark_distance_m, 0.0);

@@ -13,20 +13,16 @@
 #include <vector>
 
 #include "game_state.hpp"
+#include "skuba/ai/control/geometry.h"
 
 namespace skuba::ai {
 
-// SSL Division B field (team frame, metres); the simulator uses the same dimensions.
-struct FieldGeometry {
-    double length_m = 9.0;              // goal line to goal line
-    double width_m = 6.0;               // touch line to touch line
+// The field as the rules see it (team frame, metres): the planner's geometry plus the
+// marks the rules refer to. Defence areas are the rectangles of FieldGeometry.
+struct GameField : FieldGeometry {
     double goal_width_m = 1.0;
-    double defense_depth_m = 1.0;       // defence area: a rectangle in front of each goal
-    double defense_width_m = 2.0;
     double center_circle_radius_m = 0.50;
     double penalty_mark_distance_m = 6.0;  // from the opponent goal centre (Division B)
-    double robot_radius_m = 0.09;
-    double ball_radius_m = 0.0215;
 
     Eigen::Vector2d ownGoal() const { return {-length_m / 2.0, 0.0}; }
     Eigen::Vector2d oppGoal() const { return {length_m / 2.0, 0.0}; }
@@ -76,7 +72,7 @@ struct RobotTask {
 };
 
 struct StrategyConfig {
-    FieldGeometry field;
+    GameField field;
     double stop_clearance_m = 0.55;        // rules: 0.5 m, plus a margin
     double stop_max_speed_m_s = 1.4;       // rules: 1.5 m/s
     double attacker_hysteresis = 0.8;      // a new attacker must be this much closer (time ratio)
@@ -94,11 +90,11 @@ struct ShotTarget {
     Eigen::Vector2d point_m;
     double open_angle_rad;
 };
-std::optional<ShotTarget> bestShot(const FieldGeometry &field, const Eigen::Vector2d &from,
+std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d &from,
                                    const std::vector<RobotView> &opponents);
 
 // True when a ball from `a` to `b` passes no opponent closer than robot + ball radius.
-bool laneClear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
+bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents);
 
 class StrategyModule {

@@ -32,8 +32,8 @@ void Tracker::apply(const Frame& frame, const Config& cfg, const OwnCommands& ow
   const double t = frame.t_s;
   if (!has_time || t > t_latest_s) t_latest_s = t;
   has_time = true;
-  applyRobots(Team::kYellow, frame.robots[0], t, cfg, own_commands);
-  applyRobots(Team::kBlue, frame.robots[1], t, cfg, own_commands);
+  applyRobots(Team::kYellow, frame.robots[static_cast<int>(Team::kYellow)], t, cfg, own_commands);
+  applyRobots(Team::kBlue, frame.robots[static_cast<int>(Team::kBlue)], t, cfg, own_commands);
   applyBall(frame.balls, t, cfg);
   expire(t, cfg);
 }

@@ -12,7 +12,7 @@ void send(GameStateTracker &g, RefereeCommand c, int32_t counter)
 
 TEST(GameState, KickoffForUsBecomesRunningOnceTheBallMoves5cm)
 {
-    GameStateTracker g(Team::Yellow);
+    GameStateTracker g(Team::kYellow);
     send(g, RefereeCommand::PrepareKickoffYellow, 1);
     EXPECT_EQ(g.state().play, Play::KickoffPrepare);
     EXPECT_TRUE(g.state().ours);
@@ -27,7 +27,7 @@ TEST(GameState, KickoffForUsBecomesRunningOnceTheBallMoves5cm)
 
 TEST(GameState, CommandsNameTheirTeamFromOurColour)
 {
-    GameStateTracker blue(Team::Blue);
+    GameStateTracker blue(Team::kBlue);
     send(blue, RefereeCommand::PrepareKickoffYellow, 1);
     EXPECT_FALSE(blue.state().ours);
     send(blue, RefereeCommand::IndirectFreeBlue, 2);
@@ -42,7 +42,7 @@ TEST(GameState, CommandsNameTheirTeamFromOurColour)
 
 TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
 {
-    GameStateTracker g(Team::Blue);
+    GameStateTracker g(Team::kBlue);
     send(g, RefereeCommand::PreparePenaltyBlue, 7);
     send(g, RefereeCommand::NormalStart, 8);
     EXPECT_EQ(g.state().play, Play::Penalty);
@@ -56,7 +56,7 @@ TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
 
 TEST(GameState, AnUnknownCommandMeansStop)
 {
-    GameStateTracker g(Team::Blue);
+    GameStateTracker g(Team::kBlue);
     g.onReferee(99, 1, Eigen::Vector2d::Zero(), 0);
     EXPECT_EQ(g.state().play, Play::Stop);
 }

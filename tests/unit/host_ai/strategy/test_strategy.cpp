@@ -113,7 +113,7 @@ TEST(Strategy, OurKickoffKickerKicksAfterNormalStartOthersHoldPositions)
 
 TEST(Strategy, ShotAimsAtTheOpenSideOfTheGoal)
 {
-    FieldGeometry f;
+    GameField f;
     // Their goalie covers the upper half of the goal mouth (goal at x = 4.5, |y| <= 0.5).
     std::vector<RobotView> opp = {RobotView{0, {4.3, 0.2}, 0.0, {0.0, 0.0}, false}};
     const auto shot = bestShot(f, Eigen::Vector2d(2.5, 0.0), opp);
@@ -196,7 +196,7 @@ TEST(Strategy, OnlyTheGoalieTargetsOurDefenceAreaAndNobodyTheirs)
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
     in.ball_m = {-4.0, 0.3};  // deep in our defence area
-    const FieldGeometry &f = s.config().field;
+    const GameField &f = s.config().field;
     for (const auto &t : s.step(in)) {
         if (t.role != Role::Goalie) {
             EXPECT_FALSE(f.inDefenseArea(t.target_m, true)) << roleName(t.role);

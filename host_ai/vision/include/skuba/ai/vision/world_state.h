@@ -8,7 +8,7 @@
 
 namespace skuba::ai {
 
-enum class Team : int { kYellow = 0, kBlue = 1 };
+enum class Team : int { kBlue = 0, kYellow = 1 };  // the radio's and LCM's numbering
 
 constexpr int kMaxRobotId = 15;                 // SSL pattern ids 0..15
 constexpr int kRobotsPerTeam = kMaxRobotId + 1;
