@@ -1,0 +1,70 @@
+/*
+ * From desired motor torque to PWM duty (paper eq. 8 and 11).
+ *
+ * Motor model (eq. 8, SI units, kn = 1/km for a Maxon EC motor in rad/(s V)):
+ *     tau = (km/R) * u - (km^2/R) * w         u = duty * Vbat
+ * Two conversions of a desired torque tau_d at the filtered speed w:
+ *   TORQUE_TO_DUTY_EQ11 (the paper):  duty = tau_d / ((km/R)*Vbat - (km^2/R)*w)
+ *       guarded (erratum 3): the back-EMF term only counts when tau_d and w have the
+ *       same sign (motoring); the denominator is kept at or above 1/8 of the stall
+ *       torque (speeds near or above no-load speed).
+ *   TORQUE_TO_DUTY_EXACT (eq. 8 solved for u):  duty = (tau_d + (km^2/R)*w) / ((km/R)*Vbat)
+ *       i.e. u = (R/km) tau_d + w/kn, a back-EMF feed-forward.
+ * The result is saturated to +-1 (+-32767 in Q15). eq. 11 only matches eq. 8 at w = 0;
+ * at speed it delivers a different torque (docs/motor_control.md compares them).
+ *
+ * Units: torque in micro-newton-metres (torque_unm, int32), speed rad/s Q16, battery mV,
+ * duty Q15. Motor data: km in uN*m/A (= mN*m/A * 1000), R in milliohm.
+ */
+#ifndef SKUBA_FW_CONTROL_TORQUE_CONTROL_H
+#define SKUBA_FW_CONTROL_TORQUE_CONTROL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { TORQUE_TO_DUTY_EQ11 = 0, TORQUE_TO_DUTY_EXACT = 1 } torque_to_duty_t;
+
+typedef struct {
+    uint32_t km_unm_per_a;    /* EC45 flat 30 W: 25500 */
+    uint32_t resistance_mohm; /* EC45 flat 30 W: 1200 */
+} motor_params_t;
+
+typedef struct {
+    int32_t km_over_r_unm_per_mv_q16;  /* km/R: stall torque per mV of supply, Q16 */
+    int32_t damping_unm_per_rad_s_q16; /* km^2/R: back-EMF torque per rad/s, Q16 */
+} torque_model_t;
+
+/* Returns false on km or R of 0 or above 10^6 (the model is then zero). */
+bool torque_model_init(torque_model_t *m, const motor_params_t *p);
+
+/* Stall torque (km/R)*Vbat in uN*m. */
+int32_t torque_stall_unm(const torque_model_t *m, int32_t battery_mv);
+
+/* Back-EMF torque (km^2/R)*w in uN*m. */
+int32_t torque_back_emf_unm(const torque_model_t *m, int32_t speed_rad_s_q16);
+
+/* Model torque at a duty and speed (eq. 8), in uN*m: for tests and plants. */
+int32_t torque_of_duty_unm(const torque_model_t *m, int32_t duty_q15, int32_t battery_mv,
+                           int32_t speed_rad_s_q16);
+
+/* Desired torque to duty, Q15 in [-32767, 32767]. battery_mv <= 0 gives 0. */
+int32_t torque_to_duty_q15(const torque_model_t *m, torque_to_duty_t form, int32_t torque_unm,
+                           int32_t speed_rad_s_q16, int32_t battery_mv);
+
+/* The same with the stall torque and back-EMF torque already computed (the channel
+ * needs them for its torque limits too): stall_unm = torque_stall_unm(),
+ * emf_unm = torque_back_emf_unm(speed). */
+int32_t torque_to_duty_pre_q15(torque_to_duty_t form, int32_t torque_unm, int32_t stall_unm, int32_t emf_unm);
+
+/* num / den in Q15, saturated to [-32767, 32767]; den > 0. 32-bit division only. */
+int32_t ratio_q15(int32_t num, int32_t den);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
