@@ -8,7 +8,9 @@
 3. Computes the worst-case stack depth from main over the call graph that GCC wrote
    with -fcallgraph-info=su (one .ci file per object), and fails when it exceeds the
    stack the linker script reserves (__stack_size), or when the depth is unbounded
-   (recursion, dynamic stack, calls through pointers).
+   (recursion, dynamic stack, calls through pointers). Library routines compiled
+   without call-graph information (memcpy, __divdi3, ...) are leaves that are charged
+   --library-frame bytes each.
 
 Writes the report to --report and prints it.
 """
@@ -71,7 +73,7 @@ def call_graph(objects):
     return frames, calls
 
 
-def worst_depth(fn, frames, calls, stack, problems):
+def worst_depth(fn, frames, calls, stack, problems, library_frame):
     """Deepest stack use of fn and its callees: (bytes, path)."""
     if fn in stack:
         problems.append("recursion: " + " -> ".join(stack + [fn]))
@@ -81,14 +83,15 @@ def worst_depth(fn, frames, calls, stack, problems):
     if fn == "__indirect_call":
         problems.append("call through a pointer in " + stack[-1])
     elif info is None:
-        problems.append("no stack information for %s (library routine?)" % fn)
+        problems.append("library routine %s charged %d B" % (fn, library_frame))
+        own = library_frame
     else:
         own, qual = info
         if "dynamic" in qual and "bounded" not in qual:
             problems.append("unbounded dynamic stack in " + fn)
     best, best_path = 0, []
     for callee in sorted(calls.get(fn, ())):
-        d, p = worst_depth(callee, frames, calls, stack + [fn], problems)
+        d, p = worst_depth(callee, frames, calls, stack + [fn], problems, library_frame)
         if d > best:
             best, best_path = d, p
     return own + best, [fn] + best_path
@@ -102,6 +105,8 @@ def main():
     ap.add_argument("--report", required=True)
     ap.add_argument("--objects", nargs="*", default=[], help="object files of the image")
     ap.add_argument("--entry", default="main")
+    ap.add_argument("--library-frame", type=int, default=128,
+                    help="stack bytes charged to a routine without call-graph information")
     args = ap.parse_args()
 
     syms = symbols(args.nm, args.elf)
@@ -124,7 +129,9 @@ def main():
     objects = args.objects
     frames, calls = call_graph(objects)
     problems = []
-    depth, path = worst_depth(args.entry, frames, calls, [], problems)
+    depth, path = worst_depth(args.entry, frames, calls, [], problems, args.library_frame)
+    # Static functions are titled "<source path>:<name>": keep the file name only.
+    path = [os.path.basename(p) for p in path]
     lines.append("%s: worst-case stack from %s: %d B via %s" % (name, args.entry, depth, " -> ".join(path)))
     for p in sorted(set(problems)):
         lines.append("%s: stack analysis: %s" % (name, p))

@@ -2,11 +2,13 @@
  * Memory of the main board's soft core inside the Spartan-3 XC3S400.
  *
  * The chip has 16 block RAMs of 18 Kbit (2 KiB of data plus parity each: 32 KiB of
- * data, 36 KiB counting parity). The processor gets 12 of them; the other 4 (8 KiB)
- * stay with the FPGA's own cores (UART FIFOs, hall/encoder capture, ADC sequencer).
+ * data, 36 KiB counting parity). The processor gets 15 of them; the last one (2 KiB)
+ * holds the FPGA cores' FIFOs (radio and kicker-link UARTs, 512 B each way); the
+ * cores' registers and the hall/encoder capture use flip-flops and distributed RAM.
  *
- *   IMEM  8 block RAMs  16 KiB  code and constants, loaded with the bitstream
- *   DMEM  4 block RAMs   8 KiB  data, bss and a reserved stack
+ *   IMEM  12 block RAMs  24 KiB  code and constants, loaded with the bitstream
+ *   DMEM   3 block RAMs   6 KiB  data, bss and a reserved stack that holds the robot
+ *                                struct (main()'s frame, about 2 KiB)
  *
  * The link fails when a region overflows or the reserved stack does not fit;
  * tools/fw_image_check.py then checks the worst-case stack depth against
@@ -17,11 +19,11 @@ ENTRY(_start)
 
 MEMORY
 {
-    IMEM (rx) : ORIGIN = 0x00000000, LENGTH = 16K
-    DMEM (rw) : ORIGIN = 0x00010000, LENGTH = 8K
+    IMEM (rx) : ORIGIN = 0x00000000, LENGTH = 24K
+    DMEM (rw) : ORIGIN = 0x00010000, LENGTH = 6K
 }
 
-__stack_size = 2K;
+__stack_size = 4K;
 
 SECTIONS
 {

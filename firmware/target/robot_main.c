@@ -1,11 +1,12 @@
 /*
  * Main board firmware entry on the soft core.
  *
- * Every firmware state struct lives in main()'s frame (main never returns): no mutable
- * globals, the same code runs many robots in the simulator.
+ * The robot's state lives in main()'s frame (main never returns): the firmware has no
+ * mutable globals, and the same robot code runs many robots in the simulator.
  */
 #include <stdint.h>
 
+#include "app/robot_app.h"
 #include "fpga_regs.h"
 #include "hal_target.h"
 
@@ -18,14 +19,15 @@ int main(void)
     if (hal_target_init(&hal, FPGA_BASE, WATCHDOG_TIMEOUT_US) != HAL_TARGET_OK) {
         return 1; /* wrong bitstream: park, the watchdog keeps the gates off */
     }
+    hal_identity_t id;
+    hal_identity_read(&hal, &id);
+    robot_config_t cfg;
+    robot_config_default(&cfg, id.team, id.robot_id);
+    robot_t robot;
+    if (!robot_init(&robot, &cfg, hal_time_us(&hal))) {
+        return 1;
+    }
     for (;;) {
-        if (!hal_tick_take(&hal)) {
-            continue;
-        }
-        hal_inputs_latch(&hal);
-        for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-            hal_motor_write(&hal, m, HAL_DRIVE_OFF, 0u);
-        }
-        hal_watchdog_kick(&hal);
+        (void)robot_app_tick(&hal, &robot);
     }
 }
