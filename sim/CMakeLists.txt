@@ -11,6 +11,6 @@ add_library(skuba_sim STATIC
   radio_channel.cpp
   hal_bridge.cpp)
 target_include_directories(skuba_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skuba_sim PUBLIC PkgConfig::ODE Eigen3::Eigen skuba_lcm_cpp skuba_hal_sim)
+target_link_libraries(skuba_sim PUBLIC PkgConfig::ODE Eigen3::Eigen skuba_lcm_cpp skuba_hal_sim skuba_fw_motor)
 target_compile_features(skuba_sim PUBLIC cxx_std_17)
 target_compile_options(skuba_sim PRIVATE -Wall -Wextra -Werror)

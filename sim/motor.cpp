@@ -81,7 +81,10 @@ void BldcMotor::set_angle_rad(double angle) {
 
 double BldcMotor::electrical_angle_rad() const { return sector_ * kSectorRad + sector_angle_rad_; }
 
-std::uint8_t BldcMotor::hall() const { return kHallOfSector[sector_]; }
+std::uint8_t BldcMotor::hall() const
+{
+    return static_cast<std::uint8_t>((kHallOfSector[sector_] & ~hall_stuck_low_ & 7u) | (hall_stuck_high_ & 7u));
+}
 
 std::uint16_t BldcMotor::encoder_count() const {
     if (params_.encoder_counts_per_rev <= 0) {
@@ -182,7 +185,7 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v) {
             continue;
         }
         const CommutationStep step =
-            active ? commutation(hall(), command_.drive == HAL_DRIVE_FORWARD) : CommutationStep{kNoPhase, kNoPhase};
+            active ? commutation(hall(), command_.drive) : CommutationStep{kNoPhase, kNoPhase};
         double t_pwm_edge = kInf;
         if (step.high != kNoPhase && step.low != kNoPhase) {
             driven[step.low] = true;

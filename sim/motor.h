@@ -92,7 +92,15 @@ public:
     void set_angle_rad(double angle);
     double electrical_angle_rad() const;
 
+    // The hall lines as the FPGA sees them: the sector's state with any failed line
+    // stuck low or high (set_hall_fault). The power stage commutates from these.
     std::uint8_t hall() const;
+    // A hall sensor failure: bits of stuck_low read 0, bits of stuck_high read 1.
+    void set_hall_fault(std::uint8_t stuck_low, std::uint8_t stuck_high)
+    {
+        hall_stuck_low_ = stuck_low;
+        hall_stuck_high_ = stuck_high;
+    }
     // Every hall edge of the latest advance() call, in order, with its exact time: what
     // the FPGA's edge-capture core timestamps (at most a few per physics step).
     const std::vector<HallEdge>& last_hall_edges() const { return hall_edges_; }
@@ -124,6 +132,8 @@ private:
     double sector_angle_rad_ = 0.0; // electrical angle inside the sector, 0..pi/3
     double pwm_time_s_ = 0.0;       // position inside the PWM period (switch level)
     std::vector<HallEdge> hall_edges_;
+    std::uint8_t hall_stuck_low_ = 0;
+    std::uint8_t hall_stuck_high_ = 0;
 };
 
 }  // namespace skuba::sim

@@ -102,6 +102,7 @@ void hal_hall_clear_fault(skuba_hal_t *hal, unsigned motor)
     if (motor < HAL_MOTOR_COUNT) {
         hal->live.hall[motor].invalid_hall = false;
         hal->latched.hall[motor].invalid_hall = false;
+        hal->out.hall_fault_clear[motor] = true;
     }
 }
 

@@ -42,6 +42,7 @@ typedef struct {
     hal_drive_t drive[HAL_MOTOR_COUNT];
     uint16_t duty_clocks[HAL_MOTOR_COUNT];
     uint16_t deadtime_clocks;
+    bool hall_fault_clear[HAL_MOTOR_COUNT]; /* FAULT_CLEAR written; the plant's FPGA model consumes it */
 } hal_sim_outputs_t;
 
 struct skuba_hal {

@@ -305,16 +305,39 @@ TEST(SimMotor, SwitchLevelDeadtimeLowersStallCurrentByTheLostVoltSeconds) {
 TEST(SimMotor, CommutationTableEnergisesTwoDistinctPhasesForEveryValidHall) {
     std::set<std::pair<int, int>> steps;
     for (std::uint8_t h = 1; h <= 6; ++h) {
-        const CommutationStep s = commutation(h, true);
-        const CommutationStep r = commutation(h, false);
+        const CommutationStep s = commutation(h, HAL_DRIVE_FORWARD);
+        const CommutationStep r = commutation(h, HAL_DRIVE_REVERSE);
         EXPECT_NE(s.high, s.low);
         EXPECT_EQ(r.high, s.low);
         EXPECT_EQ(r.low, s.high);
         steps.insert({s.high, s.low});
     }
     EXPECT_EQ(steps.size(), 6u);
-    EXPECT_EQ(commutation(0, true).high, kNoPhase);
-    EXPECT_EQ(commutation(7, true).low, kNoPhase);
+    EXPECT_EQ(commutation(0, HAL_DRIVE_FORWARD).high, kNoPhase);
+    EXPECT_EQ(commutation(7, HAL_DRIVE_FORWARD).low, kNoPhase);
+    EXPECT_EQ(commutation(5, HAL_DRIVE_OFF).high, kNoPhase);
+}
+
+TEST(SimMotor, TheSensorsSectorOrderIsTheFirmwaresPositiveRotation) {
+    // The firmware numbers sectors in the direction of positive rotation; the simulated
+    // sensors must produce them in that order when the rotor turns positively.
+    for (int s = 0; s < 6; ++s) {
+        EXPECT_EQ(commutation_sector(kHallOfSector[s]), static_cast<std::uint8_t>(s));
+    }
+}
+
+TEST(SimMotor, AHallLineStuckLowGivesInvalidStatesAndFloatsThePhasesThere) {
+    BldcMotor m(ec45_flat_30w());
+    m.set_hall_fault(0x1, 0x0);  // H1 dead
+    int invalid = 0;
+    for (int s = 0; s < 48; ++s) {
+        m.set_angle_rad(s * (2.0 * M_PI / 48.0) + 0.01);
+        if (m.hall() == 0 || m.hall() == 7) {
+            ++invalid;
+            EXPECT_EQ(commutation(m.hall(), HAL_DRIVE_FORWARD).high, kNoPhase);
+        }
+    }
+    EXPECT_EQ(invalid, 8);  // sector 1 (hall 001 -> 000) once per electrical turn
 }
 
 }  // namespace
