@@ -1,0 +1,83 @@
+#include "radio_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+extern "C" {
+#include "robot/radio.h"
+}
+
+namespace skuba::ai {
+
+namespace {
+
+int16_t clampRound(double v, int limit)
+{
+    const double r = std::round(v);
+    return static_cast<int16_t>(std::clamp(r, -static_cast<double>(limit), static_cast<double>(limit)));
+}
+
+}  // namespace
+
+skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
+{
+    if (cmd.robot_id < 0 || cmd.robot_id > static_cast<int>(RADIO_ROBOT_ID_MAX)) {
+        throw std::invalid_argument("RadioLink::encode: robot id out of range");
+    }
+    radio_command_t c;
+    radio_command_stop(&c, static_cast<uint8_t>(team_), static_cast<uint8_t>(cmd.robot_id));
+    c.sequence = sequence_[cmd.robot_id]++;
+    if (!cmd.stop) {
+        c.mode = RADIO_MODE_BODY;
+        c.vx_mm_s = clampRound(cmd.vx_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.vy_mm_s = clampRound(cmd.vy_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.omega_mrad_s = clampRound(cmd.omega_rad_s * 1000.0, RADIO_OMEGA_MAX_MRAD_S);
+        c.dribbler_rpm = clampRound(cmd.dribbler_rpm, RADIO_DRIBBLER_MAX_RPM);
+        c.charge_enable = cmd.charge;
+        if (cmd.kick != KickDevice::None) {
+            c.kick_device = cmd.kick == KickDevice::Chip ? RADIO_KICK_CHIP : RADIO_KICK_STRAIGHT;
+            c.kick_trigger = cmd.kick_on_breakbeam ? RADIO_TRIGGER_BREAKBEAM : RADIO_TRIGGER_IMMEDIATE;
+            c.kick_power = static_cast<uint8_t>(std::clamp(std::round(cmd.kick_power * 255.0), 1.0, 255.0));
+        }
+    }
+    skuba::radio_frame_t f;
+    f.utime = utime;
+    f.team = static_cast<int8_t>(team_);
+    f.robot_id = static_cast<int8_t>(cmd.robot_id);
+    f.direction = skuba::radio_frame_t::DIR_HOST_TO_ROBOT;
+    f.sequence = static_cast<int32_t>(sent_++);
+    f.payload.resize(RADIO_COMMAND_BYTES);
+    if (radio_encode_command(&c, f.payload.data()) != RADIO_OK) {
+        throw std::logic_error("RadioLink::encode: the codec refused a clamped command");
+    }
+    f.length = static_cast<int16_t>(f.payload.size());
+    return f;
+}
+
+std::optional<skuba::robot_feedback_t> RadioLink::decodeFeedback(const skuba::radio_frame_t &frame) const
+{
+    radio_feedback_t fb;
+    if (frame.payload.empty() ||
+        radio_decode_feedback(frame.payload.data(), frame.payload.size(), &fb) != RADIO_OK || fb.team != team_) {
+        return std::nullopt;
+    }
+    skuba::robot_feedback_t m;
+    m.utime = frame.utime;
+    m.team = static_cast<int8_t>(fb.team);
+    m.robot_id = static_cast<int8_t>(fb.robot_id);
+    m.ack_sequence = fb.ack_sequence;
+    for (int w = 0; w < 4; ++w) {
+        m.wheel_speed[w] = static_cast<float>(fb.wheel_crad_s[w] / 100.0);
+    }
+    m.vx = static_cast<float>(fb.vx_mm_s / 1000.0);
+    m.vy = static_cast<float>(fb.vy_mm_s / 1000.0);
+    m.omega = static_cast<float>(fb.omega_mrad_s / 1000.0);
+    m.battery_v = static_cast<float>(fb.battery_mv / 1000.0);
+    m.capacitor_v = static_cast<float>(fb.capacitor_v);
+    m.ball_in_beam = (fb.status & RADIO_STATUS_BALL) != 0;
+    m.fault_flags = fb.fault_flags;
+    return m;
+}
+
+}  // namespace skuba::ai

@@ -1,0 +1,51 @@
+// The host's side of the radio: commands to exact on-air frames, feedback frames back.
+//
+// Encoding and decoding use the firmware's own codec (firmware/robot/radio.h), so the
+// bytes published on SKUBA_RADIO_CMD_<TEAM> are exactly what the robot's parser reads.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "skuba/radio_frame_t.hpp"
+#include "skuba/robot_feedback_t.hpp"
+
+namespace skuba::ai {
+
+enum class KickDevice { None, Straight, Chip };
+
+// What the AI wants from one robot for the next frame, in SI units, robot frame.
+struct RadioCommand {
+    int robot_id = 0;
+    double vx_m_s = 0.0;       // forward
+    double vy_m_s = 0.0;       // to the left
+    double omega_rad_s = 0.0;  // counter-clockwise
+    double dribbler_rpm = 0.0;
+    KickDevice kick = KickDevice::None;
+    double kick_power = 0.0;   // 0..1 of the kicker's maximum pulse
+    bool kick_on_breakbeam = true;
+    bool charge = true;        // keep the capacitor charged
+    bool stop = false;         // every motor off (halt)
+};
+
+class RadioLink {
+public:
+    explicit RadioLink(int team) : team_(team) {}
+
+    // The frame for one robot, with the next sequence number of that robot. Values
+    // beyond the protocol's ranges are clamped (docs/radio_protocol.md).
+    skuba::radio_frame_t encode(const RadioCommand &cmd, int64_t utime);
+
+    // A feedback frame of this team, decoded into SI units; nullopt for a frame that
+    // the firmware's decoder rejects or that belongs to the other team.
+    std::optional<skuba::robot_feedback_t> decodeFeedback(const skuba::radio_frame_t &frame) const;
+
+    uint64_t sent() const { return sent_; }
+
+private:
+    int team_;
+    uint8_t sequence_[16] = {};
+    uint64_t sent_ = 0;
+};
+
+}  // namespace skuba::ai

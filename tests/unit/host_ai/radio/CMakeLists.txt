@@ -1,0 +1,1 @@
+skuba_gtest(test_radio_link SOURCES test_radio_link.cpp LIBS skuba_ai_radio skuba_fw_robot)
