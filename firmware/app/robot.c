@@ -3,6 +3,7 @@
 #include <string.h>
 
 #define WHEEL_LIMIT_DEFAULT_RAD_S 250
+#define WHEEL_GAIN_DIVISOR_ON_CARPET 4
 #define RPM_TO_RAD_S_Q16_NUM 411775 /* 2 pi * 65536, per 60 rpm */
 
 void robot_config_default(robot_config_t *cfg, uint8_t team, uint8_t robot_id)
@@ -18,6 +19,13 @@ void robot_config_default(robot_config_t *cfg, uint8_t team, uint8_t robot_id)
     cfg->kicker_target_v = 200u;
     cfg->kick_max_pulse_us = KLINK_PULSE_MAX_US;
     motor_channel_default_wheel(&cfg->wheel);
+    /* On the carpet a wheel slips above mu * N * r (0.05 to 0.09 N*m for a 1.5 kg robot),
+     * far below the motor's stall torque. The bench gains of motor_channel_default_wheel()
+     * assume the full reflected inertia of a gripping wheel; in slip the inertia is ten
+     * times smaller and those gains limit-cycle. A quarter of them keeps the loop stable
+     * in both regimes (docs/robot.md, measured in tests/hil). */
+    cfg->wheel.velocity_pi.kp_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
+    cfg->wheel.velocity_pi.ki_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
     motor_channel_default_dribbler(&cfg->dribbler);
 }
 

@@ -1,0 +1,132 @@
+#include "fil_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace skuba::sim {
+
+namespace {
+
+constexpr std::uint32_t kWatchdogUs = 5000;  // as robot_main.c / kicker_main.c
+constexpr unsigned kHallSampleUs = 1;        // the FPGA samples the hall lines at 1 MHz
+
+}  // namespace
+
+FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_us) : world_(world), index_(index)
+{
+    RobotPlant &plant = world_.robot(index_);
+    const std::uint32_t t = firmwareTime(now_us);
+    const hal_identity_t id{static_cast<std::uint8_t>(plant.id()), static_cast<std::uint8_t>(plant.team())};
+    hal_sim_init(&hal_, id, t, kWatchdogUs);
+    robot_config_t cfg;
+    robot_config_default(&cfg, id.team, id.robot_id);
+    if (!robot_init(&robot_, &cfg, t)) {
+        throw std::runtime_error("FirmwareRobot: the robot firmware rejected its configuration");
+    }
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        hall_capture_init(&hall_capture_[m], HALL_CAPTURE_FILTER_DEFAULT, plant.motor(m).hall());
+        hal_.live.hall[m] = hal_hall_t{};
+        hal_.live.hall[m].hall = hall_capture_[m].out.hall;
+    }
+    kicker_hal_sim_init(&kicker_hal_, t, KICKER_HAL_WATCHDOG_DEFAULT_US);
+    kicker_config_t kcfg;
+    kicker_config_default(&kcfg);
+    kcfg.cap_mv_per_count = KICKER_HAL_CAP_MV_PER_COUNT;
+    if (!kicker_app_init(&kicker_, &kcfg, &kicker_hal_)) {
+        throw std::runtime_error("FirmwareRobot: the kicker firmware rejected its configuration");
+    }
+}
+
+void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
+{
+    RobotPlant &plant = world_.robot(index_);
+    const RobotSensors &s = plant.sensors();
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        hall_capture_t &hc = hall_capture_[m];
+        if (hal_.out.hall_fault_clear[m]) {
+            hall_capture_clear_fault(&hc);
+            hal_.out.hall_fault_clear[m] = false;
+        }
+        // The hall lines change only at the step's edges; the glitch filter sees each
+        // new state for filter_samples consecutive 1 us samples.
+        for (const HallEdge &e : plant.motor(m).last_hall_edges()) {
+            const auto t_us = start_us + static_cast<std::int64_t>(std::llround(e.time_s * 1e6));
+            for (unsigned k = 0; k < hc.filter_samples; ++k) {
+                hall_capture_step(&hc, e.hall, firmwareTime(t_us + static_cast<std::int64_t>(k * kHallSampleUs)));
+            }
+        }
+        hal_hall_t &h = hal_.live.hall[m];
+        h.hall = hc.out.hall;
+        h.invalid_hall = hc.out.invalid_hall;
+        h.bad_transitions = hc.out.bad_transitions;
+        h.edges = hc.out.edges;
+        h.last_edge_us = hc.out.last_edge_us;
+        h.edge_period_us = hc.out.edge_period_us;
+    }
+    for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
+        hal_.live.encoder[w].count = s.encoder[w];
+    }
+    for (unsigned c = 0; c < HAL_ADC_CHANNELS; ++c) {
+        hal_.live.adc[c] = s.adc[c];
+    }
+    // The kicker board's capacitor ADC converts continuously; its breakbeam input.
+    const double counts = s.capacitor_v * 1000.0 / KICKER_HAL_CAP_MV_PER_COUNT;
+    kicker_hal_.cap_counts = static_cast<std::uint16_t>(std::clamp(std::lround(counts), 0L, long{KICKER_HAL_ADC_MAX}));
+    ++kicker_hal_.cap_seq;
+    kicker_hal_.breakbeam_blocked = s.breakbeam;
+    hal_sim_set_time(&hal_, firmwareTime(end_us));
+}
+
+void FirmwareRobot::mainBoardTick(std::int64_t now_us)
+{
+    hal_sim_set_time(&hal_, firmwareTime(now_us));
+    hal_sim_tick(&hal_);
+    if (robot_app_tick(&hal_, &robot_)) {
+        ++ticks_;
+    }
+    RobotPlant &plant = world_.robot(index_);
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        plant.set_motor_command(m, hal_sim_drive(&hal_, m), hal_.out.duty_clocks[m]);
+    }
+    plant.set_deadtime_clocks(hal_.out.deadtime_clocks);
+}
+
+void FirmwareRobot::kickerBoardTick(std::int64_t now_us)
+{
+    // The serial link between the boards: bytes arrive within the tick (460800 baud
+    // carries a 14-byte frame in 0.3 ms).
+    std::uint8_t buf[HAL_SIM_QUEUE_BYTES];
+    std::size_t n = hal_sim_queue_pop(&hal_.kicker_tx, buf, sizeof buf);
+    hal_sim_queue_push(&kicker_hal_.link_rx, buf, n);
+    n = hal_sim_queue_pop(&kicker_hal_.link_tx, buf, sizeof buf);
+    hal_sim_queue_push(&hal_.kicker_rx, buf, n);
+
+    kicker_hal_sim_set_time(&kicker_hal_, firmwareTime(now_us));
+    kicker_hal_sim_tick(&kicker_hal_);
+    kicker_app_tick(&kicker_hal_, &kicker_);
+
+    RobotPlant &plant = world_.robot(index_);
+    plant.set_charge_enable(kicker_hal_sim_charger_on(&kicker_hal_));
+    for (unsigned coil = 0; coil < 2; ++coil) {
+        if (kicker_hal_.pulses[coil] != pulses_seen_[coil]) {
+            pulses_seen_[coil] = kicker_hal_.pulses[coil];
+            plant.request_kick(coil == KICKER_HAL_COIL_CHIP ? KickType::Chip : KickType::Flat,
+                               kicker_hal_.pulse_width_us * 1e-6);
+        }
+    }
+}
+
+void FirmwareRobot::radioReceive(const std::vector<std::uint8_t> &bytes)
+{
+    hal_sim_queue_push(&hal_.radio_rx, bytes.data(), bytes.size());
+}
+
+std::vector<std::uint8_t> FirmwareRobot::radioTransmit()
+{
+    std::vector<std::uint8_t> out(hal_.radio_tx.count);
+    out.resize(hal_sim_queue_pop(&hal_.radio_tx, out.data(), out.size()));
+    return out;
+}
+
+}  // namespace skuba::sim

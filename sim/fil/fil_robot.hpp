@@ -1,0 +1,74 @@
+// One simulated robot with its firmware in the loop.
+//
+// A robot is three things: the plant in the ODE world (motors, wheels, kicker, sensors),
+// the main board (the firmware's robot_t driven through the sim side of the HAL) and the
+// kicker board (the kicker firmware through the sim side of the kicker HAL). This class
+// plays the FPGAs between them: it turns the plant's hall edges into the hall capture
+// core's registers with the firmware's own reference model (firmware/motor/hall_capture),
+// copies encoder counts and ADC results into the live registers, applies the power
+// stage's drive and duty (forced off by the watchdog) to the motors, carries the serial
+// link bytes between the boards, and turns the kicker board's charger and pulse outputs
+// into the plant's capacitor and solenoid.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+extern "C" {
+#include "app/kicker_app.h"
+#include "app/robot_app.h"
+#include "hal_sim.h"
+#include "kicker_hal_sim.h"
+#include "motor/hall_capture.h"
+}
+#include "world.h"
+
+namespace skuba::sim {
+
+class FirmwareRobot {
+public:
+    // Boots both boards at simulated time now_us for the plant world.robot(index).
+    FirmwareRobot(World &world, std::size_t index, std::int64_t now_us);
+
+    // After each physics step [start_us, end_us]: the FPGA models see the step's hall
+    // edges, encoder counts and ADC results.
+    void afterPhysicsStep(std::int64_t start_us, std::int64_t end_us);
+
+    // The main board's 600 Hz timer fired at now_us: run one robot tick and apply its
+    // power stage outputs to the plant.
+    void mainBoardTick(std::int64_t now_us);
+
+    // The kicker board's 1 kHz timer fired: move the link bytes, run one kicker tick,
+    // apply charger and pulse to the plant.
+    void kickerBoardTick(std::int64_t now_us);
+
+    // Radio bytes arriving at the robot's radio module / sent by it since the last call.
+    void radioReceive(const std::vector<std::uint8_t> &bytes);
+    std::vector<std::uint8_t> radioTransmit();
+
+    void setEstop(bool pressed) { hal_.estop = pressed; }
+
+    std::size_t index() const { return index_; }
+    const robot_t &firmware() const { return robot_; }
+    const skuba_hal_t &hal() const { return hal_; }
+    const kicker_app_t &kicker() const { return kicker_; }
+    std::uint64_t ticks() const { return ticks_; }
+
+    // Firmware time: the boards' free-running microsecond counters (they wrap).
+    static std::uint32_t firmwareTime(std::int64_t sim_us) { return static_cast<std::uint32_t>(sim_us); }
+
+private:
+    World &world_;
+    std::size_t index_;
+    skuba_hal_t hal_{};
+    robot_t robot_{};
+    skuba_kicker_hal_t kicker_hal_{};
+    kicker_app_t kicker_{};
+    std::array<hall_capture_t, HAL_MOTOR_COUNT> hall_capture_{};
+    std::array<std::uint32_t, 2> pulses_seen_{};
+    std::uint64_t ticks_ = 0;
+};
+
+}  // namespace skuba::sim

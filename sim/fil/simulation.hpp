@@ -1,0 +1,125 @@
+// The firmware-in-the-loop simulation: an ODE world, every robot's two boards running
+// their firmware, the cameras, the radio channels and a small game controller, all
+// scheduled on one simulated clock (scheduler.hpp), talking LCM through a Bus.
+//
+// Order of events at one instant (a fixed order, so a run is deterministic):
+//   1. physics      one ODE step; then the FPGA models, cameras, game controller
+//   2. main boards  every robot's 600 Hz tick: radio bytes in, robot_app_tick, power
+//                   stage out, radio bytes out
+//   3. kicker       every robot's kicker board at 1 kHz
+//   4. truth        ground truth at 60 Hz
+//   5. tasks added by the caller (addTask), e.g. an in-process AI at 60 Hz
+// LCM messages that arrive on the bus are handled at the start of every main-board tick.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus.hpp"
+#include "camera.h"
+#include "fil_robot.hpp"
+#include "radio_channel.h"
+#include "scheduler.hpp"
+#include "skuba/referee_t.hpp"
+#include "skuba/sim_control_t.hpp"
+#include "world.h"
+
+namespace skuba::sim {
+
+struct GameControllerConfig {
+    bool enabled = true;
+    Team first_kickoff = Team::Blue;
+    double ready_s = 2.0;          // PREPARE_KICKOFF -> NORMAL_START
+    double after_goal_s = 1.0;     // STOP after a goal, then the next kick-off
+    bool blue_on_positive_half = false;
+};
+
+struct SimulationConfig {
+    WorldConfig world;
+    CameraConfig camera;
+    RadioChannelConfig radio;
+    int robots_blue = 6;
+    int robots_yellow = 6;
+    GameControllerConfig game;
+    double ground_truth_hz = 60.0;
+};
+
+struct Goal {
+    double time_s;
+    Team scored_by;
+};
+
+struct SimulationStats {
+    std::uint64_t vision_frames = 0;
+    std::uint64_t radio_to_robot_sent = 0;
+    std::uint64_t radio_to_robot_lost = 0;
+    std::uint64_t radio_to_host_sent = 0;
+    std::uint64_t radio_to_host_lost = 0;
+    std::uint64_t commands_received = 0;  // radio_frame_t messages taken from the bus
+    std::vector<Goal> goals;
+};
+
+class Simulation {
+public:
+    Simulation(const SimulationConfig &config, Bus &bus);
+
+    // Advances simulated time to `until_clocks` (30 MHz clocks, scheduler.hpp).
+    void runUntil(std::int64_t until_clocks);
+    // Advances by `seconds` of simulated time.
+    void advance(double seconds);
+
+    std::int64_t nowClocks() const { return scheduler_.now(); }
+    std::int64_t nowUs() const { return scheduler_.now() / (kClockHz / 1'000'000); }
+    double nowS() const { return secondsFromClocks(scheduler_.now()); }
+
+    // A periodic task after the built-in ones (e.g. an in-process AI).
+    size_t addTask(std::string name, std::int64_t period_clocks, Scheduler::Task task);
+
+    // Applies a sim_control_t (also reachable on SKUBA_SIM_CONTROL).
+    void control(const skuba::sim_control_t &msg);
+    bool paused() const { return paused_; }
+
+    World &world() { return *world_; }
+    std::vector<FirmwareRobot> &robots() { return robots_; }
+    FirmwareRobot *robot(Team team, int id);
+    SimulationStats stats() const;
+    const skuba::referee_t &referee() const { return referee_; }
+
+    static std::string radioCommandChannel(Team t);
+    static std::string radioFeedbackChannel(Team t);
+
+private:
+    void physicsStep(std::int64_t now_clocks);
+    void mainBoards(std::int64_t now_clocks);
+    void kickerBoards(std::int64_t now_clocks);
+    void publishTruth();
+    void gameController();
+    void setCommand(int8_t command);
+    void publishReferee();
+    void placeForKickoff();
+    void rebuildSensors(const skuba::sim_realism_t &realism);
+
+    SimulationConfig cfg_;
+    Bus &bus_;
+    std::unique_ptr<World> world_;
+    std::unique_ptr<CameraSystem> cameras_;
+    std::vector<FirmwareRobot> robots_;
+    std::vector<std::unique_ptr<RadioLink>> links_;
+    Scheduler scheduler_;
+    bool paused_ = false;
+    std::int64_t step_end_clocks_ = -1;  // RUN_STEP: pause again at this time
+    SimulationStats stats_;
+    std::uint64_t radio_seed_salt_ = 0;
+
+    // Game controller.
+    skuba::referee_t referee_{};
+    double command_since_s_ = 0.0;
+    std::int64_t last_referee_us_ = -1'000'000;
+    Team next_kickoff_ = Team::Blue;
+};
+
+}  // namespace skuba::sim
