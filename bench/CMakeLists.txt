@@ -2,3 +2,4 @@
 add_subdirectory(host_ai)
 add_subdirectory(sim)
 add_subdirectory(vision)
+add_subdirectory(fil)

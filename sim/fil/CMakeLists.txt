@@ -4,3 +4,12 @@ add_library(skuba_sim_fil STATIC scheduler.cpp fil_robot.cpp simulation.cpp)
 target_include_directories(skuba_sim_fil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skuba_sim_fil PUBLIC skuba_sim skuba_bus skuba_fw_app skuba_hal_sim skuba_kicker_hal_sim)
 target_compile_options(skuba_sim_fil PRIVATE -Wall -Wextra -Werror)
+
+add_library(skuba_sim_options STATIC skuba_sim_options.cpp)
+target_link_libraries(skuba_sim_options PUBLIC skuba_sim_fil)
+target_compile_options(skuba_sim_options PRIVATE -Wall -Wextra -Werror)
+
+add_executable(skuba-sim skuba_sim_main.cpp)
+target_link_libraries(skuba-sim PRIVATE skuba_sim_options)
+target_compile_options(skuba-sim PRIVATE -Wall -Wextra -Werror)
+set_target_properties(skuba-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -82,8 +82,22 @@ void FirmwareRobot::mainBoardTick(std::int64_t now_us)
 {
     hal_sim_set_time(&hal_, firmwareTime(now_us));
     hal_sim_tick(&hal_);
-    if (robot_app_tick(&hal_, &robot_)) {
-        ++ticks_;
+    if (!recorder_) {
+        if (robot_app_tick(&hal_, &robot_)) {
+            ++ticks_;
+        }
+    } else {
+        // robot_app_tick in its two halves, so the recorder sees robot_step's inputs.
+        robot_inputs_t in;
+        std::uint8_t radio_rx[ROBOT_RADIO_RX_MAX];
+        std::uint8_t kicker_rx[ROBOT_KICKER_RX_MAX];
+        if (robot_app_read_inputs(&hal_, &in, radio_rx, kicker_rx)) {
+            robot_outputs_t out;
+            robot_step(&robot_, &in, &out);
+            robot_app_write_outputs(&hal_, &out);
+            recorder_(in, out);
+            ++ticks_;
+        }
     }
     RobotPlant &plant = world_.robot(index_);
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {

@@ -14,6 +14,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <utility>
 #include <vector>
 
 extern "C" {
@@ -50,6 +52,12 @@ public:
 
     void setEstop(bool pressed) { hal_.estop = pressed; }
 
+    // Optional: called after every main-board tick with exactly what robot_step saw and
+    // returned (tests/pil/robot/record_robot_trace.cpp records the inputs). The byte
+    // pointers of the inputs are valid during the call only.
+    using TickRecorder = std::function<void(const robot_inputs_t &, const robot_outputs_t &)>;
+    void setTickRecorder(TickRecorder recorder) { recorder_ = std::move(recorder); }
+
     std::size_t index() const { return index_; }
     const robot_t &firmware() const { return robot_; }
     const skuba_hal_t &hal() const { return hal_; }
@@ -69,6 +77,7 @@ private:
     std::array<hall_capture_t, HAL_MOTOR_COUNT> hall_capture_{};
     std::array<std::uint32_t, 2> pulses_seen_{};
     std::uint64_t ticks_ = 0;
+    TickRecorder recorder_;
 };
 
 }  // namespace skuba::sim

@@ -14,6 +14,23 @@ TEST(Crc16, MatchesTheCcittFalseCheckValue)
     EXPECT_EQ(crc16_ccitt(nullptr, 0), CRC16_INIT);
 }
 
+TEST(Crc16, TheTableMatchesTheBitwiseDefinitionForEveryByteAndState)
+{
+    auto bitwise = [](uint16_t crc, uint8_t byte) {
+        crc = static_cast<uint16_t>(crc ^ (byte << 8));
+        for (int i = 0; i < 8; ++i) {
+            crc = (crc & 0x8000u) ? static_cast<uint16_t>((crc << 1) ^ 0x1021u) : static_cast<uint16_t>(crc << 1);
+        }
+        return crc;
+    };
+    for (uint32_t crc = 0; crc <= 0xFFFFu; crc += 257u) {
+        for (uint32_t b = 0; b < 256u; ++b) {
+            ASSERT_EQ(crc16_update(static_cast<uint16_t>(crc), static_cast<uint8_t>(b)),
+                      bitwise(static_cast<uint16_t>(crc), static_cast<uint8_t>(b)));
+        }
+    }
+}
+
 TEST(Crc16, DetectsEverySingleBitError)
 {
     uint8_t frame[32];

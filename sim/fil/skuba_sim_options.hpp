@@ -1,0 +1,24 @@
+// Command-line options of skuba-sim (parsed separately so that tests can check them).
+#pragma once
+
+#include <string>
+
+#include "simulation.hpp"
+
+namespace skuba::sim {
+
+struct SimOptions {
+    SimulationConfig config;
+    std::string url = "udpm://239.255.76.67:7667?ttl=0";
+    std::string log;         // LCM event log to write, empty: none
+    double duration_s = 0.0; // 0: until interrupted
+    bool fast = false;       // as fast as possible instead of wall-clock paced
+    bool progress = false;
+    bool help = false;
+};
+
+// Throws std::invalid_argument with a message naming the bad option.
+SimOptions parseSimOptions(int argc, const char *const *argv);
+const char *simUsage();
+
+}  // namespace skuba::sim
