@@ -1,3 +1,5 @@
 add_subdirectory(vision)
 add_subdirectory(control)
 add_subdirectory(strategy)
+add_subdirectory(radio)
+add_subdirectory(app)

@@ -5,21 +5,25 @@
 
 #include "random.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 constexpr double kPi = 3.14159265358979323846;
 
-double wrap_angle(double a) {
+double wrap_angle(double a)
+{
     a = std::fmod(a + kPi, 2.0 * kPi);
     if (a <= 0.0) {
         a += 2.0 * kPi;
     }
-    return a - kPi;  // (-pi, pi]
+    return a - kPi; // (-pi, pi]
 }
-}  // namespace
+} // namespace
 
-CameraSystem::CameraSystem(const CameraConfig& config, const FieldConfig& field, std::uint64_t run_seed)
-    : config_(config) {
+CameraSystem::CameraSystem(const CameraConfig &config, const FieldConfig &field, std::uint64_t run_seed)
+    : config_(config)
+{
     config_.cameras = std::max(1, config_.cameras);
     x_max_m_ = 0.5 * field.length_m + field.boundary_width_m;
     x_min_m_ = -x_max_m_;
@@ -30,16 +34,18 @@ CameraSystem::CameraSystem(const CameraConfig& config, const FieldConfig& field,
     }
 }
 
-bool CameraSystem::sees(int camera, double x_m, double y_m) const {
+bool CameraSystem::sees(int camera, double x_m, double y_m) const
+{
     const double w = (x_max_m_ - x_min_m_) / config_.cameras;
     const double lo = x_min_m_ + camera * w - config_.overlap_margin_m;
     const double hi = x_min_m_ + (camera + 1) * w + config_.overlap_margin_m;
     return x_m >= lo && x_m <= hi && std::fabs(y_m) <= y_half_m_ + config_.overlap_margin_m;
 }
 
-skuba::vision_detection_t CameraSystem::capture(int camera, const VisionScene& scene) {
-    std::mt19937_64& rng = rngs_[static_cast<std::size_t>(camera)];
-    const CameraConfig& c = config_;
+skuba::vision_detection_t CameraSystem::capture(int camera, const VisionScene &scene)
+{
+    std::mt19937_64 &rng = rngs_[static_cast<std::size_t>(camera)];
+    const CameraConfig &c = config_;
     const double w = (x_max_m_ - x_min_m_) / c.cameras;
     const double lo = x_min_m_ + camera * w - c.overlap_margin_m;
     const double cam_x = x_min_m_ + (camera + 0.5) * w;
@@ -83,7 +89,7 @@ skuba::vision_detection_t CameraSystem::capture(int camera, const VisionScene& s
             }
         }
     }
-    for (const VisionScene::Robot& r : scene.robots) {
+    for (const VisionScene::Robot &r : scene.robots) {
         const double drop = uniform01(rng);
         const double nx = standard_normal(rng);
         const double ny = standard_normal(rng);
@@ -110,15 +116,16 @@ skuba::vision_detection_t CameraSystem::capture(int camera, const VisionScene& s
     return f;
 }
 
-std::vector<skuba::vision_detection_t> CameraSystem::update(const VisionScene& scene) {
+std::vector<skuba::vision_detection_t> CameraSystem::update(const VisionScene &scene)
+{
     if (scene.time_us >= next_capture_us_) {
         for (int c = 0; c < config_.cameras; ++c) {
             pending_.push_back(capture(c, scene));
         }
         ++capture_index_;
-        next_capture_us_ =
-            static_cast<std::int64_t>(std::llround(static_cast<double>(capture_index_) * 1e6 / config_.frame_rate_hz));
-        if (next_capture_us_ <= scene.time_us) {  // the caller skipped frames: resume from now
+        next_capture_us_ = static_cast<std::int64_t>(
+            std::llround(static_cast<double>(capture_index_) * 1e6 / config_.frame_rate_hz));
+        if (next_capture_us_ <= scene.time_us) { // the caller skipped frames: resume from now
             next_capture_us_ = scene.time_us + 1;
         }
     }
@@ -130,4 +137,4 @@ std::vector<skuba::vision_detection_t> CameraSystem::update(const VisionScene& s
     return out;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

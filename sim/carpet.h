@@ -4,14 +4,15 @@
 
 #include <array>
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 struct Carpet {
-    const char* name;
-    double wheel_mu;                   // omni wheel rim (rubber) on carpet, static = kinetic
-    double wheel_rolling_resistance;   // coefficient c_rr: resisting force c_rr * N at the rim
-    double ball_sliding_mu;            // golf ball sliding on the carpet
-    double ball_rolling_decel_m_s2;    // deceleration of a rolling ball
+    const char *name;
+    double wheel_mu;                 // omni wheel rim (rubber) on carpet, static = kinetic
+    double wheel_rolling_resistance; // coefficient c_rr: resisting force c_rr * N at the rim
+    double ball_sliding_mu;          // golf ball sliding on the carpet
+    double ball_rolling_decel_m_s2;  // deceleration of a rolling ball
 };
 
 constexpr std::array<Carpet, 3> kCarpets = {{
@@ -20,4 +21,4 @@ constexpr std::array<Carpet, 3> kCarpets = {{
     {"carpet3 (high pile, grippy)", 0.95, 0.022, 0.35, 0.55},
 }};
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -31,7 +31,8 @@ extern "C" {
 }
 #include "skuba/hal.h"
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 constexpr int kPhaseA = 0;
 constexpr int kPhaseB = 1;
@@ -39,8 +40,8 @@ constexpr int kPhaseC = 2;
 constexpr int kNoPhase = -1;
 
 struct CommutationStep {
-    int high;  // phase index driven to the PWM-ed supply, or kNoPhase
-    int low;   // phase index held at ground, or kNoPhase
+    int high; // phase index driven to the PWM-ed supply, or kNoPhase
+    int low;  // phase index held at ground, or kNoPhase
 };
 
 // Hall state of each 60 deg electrical sector (the sensors' physics).
@@ -56,4 +57,4 @@ inline CommutationStep commutation(std::uint8_t hall, hal_drive_t drive)
     return {static_cast<int>(c.high_phase), static_cast<int>(c.low_phase)};
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -5,22 +5,27 @@
 
 #include <Eigen/Dense>
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 
-Eigen::Vector2d wheel_drive_direction(const ChassisParams& p, int wheel) {
+Eigen::Vector2d wheel_drive_direction(const ChassisParams &p, int wheel)
+{
     const double a = p.wheel_angle_deg[static_cast<std::size_t>(wheel)] * kDegToRad;
     return {-std::sin(a), std::cos(a)};
 }
 
-Eigen::Vector2d wheel_position(const ChassisParams& p, int wheel) {
+Eigen::Vector2d wheel_position(const ChassisParams &p, int wheel)
+{
     const double a = p.wheel_angle_deg[static_cast<std::size_t>(wheel)] * kDegToRad;
     return {p.wheel_distance_m * std::cos(a), p.wheel_distance_m * std::sin(a)};
 }
 
-TractionOutput solve_traction(const ChassisParams& p, const TractionInput& in) {
+TractionOutput solve_traction(const ChassisParams &p, const TractionInput &in)
+{
     std::array<Eigen::Vector2d, 4> dirs;
     for (int i = 0; i < 4; ++i) {
         dirs[static_cast<std::size_t>(i)] = wheel_drive_direction(p, i);
@@ -28,8 +33,9 @@ TractionOutput solve_traction(const ChassisParams& p, const TractionInput& in) {
     return solve_traction(p, dirs, in);
 }
 
-TractionOutput solve_traction(const ChassisParams& p, const std::array<Eigen::Vector2d, 4>& drive_dirs,
-                              const TractionInput& in) {
+TractionOutput solve_traction(const ChassisParams &p, const std::array<Eigen::Vector2d, 4> &drive_dirs,
+                              const TractionInput &in)
+{
     TractionOutput out;
     const double h = in.dt_s;
     const double r = p.wheel_radius_m;
@@ -39,7 +45,7 @@ TractionOutput solve_traction(const ChassisParams& p, const std::array<Eigen::Ve
 
     Eigen::Matrix<double, 4, 3> g;
     for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector2d& u = drive_dirs[static_cast<std::size_t>(i)];
+        const Eigen::Vector2d &u = drive_dirs[static_cast<std::size_t>(i)];
         g(i, 0) = c * u.x() - s * u.y();
         g(i, 1) = s * u.x() + c * u.y();
         g(i, 2) = p.wheel_distance_m;
@@ -89,4 +95,4 @@ TractionOutput solve_traction(const ChassisParams& p, const std::array<Eigen::Ve
     return out;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

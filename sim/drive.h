@@ -8,56 +8,57 @@
 
 #include <Eigen/Core>
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 constexpr double kGravity_m_s2 = 9.81;
 
 struct ChassisParams {
-    double mass_kg = 1.5;                 // Table 1
-    double inertia_kg_m2 = 0.0192;        // Table 1 (the paper's "kg/m^2" is kg m^2)
-    double wheel_distance_m = 0.07895;    // d
-    double wheel_radius_m = 0.0254;       // r
+    double mass_kg = 1.5;              // Table 1
+    double inertia_kg_m2 = 0.0192;     // Table 1 (the paper's "kg/m^2" is kg m^2)
+    double wheel_distance_m = 0.07895; // d
+    double wheel_radius_m = 0.0254;    // r
     std::array<double, 4> wheel_angle_deg = {33.0, 147.0, 225.0, 315.0};
-    double wheel_inertia_kg_m2 = 1.3e-5;  // one omni wheel (aluminium hub + rollers), rotor excluded
-    double gear_ratio = 1.0;              // motor turns per wheel turn (direct drive)
-    double creep_compliance_m_s_per_n = 0.002;  // slip speed per newton in the stick regime
-    double radius_m = 0.09;               // body outline: circle of this radius
-    double front_flat_m = 0.075;          // ... cut flat at this distance in front (+x)
+    double wheel_inertia_kg_m2 = 1.3e-5;       // one omni wheel (aluminium hub + rollers), rotor excluded
+    double gear_ratio = 1.0;                   // motor turns per wheel turn (direct drive)
+    double creep_compliance_m_s_per_n = 0.002; // slip speed per newton in the stick regime
+    double radius_m = 0.09;                    // body outline: circle of this radius
+    double front_flat_m = 0.075;               // ... cut flat at this distance in front (+x)
     double height_m = 0.15;
 };
 
 // Unit drive direction of wheel i in the robot frame: (-sin a_i, cos a_i).
-Eigen::Vector2d wheel_drive_direction(const ChassisParams& p, int wheel);
+Eigen::Vector2d wheel_drive_direction(const ChassisParams &p, int wheel);
 // Contact point of wheel i in the robot frame: d (cos a_i, sin a_i).
-Eigen::Vector2d wheel_position(const ChassisParams& p, int wheel);
+Eigen::Vector2d wheel_position(const ChassisParams &p, int wheel);
 
 struct TractionInput {
-    Eigen::Vector2d velocity_m_s = Eigen::Vector2d::Zero();  // chassis, field frame
+    Eigen::Vector2d velocity_m_s = Eigen::Vector2d::Zero(); // chassis, field frame
     double omega_rad_s = 0.0;
     double heading_rad = 0.0;
-    std::array<double, 4> wheel_speed_rad_s{};   // wheel, + drives along the drive direction
-    std::array<double, 4> drive_torque_nm{};     // at the wheel axle, friction included
+    std::array<double, 4> wheel_speed_rad_s{}; // wheel, + drives along the drive direction
+    std::array<double, 4> drive_torque_nm{};   // at the wheel axle, friction included
     std::array<double, 4> normal_force_n{};
-    double wheel_inertia_kg_m2 = 0.0;            // wheel + rotor reflected through the gear
+    double wheel_inertia_kg_m2 = 0.0; // wheel + rotor reflected through the gear
     double mu = 0.8;
     double rolling_resistance = 0.0;
     double dt_s = 0.001;
 };
 
 struct TractionOutput {
-    std::array<double, 4> force_n{};            // on the chassis along the drive direction
-    std::array<double, 4> wheel_speed_rad_s{};  // after the step
-    std::array<double, 4> slip_m_s{};           // rim speed - ground speed at the contact, after the step
-    std::array<bool, 4> sliding{};              // force at the friction limit
+    std::array<double, 4> force_n{};           // on the chassis along the drive direction
+    std::array<double, 4> wheel_speed_rad_s{}; // after the step
+    std::array<double, 4> slip_m_s{};          // rim speed - ground speed at the contact, after the step
+    std::array<bool, 4> sliding{};             // force at the friction limit
     Eigen::Vector2d force_field_n = Eigen::Vector2d::Zero();
     double torque_nm = 0.0;
 };
 
 // Semi-implicit step: solves A F = b with |F_i| <= mu N_i by projected Gauss-Seidel, where
 // the post-step slip of every wheel is creep_compliance * F (stick) or F saturates (slide).
-TractionOutput solve_traction(const ChassisParams& p, const TractionInput& in);
+TractionOutput solve_traction(const ChassisParams &p, const TractionInput &in);
 // Same, with the drive directions (robot frame) precomputed.
-TractionOutput solve_traction(const ChassisParams& p, const std::array<Eigen::Vector2d, 4>& drive_dirs,
-                              const TractionInput& in);
+TractionOutput solve_traction(const ChassisParams &p, const std::array<Eigen::Vector2d, 4> &drive_dirs,
+                              const TractionInput &in);
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

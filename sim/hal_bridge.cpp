@@ -1,8 +1,10 @@
 #include "hal_bridge.h"
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
-void write_sensors_to_hal(const RobotSensors& sensors, skuba_hal_t* hal) {
+void write_sensors_to_hal(const RobotSensors &sensors, skuba_hal_t *hal)
+{
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         hal->live.hall[m].hall = sensors.hall[m];
     }
@@ -14,7 +16,8 @@ void write_sensors_to_hal(const RobotSensors& sensors, skuba_hal_t* hal) {
     }
 }
 
-RobotCommands read_commands_from_hal(const skuba_hal_t* hal) {
+RobotCommands read_commands_from_hal(const skuba_hal_t *hal)
+{
     RobotCommands c;
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         c.motor[m].drive = hal_sim_drive(hal, m);
@@ -24,4 +27,4 @@ RobotCommands read_commands_from_hal(const skuba_hal_t* hal) {
     return c;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

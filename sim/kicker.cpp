@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
-KickerPlant::KickerPlant(const KickerParams& params) : params_(params) {}
+KickerPlant::KickerPlant(const KickerParams &params) : params_(params) {}
 
-double KickerPlant::update(double dt_s, double battery_v) {
-    const KickerParams& p = params_;
+double KickerPlant::update(double dt_s, double battery_v)
+{
+    const KickerParams &p = params_;
     double charge_current_a = 0.0;
     if (charge_enable_ && capacitor_v_ < p.max_voltage_v && battery_v > 1.0) {
         const double power_limited =
@@ -16,15 +18,17 @@ double KickerPlant::update(double dt_s, double battery_v) {
         charge_current_a = std::min(p.charger_max_current_a, power_limited);
     }
     const double leak_a = capacitor_v_ / p.leakage_resistance_ohm;
-    const double battery_a =
-        charge_current_a > 0.0 ? capacitor_v_ * charge_current_a / (p.charger_efficiency * std::max(battery_v, 1.0)) : 0.0;
+    const double battery_a = charge_current_a > 0.0 ? capacitor_v_ * charge_current_a /
+                                                          (p.charger_efficiency * std::max(battery_v, 1.0))
+                                                    : 0.0;
     capacitor_v_ = std::clamp(capacitor_v_ + dt_s * (charge_current_a - leak_a) / p.capacitance_f, 0.0,
                               std::max(p.max_voltage_v, capacitor_v_));
     return battery_a;
 }
 
-double KickerPlant::predicted_speed_m_s(KickType type, double pulse_s, double capacitor_v) const {
-    const KickerParams& p = params_;
+double KickerPlant::predicted_speed_m_s(KickType type, double pulse_s, double capacitor_v) const
+{
+    const KickerParams &p = params_;
     const double t = std::clamp(pulse_s, 0.0, p.max_pulse_s);
     const double rc = p.coil_resistance_ohm * p.capacitance_f;
     const double energy = 0.5 * p.capacitance_f * capacitor_v * capacitor_v * (1.0 - std::exp(-2.0 * t / rc));
@@ -33,8 +37,9 @@ double KickerPlant::predicted_speed_m_s(KickType type, double pulse_s, double ca
     return std::min(cap, std::sqrt(2.0 * eta * energy / p.ball_mass_kg));
 }
 
-KickResult KickerPlant::fire(KickType type, double pulse_s) {
-    const KickerParams& p = params_;
+KickResult KickerPlant::fire(KickType type, double pulse_s)
+{
+    const KickerParams &p = params_;
     KickResult r;
     const double t = std::clamp(pulse_s, 0.0, p.max_pulse_s);
     const double rc = p.coil_resistance_ohm * p.capacitance_f;
@@ -47,4 +52,4 @@ KickResult KickerPlant::fire(KickType type, double pulse_s) {
     return r;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -6,8 +6,10 @@
 
 #include "commutation_table.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
@@ -19,36 +21,39 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double rpm_per_v_to_si(double rpm_per_v) { return rpm_per_v * kTwoPi / 60.0; }
 
-double wrap_two_pi(double a) {
+double wrap_two_pi(double a)
+{
     a = std::fmod(a, kTwoPi);
     return a < 0.0 ? a + kTwoPi : a;
 }
 
-}  // namespace
+} // namespace
 
-MotorParams ec45_flat_30w() {
+MotorParams ec45_flat_30w()
+{
     MotorParams p{};
-    p.terminal_resistance_ohm = 1.2;     // Maxon 200142: 12 V / 10 A starting current
-    p.terminal_inductance_h = 0.56e-3;   // Maxon 200142 terminal inductance
-    p.speed_constant_rad_s_per_v = rpm_per_v_to_si(374.0);  // 374 rpm/V (Table 1 implies it)
+    p.terminal_resistance_ohm = 1.2;                       // Maxon 200142: 12 V / 10 A starting current
+    p.terminal_inductance_h = 0.56e-3;                     // Maxon 200142 terminal inductance
+    p.speed_constant_rad_s_per_v = rpm_per_v_to_si(374.0); // 374 rpm/V (Table 1 implies it)
     p.pole_pairs = 8;
-    p.rotor_inertia_kg_m2 = 92.5e-7;     // 92.5 g cm^2
+    p.rotor_inertia_kg_m2 = 92.5e-7; // 92.5 g cm^2
     // No-load current 144 mA at 4380 rpm: 3.7 mN m of friction, split Coulomb/viscous.
     p.friction_torque_nm = 2.0e-3;
     p.viscous_friction_nm_s = 1.7e-3 / 458.7;
-    p.encoder_counts_per_rev = 1440;     // US Digital E4P, 360 lines x 4
+    p.encoder_counts_per_rev = 1440; // US Digital E4P, 360 lines x 4
     p.diode_drop_v = 0.7;
     p.hall_offset_rad = 0.0;
     return p;
 }
 
-MotorParams ec16_15w() {
+MotorParams ec16_15w()
+{
     MotorParams p{};
-    p.terminal_resistance_ohm = 3.4;     // assumed: stall 4.4 A at 14.8 V
+    p.terminal_resistance_ohm = 3.4; // assumed: stall 4.4 A at 14.8 V
     p.terminal_inductance_h = 0.20e-3;
-    p.speed_constant_rad_s_per_v = rpm_per_v_to_si(950.0);  // ~14000 rpm no-load at 14.8 V
+    p.speed_constant_rad_s_per_v = rpm_per_v_to_si(950.0); // ~14000 rpm no-load at 14.8 V
     p.pole_pairs = 1;
-    p.rotor_inertia_kg_m2 = 0.85e-7;     // 0.85 g cm^2
+    p.rotor_inertia_kg_m2 = 0.85e-7; // 0.85 g cm^2
     p.friction_torque_nm = 0.3e-3;
     p.viscous_friction_nm_s = 0.2e-3 / 1470.0;
     p.encoder_counts_per_rev = 0;
@@ -57,22 +62,23 @@ MotorParams ec16_15w() {
     return p;
 }
 
-BldcMotor::BldcMotor(const MotorParams& params, PwmMode mode)
-    : params_(params),
-      mode_(mode),
-      phase_resistance_ohm_(params.terminal_resistance_ohm / 2.0),
+BldcMotor::BldcMotor(const MotorParams &params, PwmMode mode)
+    : params_(params), mode_(mode), phase_resistance_ohm_(params.terminal_resistance_ohm / 2.0),
       phase_inductance_h_(params.terminal_inductance_h / 2.0),
       // Two phases in series on their flat tops give the line back-EMF speed / kn.
-      phase_ke_v_s_(0.5 / params.speed_constant_rad_s_per_v) {
+      phase_ke_v_s_(0.5 / params.speed_constant_rad_s_per_v)
+{
     set_angle_rad(0.0);
 }
 
-void BldcMotor::set_command(const PowerStageCommand& command) {
+void BldcMotor::set_command(const PowerStageCommand &command)
+{
     command_ = command;
     command_.duty_clocks = std::min<std::uint16_t>(command.duty_clocks, HAL_PWM_PERIOD_CLOCKS);
 }
 
-void BldcMotor::set_angle_rad(double angle) {
+void BldcMotor::set_angle_rad(double angle)
+{
     angle_rad_ = angle;
     const double theta_e = wrap_two_pi(params_.pole_pairs * angle + params_.hall_offset_rad);
     sector_ = std::min(5, static_cast<int>(theta_e / kSectorRad));
@@ -83,10 +89,12 @@ double BldcMotor::electrical_angle_rad() const { return sector_ * kSectorRad + s
 
 std::uint8_t BldcMotor::hall() const
 {
-    return static_cast<std::uint8_t>((kHallOfSector[sector_] & ~hall_stuck_low_ & 7u) | (hall_stuck_high_ & 7u));
+    return static_cast<std::uint8_t>((kHallOfSector[sector_] & ~hall_stuck_low_ & 7u) |
+                                     (hall_stuck_high_ & 7u));
 }
 
-std::uint16_t BldcMotor::encoder_count() const {
+std::uint16_t BldcMotor::encoder_count() const
+{
     if (params_.encoder_counts_per_rev <= 0) {
         return 0;
     }
@@ -95,7 +103,8 @@ std::uint16_t BldcMotor::encoder_count() const {
     return static_cast<std::uint16_t>(static_cast<std::uint64_t>(c) & 0xFFFFu);
 }
 
-double BldcMotor::back_emf_shape(int phase, double theta_e) const {
+double BldcMotor::back_emf_shape(int phase, double theta_e) const
+{
     // theta_e is within [0, 2 pi] (+ half a sector at most): no fmod needed.
     double x = theta_e - phase * (kTwoPi / 3.0);
     x = x < 0.0 ? x + kTwoPi : (x >= kTwoPi ? x - kTwoPi : x);
@@ -111,7 +120,8 @@ double BldcMotor::back_emf_shape(int phase, double theta_e) const {
     return -1.0 + 2.0 * (x - 5.0 * kSectorRad) / kSectorRad;
 }
 
-double BldcMotor::torque_nm() const {
+double BldcMotor::torque_nm() const
+{
     const double theta = electrical_angle_rad();
     double t = 0.0;
     for (int x = 0; x < 3; ++x) {
@@ -122,7 +132,8 @@ double BldcMotor::torque_nm() const {
 
 double BldcMotor::torque_current_a() const { return torque_nm() * params_.speed_constant_rad_s_per_v; }
 
-double BldcMotor::time_to_next_edge() const {
+double BldcMotor::time_to_next_edge() const
+{
     const double we = params_.pole_pairs * speed_rad_s_;
     if (we > 0.0) {
         return (kSectorRad - sector_angle_rad_) / we;
@@ -133,7 +144,8 @@ double BldcMotor::time_to_next_edge() const {
     return kInf;
 }
 
-void BldcMotor::cross_edge() {
+void BldcMotor::cross_edge()
+{
     if (speed_rad_s_ >= 0.0) {
         sector_ = (sector_ + 1) % 6;
         sector_angle_rad_ = 0.0;
@@ -143,12 +155,14 @@ void BldcMotor::cross_edge() {
     }
 }
 
-double BldcMotor::friction_torque_nm() const {
+double BldcMotor::friction_torque_nm() const
+{
     const double s = std::clamp(speed_rad_s_ / 1.0, -1.0, 1.0);
     return params_.friction_torque_nm * s + params_.viscous_friction_nm_s * speed_rad_s_;
 }
 
-MotorStepResult BldcMotor::advance(double dt_s, double supply_v) {
+MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
+{
     MotorStepResult result;
     hall_edges_.clear();
     if (dt_s <= 0.0) {
@@ -199,7 +213,7 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v) {
                 // [ton, ton+td) dead, [ton+td, T) low side on. 0 % and 100 % have no edges.
                 const double ton = duty * kPwmPeriodS;
                 const double td = command_.deadtime_clocks * kClockS;
-                int leg = 0;  // 1 high on, -1 low on, 0 dead
+                int leg = 0; // 1 high on, -1 low on, 0 dead
                 if (command_.duty_clocks >= HAL_PWM_PERIOD_CLOCKS) {
                     leg = 1;
                 } else if (command_.duty_clocks == 0) {
@@ -280,7 +294,7 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v) {
         } else {
             // A single conducting phase cannot carry current: the loop is open.
             current_a_ = {0.0, 0.0, 0.0};
-            for (bool& c : conducting) {
+            for (bool &c : conducting) {
                 c = false;
             }
             n = 0;
@@ -357,7 +371,8 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v) {
 }
 
 MotorStepResult BldcMotor::step_with_load(double dt_s, double supply_v, double load_torque_nm,
-                                          double extra_inertia_kg_m2) {
+                                          double extra_inertia_kg_m2)
+{
     const MotorStepResult res = advance(dt_s, supply_v);
     const double inertia = params_.rotor_inertia_kg_m2 + extra_inertia_kg_m2;
     // Drive and load first, then Coulomb + viscous friction as an impulse that may stop
@@ -373,4 +388,4 @@ MotorStepResult BldcMotor::step_with_load(double dt_s, double supply_v, double l
     return res;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -17,19 +17,20 @@
 
 #include "skuba/hal.h"
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 struct MotorParams {
-    double terminal_resistance_ohm;   // R between two terminals (2 phases in series)
-    double terminal_inductance_h;     // L between two terminals
-    double speed_constant_rad_s_per_v;  // kn (SI); torque constant km = 1 / kn
+    double terminal_resistance_ohm;    // R between two terminals (2 phases in series)
+    double terminal_inductance_h;      // L between two terminals
+    double speed_constant_rad_s_per_v; // kn (SI); torque constant km = 1 / kn
     int pole_pairs;
     double rotor_inertia_kg_m2;
-    double friction_torque_nm;        // Coulomb part of the no-load friction
-    double viscous_friction_nm_s;     // viscous part
-    int encoder_counts_per_rev;       // 0: no encoder
-    double diode_drop_v;              // freewheel diode forward voltage
-    double hall_offset_rad;           // electrical angle at mechanical angle 0
+    double friction_torque_nm;    // Coulomb part of the no-load friction
+    double viscous_friction_nm_s; // viscous part
+    int encoder_counts_per_rev;   // 0: no encoder
+    double diode_drop_v;          // freewheel diode forward voltage
+    double hall_offset_rad;       // electrical angle at mechanical angle 0
 
     double torque_constant_nm_per_a() const { return 1.0 / speed_constant_rad_s_per_v; }
 };
@@ -50,9 +51,9 @@ struct PowerStageCommand {
 
 // Averages over one advance() call.
 struct MotorStepResult {
-    double torque_nm = 0.0;          // electromagnetic torque (before friction)
-    double torque_current_a = 0.0;   // torque / km: the current a sensor of the active pair sees
-    double supply_current_a = 0.0;   // drawn from the supply (negative: regeneration)
+    double torque_nm = 0.0;        // electromagnetic torque (before friction)
+    double torque_current_a = 0.0; // torque / km: the current a sensor of the active pair sees
+    double supply_current_a = 0.0; // drawn from the supply (negative: regeneration)
 };
 
 // A hall edge inside one advance() call: when (from the call's start) and the new state.
@@ -61,16 +62,17 @@ struct HallEdge {
     std::uint8_t hall;
 };
 
-class BldcMotor {
-public:
-    explicit BldcMotor(const MotorParams& params, PwmMode mode = PwmMode::Averaged);
+class BldcMotor
+{
+  public:
+    explicit BldcMotor(const MotorParams &params, PwmMode mode = PwmMode::Averaged);
 
-    const MotorParams& params() const { return params_; }
+    const MotorParams &params() const { return params_; }
     void set_pwm_mode(PwmMode mode) { mode_ = mode; }
     PwmMode pwm_mode() const { return mode_; }
 
-    void set_command(const PowerStageCommand& command);
-    const PowerStageCommand& command() const { return command_; }
+    void set_command(const PowerStageCommand &command);
+    const PowerStageCommand &command() const { return command_; }
     // Supply disconnected (blown fuse): the stage behaves as if every gate were off.
     void set_supply_connected(bool connected) { supply_connected_ = connected; }
 
@@ -103,15 +105,15 @@ public:
     }
     // Every hall edge of the latest advance() call, in order, with its exact time: what
     // the FPGA's edge-capture core timestamps (at most a few per physics step).
-    const std::vector<HallEdge>& last_hall_edges() const { return hall_edges_; }
+    const std::vector<HallEdge> &last_hall_edges() const { return hall_edges_; }
     std::uint16_t encoder_count() const;
     std::array<double, 3> phase_currents_a() const { return current_a_; }
     // Instantaneous torque-producing current (A): the electromagnetic torque / km.
     double torque_current_a() const;
     double torque_nm() const;
 
-private:
-    struct Terminals;  // per-interval terminal conditions
+  private:
+    struct Terminals; // per-interval terminal conditions
     double back_emf_shape(int phase, double theta_e) const;
     double time_to_next_edge() const;
     void cross_edge();
@@ -123,7 +125,7 @@ private:
 
     double phase_resistance_ohm_;
     double phase_inductance_h_;
-    double phase_ke_v_s_;  // per-phase back-EMF constant at shape 1, V / (rad/s)
+    double phase_ke_v_s_; // per-phase back-EMF constant at shape 1, V / (rad/s)
 
     std::array<double, 3> current_a_{};
     double speed_rad_s_ = 0.0;
@@ -136,4 +138,4 @@ private:
     std::uint8_t hall_stuck_high_ = 0;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -2,25 +2,29 @@
 
 #include <mutex>
 
-namespace skuba::sim::ode {
-namespace {
+namespace skuba::sim::ode
+{
+namespace
+{
 
 struct Runtime {
-    Runtime() {
+    Runtime()
+    {
         dInitODE2(0);
         dAllocateODEDataForThread(dAllocateMaskAll);
     }
     ~Runtime() { dCloseODE(); }
-    Runtime(const Runtime&) = delete;
-    Runtime& operator=(const Runtime&) = delete;
+    Runtime(const Runtime &) = delete;
+    Runtime &operator=(const Runtime &) = delete;
 };
 
 std::mutex g_mutex;
-std::weak_ptr<Runtime> g_runtime;  // guarded by g_mutex
+std::weak_ptr<Runtime> g_runtime; // guarded by g_mutex
 
-}  // namespace
+} // namespace
 
-std::shared_ptr<void> acquire_runtime() {
+std::shared_ptr<void> acquire_runtime()
+{
     const std::lock_guard<std::mutex> lock(g_mutex);
     std::shared_ptr<Runtime> rt = g_runtime.lock();
     if (!rt) {
@@ -30,4 +34,4 @@ std::shared_ptr<void> acquire_runtime() {
     return rt;
 }
 
-}  // namespace skuba::sim::ode
+} // namespace skuba::sim::ode

@@ -5,29 +5,30 @@
 
 #include <ode/ode.h>
 
-namespace skuba::sim::ode {
+namespace skuba::sim::ode
+{
 
 // dInitODE2 / dCloseODE exactly once per process while any user holds a reference:
 // every World holds one; the last one to go closes ODE.
 std::shared_ptr<void> acquire_runtime();
 
 struct WorldDeleter {
-    void operator()(dxWorld* w) const { dWorldDestroy(w); }
+    void operator()(dxWorld *w) const { dWorldDestroy(w); }
 };
 struct SpaceDeleter {
-    void operator()(dxSpace* s) const { dSpaceDestroy(s); }
+    void operator()(dxSpace *s) const { dSpaceDestroy(s); }
 };
 struct GeomDeleter {
-    void operator()(dxGeom* g) const { dGeomDestroy(g); }
+    void operator()(dxGeom *g) const { dGeomDestroy(g); }
 };
 struct BodyDeleter {
-    void operator()(dxBody* b) const { dBodyDestroy(b); }
+    void operator()(dxBody *b) const { dBodyDestroy(b); }
 };
 struct JointDeleter {
-    void operator()(dxJoint* j) const { dJointDestroy(j); }
+    void operator()(dxJoint *j) const { dJointDestroy(j); }
 };
 struct JointGroupDeleter {
-    void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); }
+    void operator()(dxJointGroup *g) const { dJointGroupDestroy(g); }
 };
 
 using WorldPtr = std::unique_ptr<dxWorld, WorldDeleter>;
@@ -37,4 +38,4 @@ using BodyPtr = std::unique_ptr<dxBody, BodyDeleter>;
 using JointPtr = std::unique_ptr<dxJoint, JointDeleter>;
 using JointGroupPtr = std::unique_ptr<dxJointGroup, JointGroupDeleter>;
 
-}  // namespace skuba::sim::ode
+} // namespace skuba::sim::ode

@@ -10,21 +10,22 @@
 #include <utility>
 #include <vector>
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 struct RadioChannelConfig {
     double latency_s = 0.004;
-    double jitter_s = 0.0;                 // uniform extra delay 0..jitter
+    double jitter_s = 0.0; // uniform extra delay 0..jitter
     double loss_probability = 0.0;
-    double duplicate_probability = 0.0;    // the copy arrives duplicate_delay_s later
-    double reorder_probability = 0.0;      // held back until just after the next frame
+    double duplicate_probability = 0.0; // the copy arrives duplicate_delay_s later
+    double reorder_probability = 0.0;   // held back until just after the next frame
     double duplicate_delay_s = 0.0005;
-    double reorder_hold_max_s = 0.050;     // a held frame is released after this if no next frame comes
+    double reorder_hold_max_s = 0.050; // a held frame is released after this if no next frame comes
 };
 
 struct RadioDelivery {
-    std::int64_t time_us = 0;      // arrival
-    std::uint64_t sequence = 0;    // order in which the frame was sent on this channel
+    std::int64_t time_us = 0;   // arrival
+    std::uint64_t sequence = 0; // order in which the frame was sent on this channel
     std::vector<std::uint8_t> payload;
 };
 
@@ -35,20 +36,21 @@ struct RadioChannelStats {
     std::uint64_t reordered = 0;
 };
 
-class RadioChannel {
-public:
-    RadioChannel(const RadioChannelConfig& config, std::uint64_t run_seed, std::uint64_t channel_id);
+class RadioChannel
+{
+  public:
+    RadioChannel(const RadioChannelConfig &config, std::uint64_t run_seed, std::uint64_t channel_id);
 
     // Hands a frame to the radio at time_us; returns its sequence number.
     std::uint64_t send(std::int64_t time_us, std::vector<std::uint8_t> payload);
     // Every frame that has arrived by time_us, in arrival order.
     std::vector<RadioDelivery> receive(std::int64_t time_us);
 
-    const RadioChannelStats& stats() const { return stats_; }
-    const RadioChannelConfig& config() const { return config_; }
+    const RadioChannelStats &stats() const { return stats_; }
+    const RadioChannelConfig &config() const { return config_; }
     std::size_t in_flight() const { return queue_.size() + (held_ ? 1u : 0u); }
 
-private:
+  private:
     void schedule(RadioDelivery d);
 
     RadioChannelConfig config_;
@@ -65,16 +67,19 @@ private:
 };
 
 // Channel ids for a team's link with one robot (stream ids of docs/simulator.md).
-constexpr std::uint64_t radio_channel_id(int team, int robot_id, bool host_to_robot) {
+constexpr std::uint64_t radio_channel_id(int team, int robot_id, bool host_to_robot)
+{
     return static_cast<std::uint64_t>((team * 16 + robot_id) * 2 + (host_to_robot ? 0 : 1));
 }
 
 struct RadioLink {
-    RadioLink(const RadioChannelConfig& config, std::uint64_t run_seed, int team, int robot_id)
+    RadioLink(const RadioChannelConfig &config, std::uint64_t run_seed, int team, int robot_id)
         : to_robot(config, run_seed, radio_channel_id(team, robot_id, true)),
-          to_host(config, run_seed, radio_channel_id(team, robot_id, false)) {}
+          to_host(config, run_seed, radio_channel_id(team, robot_id, false))
+    {
+    }
     RadioChannel to_robot;
     RadioChannel to_host;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

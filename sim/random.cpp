@@ -2,9 +2,11 @@
 
 #include <cmath>
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
-double standard_normal(std::mt19937_64& rng) {
+double standard_normal(std::mt19937_64 &rng)
+{
     constexpr double kTwoPi = 6.283185307179586476925286766559;
     double u1 = uniform01(rng);
     const double u2 = uniform01(rng);
@@ -14,4 +16,4 @@ double standard_normal(std::mt19937_64& rng) {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

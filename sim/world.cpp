@@ -9,8 +9,10 @@
 
 #include "ode_handles.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr unsigned kCatFloor = 1u;
@@ -18,7 +20,7 @@ constexpr unsigned kCatWall = 2u;
 constexpr unsigned kCatBall = 4u;
 constexpr unsigned kCatRobot = 8u;
 constexpr int kMaxContacts = 4;
-constexpr double kQuiescentCurrentA = 0.25;  // logic, radio, FPGA
+constexpr double kQuiescentCurrentA = 0.25; // logic, radio, FPGA
 
 enum class Kind { Floor, Wall, Ball, Robot };
 struct GeomTag {
@@ -26,44 +28,49 @@ struct GeomTag {
     int index;
 };
 
-double heading_of(dBodyID body) {
-    const dReal* r = dBodyGetRotation(body);
+double heading_of(dBodyID body)
+{
+    const dReal *r = dBodyGetRotation(body);
     return std::atan2(r[4], r[0]);
 }
 
-void set_yaw(dBodyID body, double theta) {
+void set_yaw(dBodyID body, double theta)
+{
     dQuaternion q = {std::cos(0.5 * theta), 0.0, 0.0, std::sin(0.5 * theta)};
     dBodySetQuaternion(body, q);
 }
 
-std::uint16_t adc_counts(double value, double sigma, std::mt19937_64& rng) {
+std::uint16_t adc_counts(double value, double sigma, std::mt19937_64 &rng)
+{
     const double c = std::round(value + sigma * standard_normal(rng));
     return static_cast<std::uint16_t>(std::clamp(c, 0.0, static_cast<double>(HAL_ADC_MAX)));
 }
 
-}  // namespace
+} // namespace
 
 // ---------------------------------------------------------------- RobotPlant
-RobotPlant::RobotPlant(const WorldConfig& config, Team team, int id)
-    : team_(team),
-      id_(id),
-      motors_{BldcMotor(config.wheel_motor, config.pwm_mode), BldcMotor(config.wheel_motor, config.pwm_mode),
-              BldcMotor(config.wheel_motor, config.pwm_mode), BldcMotor(config.wheel_motor, config.pwm_mode),
-              BldcMotor(config.dribbler_motor, config.pwm_mode)},
-      battery_(config.battery),
-      dribbler_fuse_(config.dribbler_fuse),
-      kicker_(config.kicker),
+RobotPlant::RobotPlant(const WorldConfig &config, Team team, int id)
+    : team_(team), id_(id), motors_{BldcMotor(config.wheel_motor, config.pwm_mode),
+                                    BldcMotor(config.wheel_motor, config.pwm_mode),
+                                    BldcMotor(config.wheel_motor, config.pwm_mode),
+                                    BldcMotor(config.wheel_motor, config.pwm_mode),
+                                    BldcMotor(config.dribbler_motor, config.pwm_mode)},
+      battery_(config.battery), dribbler_fuse_(config.dribbler_fuse), kicker_(config.kicker),
       sensor_rng_(make_rng(config.seed, stream::kRobotSensorBase +
-                                            static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id))) {}
+                                            static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id)))
+{
+}
 
-void RobotPlant::set_commands(const RobotCommands& commands) {
+void RobotPlant::set_commands(const RobotCommands &commands)
+{
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         motors_[m].set_command(commands.motor[m]);
     }
     kicker_.set_charge_enable(commands.charge_enable);
 }
 
-void RobotPlant::set_motor_command(unsigned motor, hal_drive_t drive, std::uint16_t duty_clocks) {
+void RobotPlant::set_motor_command(unsigned motor, hal_drive_t drive, std::uint16_t duty_clocks)
+{
     if (motor >= HAL_MOTOR_COUNT) {
         return;
     }
@@ -73,15 +80,17 @@ void RobotPlant::set_motor_command(unsigned motor, hal_drive_t drive, std::uint1
     motors_[motor].set_command(c);
 }
 
-void RobotPlant::set_deadtime_clocks(std::uint16_t clocks) {
-    for (BldcMotor& m : motors_) {
+void RobotPlant::set_deadtime_clocks(std::uint16_t clocks)
+{
+    for (BldcMotor &m : motors_) {
         PowerStageCommand c = m.command();
         c.deadtime_clocks = clocks;
         m.set_command(c);
     }
 }
 
-void RobotPlant::request_kick(KickType type, double pulse_s) {
+void RobotPlant::request_kick(KickType type, double pulse_s)
+{
     kick_pending_ = true;
     kick_type_ = type;
     kick_pulse_s_ = pulse_s;
@@ -114,11 +123,12 @@ struct World::Impl {
     std::vector<ode::GeomPtr> walls;
     struct Box2d {
         double x0, y0, x1, y1;
-        bool near(double x, double y, double reach) const {
+        bool near(double x, double y, double reach) const
+        {
             return x > x0 - reach && x < x1 + reach && y > y0 - reach && y < y1 + reach;
         }
     };
-    std::vector<Box2d> wall_boxes;  // footprints of `walls`, same order
+    std::vector<Box2d> wall_boxes; // footprints of `walls`, same order
     ode::BodyPtr ball_body;
     ode::GeomPtr ball_geom;
     std::vector<std::unique_ptr<RobotBody>> bodies;
@@ -129,7 +139,8 @@ struct World::Impl {
     std::int64_t time_us = 0;
     bool ball_on_floor = false;
 
-    explicit Impl(const WorldConfig& c) : cfg(c) {
+    explicit Impl(const WorldConfig &c) : cfg(c)
+    {
         if (cfg.physics_step_us <= 0) {
             throw std::invalid_argument("physics_step_us must be positive");
         }
@@ -151,7 +162,8 @@ struct World::Impl {
         build_ball();
     }
 
-    void add_static_box(double cx, double cy, double cz, double sx, double sy, double sz) {
+    void add_static_box(double cx, double cy, double cz, double sx, double sy, double sz)
+    {
         dGeomID g = dCreateBox(nullptr, sx, sy, sz);
         dGeomSetPosition(g, cx, cy, cz);
         dGeomSetData(g, &wall_tag);
@@ -161,13 +173,14 @@ struct World::Impl {
         walls.emplace_back(g);
     }
 
-    void build_field() {
-        const FieldConfig& f = cfg.field;
+    void build_field()
+    {
+        const FieldConfig &f = cfg.field;
         floor.reset(dCreatePlane(nullptr, 0, 0, 1, 0));
         dGeomSetData(floor.get(), &floor_tag);
         dGeomSetCategoryBits(floor.get(), kCatFloor);
         dGeomSetCollideBits(floor.get(), kCatBall);
-        const double x = 0.5 * f.length_m + f.boundary_width_m;  // inner faces of the wall
+        const double x = 0.5 * f.length_m + f.boundary_width_m; // inner faces of the wall
         const double y = 0.5 * f.width_m + f.boundary_width_m;
         const double t = f.wall_thickness_m;
         const double h = f.wall_height_m;
@@ -181,18 +194,19 @@ struct World::Impl {
         const double gt = f.goal_wall_thickness_m;
         const double gh = f.goal_wall_height_m;
         for (double s : {1.0, -1.0}) {
-            add_static_box(s * (gx + gd + 0.5 * gt), 0, 0.5 * gh, gt, 2 * (gw + gt), gh);  // back
+            add_static_box(s * (gx + gd + 0.5 * gt), 0, 0.5 * gh, gt, 2 * (gw + gt), gh); // back
             add_static_box(s * (gx + 0.5 * (gd + gt)), gw + 0.5 * gt, 0.5 * gh, gd + gt, gt, gh);
             add_static_box(s * (gx + 0.5 * (gd + gt)), -gw - 0.5 * gt, 0.5 * gh, gd + gt, gt, gh);
         }
     }
 
-    void build_hull() {
-        const ChassisParams& p = cfg.chassis;
+    void build_hull()
+    {
+        const ChassisParams &p = cfg.chassis;
         const double half_angle = std::acos(std::clamp(p.front_flat_m / p.radius_m, -1.0, 1.0));
         const int arc_segments = 14;
         outline.clear();
-        for (int k = 0; k <= arc_segments; ++k) {  // counter-clockwise from front-left to front-right
+        for (int k = 0; k <= arc_segments; ++k) { // counter-clockwise from front-left to front-right
             const double a = half_angle + (2.0 * kPi - 2.0 * half_angle) * k / arc_segments;
             outline.emplace_back(p.radius_m * std::cos(a), p.radius_m * std::sin(a));
         }
@@ -201,13 +215,13 @@ struct World::Impl {
         const double z1 = p.height_m;
         hull_points.clear();
         for (double z : {z0, z1}) {
-            for (const Eigen::Vector2d& v : outline) {
+            for (const Eigen::Vector2d &v : outline) {
                 hull_points.insert(hull_points.end(), {v.x(), v.y(), z});
             }
         }
         hull_planes.clear();
         hull_polygons.clear();
-        for (unsigned k = 0; k < n; ++k) {  // sides, closing with the front flat
+        for (unsigned k = 0; k < n; ++k) { // sides, closing with the front flat
             const unsigned k1 = (k + 1) % n;
             const Eigen::Vector2d e = outline[k1] - outline[k];
             const Eigen::Vector2d nrm = Eigen::Vector2d(e.y(), -e.x()).normalized();
@@ -226,8 +240,9 @@ struct World::Impl {
         }
     }
 
-    void build_ball() {
-        const BallParams& b = cfg.ball;
+    void build_ball()
+    {
+        const BallParams &b = cfg.ball;
         ball_body.reset(dBodyCreate(world.get()));
         dMass m;
         dMassSetSphereTotal(&m, b.mass_kg, b.radius_m);
@@ -240,18 +255,19 @@ struct World::Impl {
         dBodySetPosition(ball_body.get(), 0, 0, b.radius_m);
     }
 
-    std::size_t add_robot(Team team, int id, const Pose2d& pose) {
+    std::size_t add_robot(Team team, int id, const Pose2d &pose)
+    {
         auto rb = std::make_unique<RobotBody>();
         const int index = static_cast<int>(bodies.size());
         rb->tag = {Kind::Robot, index};
         rb->body.reset(dBodyCreate(world.get()));
         dMass m;
-        const ChassisParams& p = cfg.chassis;
+        const ChassisParams &p = cfg.chassis;
         dMassSetParameters(&m, p.mass_kg, 0, 0, 0, 0.01, 0.01, p.inertia_kg_m2, 0, 0, 0);
         dBodySetMass(rb->body.get(), &m);
-        rb->geom.reset(dCreateConvex(nullptr, hull_planes.data(), static_cast<unsigned>(hull_planes.size() / 4),
-                                     hull_points.data(), static_cast<unsigned>(hull_points.size() / 3),
-                                     hull_polygons.data()));
+        rb->geom.reset(dCreateConvex(nullptr, hull_planes.data(),
+                                     static_cast<unsigned>(hull_planes.size() / 4), hull_points.data(),
+                                     static_cast<unsigned>(hull_points.size() / 3), hull_polygons.data()));
         dGeomSetBody(rb->geom.get(), rb->body.get());
         dGeomSetData(rb->geom.get(), &rb->tag);
         dGeomSetCategoryBits(rb->geom.get(), kCatRobot);
@@ -264,14 +280,15 @@ struct World::Impl {
         return static_cast<std::size_t>(index);
     }
 
-    void place_robot(std::size_t i, const Pose2d& pose, const Twist2d& v) {
+    void place_robot(std::size_t i, const Pose2d &pose, const Twist2d &v)
+    {
         dBodyID b = bodies.at(i)->body.get();
         dBodySetPosition(b, pose.x_m, pose.y_m, 0.0);
         set_yaw(b, pose.theta_rad);
         dBodySetLinearVel(b, v.vx_m_s, v.vy_m_s, 0.0);
         dBodySetAngularVel(b, 0.0, 0.0, v.omega_rad_s);
-        RobotPlant& plant = *plants[i];
-        const ChassisParams& p = cfg.chassis;
+        RobotPlant &plant = *plants[i];
+        const ChassisParams &p = cfg.chassis;
         const double c = std::cos(pose.theta_rad);
         const double s = std::sin(pose.theta_rad);
         for (int w = 0; w < 4; ++w) {
@@ -285,8 +302,9 @@ struct World::Impl {
         refresh_sensors(i);
     }
 
-    void set_present(std::size_t i, bool present) {
-        RobotBody& rb = *bodies.at(i);
+    void set_present(std::size_t i, bool present)
+    {
+        RobotBody &rb = *bodies.at(i);
         rb.present = present;
         if (present) {
             dGeomEnable(rb.geom.get());
@@ -297,15 +315,16 @@ struct World::Impl {
         }
     }
 
-    RobotState state(std::size_t i) const {
-        const RobotBody& rb = *bodies.at(i);
+    RobotState state(std::size_t i) const
+    {
+        const RobotBody &rb = *bodies.at(i);
         RobotState s;
         s.team = plants[i]->team();
         s.id = plants[i]->id();
         s.present = rb.present;
-        const dReal* pos = dBodyGetPosition(rb.body.get());
-        const dReal* vel = dBodyGetLinearVel(rb.body.get());
-        const dReal* w = dBodyGetAngularVel(rb.body.get());
+        const dReal *pos = dBodyGetPosition(rb.body.get());
+        const dReal *vel = dBodyGetLinearVel(rb.body.get());
+        const dReal *w = dBodyGetAngularVel(rb.body.get());
         s.pose = {pos[0], pos[1], heading_of(rb.body.get())};
         s.velocity = {vel[0], vel[1], w[2]};
         return s;
@@ -313,8 +332,9 @@ struct World::Impl {
 
     // Ball centre in robot i's frame (x forward, z up from the carpet).
     Eigen::Vector3d ball_in_robot(std::size_t i) const { return ball_in_robot(state(i)); }
-    Eigen::Vector3d ball_in_robot(const RobotState& s) const {
-        const dReal* bp = dBodyGetPosition(ball_body.get());
+    Eigen::Vector3d ball_in_robot(const RobotState &s) const
+    {
+        const dReal *bp = dBodyGetPosition(ball_body.get());
         const double dx = bp[0] - s.pose.x_m;
         const double dy = bp[1] - s.pose.y_m;
         const double c = std::cos(s.pose.theta_rad);
@@ -322,25 +342,29 @@ struct World::Impl {
         return {c * dx + sn * dy, -sn * dx + c * dy, bp[2]};
     }
 
-    bool ball_at_front(std::size_t i, const RobotState& s, double gap_m) const {
+    bool ball_at_front(std::size_t i, const RobotState &s, double gap_m) const
+    {
         const Eigen::Vector3d b = ball_in_robot(s);
         const double clearance = b.x() - cfg.chassis.front_flat_m - cfg.ball.radius_m;
-        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m && std::fabs(b.y()) < cfg.dribbler.half_width_m &&
-               clearance > -0.5 * cfg.ball.radius_m && clearance < gap_m;
+        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m &&
+               std::fabs(b.y()) < cfg.dribbler.half_width_m && clearance > -0.5 * cfg.ball.radius_m &&
+               clearance < gap_m;
     }
 
-    bool breakbeam(std::size_t i) const {
+    bool breakbeam(std::size_t i) const
+    {
         const Eigen::Vector3d b = ball_in_robot(i);
         const double beam_x = cfg.chassis.front_flat_m + cfg.dribbler.beam_offset_m;
-        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m && std::fabs(b.y()) < cfg.dribbler.half_width_m &&
-               std::fabs(b.x() - beam_x) < cfg.ball.radius_m;
+        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m &&
+               std::fabs(b.y()) < cfg.dribbler.half_width_m && std::fabs(b.x() - beam_x) < cfg.ball.radius_m;
     }
 
-    void step_robot(std::size_t i, double h) {
-        RobotPlant& p = *plants[i];
-        RobotBody& rb = *bodies[i];
-        const ChassisParams& ch = cfg.chassis;
-        const Carpet& cp = kCarpets[static_cast<std::size_t>(carpet)];
+    void step_robot(std::size_t i, double h)
+    {
+        RobotPlant &p = *plants[i];
+        RobotBody &rb = *bodies[i];
+        const ChassisParams &ch = cfg.chassis;
+        const Carpet &cp = kCarpets[static_cast<std::size_t>(carpet)];
         const double vbat = p.battery_.terminal_v();
         const RobotState s = state(i);
         double supply_a = kQuiescentCurrentA;
@@ -350,12 +374,13 @@ struct World::Impl {
         in.velocity_m_s = {s.velocity.vx_m_s, s.velocity.vy_m_s};
         in.omega_rad_s = s.velocity.omega_rad_s;
         in.heading_rad = s.pose.theta_rad;
-        in.wheel_inertia_kg_m2 = ch.wheel_inertia_kg_m2 + cfg.wheel_motor.rotor_inertia_kg_m2 * ch.gear_ratio * ch.gear_ratio;
+        in.wheel_inertia_kg_m2 =
+            ch.wheel_inertia_kg_m2 + cfg.wheel_motor.rotor_inertia_kg_m2 * ch.gear_ratio * ch.gear_ratio;
         in.mu = cp.wheel_mu;
         in.rolling_resistance = cp.wheel_rolling_resistance;
         in.dt_s = h;
         for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
-            BldcMotor& m = p.motors_[w];
+            BldcMotor &m = p.motors_[w];
             m.set_speed_rad_s(p.wheel_speed_rad_s_[w] * ch.gear_ratio);
             const MotorStepResult r = m.advance(h, vbat);
             p.motor_current_a_[w] = r.torque_current_a;
@@ -397,9 +422,10 @@ struct World::Impl {
                 dBodySetLinearVel(ball_body.get(), s.velocity.vx_m_s + horizontal * c,
                                   s.velocity.vy_m_s + horizontal * sn, vertical);
                 dBodySetAngularVel(ball_body.get(), 0.0, 0.0, 0.0);
-                if (vertical > 0.0) {  // lift it clear of the carpet contact
-                    const dReal* bp = dBodyGetPosition(ball_body.get());
-                    dBodySetPosition(ball_body.get(), bp[0], bp[1], std::max(bp[2], cfg.ball.radius_m + 0.001));
+                if (vertical > 0.0) { // lift it clear of the carpet contact
+                    const dReal *bp = dBodyGetPosition(ball_body.get());
+                    dBodySetPosition(ball_body.get(), bp[0], bp[1],
+                                     std::max(bp[2], cfg.ball.radius_m + 0.001));
                 }
             }
         }
@@ -407,10 +433,11 @@ struct World::Impl {
         p.battery_.update(supply_a, h);
     }
 
-    void step_dribbler(std::size_t i, double h, double vbat, const RobotState& s) {
-        RobotPlant& p = *plants[i];
-        const DribblerParams& d = cfg.dribbler;
-        BldcMotor& m = p.motors_[HAL_MOTOR_DRIBBLER];
+    void step_dribbler(std::size_t i, double h, double vbat, const RobotState &s)
+    {
+        RobotPlant &p = *plants[i];
+        const DribblerParams &d = cfg.dribbler;
+        BldcMotor &m = p.motors_[HAL_MOTOR_DRIBBLER];
         const MotorStepResult r = m.advance(h, vbat);
         p.motor_current_a_[HAL_MOTOR_DRIBBLER] = r.torque_current_a;
         p.motor_supply_a_[HAL_MOTOR_DRIBBLER] = r.supply_current_a;
@@ -427,17 +454,18 @@ struct World::Impl {
             const Eigen::Vector3d fwd(c, sn, 0.0);
             const Eigen::Vector3d up(0.0, 0.0, 1.0);
             const double k = std::sqrt(0.5);
-            const dReal* bp = dBodyGetPosition(ball_body.get());
-            const dReal* bv = dBodyGetLinearVel(ball_body.get());
-            const dReal* bw = dBodyGetAngularVel(ball_body.get());
+            const dReal *bp = dBodyGetPosition(ball_body.get());
+            const dReal *bv = dBodyGetLinearVel(ball_body.get());
+            const dReal *bw = dBodyGetAngularVel(ball_body.get());
             const Eigen::Vector3d centre(bp[0], bp[1], bp[2]);
             const Eigen::Vector3d arm = cfg.ball.radius_m * (-k * fwd + k * up);
             const Eigen::Vector3d contact = centre + arm;
             const Eigen::Vector3d tangent = (-k * fwd - k * up);
-            const Eigen::Vector3d v_ball = Eigen::Vector3d(bv[0], bv[1], bv[2]) + Eigen::Vector3d(bw[0], bw[1], bw[2]).cross(arm);
+            const Eigen::Vector3d v_ball =
+                Eigen::Vector3d(bv[0], bv[1], bv[2]) + Eigen::Vector3d(bw[0], bw[1], bw[2]).cross(arm);
             const Eigen::Vector3d rel(contact.x() - s.pose.x_m, contact.y() - s.pose.y_m, 0.0);
-            const Eigen::Vector3d v_robot =
-                Eigen::Vector3d(s.velocity.vx_m_s, s.velocity.vy_m_s, 0.0) + Eigen::Vector3d(0, 0, s.velocity.omega_rad_s).cross(rel);
+            const Eigen::Vector3d v_robot = Eigen::Vector3d(s.velocity.vx_m_s, s.velocity.vy_m_s, 0.0) +
+                                            Eigen::Vector3d(0, 0, s.velocity.omega_rad_s).cross(rel);
             const double slip = bar_w * d.bar_radius_m - (v_ball - v_robot).dot(tangent);
             const double limit = d.bar_mu * d.normal_force_n;
             force = std::clamp(d.slip_damping_n_s_m * slip, -limit, limit);
@@ -452,18 +480,20 @@ struct World::Impl {
             m.set_speed_rad_s(0.0);
             return;
         }
-        const MotorParams& mp = cfg.dribbler_motor;
+        const MotorParams &mp = cfg.dribbler_motor;
         const double inertia = mp.rotor_inertia_kg_m2 * d.gear_ratio * d.gear_ratio + d.bar_inertia_kg_m2;
         const double w_free = bar_w + h * (r.torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
-        const double dw_f = h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
-                            d.gear_ratio / inertia;
+        const double dw_f =
+            h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
+            d.gear_ratio / inertia;
         const double w_new = std::fabs(w_free) <= dw_f ? 0.0 : w_free - std::copysign(dw_f, w_free);
         m.set_speed_rad_s(w_new * d.gear_ratio);
     }
 
-    void refresh_sensors(std::size_t i) {
-        RobotPlant& p = *plants[i];
-        RobotSensors& out = p.sensors_;
+    void refresh_sensors(std::size_t i)
+    {
+        RobotPlant &p = *plants[i];
+        RobotSensors &out = p.sensors_;
         for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
             out.hall[m] = p.motors_[m].hall();
         }
@@ -471,8 +501,10 @@ struct World::Impl {
             out.encoder[w] = p.motors_[w].encoder_count();
         }
         for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-            const double counts = HAL_ADC_CURRENT_ZERO + p.motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
-            out.adc[HAL_ADC_CURRENT_0 + m] = adc_counts(counts, cfg.current_noise_sigma_counts, p.sensor_rng_);
+            const double counts =
+                HAL_ADC_CURRENT_ZERO + p.motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
+            out.adc[HAL_ADC_CURRENT_0 + m] =
+                adc_counts(counts, cfg.current_noise_sigma_counts, p.sensor_rng_);
         }
         out.adc[HAL_ADC_BATTERY] = adc_counts(p.battery_.terminal_v() * 1000.0 / HAL_ADC_BATTERY_MV_PER_COUNT,
                                               cfg.battery_noise_sigma_counts, p.sensor_rng_);
@@ -481,9 +513,10 @@ struct World::Impl {
         out.breakbeam = breakbeam(i);
     }
 
-    void collide(dGeomID a, dGeomID b) {
-        const auto* ta = static_cast<const GeomTag*>(dGeomGetData(a));
-        const auto* tb = static_cast<const GeomTag*>(dGeomGetData(b));
+    void collide(dGeomID a, dGeomID b)
+    {
+        const auto *ta = static_cast<const GeomTag *>(dGeomGetData(a));
+        const auto *tb = static_cast<const GeomTag *>(dGeomGetData(b));
         if (ta == nullptr || tb == nullptr) {
             return;
         }
@@ -496,7 +529,7 @@ struct World::Impl {
         surface.soft_cfm = 1e-5;
         surface.bounce_vel = 0.05;
         int max_contacts = kMaxContacts;
-        const BallParams& bp = cfg.ball;
+        const BallParams &bp = cfg.ball;
         if (ta->kind == Kind::Ball) {
             if (tb->kind == Kind::Floor) {
                 surface.mu = kCarpets[static_cast<std::size_t>(carpet)].ball_sliding_mu;
@@ -534,9 +567,10 @@ struct World::Impl {
 
     // Candidate pairs by bounding circles and wall footprints (cheaper and more
     // predictable than a generic space for a dozen planar bodies), then dCollide.
-    void broadphase() {
+    void broadphase()
+    {
         ball_on_floor = false;
-        const dReal* bp = dBodyGetPosition(ball_body.get());
+        const dReal *bp = dBodyGetPosition(ball_body.get());
         const double rb = cfg.ball.radius_m;
         const double reach = cfg.chassis.radius_m + 0.01;
         collide(ball_geom.get(), floor.get());
@@ -549,8 +583,9 @@ struct World::Impl {
             if (!bodies[i]->present) {
                 continue;
             }
-            const dReal* pi = dBodyGetPosition(bodies[i]->body.get());
-            if (std::hypot(bp[0] - pi[0], bp[1] - pi[1]) < reach + rb && bp[2] < cfg.chassis.height_m + rb + 0.01) {
+            const dReal *pi = dBodyGetPosition(bodies[i]->body.get());
+            if (std::hypot(bp[0] - pi[0], bp[1] - pi[1]) < reach + rb &&
+                bp[2] < cfg.chassis.height_m + rb + 0.01) {
                 collide(ball_geom.get(), bodies[i]->geom.get());
             }
             for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -562,7 +597,7 @@ struct World::Impl {
                 if (!bodies[j]->present) {
                     continue;
                 }
-                const dReal* pj = dBodyGetPosition(bodies[j]->body.get());
+                const dReal *pj = dBodyGetPosition(bodies[j]->body.get());
                 if (std::hypot(pi[0] - pj[0], pi[1] - pj[1]) < 2.0 * reach) {
                     collide(bodies[i]->geom.get(), bodies[j]->geom.get());
                 }
@@ -570,12 +605,13 @@ struct World::Impl {
         }
     }
 
-    void apply_ball_rolling_resistance(double h) {
+    void apply_ball_rolling_resistance(double h)
+    {
         if (!ball_on_floor) {
             return;
         }
-        const BallParams& bp = cfg.ball;
-        const dReal* w = dBodyGetAngularVel(ball_body.get());
+        const BallParams &bp = cfg.ball;
+        const dReal *w = dBodyGetAngularVel(ball_body.get());
         const double wh = std::hypot(w[0], w[1]);
         if (wh < 1e-9) {
             return;
@@ -583,12 +619,14 @@ struct World::Impl {
         // A torque that decelerates a rolling ball by the carpet's a_roll:
         // tau = a_roll (m + I / r^2) r with I = 2/5 m r^2; never reverses the spin.
         const double inertia_contact = 1.4 * bp.mass_kg * bp.radius_m * bp.radius_m;
-        const double tau_max = kCarpets[static_cast<std::size_t>(carpet)].ball_rolling_decel_m_s2 * 1.4 * bp.mass_kg * bp.radius_m;
+        const double tau_max = kCarpets[static_cast<std::size_t>(carpet)].ball_rolling_decel_m_s2 * 1.4 *
+                               bp.mass_kg * bp.radius_m;
         const double tau = std::min(tau_max, wh * inertia_contact / h);
         dBodyAddTorque(ball_body.get(), -tau * w[0] / wh, -tau * w[1] / wh, 0.0);
     }
 
-    void step() {
+    void step()
+    {
         const double h = cfg.physics_step_us * 1e-6;
         for (std::size_t i = 0; i < plants.size(); ++i) {
             step_robot(i, h);
@@ -603,9 +641,9 @@ struct World::Impl {
         for (std::size_t i = 0; i < bodies.size(); ++i) {
             // Keep the chassis exactly planar (the plane-2D joint lets rotation drift).
             dBodyID b = bodies[i]->body.get();
-            const dReal* pos = dBodyGetPosition(b);
-            const dReal* vel = dBodyGetLinearVel(b);
-            const dReal* w = dBodyGetAngularVel(b);
+            const dReal *pos = dBodyGetPosition(b);
+            const dReal *vel = dBodyGetLinearVel(b);
+            const dReal *w = dBodyGetAngularVel(b);
             const double theta = heading_of(b);
             dBodySetPosition(b, pos[0], pos[1], 0.0);
             dBodySetLinearVel(b, vel[0], vel[1], 0.0);
@@ -620,33 +658,39 @@ struct World::Impl {
 };
 
 // ---------------------------------------------------------------- World
-World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+World::World(const WorldConfig &config) : impl_(std::make_unique<Impl>(config)) {}
 World::~World() = default;
 
-const WorldConfig& World::config() const { return impl_->cfg; }
-std::size_t World::add_robot(Team team, int id, const Pose2d& pose) { return impl_->add_robot(team, id, pose); }
+const WorldConfig &World::config() const { return impl_->cfg; }
+std::size_t World::add_robot(Team team, int id, const Pose2d &pose)
+{
+    return impl_->add_robot(team, id, pose);
+}
 std::size_t World::robot_count() const { return impl_->plants.size(); }
-RobotPlant& World::robot(std::size_t index) { return *impl_->plants.at(index); }
-const RobotPlant& World::robot(std::size_t index) const { return *impl_->plants.at(index); }
+RobotPlant &World::robot(std::size_t index) { return *impl_->plants.at(index); }
+const RobotPlant &World::robot(std::size_t index) const { return *impl_->plants.at(index); }
 RobotState World::robot_state(std::size_t index) const { return impl_->state(index); }
-void World::place_robot(std::size_t index, const Pose2d& pose, const Twist2d& velocity) {
+void World::place_robot(std::size_t index, const Pose2d &pose, const Twist2d &velocity)
+{
     impl_->place_robot(index, pose, velocity);
 }
 void World::set_robot_present(std::size_t index, bool present) { impl_->set_present(index, present); }
 
-void World::place_ball(const Eigen::Vector3d& position_m, const Eigen::Vector3d& velocity_m_s,
-                       const Eigen::Vector3d& spin_rad_s) {
+void World::place_ball(const Eigen::Vector3d &position_m, const Eigen::Vector3d &velocity_m_s,
+                       const Eigen::Vector3d &spin_rad_s)
+{
     dBodyID b = impl_->ball_body.get();
     dBodySetPosition(b, position_m.x(), position_m.y(), position_m.z());
     dBodySetLinearVel(b, velocity_m_s.x(), velocity_m_s.y(), velocity_m_s.z());
     dBodySetAngularVel(b, spin_rad_s.x(), spin_rad_s.y(), spin_rad_s.z());
 }
 
-BallState World::ball_state() const {
+BallState World::ball_state() const
+{
     dBodyID b = impl_->ball_body.get();
-    const dReal* p = dBodyGetPosition(b);
-    const dReal* v = dBodyGetLinearVel(b);
-    const dReal* w = dBodyGetAngularVel(b);
+    const dReal *p = dBodyGetPosition(b);
+    const dReal *v = dBodyGetLinearVel(b);
+    const dReal *w = dBodyGetAngularVel(b);
     BallState s;
     s.position_m = {p[0], p[1], p[2]};
     s.velocity_m_s = {v[0], v[1], v[2]};
@@ -655,22 +699,25 @@ BallState World::ball_state() const {
 }
 
 void World::set_carpet(int index) { impl_->carpet = std::clamp(index, 0, 2); }
-void World::set_pwm_mode(PwmMode mode) {
+void World::set_pwm_mode(PwmMode mode)
+{
     impl_->cfg.pwm_mode = mode;
-    for (auto& p : impl_->plants) {
-        for (BldcMotor& m : p->motors_) {
+    for (auto &p : impl_->plants) {
+        for (BldcMotor &m : p->motors_) {
             m.set_pwm_mode(mode);
         }
     }
 }
 
 int World::carpet_index() const { return impl_->carpet; }
-const Carpet& World::carpet() const { return kCarpets[static_cast<std::size_t>(impl_->carpet)]; }
+const Carpet &World::carpet() const { return kCarpets[static_cast<std::size_t>(impl_->carpet)]; }
 
 void World::step() { impl_->step(); }
 
-void World::run_for(double seconds) {
-    const auto steps = static_cast<std::int64_t>(std::ceil(seconds * 1e6 / impl_->cfg.physics_step_us - 1e-9));
+void World::run_for(double seconds)
+{
+    const auto steps =
+        static_cast<std::int64_t>(std::ceil(seconds * 1e6 / impl_->cfg.physics_step_us - 1e-9));
     for (std::int64_t k = 0; k < steps; ++k) {
         impl_->step();
     }
@@ -679,7 +726,8 @@ void World::run_for(double seconds) {
 std::int64_t World::time_us() const { return impl_->time_us; }
 double World::time_s() const { return static_cast<double>(impl_->time_us) * 1e-6; }
 
-VisionScene World::vision_scene() const {
+VisionScene World::vision_scene() const
+{
     VisionScene scene;
     scene.time_us = impl_->time_us;
     const BallState b = ball_state();
@@ -693,12 +741,13 @@ VisionScene World::vision_scene() const {
     return scene;
 }
 
-skuba::ground_truth_t World::ground_truth() const {
+skuba::ground_truth_t World::ground_truth() const
+{
     skuba::ground_truth_t gt{};
     gt.utime = impl_->time_us;
     for (std::size_t i = 0; i < impl_->plants.size(); ++i) {
         const RobotState s = robot_state(i);
-        const RobotPlant& p = *impl_->plants[i];
+        const RobotPlant &p = *impl_->plants[i];
         skuba::sim_robot_state_t r{};
         r.team = static_cast<std::int8_t>(s.team);
         r.robot_id = static_cast<std::int8_t>(s.id);
@@ -730,15 +779,16 @@ skuba::ground_truth_t World::ground_truth() const {
     return gt;
 }
 
-double World::ball_distance_to_hull_m(std::size_t index) const {
+double World::ball_distance_to_hull_m(std::size_t index) const
+{
     const Eigen::Vector3d b3 = impl_->ball_in_robot(index);
     const Eigen::Vector2d b(b3.x(), b3.y());
-    const std::vector<Eigen::Vector2d>& o = impl_->outline;
+    const std::vector<Eigen::Vector2d> &o = impl_->outline;
     bool inside = true;
     double dmin = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < o.size(); ++k) {
-        const Eigen::Vector2d& p0 = o[k];
-        const Eigen::Vector2d& p1 = o[(k + 1) % o.size()];
+        const Eigen::Vector2d &p0 = o[k];
+        const Eigen::Vector2d &p1 = o[(k + 1) % o.size()];
         const Eigen::Vector2d e = p1 - p0;
         const Eigen::Vector2d n = Eigen::Vector2d(e.y(), -e.x()).normalized();
         if (n.dot(b - p0) > 0.0) {
@@ -750,4 +800,4 @@ double World::ball_distance_to_hull_m(std::size_t index) const {
     return inside ? -dmin : dmin;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

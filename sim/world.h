@@ -23,16 +23,17 @@
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/hal.h"
 
-namespace skuba::sim {
+namespace skuba::sim
+{
 
 enum class Team : std::int8_t { Blue = 0, Yellow = 1 };
 
-struct FieldConfig {  // SSL Division B defaults, m
-    double length_m = 9.0;           // playing area, x
-    double width_m = 6.0;            // playing area, y
-    double boundary_width_m = 0.3;   // run-off between the field lines and the wall
-    double goal_width_m = 1.0;       // inner width
-    double goal_depth_m = 0.18;      // inner depth
+struct FieldConfig {               // SSL Division B defaults, m
+    double length_m = 9.0;         // playing area, x
+    double width_m = 6.0;          // playing area, y
+    double boundary_width_m = 0.3; // run-off between the field lines and the wall
+    double goal_width_m = 1.0;     // inner width
+    double goal_depth_m = 0.18;    // inner depth
     double goal_wall_height_m = 0.16;
     double goal_wall_thickness_m = 0.02;
     double wall_height_m = 0.10;
@@ -51,14 +52,14 @@ struct BallParams {
 
 struct DribblerParams {
     double bar_radius_m = 0.006;
-    double bar_inertia_kg_m2 = 1.0e-6;   // bar + rubber sleeve, at the bar
-    double gear_ratio = 1.0;             // motor turns per bar turn
-    double bar_mu = 0.8;                 // rubber on the ball
-    double normal_force_n = 1.0;         // damper preload of the bar on the ball
-    double slip_damping_n_s_m = 5.0;     // linear zone of the bar/ball friction
-    double contact_gap_m = 0.004;        // ball closer than this to the front flat touches the bar
-    double half_width_m = 0.035;         // bar and breakbeam reach from the centre line
-    double beam_offset_m = 0.012;        // breakbeam line in front of the flat
+    double bar_inertia_kg_m2 = 1.0e-6; // bar + rubber sleeve, at the bar
+    double gear_ratio = 1.0;           // motor turns per bar turn
+    double bar_mu = 0.8;               // rubber on the ball
+    double normal_force_n = 1.0;       // damper preload of the bar on the ball
+    double slip_damping_n_s_m = 5.0;   // linear zone of the bar/ball friction
+    double contact_gap_m = 0.004;      // ball closer than this to the front flat touches the bar
+    double half_width_m = 0.035;       // bar and breakbeam reach from the centre line
+    double beam_offset_m = 0.012;      // breakbeam line in front of the flat
 };
 
 struct WorldConfig {
@@ -69,14 +70,14 @@ struct WorldConfig {
     MotorParams dribbler_motor = ec16_15w();
     DribblerParams dribbler;
     BatteryParams battery;
-    FuseParams dribbler_fuse;  // in the dribbler driver's supply
+    FuseParams dribbler_fuse; // in the dribbler driver's supply
     KickerParams kicker;
     PwmMode pwm_mode = PwmMode::Averaged;
     int physics_step_us = 1000;
     int solver_iterations = 10;
-    int carpet = 1;                      // 0..2: mu1 < mu2 < mu3
+    int carpet = 1; // 0..2: mu1 < mu2 < mu3
     std::uint64_t seed = 1;
-    double current_noise_sigma_counts = 1.0;  // ADC noise on the motor current channels
+    double current_noise_sigma_counts = 1.0; // ADC noise on the motor current channels
     double battery_noise_sigma_counts = 1.0;
 };
 
@@ -86,7 +87,7 @@ struct Pose2d {
     double theta_rad = 0.0;
 };
 
-struct Twist2d {  // field frame
+struct Twist2d { // field frame
     double vx_m_s = 0.0;
     double vy_m_s = 0.0;
     double omega_rad_s = 0.0;
@@ -122,15 +123,16 @@ struct RobotSensors {
 };
 
 // Everything the world knows about one robot besides its rigid body.
-class RobotPlant {
-public:
-    RobotPlant(const WorldConfig& config, Team team, int id);
+class RobotPlant
+{
+  public:
+    RobotPlant(const WorldConfig &config, Team team, int id);
 
     Team team() const { return team_; }
     int id() const { return id_; }
 
     // ---- inputs (the power stage, the kicker board) ----
-    void set_commands(const RobotCommands& commands);
+    void set_commands(const RobotCommands &commands);
     void set_motor_command(unsigned motor, hal_drive_t drive, std::uint16_t duty_clocks);
     void set_deadtime_clocks(std::uint16_t clocks);
     void set_charge_enable(bool enable) { kicker_.set_charge_enable(enable); }
@@ -141,16 +143,16 @@ public:
     void set_dribbler_jammed(bool jammed) { dribbler_jammed_ = jammed; }
 
     // ---- outputs ----
-    const RobotSensors& sensors() const { return sensors_; }
+    const RobotSensors &sensors() const { return sensors_; }
 
     // ---- internals, for tests, ground truth and plots ----
-    BldcMotor& motor(unsigned i) { return motors_[i]; }
-    const BldcMotor& motor(unsigned i) const { return motors_[i]; }
-    const Battery& battery() const { return battery_; }
-    Fuse& dribbler_fuse() { return dribbler_fuse_; }
-    const Fuse& dribbler_fuse() const { return dribbler_fuse_; }
-    KickerPlant& kicker() { return kicker_; }
-    const KickerPlant& kicker() const { return kicker_; }
+    BldcMotor &motor(unsigned i) { return motors_[i]; }
+    const BldcMotor &motor(unsigned i) const { return motors_[i]; }
+    const Battery &battery() const { return battery_; }
+    Fuse &dribbler_fuse() { return dribbler_fuse_; }
+    const Fuse &dribbler_fuse() const { return dribbler_fuse_; }
+    KickerPlant &kicker() { return kicker_; }
+    const KickerPlant &kicker() const { return kicker_; }
     double wheel_speed_rad_s(int i) const { return wheel_speed_rad_s_[static_cast<std::size_t>(i)]; }
     double wheel_force_n(int i) const { return traction_.force_n[static_cast<std::size_t>(i)]; }
     double wheel_slip_m_s(int i) const { return traction_.slip_m_s[static_cast<std::size_t>(i)]; }
@@ -160,10 +162,10 @@ public:
     double motor_supply_current_a(unsigned i) const { return motor_supply_a_[i]; }
     double dribbler_speed_rad_s() const { return motors_[HAL_MOTOR_DRIBBLER].speed_rad_s(); }
     double dribbler_ball_force_n() const { return dribbler_force_n_; }
-    const KickResult& last_kick() const { return last_kick_; }
+    const KickResult &last_kick() const { return last_kick_; }
     bool last_kick_hit_ball() const { return last_kick_hit_; }
 
-private:
+  private:
     friend class World;
 
     Team team_;
@@ -202,36 +204,38 @@ struct VisionScene {
     std::vector<Robot> robots;
 };
 
-class World {
-public:
-    explicit World(const WorldConfig& config = {});
+class World
+{
+  public:
+    explicit World(const WorldConfig &config = {});
     ~World();
-    World(const World&) = delete;
-    World& operator=(const World&) = delete;
+    World(const World &) = delete;
+    World &operator=(const World &) = delete;
 
-    const WorldConfig& config() const;
+    const WorldConfig &config() const;
 
     // Adds a robot at rest; returns its index.
-    std::size_t add_robot(Team team, int id, const Pose2d& pose);
+    std::size_t add_robot(Team team, int id, const Pose2d &pose);
     std::size_t robot_count() const;
-    RobotPlant& robot(std::size_t index);
-    const RobotPlant& robot(std::size_t index) const;
+    RobotPlant &robot(std::size_t index);
+    const RobotPlant &robot(std::size_t index) const;
     RobotState robot_state(std::size_t index) const;
     // Teleports a robot; its wheels are set rolling with the new velocity.
-    void place_robot(std::size_t index, const Pose2d& pose, const Twist2d& velocity = {});
+    void place_robot(std::size_t index, const Pose2d &pose, const Twist2d &velocity = {});
     // false: takes the robot off the field (no collisions, not seen).
     void set_robot_present(std::size_t index, bool present);
 
-    void place_ball(const Eigen::Vector3d& position_m, const Eigen::Vector3d& velocity_m_s = Eigen::Vector3d::Zero(),
-                    const Eigen::Vector3d& spin_rad_s = Eigen::Vector3d::Zero());
+    void place_ball(const Eigen::Vector3d &position_m,
+                    const Eigen::Vector3d &velocity_m_s = Eigen::Vector3d::Zero(),
+                    const Eigen::Vector3d &spin_rad_s = Eigen::Vector3d::Zero());
     BallState ball_state() const;
 
-    void set_carpet(int index);  // 0..2
+    void set_carpet(int index); // 0..2
     // Averaged (default) or switch-level inverter model for every motor (sim_realism_t's
     // switch_level_pwm).
     void set_pwm_mode(PwmMode mode);
     int carpet_index() const;
-    const Carpet& carpet() const;
+    const Carpet &carpet() const;
 
     // One physics step of config().physics_step_us.
     void step();
@@ -247,9 +251,9 @@ public:
     // positive outside; a ball resting against the robot reads its radius.
     double ball_distance_to_hull_m(std::size_t index) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -16,7 +16,7 @@ int main(int argc, char **argv)
 {
     using namespace skuba::sim;
     const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
-    SimulationConfig cfg;  // default realism: vision noise, drops, latency; radio latency
+    SimulationConfig cfg; // default realism: vision noise, drops, latency; radio latency
     cfg.radio.loss_probability = 0.01;
     cfg.camera.drop_probability = 0.01;
     cfg.game.enabled = false;
@@ -44,7 +44,7 @@ int main(int argc, char **argv)
             }
         }
     });
-    sim.advance(0.5);  // boot, first commands
+    sim.advance(0.5); // boot, first commands
     const auto t0 = std::chrono::steady_clock::now();
     sim.advance(seconds);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -12,7 +12,8 @@
 #include "radio_channel.h"
 #include "world.h"
 
-namespace {
+namespace
+{
 
 using namespace skuba::sim;
 
@@ -21,8 +22,8 @@ struct Match {
     CameraSystem cameras;
     std::vector<RadioLink> links;
 
-    explicit Match(const WorldConfig& cfg)
-        : world(cfg), cameras(CameraConfig{}, cfg.field, cfg.seed) {
+    explicit Match(const WorldConfig &cfg) : world(cfg), cameras(CameraConfig{}, cfg.field, cfg.seed)
+    {
         RadioChannelConfig rc;
         rc.loss_probability = 0.02;
         rc.duplicate_probability = 0.01;
@@ -31,8 +32,9 @@ struct Match {
         for (int team = 0; team < 2; ++team) {
             for (int id = 0; id < 6; ++id) {
                 const double side = team == 0 ? -1.0 : 1.0;
-                const std::size_t r = world.add_robot(team == 0 ? Team::Blue : Team::Yellow, id,
-                                                      {side * (0.5 + 0.6 * id), -2.0 + 0.8 * id, team == 0 ? 0.0 : 3.14});
+                const std::size_t r =
+                    world.add_robot(team == 0 ? Team::Blue : Team::Yellow, id,
+                                    {side * (0.5 + 0.6 * id), -2.0 + 0.8 * id, team == 0 ? 0.0 : 3.14});
                 // A different open-loop duty pattern per robot: drives and turns.
                 for (unsigned m = 0; m < 4; ++m) {
                     const bool fwd = ((m + static_cast<unsigned>(id)) % 3) != 0;
@@ -48,7 +50,8 @@ struct Match {
     }
 
     // One physics step plus everything that runs at its own rate.
-    std::size_t step(std::int64_t& next_radio_us) {
+    std::size_t step(std::int64_t &next_radio_us)
+    {
         world.step();
         std::size_t traffic = cameras.update(world.vision_scene()).size();
         const std::int64_t t = world.time_us();
@@ -56,7 +59,7 @@ struct Match {
         if (radio_due) {
             next_radio_us += 16667;
         }
-        for (RadioLink& l : links) {
+        for (RadioLink &l : links) {
             if (radio_due) {
                 l.to_robot.send(t, std::vector<std::uint8_t>(12, 0x5a));
                 l.to_host.send(t, std::vector<std::uint8_t>(16, 0xa5));
@@ -67,13 +70,14 @@ struct Match {
     }
 };
 
-void BM_SixVersusSix(benchmark::State& state) {
+void BM_SixVersusSix(benchmark::State &state)
+{
     WorldConfig cfg;
     cfg.physics_step_us = static_cast<int>(state.range(0));
     cfg.pwm_mode = state.range(1) != 0 ? PwmMode::SwitchLevel : PwmMode::Averaged;
     auto match = std::make_unique<Match>(cfg);
     std::int64_t next_radio_us = 0;
-    const int steps_per_iteration = 100000 / cfg.physics_step_us;  // 0.1 s of simulated time
+    const int steps_per_iteration = 100000 / cfg.physics_step_us; // 0.1 s of simulated time
     double simulated_s = 0.0;
     for (auto _ : state) {
         std::size_t traffic = 0;
@@ -82,7 +86,7 @@ void BM_SixVersusSix(benchmark::State& state) {
         }
         benchmark::DoNotOptimize(traffic);
         simulated_s += steps_per_iteration * cfg.physics_step_us * 1e-6;
-        if (match->world.time_s() > 20.0) {  // keep the robots on a fresh field
+        if (match->world.time_s() > 20.0) { // keep the robots on a fresh field
             state.PauseTiming();
             match = std::make_unique<Match>(cfg);
             next_radio_us = 0;
@@ -99,7 +103,8 @@ BENCHMARK(BM_SixVersusSix)
     ->Args({1000, 1})
     ->Unit(benchmark::kMillisecond);
 
-void BM_Ec45MotorAdvance1ms(benchmark::State& state) {
+void BM_Ec45MotorAdvance1ms(benchmark::State &state)
+{
     BldcMotor m(ec45_flat_30w());
     PowerStageCommand c;
     c.drive = HAL_DRIVE_FORWARD;
@@ -111,6 +116,6 @@ void BM_Ec45MotorAdvance1ms(benchmark::State& state) {
 }
 BENCHMARK(BM_Ec45MotorAdvance1ms);
 
-}  // namespace
+} // namespace
 
 BENCHMARK_MAIN();

@@ -4,18 +4,20 @@
 
 /* wheel_rad_s[i] = sum_j KIN_FWD_Q24[i][j] * body[j]; body = (vx m/s, vy m/s, omega rad/s).
  * Units: 1/m for vx and vy, 1 for omega. */
-#define KIN_FWD_Q24_INIT { \
-    {-359745147, 553958948, 52148079}, /* wheel 0, alpha 33 deg */ \
-    {-359745147, -553958948, 52148079}, /* wheel 1, alpha 147 deg */ \
-    {467058394, -467058394, 52148079}, /* wheel 2, alpha 225 deg */ \
-    {467058394, 467058394, 52148079}, /* wheel 3, alpha 315 deg */ \
-}
+#define KIN_FWD_Q24_INIT                                                                                     \
+    {                                                                                                        \
+        {-359745147, 553958948, 52148079},      /* wheel 0, alpha 33 deg */                                  \
+            {-359745147, -553958948, 52148079}, /* wheel 1, alpha 147 deg */                                 \
+            {467058394, -467058394, 52148079},  /* wheel 2, alpha 225 deg */                                 \
+            {467058394, 467058394, 52148079},   /* wheel 3, alpha 315 deg */                                 \
+    }
 
 /* body[j] = sum_i KIN_INV_Q24[j][i] * wheel_rad_s[i] (least squares). Units: m, m, 1. */
-#define KIN_INV_Q24_INIT { \
-    {-170219, -170219, 170219, 170219}, /* vx */ \
-    {148497, -148497, -125202, 125202}, /* vy */ \
-    {1524545, 1524545, 1174260, 1174260}, /* omega */ \
-}
+#define KIN_INV_Q24_INIT                                                                                     \
+    {                                                                                                        \
+        {-170219, -170219, 170219, 170219},       /* vx */                                                   \
+            {148497, -148497, -125202, 125202},   /* vy */                                                   \
+            {1524545, 1524545, 1174260, 1174260}, /* omega */                                                \
+    }
 
 #endif

@@ -55,7 +55,7 @@ struct skuba_hal {
     bool watchdog_expired; /* latched: gates stay off until hal_sim_init */
 
     hal_identity_t identity;
-    bool estop; /* the e-stop switch */
+    bool estop;               /* the e-stop switch */
     hal_sim_inputs_t live;    /* plant -> sensors */
     hal_sim_inputs_t latched; /* sensors -> firmware at hal_inputs_latch */
     hal_sim_outputs_t out;    /* firmware -> power stage */

@@ -15,14 +15,14 @@
 #define KFPGA_BASE 0x40000000u
 
 /* KSYS */
-#define KSYS_ID 0x000u            /* RO  0x534B4B31 ("SKK1") */
-#define KSYS_TIME_US 0x004u       /* RO  free-running microsecond counter */
-#define KSYS_TICK 0x008u          /* R/W1C bit0 PENDING: a 1 kHz period began */
-#define KSYS_TICK_OVERRUNS 0x00Cu /* RO  periods begun while PENDING was still set */
-#define KSYS_TICK_CLOCKS 0x010u   /* RW  tick period in clocks (reset 30000) */
-#define KSYS_WDT_KICK 0x014u      /* WO  write KWDT_KICK_KEY to restart the watchdog */
+#define KSYS_ID 0x000u             /* RO  0x534B4B31 ("SKK1") */
+#define KSYS_TIME_US 0x004u        /* RO  free-running microsecond counter */
+#define KSYS_TICK 0x008u           /* R/W1C bit0 PENDING: a 1 kHz period began */
+#define KSYS_TICK_OVERRUNS 0x00Cu  /* RO  periods begun while PENDING was still set */
+#define KSYS_TICK_CLOCKS 0x010u    /* RW  tick period in clocks (reset 30000) */
+#define KSYS_WDT_KICK 0x014u       /* WO  write KWDT_KICK_KEY to restart the watchdog */
 #define KSYS_WDT_TIMEOUT_US 0x018u /* RW timeout; 0 disables (reset 5000) */
-#define KSYS_WDT_STATUS 0x01Cu    /* RO  bit0 EXPIRED (latched), bit1 RESET_BY_WDT (since power-up) */
+#define KSYS_WDT_STATUS 0x01Cu     /* RO  bit0 EXPIRED (latched), bit1 RESET_BY_WDT (since power-up) */
 
 #define KFPGA_ID_VALUE 0x534B4B31u
 #define KWDT_KICK_KEY 0x5AFEu
@@ -31,7 +31,7 @@
 #define KSYS_WDT_RESET_BY_WDT 0x2u
 
 /* KCAP */
-#define KCAP_RESULT 0x100u  /* RO  bits 11..0 latest conversion, bits 31..16 conversion counter */
+#define KCAP_RESULT 0x100u /* RO  bits 11..0 latest conversion, bits 31..16 conversion counter */
 #define KCAP_RESULT_MASK 0xFFFu
 #define KCAP_SEQ_SHIFT 16u
 
@@ -42,7 +42,8 @@
 #define KOUT_BEAM_BLOCKED 0x1u
 
 /* KPULSE */
-#define KPULSE_START 0x300u  /* WO  bits 15..0 width in us, bit 16 coil (0 kick, 1 chip);
+#define KPULSE_START                                                                                         \
+    0x300u                   /* WO  bits 15..0 width in us, bit 16 coil (0 kick, 1 chip);                    \
                                     ignored while BUSY, for width 0 or above the CAP */
 #define KPULSE_STATUS 0x304u /* RO  bit0 BUSY, bit1 REFUSED (last start ignored) */
 #define KPULSE_CAP_US 0x308u /* RO  hardware width cap in us (10000) */

@@ -8,9 +8,11 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
-namespace {
+namespace
+{
 
 int16_t clampRound(double v, int limit)
 {
@@ -18,7 +20,7 @@ int16_t clampRound(double v, int limit)
     return static_cast<int16_t>(std::clamp(r, -static_cast<double>(limit), static_cast<double>(limit)));
 }
 
-}  // namespace
+} // namespace
 
 skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
 {
@@ -59,7 +61,8 @@ std::optional<skuba::robot_feedback_t> RadioLink::decodeFeedback(const skuba::ra
 {
     radio_feedback_t fb;
     if (frame.payload.empty() ||
-        radio_decode_feedback(frame.payload.data(), frame.payload.size(), &fb) != RADIO_OK || fb.team != team_) {
+        radio_decode_feedback(frame.payload.data(), frame.payload.size(), &fb) != RADIO_OK ||
+        fb.team != team_) {
         return std::nullopt;
     }
     skuba::robot_feedback_t m;
@@ -80,4 +83,4 @@ std::optional<skuba::robot_feedback_t> RadioLink::decodeFeedback(const skuba::ra
     return m;
 }
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

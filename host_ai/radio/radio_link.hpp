@@ -10,26 +10,28 @@
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
 enum class KickDevice { None, Straight, Chip };
 
 // What the AI wants from one robot for the next frame, in SI units, robot frame.
 struct RadioCommand {
     int robot_id = 0;
-    double vx_m_s = 0.0;       // forward
-    double vy_m_s = 0.0;       // to the left
-    double omega_rad_s = 0.0;  // counter-clockwise
+    double vx_m_s = 0.0;      // forward
+    double vy_m_s = 0.0;      // to the left
+    double omega_rad_s = 0.0; // counter-clockwise
     double dribbler_rpm = 0.0;
     KickDevice kick = KickDevice::None;
-    double kick_power = 0.0;   // 0..1 of the kicker's maximum pulse
+    double kick_power = 0.0; // 0..1 of the kicker's maximum pulse
     bool kick_on_breakbeam = true;
-    bool charge = true;        // keep the capacitor charged
-    bool stop = false;         // every motor off (halt)
+    bool charge = true; // keep the capacitor charged
+    bool stop = false;  // every motor off (halt)
 };
 
-class RadioLink {
-public:
+class RadioLink
+{
+  public:
     explicit RadioLink(int team) : team_(team) {}
 
     // The frame for one robot, with the next sequence number of that robot. Values
@@ -42,10 +44,10 @@ public:
 
     uint64_t sent() const { return sent_; }
 
-private:
+  private:
     int team_;
     uint8_t sequence_[16] = {};
     uint64_t sent_ = 0;
 };
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

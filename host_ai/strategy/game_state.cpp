@@ -1,6 +1,7 @@
 #include "game_state.hpp"
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
 bool GameStateTracker::isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const
 {
@@ -8,8 +9,8 @@ bool GameStateTracker::isOurs(RefereeCommand yellow_variant, RefereeCommand cmd)
     return yellow == (us_ == Team::kYellow);
 }
 
-void GameStateTracker::onReferee(int8_t command, int32_t command_counter, const Eigen::Vector2d &placement_target_m,
-                                 int goalie_id)
+void GameStateTracker::onReferee(int8_t command, int32_t command_counter,
+                                 const Eigen::Vector2d &placement_target_m, int goalie_id)
 {
     state_.goalie_id = goalie_id;
     if (command_counter == last_counter_) {
@@ -71,14 +72,15 @@ void GameStateTracker::onReferee(int8_t command, int32_t command_counter, const 
         state_.placement_target_m = placement_target_m;
         break;
     default:
-        state_.play = Play::Stop;  // an unknown command: the safe behaviour
+        state_.play = Play::Stop; // an unknown command: the safe behaviour
         break;
     }
 }
 
 void GameStateTracker::onBall(const Eigen::Vector2d &ball_m)
 {
-    const bool waiting = state_.play == Play::Kickoff || state_.play == Play::Penalty || state_.play == Play::FreeKick;
+    const bool waiting =
+        state_.play == Play::Kickoff || state_.play == Play::Penalty || state_.play == Play::FreeKick;
     if (!waiting) {
         return;
     }
@@ -92,4 +94,4 @@ void GameStateTracker::onBall(const Eigen::Vector2d &ball_m)
     }
 }
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

@@ -9,45 +9,55 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "skuba/ai/vision/world_state.h"  // Team
+#include "skuba/ai/vision/world_state.h" // Team
 
-namespace skuba::ai {
-
+namespace skuba::ai
+{
 
 enum class Play {
-    Halt,            // no robot moves
-    Stop,            // robots keep 0.5 m from the ball, at most 1.5 m/s
-    KickoffPrepare,  // move to kick-off positions (own half, outside the centre circle)
-    Kickoff,         // NORMAL_START after a kick-off: the kicking team's kicker kicks
-    PenaltyPrepare,  // penalty positions
-    Penalty,         // NORMAL_START after a penalty: the kicker shoots
-    FreeKick,        // direct or indirect free kick
-    BallPlacement,   // the placing team brings the ball to the designated position
-    Timeout,         // robots stay still
-    Running          // normal play
+    Halt,           // no robot moves
+    Stop,           // robots keep 0.5 m from the ball, at most 1.5 m/s
+    KickoffPrepare, // move to kick-off positions (own half, outside the centre circle)
+    Kickoff,        // NORMAL_START after a kick-off: the kicking team's kicker kicks
+    PenaltyPrepare, // penalty positions
+    Penalty,        // NORMAL_START after a penalty: the kicker shoots
+    FreeKick,       // direct or indirect free kick
+    BallPlacement,  // the placing team brings the ball to the designated position
+    Timeout,        // robots stay still
+    Running         // normal play
 };
 
 struct GameState {
     Play play = Play::Halt;
-    bool ours = false;           // for kick-off, penalty, free kick, placement: our team acts
-    bool indirect = false;       // free kick: indirect (a direct shot at goal does not count)
-    Eigen::Vector2d placement_target_m{0.0, 0.0};  // BallPlacement, in the team's frame
-    int goalie_id = 0;           // our goalkeeper's robot id, from the referee
+    bool ours = false;     // for kick-off, penalty, free kick, placement: our team acts
+    bool indirect = false; // free kick: indirect (a direct shot at goal does not count)
+    Eigen::Vector2d placement_target_m{0.0, 0.0}; // BallPlacement, in the team's frame
+    int goalie_id = 0;                            // our goalkeeper's robot id, from the referee
 };
 
 // Raw referee command numbers (SSL numbering, as in lcm_types/referee_t.lcm).
 enum class RefereeCommand : int8_t {
-    Halt = 0, Stop = 1, NormalStart = 2, ForceStart = 3,
-    PrepareKickoffYellow = 4, PrepareKickoffBlue = 5,
-    PreparePenaltyYellow = 6, PreparePenaltyBlue = 7,
-    DirectFreeYellow = 8, DirectFreeBlue = 9,
-    IndirectFreeYellow = 10, IndirectFreeBlue = 11,
-    TimeoutYellow = 12, TimeoutBlue = 13,
-    BallPlacementYellow = 16, BallPlacementBlue = 17
+    Halt = 0,
+    Stop = 1,
+    NormalStart = 2,
+    ForceStart = 3,
+    PrepareKickoffYellow = 4,
+    PrepareKickoffBlue = 5,
+    PreparePenaltyYellow = 6,
+    PreparePenaltyBlue = 7,
+    DirectFreeYellow = 8,
+    DirectFreeBlue = 9,
+    IndirectFreeYellow = 10,
+    IndirectFreeBlue = 11,
+    TimeoutYellow = 12,
+    TimeoutBlue = 13,
+    BallPlacementYellow = 16,
+    BallPlacementBlue = 17
 };
 
-class GameStateTracker {
-public:
+class GameStateTracker
+{
+  public:
     explicit GameStateTracker(Team us) : us_(us) {}
 
     // A referee message: `command_counter` tells a new command from a repeated one.
@@ -63,7 +73,7 @@ public:
 
     static constexpr double kInPlayDistance_m = 0.05;
 
-private:
+  private:
     bool isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const;
 
     Team us_;
@@ -73,4 +83,4 @@ private:
     Eigen::Vector2d ball_reference_m_{0.0, 0.0};
 };
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

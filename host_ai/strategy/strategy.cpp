@@ -5,9 +5,11 @@
 #include <limits>
 #include <utility>
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
-namespace {
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -37,7 +39,7 @@ double segmentDistance(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const
     return (a + t * ab - p).norm();
 }
 
-}  // namespace
+} // namespace
 
 const char *roleName(Role r)
 {
@@ -61,7 +63,8 @@ bool GameField::inDefenseArea(const Eigen::Vector2d &p, bool own, double margin_
     const double goal_x = own ? -length_m / 2.0 : length_m / 2.0;
     const double depth = std::abs(p.x() - goal_x);
     const bool in_front = own ? p.x() >= goal_x - margin_m : p.x() <= goal_x + margin_m;
-    return in_front && depth <= defense_depth_m + margin_m && std::abs(p.y()) <= defense_width_m / 2.0 + margin_m;
+    return in_front && depth <= defense_depth_m + margin_m &&
+           std::abs(p.y()) <= defense_width_m / 2.0 + margin_m;
 }
 
 bool GameField::inField(const Eigen::Vector2d &p, double margin_m) const
@@ -84,7 +87,7 @@ std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d
     for (const auto &o : opponents) {
         const Eigen::Vector2d d = o.pos_m - from;
         if (d.x() <= -block_r || d.norm() < 1e-6) {
-            continue;  // behind the shooter
+            continue; // behind the shooter
         }
         const double c = headingOf(d);
         const double half = std::asin(std::min(1.0, block_r / d.norm()));
@@ -188,12 +191,13 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
             if (g.ours && t.role == Role::Attacker) {
                 const RobotView &me = in.own[i];
                 const Eigen::Vector2d to_target = g.placement_target_m - in.ball_m;
-                const Eigen::Vector2d u = unitOr(to_target, unitOr(in.ball_m - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
+                const Eigen::Vector2d u =
+                    unitOr(to_target, unitOr(in.ball_m - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
                 const double reach = f.robot_radius_m + f.ball_radius_m;
                 t.kick = Kick::None;
                 t.target_theta_rad = headingOf(u);
                 if (to_target.norm() < 0.08 && !me.has_ball) {
-                    t.target_m = in.ball_m - u * (reach + 0.3);  // placed: back off
+                    t.target_m = in.ball_m - u * (reach + 0.3); // placed: back off
                     t.dribbler = 0.0;
                     t.note = "placement done";
                 } else if (me.has_ball) {
@@ -344,7 +348,7 @@ void StrategyModule::goalieTask(const StrategyInput &in, RobotTask &t) const
     }
     double y;
     if (v.x() < -0.5 && b.x() > line_x) {
-        y = b.y() + v.y() * (line_x - b.x()) / v.x();  // where the ball crosses our line
+        y = b.y() + v.y() * (line_x - b.x()) / v.x(); // where the ball crosses our line
         t.note = "intercept shot";
     } else {
         // On the line from the goal centre to the ball, at the goal line.
@@ -375,13 +379,16 @@ void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTas
     const double hx = f.defense_depth_m + f.robot_radius_m + 0.05;
     const double hy = f.defense_width_m / 2.0 + f.robot_radius_m + 0.05;
     // Distance along u to leave the box |dx| <= hx, |dy| <= hy.
-    const double s = std::min(u.x() > 1e-9 ? hx / u.x() : 1e9, std::abs(u.y()) > 1e-9 ? hy / std::abs(u.y()) : 1e9);
+    const double s =
+        std::min(u.x() > 1e-9 ? hx / u.x() : 1e9, std::abs(u.y()) > 1e-9 ? hy / std::abs(u.y()) : 1e9);
     const Eigen::Vector2d centre = goal + u * s;
     const Eigen::Vector2d side(-u.y(), u.x());
     std::vector<Eigen::Vector2d> spots;
     const double spread = 2.0 * f.robot_radius_m + 0.04;
     for (size_t k = 0; k < who.size(); ++k) {
-        spots.push_back(centre + side * ((static_cast<double>(k) - 0.5 * (static_cast<double>(who.size()) - 1.0)) * spread));
+        spots.push_back(
+            centre +
+            side * ((static_cast<double>(k) - 0.5 * (static_cast<double>(who.size()) - 1.0)) * spread));
     }
     // Nearest robot to each spot, greedily over all pairs.
     std::vector<bool> used_robot(who.size(), false), used_spot(spots.size(), false);
@@ -409,9 +416,10 @@ void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTas
 void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
     const GameField &f = cfg_.field;
-    const double side = in.ball_m.y() >= 0.0 ? -1.0 : 1.0;  // the half away from the ball
+    const double side = in.ball_m.y() >= 0.0 ? -1.0 : 1.0; // the half away from the ball
     const std::vector<Eigen::Vector2d> spots = {
-        {std::clamp(in.ball_m.x() + 1.5, 0.5, f.length_m / 2.0 - f.defense_depth_m - 0.5), side * f.width_m / 4.0},
+        {std::clamp(in.ball_m.x() + 1.5, 0.5, f.length_m / 2.0 - f.defense_depth_m - 0.5),
+         side * f.width_m / 4.0},
         {std::clamp(in.ball_m.x() - 0.5, -0.5, f.length_m / 4.0), -side * f.width_m / 3.0},
         {0.0, side * f.width_m / 3.0}};
     size_t k = 0;
@@ -429,8 +437,8 @@ void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask
     }
 }
 
-void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
-                                  RobotTask &t, bool may_shoot) const
+void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
+                                  const std::vector<RobotTask> &tasks, RobotTask &t, bool may_shoot) const
 {
     const GameField &f = cfg_.field;
     const Eigen::Vector2d &b = in.ball_m;
@@ -477,7 +485,7 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me, 
     const double reach = f.robot_radius_m + f.ball_radius_m;
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
-    const double along = rel.dot(-u);                     // how far behind the ball
+    const double along = rel.dot(-u); // how far behind the ball
     const double lateral = std::abs(rel.dot(Eigen::Vector2d(-u.y(), u.x())));
     const double facing_err = std::abs(std::remainder(me.theta_rad - headingOf(u), 2.0 * kPi));
     t.target_theta_rad = headingOf(u);
@@ -503,8 +511,8 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
     const GameField &f = cfg_.field;
     const double keep = f.center_circle_radius_m + f.robot_radius_m + 0.1;
     // Own half, outside the centre circle; the kicker (ours) close behind the ball.
-    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0},  {-1.2, 1.2}, {-1.2, -1.2},
-                                                {-2.2, 0.6},   {-2.2, -0.6}, {-1.0, 2.0}, {-1.0, -2.0}};
+    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0}, {-1.2, 1.2}, {-1.2, -1.2}, {-2.2, 0.6},
+                                                {-2.2, -0.6}, {-1.0, 2.0}, {-1.0, -2.0}};
     size_t k = 1;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
@@ -549,7 +557,7 @@ void StrategyModule::penaltyPositions(const StrategyInput &in, std::vector<Robot
                 t.note = "goalie (our penalty)";
             } else {
                 goalieTask(in, t);
-                t.target_m.x() = f.ownGoal().x() + f.robot_radius_m;  // on the goal line
+                t.target_m.x() = f.ownGoal().x() + f.robot_radius_m; // on the goal line
                 t.note = "goalie on the line (penalty)";
             }
             continue;
@@ -571,4 +579,4 @@ void StrategyModule::penaltyPositions(const StrategyInput &in, std::vector<Robot
     }
 }
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

@@ -15,14 +15,15 @@
 #include "game_state.hpp"
 #include "skuba/ai/control/geometry.h"
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
 // The field as the rules see it (team frame, metres): the planner's geometry plus the
 // marks the rules refer to. Defence areas are the rectangles of FieldGeometry.
 struct GameField : FieldGeometry {
     double goal_width_m = 1.0;
     double center_circle_radius_m = 0.50;
-    double penalty_mark_distance_m = 6.0;  // from the opponent goal centre (Division B)
+    double penalty_mark_distance_m = 6.0; // from the opponent goal centre (Division B)
 
     Eigen::Vector2d ownGoal() const { return {-length_m / 2.0, 0.0}; }
     Eigen::Vector2d oppGoal() const { return {length_m / 2.0, 0.0}; }
@@ -36,12 +37,12 @@ struct RobotView {
     Eigen::Vector2d pos_m{0.0, 0.0};
     double theta_rad = 0.0;
     Eigen::Vector2d vel_m_s{0.0, 0.0};
-    bool has_ball = false;  // breakbeam (own robots) or estimated possession
+    bool has_ball = false; // breakbeam (own robots) or estimated possession
 };
 
 struct StrategyInput {
     double t_s = 0.0;
-    std::vector<RobotView> own;       // our robots on the field
+    std::vector<RobotView> own; // our robots on the field
     std::vector<RobotView> opponents;
     Eigen::Vector2d ball_m{0.0, 0.0};
     Eigen::Vector2d ball_vel_m_s{0.0, 0.0};
@@ -60,26 +61,26 @@ struct RobotTask {
     Eigen::Vector2d target_m{0.0, 0.0};
     double target_theta_rad = 0.0;
     double max_speed_m_s = 3.0;
-    bool stop = false;               // halt: zero velocity, nothing else
-    bool avoid_ball = true;          // keep ball_clearance_m from the ball while moving
+    bool stop = false;      // halt: zero velocity, nothing else
+    bool avoid_ball = true; // keep ball_clearance_m from the ball while moving
     double ball_clearance_m = 0.0;
     bool avoid_defense_areas = true; // only the goalie may enter our defence area
     double dribbler = 0.0;           // 0..1 of the dribbler's top speed
     Kick kick = Kick::None;
     double kick_speed_m_s = 0.0;
-    bool kick_on_breakbeam = true;   // fire when the ball is in the breakbeam
-    std::string note;                // why: for the debug channel
+    bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam
+    std::string note;              // why: for the debug channel
 };
 
 struct StrategyConfig {
     GameField field;
-    double stop_clearance_m = 0.55;        // rules: 0.5 m, plus a margin
-    double stop_max_speed_m_s = 1.4;       // rules: 1.5 m/s
-    double attacker_hysteresis = 0.8;      // a new attacker must be this much closer (time ratio)
-    double shoot_min_open_rad = 0.04;      // below this open angle, pass instead if possible
+    double stop_clearance_m = 0.55;   // rules: 0.5 m, plus a margin
+    double stop_max_speed_m_s = 1.4;  // rules: 1.5 m/s
+    double attacker_hysteresis = 0.8; // a new attacker must be this much closer (time ratio)
+    double shoot_min_open_rad = 0.04; // below this open angle, pass instead if possible
     double shot_speed_m_s = 6.0;
-    double pass_arrival_speed_m_s = 1.5;   // ball speed wanted at the receiver
-    double ball_rolling_decel_m_s2 = 0.4;  // to size passes
+    double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver
+    double ball_rolling_decel_m_s2 = 0.4; // to size passes
     double max_kick_speed_m_s = 8.0;
     double robot_max_speed_m_s = 3.0;
 };
@@ -97,8 +98,9 @@ std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d
 bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents);
 
-class StrategyModule {
-public:
+class StrategyModule
+{
+  public:
     explicit StrategyModule(StrategyConfig config = {}) : cfg_(std::move(config)) {}
 
     // One task per robot in `in.own`, in the same order.
@@ -106,7 +108,7 @@ public:
 
     const StrategyConfig &config() const { return cfg_; }
 
-private:
+  private:
     void assignRoles(const StrategyInput &in, std::vector<RobotTask> &tasks);
     void normalPlay(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
     void attackerTask(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
@@ -118,7 +120,7 @@ private:
     void penaltyPositions(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
 
     StrategyConfig cfg_;
-    int attacker_id_ = -1;  // hysteresis across frames
+    int attacker_id_ = -1; // hysteresis across frames
 };
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

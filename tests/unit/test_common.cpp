@@ -19,7 +19,8 @@ TEST(Crc16, TheTableMatchesTheBitwiseDefinitionForEveryByteAndState)
     auto bitwise = [](uint16_t crc, uint8_t byte) {
         crc = static_cast<uint16_t>(crc ^ (byte << 8));
         for (int i = 0; i < 8; ++i) {
-            crc = (crc & 0x8000u) ? static_cast<uint16_t>((crc << 1) ^ 0x1021u) : static_cast<uint16_t>(crc << 1);
+            crc = (crc & 0x8000u) ? static_cast<uint16_t>((crc << 1) ^ 0x1021u)
+                                  : static_cast<uint16_t>(crc << 1);
         }
         return crc;
     };

@@ -10,14 +10,16 @@ extern "C" {
 #include "app/robot.h"
 }
 
-namespace {
+namespace
+{
 
 constexpr uint8_t kTeam = RADIO_TEAM_YELLOW;
 constexpr uint8_t kId = 4;
-constexpr uint32_t kTickUs = 1667;  // 600 Hz, rounded
+constexpr uint32_t kTickUs = 1667; // 600 Hz, rounded
 
-class RobotLoop : public ::testing::Test {
-protected:
+class RobotLoop : public ::testing::Test
+{
+  protected:
     void SetUp() override { boot(1000u); }
 
     void boot(time_us_t t0)
@@ -28,7 +30,7 @@ protected:
         ASSERT_TRUE(robot_init(&robot_, &cfg, now_));
         std::memset(&in_, 0, sizeof in_);
         for (auto &h : in_.hall) {
-            h.hall = 0x1;  // a valid state, not moving
+            h.hall = 0x1; // a valid state, not moving
         }
         for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
             in_.adc[HAL_ADC_CURRENT_0 + m] = HAL_ADC_CURRENT_ZERO;
@@ -36,7 +38,10 @@ protected:
         setBattery(14800);
     }
 
-    void setBattery(int mv) { in_.adc[HAL_ADC_BATTERY] = static_cast<uint16_t>(mv / HAL_ADC_BATTERY_MV_PER_COUNT); }
+    void setBattery(int mv)
+    {
+        in_.adc[HAL_ADC_BATTERY] = static_cast<uint16_t>(mv / HAL_ADC_BATTERY_MV_PER_COUNT);
+    }
 
     radio_command_t body(int vx_mm_s, uint8_t seq, uint8_t id = kId)
     {
@@ -141,7 +146,7 @@ TEST_F(RobotLoop, EachNewCommandGetsOneFeedbackFrameAndADuplicateGetsNone)
     EXPECT_EQ(fb.team, kTeam);
     EXPECT_EQ(fb.robot_id, kId);
     EXPECT_EQ(fb.battery_mv, 14800u);
-    out = tick(&c);  // the radio delivered the same frame twice
+    out = tick(&c); // the radio delivered the same frame twice
     EXPECT_EQ(out.radio_tx_len, 0u);
 }
 
@@ -158,7 +163,7 @@ TEST_F(RobotLoop, AFrameForAnotherRobotChangesNothing)
 
 TEST_F(RobotLoop, RadioSilenceBrakesAfter100msAndDischargesTheKickerAfter1sAcrossTheClockWrap)
 {
-    boot(0xFFFFFFFFu - 400000u);  // the microsecond counter wraps 0.4 s into the silence
+    boot(0xFFFFFFFFu - 400000u); // the microsecond counter wraps 0.4 s into the silence
     run(200, 1000);
     ASSERT_EQ(robot_.state, ROBOT_RUNNING);
     const time_us_t last = robot_.radio.last_rx_us;
@@ -193,7 +198,7 @@ TEST_F(RobotLoop, BatteryBelow13p2VFor500msLatchesTheCutOffButAShortSagDoesNot)
 {
     run(100, 1000);
     setBattery(12800);
-    run(300, 1000);  // a 0.3 s sag under load
+    run(300, 1000); // a 0.3 s sag under load
     setBattery(14000);
     run(100, 1000);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
@@ -202,7 +207,7 @@ TEST_F(RobotLoop, BatteryBelow13p2VFor500msLatchesTheCutOffButAShortSagDoesNot)
     EXPECT_EQ(robot_.state, ROBOT_BATTERY);
     EXPECT_TRUE(allOff(out));
     EXPECT_TRUE(kickerFrame(out).discharge);
-    setBattery(16000);  // latched until power-up
+    setBattery(16000); // latched until power-up
     EXPECT_TRUE(allOff(run(200, 1000)));
     EXPECT_TRUE(robot_faults(&robot_, now_) & RADIO_FAULT_BATTERY_LOW);
 }
@@ -216,7 +221,7 @@ TEST_F(RobotLoop, EstopStopsEverythingUntilReleasedAndAStopCommandArrives)
     EXPECT_TRUE(allOff(out));
     EXPECT_TRUE(kickerFrame(out).discharge);
     in_.estop = false;
-    out = run(100, 1000);  // released, but motion commands do not re-arm
+    out = run(100, 1000); // released, but motion commands do not re-arm
     EXPECT_EQ(robot_.state, ROBOT_ESTOP);
     EXPECT_TRUE(allOff(out));
     radio_command_t stop;
@@ -240,7 +245,7 @@ TEST_F(RobotLoop, AKickRequestIsSentOncePerCommandWithANewKickId)
     EXPECT_TRUE(first.on_breakbeam);
     EXPECT_TRUE(first.charge_enable);
     EXPECT_EQ(first.pulse_us, KLINK_PULSE_MAX_US);
-    const auto again = kickerFrame(tick());  // the same request: the same kick id
+    const auto again = kickerFrame(tick()); // the same request: the same kick id
     EXPECT_EQ(again.kick_id, first.kick_id);
     c.sequence = seq_++;
     c.kick_device = RADIO_KICK_CHIP;
@@ -276,4 +281,4 @@ TEST_F(RobotLoop, ATickOverrunIsReportedInTheNextFeedbackFrame)
     EXPECT_FALSE(fb.fault_flags & RADIO_FAULT_TICK_OVERRUN);
 }
 
-}  // namespace
+} // namespace

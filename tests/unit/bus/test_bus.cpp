@@ -8,8 +8,10 @@
 #include "bus.hpp"
 #include "skuba/radio_frame_t.hpp"
 
-namespace skuba {
-namespace {
+namespace skuba
+{
+namespace
+{
 
 skuba::radio_frame_t frame(int32_t seq)
 {
@@ -28,12 +30,13 @@ TEST(Bus, MemqDeliversPublishedMessagesInOrderToTypedSubscribers)
 {
     Bus bus("memq://");
     std::vector<int32_t> got;
-    bus.subscribe<skuba::radio_frame_t>("SKUBA_RADIO_CMD_BLUE", [&](const auto &m) { got.push_back(m.sequence); });
+    bus.subscribe<skuba::radio_frame_t>("SKUBA_RADIO_CMD_BLUE",
+                                        [&](const auto &m) { got.push_back(m.sequence); });
     for (int32_t s = 0; s < 5; ++s) {
         bus.publish("SKUBA_RADIO_CMD_BLUE", frame(s));
     }
-    bus.publish("SKUBA_RADIO_CMD_YELLOW", frame(99));  // another channel: not delivered
-    EXPECT_EQ(bus.handleReady(), 5);  // memq keeps no message nobody subscribed to
+    bus.publish("SKUBA_RADIO_CMD_YELLOW", frame(99)); // another channel: not delivered
+    EXPECT_EQ(bus.handleReady(), 5);                  // memq keeps no message nobody subscribed to
     EXPECT_EQ(got, (std::vector<int32_t>{0, 1, 2, 3, 4}));
     EXPECT_EQ(bus.handleReady(), 0);
 }
@@ -77,10 +80,7 @@ TEST(Bus, LogHoldsEveryPublishedEventStampedWithSimulatedTime)
     std::remove(path.c_str());
 }
 
-TEST(Bus, RejectsABadUrl)
-{
-    EXPECT_THROW(Bus("nonsense://"), std::runtime_error);
-}
+TEST(Bus, RejectsABadUrl) { EXPECT_THROW(Bus("nonsense://"), std::runtime_error); }
 
-}  // namespace
-}  // namespace skuba
+} // namespace
+} // namespace skuba

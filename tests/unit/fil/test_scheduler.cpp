@@ -5,8 +5,10 @@
 
 #include "scheduler.hpp"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 TEST(Scheduler, EveryRateOfTheSystemIsAnExactNumberOfClocks)
 {
@@ -23,7 +25,7 @@ TEST(Scheduler, OneSimulatedSecondRuns600FirmwareTicksAnd60CameraFrames)
     const size_t physics = s.add("physics", clocksPerPeriod(1000), 0, [](int64_t) {});
     const size_t firmware = s.add("firmware", clocksPerPeriod(600), 0, [](int64_t) {});
     const size_t camera = s.add("camera", clocksPerPeriod(60), 0, [](int64_t) {});
-    s.runUntil(kClockHz - 1);  // [0, 1 s)
+    s.runUntil(kClockHz - 1); // [0, 1 s)
     EXPECT_EQ(s.runs(physics), 1000u);
     EXPECT_EQ(s.runs(firmware), 600u);
     EXPECT_EQ(s.runs(camera), 60u);
@@ -38,8 +40,8 @@ TEST(Scheduler, TasksDueTogetherRunInTheOrderTheyWereAdded)
     s.add("firmware", 50'000, 0, [&](int64_t t) { log.push_back("f" + std::to_string(t)); });
     s.add("camera", 150'000, 0, [&](int64_t t) { log.push_back("c" + std::to_string(t)); });
     s.runUntil(150'000);
-    const std::vector<std::string> want = {"p0",     "f0",     "c0",     "p30000",  "f50000",  "p60000", "p90000",
-                                           "f100000", "p120000", "p150000", "f150000", "c150000"};
+    const std::vector<std::string> want = {"p0",     "f0",      "c0",      "p30000",  "f50000",  "p60000",
+                                           "p90000", "f100000", "p120000", "p150000", "f150000", "c150000"};
     EXPECT_EQ(log, want);
 }
 
@@ -64,7 +66,7 @@ TEST(Scheduler, APeriodChangeTakesEffectAfterTheNextRun)
     std::vector<int64_t> at;
     const size_t cam = s.add("camera", 500'000, 0, [&](int64_t t) { at.push_back(t); });
     s.runUntil(0);
-    s.setPeriod(cam, 400'000);  // 60 Hz -> 75 Hz
+    s.setPeriod(cam, 400'000); // 60 Hz -> 75 Hz
     s.runUntil(1'300'000);
     EXPECT_EQ(at, (std::vector<int64_t>{0, 500'000, 900'000, 1'300'000}));
 }
@@ -76,5 +78,5 @@ TEST(Scheduler, RejectsANonPositivePeriod)
     EXPECT_THROW(s.add("x", 10, -1, [](int64_t) {}), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -5,18 +5,22 @@
 
 #include "world.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 0.0215;
 
-double ball_speed(const World& w) {
+double ball_speed(const World &w)
+{
     const BallState b = w.ball_state();
     return std::hypot(b.velocity_m_s.x(), b.velocity_m_s.y());
 }
 
-TEST(SimBall, RollingBallDeceleratesAtTheCarpetsRollingDecelerationWithinTenPercentAndStops) {
+TEST(SimBall, RollingBallDeceleratesAtTheCarpetsRollingDecelerationWithinTenPercentAndStops)
+{
     for (int carpet = 0; carpet < 3; ++carpet) {
         WorldConfig cfg;
         cfg.carpet = carpet;
@@ -36,7 +40,8 @@ TEST(SimBall, RollingBallDeceleratesAtTheCarpetsRollingDecelerationWithinTenPerc
     }
 }
 
-TEST(SimBall, SlidingBallDeceleratesAtMuGUntilItRollsAtFiveSeventhsOfItsSpeed) {
+TEST(SimBall, SlidingBallDeceleratesAtMuGUntilItRollsAtFiveSeventhsOfItsSpeed)
+{
     World world;
     const double v0 = 4.0;
     world.place_ball({-3.0, 0.5, kR}, {v0, 0.0, 0.0});
@@ -51,10 +56,12 @@ TEST(SimBall, SlidingBallDeceleratesAtMuGUntilItRollsAtFiveSeventhsOfItsSpeed) {
     EXPECT_NEAR(v_roll, 5.0 / 7.0 * v0, 0.05 * v0);
     world.run_for(0.5);
     const double rolling_decel = (v_roll - ball_speed(world)) / 0.5;
-    EXPECT_NEAR(rolling_decel, kCarpets[1].ball_rolling_decel_m_s2, 0.15 * kCarpets[1].ball_rolling_decel_m_s2);
+    EXPECT_NEAR(rolling_decel, kCarpets[1].ball_rolling_decel_m_s2,
+                0.15 * kCarpets[1].ball_rolling_decel_m_s2);
 }
 
-TEST(SimBall, BallBouncesOffTheBoundaryWallWithItsRestitution) {
+TEST(SimBall, BallBouncesOffTheBoundaryWallWithItsRestitution)
+{
     World world;
     world.place_ball({4.5, 2.0, kR}, {2.0, 0.0, 0.0}, {0.0, 2.0 / kR, 0.0});
     double vx_after = 0.0;
@@ -70,7 +77,8 @@ TEST(SimBall, BallBouncesOffTheBoundaryWallWithItsRestitution) {
     EXPECT_LT(world.ball_state().position_m.x(), 4.8 - kR + 0.003);
 }
 
-TEST(SimBall, BallShotAtARobotFromAllDirectionsNeverEndsUpInsideIt) {
+TEST(SimBall, BallShotAtARobotFromAllDirectionsNeverEndsUpInsideIt)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     double worst = 1.0;
@@ -83,13 +91,15 @@ TEST(SimBall, BallShotAtARobotFromAllDirectionsNeverEndsUpInsideIt) {
                 const Eigen::Vector2d to_robot(-std::cos(a), -std::sin(a));
                 const Eigen::Vector2d side(-to_robot.y(), to_robot.x());
                 const Eigen::Vector2d start = -0.4 * to_robot + offset * side;
-                world.place_ball({start.x(), start.y(), kR}, {speed * to_robot.x(), speed * to_robot.y(), 0.0});
+                world.place_ball({start.x(), start.y(), kR},
+                                 {speed * to_robot.x(), speed * to_robot.y(), 0.0});
                 for (int k = 0; k < 250; ++k) {
                     world.step();
                     worst = std::min(worst, world.ball_distance_to_hull_m(r));
                 }
                 ++shots;
-                EXPECT_GT(world.ball_distance_to_hull_m(r), kR - 0.003) << "direction " << dir << " speed " << speed;
+                EXPECT_GT(world.ball_distance_to_hull_m(r), kR - 0.003)
+                    << "direction " << dir << " speed " << speed;
             }
         }
     }
@@ -99,7 +109,8 @@ TEST(SimBall, BallShotAtARobotFromAllDirectionsNeverEndsUpInsideIt) {
     EXPECT_GT(worst, kR - 0.0095);
 }
 
-TEST(SimBall, BallShotIntoAGoalEntersItAndBouncesOffItsBackWall) {
+TEST(SimBall, BallShotIntoAGoalEntersItAndBouncesOffItsBackWall)
+{
     World world;
     world.place_ball({3.5, 0.1, kR}, {4.0, 0.0, 0.0});
     double max_x = 0.0;
@@ -108,12 +119,13 @@ TEST(SimBall, BallShotIntoAGoalEntersItAndBouncesOffItsBackWall) {
         max_x = std::max(max_x, world.ball_state().position_m.x());
         EXPECT_LT(std::fabs(world.ball_state().position_m.y()), 0.5 - kR + 0.003);
     }
-    EXPECT_GT(max_x, 4.5 + kR);                      // wholly behind the goal line
-    EXPECT_LT(max_x, 4.5 + 0.18 - kR + 0.004);       // never through the back wall
-    EXPECT_LT(world.ball_state().velocity_m_s.x(), 0.0);  // came back off it
+    EXPECT_GT(max_x, 4.5 + kR);                          // wholly behind the goal line
+    EXPECT_LT(max_x, 4.5 + 0.18 - kR + 0.004);           // never through the back wall
+    EXPECT_LT(world.ball_state().velocity_m_s.x(), 0.0); // came back off it
 }
 
-TEST(SimBall, BallStaysInsideTheFieldWalls) {
+TEST(SimBall, BallStaysInsideTheFieldWalls)
+{
     World world;
     world.place_ball({0.0, 0.0, kR}, {6.0, 5.0, 0.0});
     for (int k = 0; k < 5000; ++k) {
@@ -124,5 +136,5 @@ TEST(SimBall, BallStaysInsideTheFieldWalls) {
     }
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

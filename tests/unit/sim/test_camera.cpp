@@ -6,10 +6,13 @@
 
 #include "camera.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
-VisionScene scene_with_robot(double x, double y, double theta) {
+VisionScene scene_with_robot(double x, double y, double theta)
+{
     VisionScene s;
     s.ball_m = {-2.0, -1.0, 0.0215};
     s.robots.push_back({Team::Blue, 3, x, y, theta});
@@ -18,33 +21,35 @@ VisionScene scene_with_robot(double x, double y, double theta) {
 }
 
 // Runs the cameras for `seconds` on a 1 ms grid and returns every published frame.
-std::vector<skuba::vision_detection_t> run(CameraSystem& cams, VisionScene scene, double seconds) {
+std::vector<skuba::vision_detection_t> run(CameraSystem &cams, VisionScene scene, double seconds)
+{
     std::vector<skuba::vision_detection_t> out;
     for (std::int64_t t = 0; t <= static_cast<std::int64_t>(seconds * 1e6); t += 1000) {
         scene.time_us = t;
-        for (auto& f : cams.update(scene)) {
+        for (auto &f : cams.update(scene)) {
             out.push_back(std::move(f));
         }
     }
     return out;
 }
 
-TEST(SimCamera, PositionAndAngleNoiseStandardDeviationsMatchTheConfiguredSigmasWithinTenPercent) {
+TEST(SimCamera, PositionAndAngleNoiseStandardDeviationsMatchTheConfiguredSigmasWithinTenPercent)
+{
     CameraConfig cfg;
     cfg.position_sigma_m = 0.002;
     cfg.angle_sigma_rad = 0.01;
     CameraSystem cams(cfg, FieldConfig{}, 7);
     const auto frames = run(cams, scene_with_robot(-1.5, 0.5, 0.7), 60.0);
     std::vector<double> dx, dy, da;
-    for (const auto& f : frames) {
-        for (const auto& r : f.robots_blue) {
+    for (const auto &f : frames) {
+        for (const auto &r : f.robots_blue) {
             dx.push_back(r.x / 1000.0 + 1.5);
             dy.push_back(r.y / 1000.0 - 0.5);
             da.push_back(r.orientation - 0.7);
         }
     }
     ASSERT_GT(dx.size(), 3000u);
-    auto stats = [](const std::vector<double>& v) {
+    auto stats = [](const std::vector<double> &v) {
         double m = 0.0;
         for (double x : v) {
             m += x;
@@ -69,14 +74,15 @@ TEST(SimCamera, PositionAndAngleNoiseStandardDeviationsMatchTheConfiguredSigmasW
     EXPECT_NEAR(ma, 0.0, 4.0 * 0.01 / std::sqrt(n));
 }
 
-TEST(SimCamera, DroppedDetectionFractionMatchesTheProbabilityWithinFourStandardErrors) {
+TEST(SimCamera, DroppedDetectionFractionMatchesTheProbabilityWithinFourStandardErrors)
+{
     CameraConfig cfg;
     cfg.drop_probability = 0.2;
     CameraSystem cams(cfg, FieldConfig{}, 11);
     const auto frames = run(cams, scene_with_robot(-1.5, 0.5, 0.0), 60.0);
     std::size_t cam0_frames = 0;
     std::size_t seen = 0;
-    for (const auto& f : frames) {
+    for (const auto &f : frames) {
         if (f.camera_id == 0) {
             ++cam0_frames;
             seen += f.robots_blue.size();
@@ -88,13 +94,14 @@ TEST(SimCamera, DroppedDetectionFractionMatchesTheProbabilityWithinFourStandardE
     EXPECT_NEAR(drop, 0.2, 4.0 * se);
 }
 
-TEST(SimCamera, BothCamerasReportARobotInTheOverlapAndOnlyOneOutsideIt) {
+TEST(SimCamera, BothCamerasReportARobotInTheOverlapAndOnlyOneOutsideIt)
+{
     for (const double x : {0.1, -0.2}) {
         CameraSystem cams(CameraConfig{}, FieldConfig{}, 3);
         const auto frames = run(cams, scene_with_robot(x, 0.0, 0.0), 0.1);
         int cam0 = 0;
         int cam1 = 0;
-        for (const auto& f : frames) {
+        for (const auto &f : frames) {
             (f.camera_id == 0 ? cam0 : cam1) += static_cast<int>(f.robots_blue.size());
         }
         EXPECT_GT(cam0, 0) << x;
@@ -102,13 +109,14 @@ TEST(SimCamera, BothCamerasReportARobotInTheOverlapAndOnlyOneOutsideIt) {
     }
     CameraSystem far(CameraConfig{}, FieldConfig{}, 3);
     const auto frames = run(far, scene_with_robot(-3.0, 0.0, 0.0), 0.1);
-    for (const auto& f : frames) {
+    for (const auto &f : frames) {
         EXPECT_EQ(f.robots_blue.size(), f.camera_id == 0 ? 1u : 0u);
-        EXPECT_EQ(f.robots_yellow.size(), f.camera_id == 1 ? 1u : 0u);  // yellow robot at x = +2
+        EXPECT_EQ(f.robots_yellow.size(), f.camera_id == 1 ? 1u : 0u); // yellow robot at x = +2
     }
 }
 
-TEST(SimCamera, FramesComeAt60HzPerCameraAndArriveAfterTheConfiguredLatency) {
+TEST(SimCamera, FramesComeAt60HzPerCameraAndArriveAfterTheConfiguredLatency)
+{
     CameraConfig cfg;
     cfg.latency_s = 0.030;
     CameraSystem cams(cfg, FieldConfig{}, 5);
@@ -117,10 +125,10 @@ TEST(SimCamera, FramesComeAt60HzPerCameraAndArriveAfterTheConfiguredLatency) {
     std::int32_t last_number = -1;
     for (std::int64_t t = 0; t < 2000000; t += 1000) {
         scene.time_us = t;
-        for (const auto& f : cams.update(scene)) {
+        for (const auto &f : cams.update(scene)) {
             EXPECT_NEAR(f.t_sent - f.t_capture, 0.030, 1e-9);
             EXPECT_LE(f.utime, t);
-            EXPECT_GT(f.utime, t - 1000);  // published on the first step it is due
+            EXPECT_GT(f.utime, t - 1000); // published on the first step it is due
             if (f.camera_id == 0) {
                 ++frames_cam0;
                 EXPECT_EQ(f.frame_number, last_number + 1);
@@ -132,12 +140,13 @@ TEST(SimCamera, FramesComeAt60HzPerCameraAndArriveAfterTheConfiguredLatency) {
     EXPECT_NEAR(frames_cam0, 118, 1);
 }
 
-TEST(SimCamera, LiftedBallIsSeenAlongTheCameraRayProjectedOntoTheCarpet) {
+TEST(SimCamera, LiftedBallIsSeenAlongTheCameraRayProjectedOntoTheCarpet)
+{
     CameraConfig cfg;
     cfg.position_sigma_m = 0.0;
     CameraSystem cams(cfg, FieldConfig{}, 5);
     VisionScene s;
-    s.ball_m = {-2.0, -1.0, 1.0215};  // 1 m above its resting height; camera 0 above x = -2.4
+    s.ball_m = {-2.0, -1.0, 1.0215}; // 1 m above its resting height; camera 0 above x = -2.4
     const auto frames = run(cams, s, 0.05);
     ASSERT_FALSE(frames.empty());
     ASSERT_EQ(frames.front().balls.size(), 1u);
@@ -146,14 +155,15 @@ TEST(SimCamera, LiftedBallIsSeenAlongTheCameraRayProjectedOntoTheCarpet) {
     EXPECT_NEAR(frames.front().balls[0].y, -1000.0 * scale, 0.01);
 }
 
-TEST(SimCamera, ReportsFieldCoordinatesInMillimetresAndBallOnTheGround) {
+TEST(SimCamera, ReportsFieldCoordinatesInMillimetresAndBallOnTheGround)
+{
     CameraConfig cfg;
     cfg.position_sigma_m = 0.0;
     cfg.angle_sigma_rad = 0.0;
     CameraSystem cams(cfg, FieldConfig{}, 5);
     const auto frames = run(cams, scene_with_robot(-1.25, 0.75, 3.0), 0.05);
     ASSERT_FALSE(frames.empty());
-    const auto& f = frames.front();
+    const auto &f = frames.front();
     ASSERT_EQ(f.robots_blue.size(), 1u);
     EXPECT_NEAR(f.robots_blue[0].x, -1250.0, 0.01);
     EXPECT_NEAR(f.robots_blue[0].y, 750.0, 0.01);
@@ -167,5 +177,5 @@ TEST(SimCamera, ReportsFieldCoordinatesInMillimetresAndBallOnTheGround) {
     EXPECT_EQ(f.n_robots_blue, 1);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

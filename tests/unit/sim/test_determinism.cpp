@@ -8,8 +8,10 @@
 #include "radio_channel.h"
 #include "world.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 struct Trace {
     std::vector<double> physics;
@@ -18,7 +20,8 @@ struct Trace {
     std::vector<std::int64_t> radio;
 };
 
-Trace run(std::uint64_t seed) {
+Trace run(std::uint64_t seed)
+{
     WorldConfig wc;
     wc.seed = seed;
     World world(wc);
@@ -48,22 +51,23 @@ Trace run(std::uint64_t seed) {
         if (k % 16 == 0) {
             radio.send(world.time_us(), {static_cast<std::uint8_t>(k)});
         }
-        for (const auto& d : radio.receive(world.time_us())) {
+        for (const auto &d : radio.receive(world.time_us())) {
             t.radio.push_back(d.time_us * 1000 + static_cast<std::int64_t>(d.sequence));
         }
-        for (const auto& f : cams.update(world.vision_scene())) {
-            for (const auto& r : f.robots_blue) {
+        for (const auto &f : cams.update(world.vision_scene())) {
+            for (const auto &r : f.robots_blue) {
                 t.vision.push_back(r.x);
                 t.vision.push_back(r.orientation);
             }
-            for (const auto& b : f.balls) {
+            for (const auto &b : f.balls) {
                 t.vision.push_back(b.y);
             }
         }
         for (std::size_t r = 0; r < world.robot_count(); ++r) {
             const RobotState s = world.robot_state(r);
-            t.physics.insert(t.physics.end(), {s.pose.x_m, s.pose.y_m, s.pose.theta_rad, world.robot(r).wheel_speed_rad_s(0)});
-            const RobotSensors& sen = world.robot(r).sensors();
+            t.physics.insert(t.physics.end(),
+                             {s.pose.x_m, s.pose.y_m, s.pose.theta_rad, world.robot(r).wheel_speed_rad_s(0)});
+            const RobotSensors &sen = world.robot(r).sensors();
             t.adc.insert(t.adc.end(), sen.adc.begin(), sen.adc.end());
             t.adc.insert(t.adc.end(), sen.encoder.begin(), sen.encoder.end());
         }
@@ -73,7 +77,8 @@ Trace run(std::uint64_t seed) {
     return t;
 }
 
-TEST(SimDeterminism, SameSeedGivesBitIdenticalPhysicsSensorsVisionAndRadio) {
+TEST(SimDeterminism, SameSeedGivesBitIdenticalPhysicsSensorsVisionAndRadio)
+{
     const Trace a = run(1234);
     const Trace b = run(1234);
     ASSERT_EQ(a.physics.size(), b.physics.size());
@@ -86,7 +91,8 @@ TEST(SimDeterminism, SameSeedGivesBitIdenticalPhysicsSensorsVisionAndRadio) {
     EXPECT_FALSE(a.radio.empty());
 }
 
-TEST(SimDeterminism, DifferentSeedGivesDifferentNoiseButTheSamePhysics) {
+TEST(SimDeterminism, DifferentSeedGivesDifferentNoiseButTheSamePhysics)
+{
     const Trace a = run(1234);
     const Trace b = run(4321);
     // Noise only enters the sensors, cameras and radio; the rigid-body motion is seeded by nothing.
@@ -97,5 +103,5 @@ TEST(SimDeterminism, DifferentSeedGivesDifferentNoiseButTheSamePhysics) {
     EXPECT_NE(a.radio, b.radio);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

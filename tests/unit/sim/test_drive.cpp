@@ -6,12 +6,15 @@
 #include "drive.h"
 #include "world.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 
-TEST(SimDrive, OneWheelDrivenAlonePushesRobotAlongMinusSinCosOfItsAngleAndTurnsItCcw) {
+TEST(SimDrive, OneWheelDrivenAlonePushesRobotAlongMinusSinCosOfItsAngleAndTurnsItCcw)
+{
     const ChassisParams p;
     for (int w = 0; w < 4; ++w) {
         World world;
@@ -23,14 +26,16 @@ TEST(SimDrive, OneWheelDrivenAlonePushesRobotAlongMinusSinCosOfItsAngleAndTurnsI
         const Eigen::Vector2d expected(-std::sin(a), std::cos(a));
         const Eigen::Vector2d v(s.velocity.vx_m_s, s.velocity.vy_m_s);
         ASSERT_GT(v.norm(), 0.01) << "wheel " << w;
-        // The heading turns a little in 30 ms; the velocity stays within 3 deg of the wheel's drive direction.
+        // The heading turns a little in 30 ms; the velocity stays within 3 deg of the wheel's drive
+        // direction.
         EXPECT_GT(v.normalized().dot(expected), std::cos(3.0 * kPi / 180.0)) << "wheel " << w;
         EXPECT_GT(s.velocity.omega_rad_s, 0.0) << "wheel " << w;
         EXPECT_GT(world.robot(r).wheel_speed_rad_s(w), 0.0);
     }
 }
 
-TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise) {
+TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise)
+{
     // Kinematics: equal rim speeds v_i = d * omega are a pure rotation, counter-clockwise
     // for positive speeds. Start the robot exactly so and let the wheels drive it.
     World world;
@@ -54,13 +59,15 @@ TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise) {
         const Eigen::Vector2d u = wheel_drive_direction(p, w);
         const double c = std::cos(s.pose.theta_rad);
         const double sn = std::sin(s.pose.theta_rad);
-        const double ground = (c * u.x() - sn * u.y()) * s.velocity.vx_m_s + (sn * u.x() + c * u.y()) * s.velocity.vy_m_s +
+        const double ground = (c * u.x() - sn * u.y()) * s.velocity.vx_m_s +
+                              (sn * u.x() + c * u.y()) * s.velocity.vy_m_s +
                               p.wheel_distance_m * s.velocity.omega_rad_s;
         EXPECT_NEAR(world.robot(r).wheel_speed_rad_s(w) * p.wheel_radius_m, ground, 0.005) << w;
     }
 }
 
-TEST(SimDrive, LateralForceThroughAWheelsRollersIsNotResisted) {
+TEST(SimDrive, LateralForceThroughAWheelsRollersIsNotResisted)
+{
     // Only wheel 0 touches the carpet; the chassis moves along wheel 0's axis (radial,
     // perpendicular to its rolling direction) at 1 m/s.
     const ChassisParams p;
@@ -80,7 +87,8 @@ TEST(SimDrive, LateralForceThroughAWheelsRollersIsNotResisted) {
     EXPECT_GT(along.wheel_speed_rad_s[0], 0.0);
 }
 
-TEST(SimDrive, RobotSlidingSidewaysAlongWheelZeroAxisLeavesWheelZeroStill) {
+TEST(SimDrive, RobotSlidingSidewaysAlongWheelZeroAxisLeavesWheelZeroStill)
+{
     World world;
     const ChassisParams p;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
@@ -96,7 +104,8 @@ TEST(SimDrive, RobotSlidingSidewaysAlongWheelZeroAxisLeavesWheelZeroStill) {
     EXPECT_GT(Eigen::Vector2d(s.velocity.vx_m_s, s.velocity.vy_m_s).dot(radial), 0.9);
 }
 
-double slip_after_full_torque(int carpet) {
+double slip_after_full_torque(int carpet)
+{
     WorldConfig cfg;
     cfg.carpet = carpet;
     World world(cfg);
@@ -111,11 +120,12 @@ double slip_after_full_torque(int carpet) {
     return world.robot(r).wheel_slip_m_s(0);
 }
 
-TEST(SimDrive, WheelSlipsWhenTorqueExceedsMuNrAndSlipsMoreOnCarpet1ThanOnCarpet3) {
+TEST(SimDrive, WheelSlipsWhenTorqueExceedsMuNrAndSlipsMoreOnCarpet1ThanOnCarpet3)
+{
     const ChassisParams p;
     const double normal_n = p.mass_kg * kGravity_m_s2 / 4.0;
     const double stall_torque_nm = 0.0255 * 14.8 / 1.2;
-    for (const Carpet& c : kCarpets) {
+    for (const Carpet &c : kCarpets) {
         ASSERT_GT(stall_torque_nm, c.wheel_mu * normal_n * p.wheel_radius_m);
     }
     const double slip1 = slip_after_full_torque(0);
@@ -127,14 +137,15 @@ TEST(SimDrive, WheelSlipsWhenTorqueExceedsMuNrAndSlipsMoreOnCarpet1ThanOnCarpet3
     EXPECT_GT(slip3, 0.05);
 }
 
-TEST(SimDrive, WheelDoesNotSlipWhenTorqueIsBelowMuNrOnEveryCarpet) {
+TEST(SimDrive, WheelDoesNotSlipWhenTorqueIsBelowMuNrOnEveryCarpet)
+{
     for (int carpet = 0; carpet < 3; ++carpet) {
         WorldConfig cfg;
         cfg.carpet = carpet;
         World world(cfg);
         const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
         for (unsigned m = 0; m < 4; ++m) {
-            world.robot(r).set_motor_command(m, HAL_DRIVE_FORWARD, 60);  // ~0.74 V: 16 mN m
+            world.robot(r).set_motor_command(m, HAL_DRIVE_FORWARD, 60); // ~0.74 V: 16 mN m
         }
         world.run_for(0.2);
         for (int w = 0; w < 4; ++w) {
@@ -144,7 +155,8 @@ TEST(SimDrive, WheelDoesNotSlipWhenTorqueIsBelowMuNrOnEveryCarpet) {
     }
 }
 
-TEST(SimDrive, TractionForceNeverExceedsMuTimesNormalLoad) {
+TEST(SimDrive, TractionForceNeverExceedsMuTimesNormalLoad)
+{
     const ChassisParams p;
     TractionInput in;
     in.normal_force_n = {3.7, 3.7, 3.7, 3.7};
@@ -157,7 +169,8 @@ TEST(SimDrive, TractionForceNeverExceedsMuTimesNormalLoad) {
     }
 }
 
-TEST(SimDrive, ChangingCarpetChangesTheFrictionLimit) {
+TEST(SimDrive, ChangingCarpetChangesTheFrictionLimit)
+{
     World world;
     world.set_carpet(0);
     EXPECT_EQ(world.carpet_index(), 0);
@@ -167,7 +180,8 @@ TEST(SimDrive, ChangingCarpetChangesTheFrictionLimit) {
     EXPECT_DOUBLE_EQ(world.carpet().wheel_mu, kCarpets[2].wheel_mu);
 }
 
-TEST(SimDrive, TwoRobotsDrivenHeadOnDoNotInterpenetrate) {
+TEST(SimDrive, TwoRobotsDrivenHeadOnDoNotInterpenetrate)
+{
     World world;
     const std::size_t a = world.add_robot(Team::Blue, 0, {-0.3, 0.0, 0.0});
     const std::size_t b = world.add_robot(Team::Yellow, 0, {0.3, 0.01, kPi});
@@ -184,7 +198,8 @@ TEST(SimDrive, TwoRobotsDrivenHeadOnDoNotInterpenetrate) {
     EXPECT_GT(min_dist, 0.145);
 }
 
-TEST(SimDrive, RobotStopsAtTheBoundaryWall) {
+TEST(SimDrive, RobotStopsAtTheBoundaryWall)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {4.4, 0.0, 0.0});
     world.place_robot(r, {4.5, 2.0, 0.0}, {2.0, 0.0, 0.0});
@@ -192,5 +207,5 @@ TEST(SimDrive, RobotStopsAtTheBoundaryWall) {
     EXPECT_LT(world.robot_state(r).pose.x_m, 4.8 - 0.07);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -3,17 +3,20 @@
 
 #include "hal_bridge.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
-TEST(SimHalBridge, PlantSensorsAppearInTheLiveRegistersAndFirmwareSeesThemAfterLatching) {
+TEST(SimHalBridge, PlantSensorsAppearInTheLiveRegistersAndFirmwareSeesThemAfterLatching)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 2, {0.0, 0.0, 0.0});
     world.robot(r).set_motor_command(0, HAL_DRIVE_FORWARD, 600);
     world.run_for(0.05);
     skuba_hal_t hal;
     hal_sim_init(&hal, {2, 0}, 0, 5000);
-    const RobotSensors& s = world.robot(r).sensors();
+    const RobotSensors &s = world.robot(r).sensors();
     write_sensors_to_hal(s, &hal);
     hal_inputs_latch(&hal);
     hal_encoder_t enc;
@@ -24,10 +27,11 @@ TEST(SimHalBridge, PlantSensorsAppearInTheLiveRegistersAndFirmwareSeesThemAfterL
     hal_hall_read(&hal, 0, &hall);
     EXPECT_EQ(hall.hall, s.hall[0]);
     EXPECT_EQ(hal_adc_read(&hal, HAL_ADC_BATTERY), s.adc[HAL_ADC_BATTERY]);
-    EXPECT_GT(hal_adc_read(&hal, HAL_ADC_CURRENT_0), HAL_ADC_CURRENT_ZERO + 20);  // forward current
+    EXPECT_GT(hal_adc_read(&hal, HAL_ADC_CURRENT_0), HAL_ADC_CURRENT_ZERO + 20); // forward current
 }
 
-TEST(SimHalBridge, PowerStageFollowsTheFirmwareUntilTheWatchdogForcesEveryGateOff) {
+TEST(SimHalBridge, PowerStageFollowsTheFirmwareUntilTheWatchdogForcesEveryGateOff)
+{
     skuba_hal_t hal;
     hal_sim_init(&hal, {0, 0}, 0, 5000);
     hal_motor_write(&hal, 1, HAL_DRIVE_REVERSE, 700);
@@ -37,12 +41,13 @@ TEST(SimHalBridge, PowerStageFollowsTheFirmwareUntilTheWatchdogForcesEveryGateOf
     EXPECT_EQ(c.motor[1].duty_clocks, 700);
     EXPECT_EQ(c.motor[1].deadtime_clocks, 30);
     EXPECT_EQ(c.motor[0].drive, HAL_DRIVE_OFF);
-    hal_sim_set_time(&hal, 6000);  // no kick for 6 ms
+    hal_sim_set_time(&hal, 6000); // no kick for 6 ms
     c = read_commands_from_hal(&hal);
     EXPECT_EQ(c.motor[1].drive, HAL_DRIVE_OFF);
 }
 
-TEST(SimGroundTruth, GroundTruthCarriesTheTrueStateInSiUnits) {
+TEST(SimGroundTruth, GroundTruthCarriesTheTrueStateInSiUnits)
+{
     World world;
     world.add_robot(Team::Yellow, 7, {1.0, -2.0, 0.5});
     world.place_ball({0.3, 0.2, 0.0215}, {1.0, 0.0, 0.0});
@@ -58,17 +63,19 @@ TEST(SimGroundTruth, GroundTruthCarriesTheTrueStateInSiUnits) {
     EXPECT_EQ(gt.utime, 1000);
 }
 
-TEST(SimWorld, RemovedRobotIsNeitherSeenNorHit) {
+TEST(SimWorld, RemovedRobotIsNeitherSeenNorHit)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.set_robot_present(r, false);
     EXPECT_TRUE(world.vision_scene().robots.empty());
     world.place_ball({-0.5, 0.0, 0.0215}, {3.0, 0.0, 0.0});
     world.run_for(0.4);
-    EXPECT_GT(world.ball_state().position_m.x(), 0.3);  // passed through where the robot was
+    EXPECT_GT(world.ball_state().position_m.x(), 0.3); // passed through where the robot was
 }
 
-TEST(SimWorld, TwoMillisecondPhysicsStepKeepsWheelKinematicsAndBallRolling) {
+TEST(SimWorld, TwoMillisecondPhysicsStepKeepsWheelKinematicsAndBallRolling)
+{
     WorldConfig cfg;
     cfg.physics_step_us = 2000;
     World world(cfg);
@@ -84,13 +91,16 @@ TEST(SimWorld, TwoMillisecondPhysicsStepKeepsWheelKinematicsAndBallRolling) {
     EXPECT_NEAR(2.0 - world.ball_state().velocity_m_s.x(), kCarpets[1].ball_rolling_decel_m_s2, 0.06);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
-TEST(SimWorld, SwitchLevelInverterDrivesTheRobotLikeTheAveragedOneLessTheDeadtimeLoss) {
+TEST(SimWorld, SwitchLevelInverterDrivesTheRobotLikeTheAveragedOneLessTheDeadtimeLoss)
+{
     double omega[2] = {0.0, 0.0};
     for (int mode = 0; mode < 2; ++mode) {
         World world;
@@ -109,5 +119,5 @@ TEST(SimWorld, SwitchLevelInverterDrivesTheRobotLikeTheAveragedOneLessTheDeadtim
     EXPECT_LT(omega[1], 0.96 * omega[0]);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -6,13 +6,16 @@
 #include "kicker.h"
 #include "world.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kR = 0.0215;
 constexpr double kFront = 0.075;
 
-TEST(SimKicker, KickSpeedGrowsWithPulseWidthAndCapacitorVoltageAndIsCappedAt8MetresPerSecond) {
+TEST(SimKicker, KickSpeedGrowsWithPulseWidthAndCapacitorVoltageAndIsCappedAt8MetresPerSecond)
+{
     KickerPlant k;
     double last = 0.0;
     for (double pulse_ms : {0.5, 1.0, 2.0, 3.0}) {
@@ -30,16 +33,19 @@ TEST(SimKicker, KickSpeedGrowsWithPulseWidthAndCapacitorVoltageAndIsCappedAt8Met
     EXPECT_LE(k.predicted_speed_m_s(KickType::Chip, 10e-3, 220.0), 6.0);
 }
 
-TEST(SimKicker, FiringDrawsTheCapacitorsEnergyOverThePulse) {
+TEST(SimKicker, FiringDrawsTheCapacitorsEnergyOverThePulse)
+{
     KickerPlant k;
     k.set_capacitor_v(200.0);
     const KickResult r = k.fire(KickType::Flat, 4e-3);
     const double rc = 4.0 * 2200e-6;
     EXPECT_NEAR(r.capacitor_after_v, 200.0 * std::exp(-4e-3 / rc), 1e-9);
-    EXPECT_NEAR(r.energy_drawn_j, 0.5 * 2200e-6 * (200.0 * 200.0 - r.capacitor_after_v * r.capacitor_after_v), 1e-9);
+    EXPECT_NEAR(r.energy_drawn_j, 0.5 * 2200e-6 * (200.0 * 200.0 - r.capacitor_after_v * r.capacitor_after_v),
+                1e-9);
 }
 
-TEST(SimKicker, ChargerFillsTheCapacitorTo220VoltsInOneToFourSecondsAndStops) {
+TEST(SimKicker, ChargerFillsTheCapacitorTo220VoltsInOneToFourSecondsAndStops)
+{
     KickerPlant k;
     k.set_charge_enable(true);
     double t = 0.0;
@@ -50,7 +56,7 @@ TEST(SimKicker, ChargerFillsTheCapacitorTo220VoltsInOneToFourSecondsAndStops) {
     }
     EXPECT_GT(t, 1.0);
     EXPECT_LT(t, 4.0);
-    EXPECT_LE(peak_battery_a, 40.0 / 14.8 + 0.01);  // input power limit
+    EXPECT_LE(peak_battery_a, 40.0 / 14.8 + 0.01); // input power limit
     for (int i = 0; i < 2000; ++i) {
         k.update(0.001, 14.8);
     }
@@ -62,13 +68,15 @@ TEST(SimKicker, ChargerFillsTheCapacitorTo220VoltsInOneToFourSecondsAndStops) {
 struct BallAtFront {
     World world;
     std::size_t robot;
-    BallAtFront() : robot(world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0})) {
+    BallAtFront() : robot(world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0}))
+    {
         world.place_ball({kFront + kR + 0.001, 0.0, kR});
         world.step();
     }
 };
 
-TEST(SimKicker, ChipKickFliesAboveTheCarpetAndFlatKickStaysOnIt) {
+TEST(SimKicker, ChipKickFliesAboveTheCarpetAndFlatKickStaysOnIt)
+{
     BallAtFront chip;
     chip.world.robot(chip.robot).kicker().set_capacitor_v(200.0);
     chip.world.robot(chip.robot).request_kick(KickType::Chip, 4e-3);
@@ -97,7 +105,8 @@ TEST(SimKicker, ChipKickFliesAboveTheCarpetAndFlatKickStaysOnIt) {
     EXPECT_GT(flat.world.ball_state().position_m.x(), 1.0);
 }
 
-TEST(SimKicker, KickWithoutABallAtTheFrontDischargesButMovesNothing) {
+TEST(SimKicker, KickWithoutABallAtTheFrontDischargesButMovesNothing)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.place_ball({1.0, 1.0, kR});
@@ -109,18 +118,20 @@ TEST(SimKicker, KickWithoutABallAtTheFrontDischargesButMovesNothing) {
     EXPECT_LT(world.ball_state().velocity_m_s.norm(), 1e-4);
 }
 
-TEST(SimDribbler, BreakbeamSeesTheBallAtTheFrontOnly) {
+TEST(SimDribbler, BreakbeamSeesTheBallAtTheFrontOnly)
+{
     BallAtFront f;
     EXPECT_TRUE(f.world.robot(f.robot).sensors().breakbeam);
     f.world.place_ball({0.3, 0.0, kR});
     f.world.step();
     EXPECT_FALSE(f.world.robot(f.robot).sensors().breakbeam);
-    f.world.place_ball({kFront + kR, 0.06, kR});  // beside the beam
+    f.world.place_ball({kFront + kR, 0.06, kR}); // beside the beam
     f.world.step();
     EXPECT_FALSE(f.world.robot(f.robot).sensors().breakbeam);
 }
 
-TEST(SimDribbler, SpinningBarPullsAStillBallAgainstTheFrontWithBackspin) {
+TEST(SimDribbler, SpinningBarPullsAStillBallAgainstTheFrontWithBackspin)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.robot(r).set_motor_command(HAL_MOTOR_DRIBBLER, HAL_DRIVE_FORWARD, 900);
@@ -130,10 +141,11 @@ TEST(SimDribbler, SpinningBarPullsAStillBallAgainstTheFrontWithBackspin) {
     EXPECT_LT(world.ball_distance_to_hull_m(r) - kR, 0.002);
     EXPECT_TRUE(world.robot(r).sensors().breakbeam);
     EXPECT_GT(world.robot(r).dribbler_ball_force_n(), 0.0);
-    EXPECT_LT(world.ball_state().spin_rad_s.y(), -10.0);  // top of the ball moves towards the robot
+    EXPECT_LT(world.ball_state().spin_rad_s.y(), -10.0); // top of the ball moves towards the robot
 }
 
-TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout) {
+TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout)
+{
     // Robot and ball move backwards together at 0.5 m/s; the ball's rolling resistance
     // (0.4 m/s^2) is larger than the robot's (0.15 m/s^2), so without the bar the ball
     // falls behind the robot's front.
@@ -160,7 +172,8 @@ TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout) {
     }
 }
 
-TEST(SimDribbler, HeldBallLoadsTheBarSlowingItAndRaisingItsCurrent) {
+TEST(SimDribbler, HeldBallLoadsTheBarSlowingItAndRaisingItsCurrent)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.place_ball({2.0, 2.0, kR});
@@ -174,7 +187,8 @@ TEST(SimDribbler, HeldBallLoadsTheBarSlowingItAndRaisingItsCurrent) {
     EXPECT_GT(world.robot(r).motor_current_a(HAL_MOTOR_DRIBBLER), free_current + 0.05);
 }
 
-TEST(SimDribbler, HallOfTheDribblerFollowsItsRotation) {
+TEST(SimDribbler, HallOfTheDribblerFollowsItsRotation)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.robot(r).set_motor_command(HAL_MOTOR_DRIBBLER, HAL_DRIVE_FORWARD, 1500);
@@ -186,8 +200,8 @@ TEST(SimDribbler, HallOfTheDribblerFollowsItsRotation) {
         changes += h != last ? 1 : 0;
         last = h;
     }
-    EXPECT_GT(changes, 500);  // spinning at > 100 rev/s, aliased at 1 kHz sampling but changing
+    EXPECT_GT(changes, 500); // spinning at > 100 rev/s, aliased at 1 kHz sampling but changing
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -9,15 +9,18 @@
 #include "commutation_table.h"
 #include "motor.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 // Table 1 of the paper.
-constexpr double kKmOverR = 0.02125;        // N m / (A ohm)
-constexpr double kKmOverRKn = 0.0005426;    // N m s / rad
+constexpr double kKmOverR = 0.02125;     // N m / (A ohm)
+constexpr double kKmOverRKn = 0.0005426; // N m s / rad
 
-PowerStageCommand drive(hal_drive_t d, double duty) {
+PowerStageCommand drive(hal_drive_t d, double duty)
+{
     PowerStageCommand c;
     c.drive = d;
     c.duty_clocks = static_cast<std::uint16_t>(std::lround(duty * HAL_PWM_PERIOD_CLOCKS));
@@ -30,7 +33,8 @@ struct SteadyState {
 };
 
 // Runs the motor against a constant load until it settles, then averages the last 200 ms.
-SteadyState run_to_steady_state(BldcMotor& m, double supply_v, double load_nm) {
+SteadyState run_to_steady_state(BldcMotor &m, double supply_v, double load_nm)
+{
     const double dt = 0.001;
     for (int k = 0; k < 1500; ++k) {
         m.step_with_load(dt, supply_v, load_nm);
@@ -47,13 +51,15 @@ SteadyState run_to_steady_state(BldcMotor& m, double supply_v, double load_nm) {
 
 // Eq. 8 is the quasi-static motor line (eq. 7 has no inductance). With the winding's
 // electrical time constant made negligible the model must reproduce it exactly.
-MotorParams quasi_static_ec45() {
+MotorParams quasi_static_ec45()
+{
     MotorParams p = ec45_flat_30w();
     p.terminal_inductance_h *= 0.005;
     return p;
 }
 
-TEST(SimMotor, Ec45QuasiStaticSteadyTorqueObeysEq8WithinOnePercentOfStallAtSeveralVoltagesAndLoads) {
+TEST(SimMotor, Ec45QuasiStaticSteadyTorqueObeysEq8WithinOnePercentOfStallAtSeveralVoltagesAndLoads)
+{
     const double supply_v = 14.8;
     for (double duty : {0.4, 0.7, 1.0}) {
         const double u = duty * supply_v;
@@ -64,13 +70,15 @@ TEST(SimMotor, Ec45QuasiStaticSteadyTorqueObeysEq8WithinOnePercentOfStallAtSever
             const SteadyState s = run_to_steady_state(m, supply_v, load_fraction * stall_nm);
             const double eq8_nm = kKmOverR * u - kKmOverRKn * s.speed_rad_s;
             EXPECT_NEAR(s.torque_nm, eq8_nm, 0.01 * stall_nm)
-                << "u " << u << " V, load " << load_fraction << " of stall, speed " << s.speed_rad_s << " rad/s";
+                << "u " << u << " V, load " << load_fraction << " of stall, speed " << s.speed_rad_s
+                << " rad/s";
             EXPECT_GT(s.speed_rad_s, 0.0);
         }
     }
 }
 
-TEST(SimMotor, Ec45QuasiStaticReverseDriveSteadyStateObeysEq8WithNegativeSigns) {
+TEST(SimMotor, Ec45QuasiStaticReverseDriveSteadyStateObeysEq8WithNegativeSigns)
+{
     BldcMotor m(quasi_static_ec45());
     m.set_command(drive(HAL_DRIVE_REVERSE, 0.8));
     const double u = -0.8 * 14.8;
@@ -83,7 +91,8 @@ TEST(SimMotor, Ec45QuasiStaticReverseDriveSteadyStateObeysEq8WithNegativeSigns) 
 // commutation at speed: the mean torque falls below eq. 8. This reproduces Maxon's
 // measured nominal point of the 200142 at 12 V (2940 / 2800 rpm in the two 12 V columns,
 // 2.03 A at 55.5 mN m), which eq. 8 puts at about 3450 rpm.
-TEST(SimMotor, Ec45WithDatasheetInductanceHitsMaxonNominalPointWithinFivePercent) {
+TEST(SimMotor, Ec45WithDatasheetInductanceHitsMaxonNominalPointWithinFivePercent)
+{
     constexpr double kPiLocal = 3.14159265358979323846;
     BldcMotor m(ec45_flat_30w());
     m.set_command(drive(HAL_DRIVE_FORWARD, 1.0));
@@ -94,7 +103,8 @@ TEST(SimMotor, Ec45WithDatasheetInductanceHitsMaxonNominalPointWithinFivePercent
     EXPECT_NEAR(current_a, 2.03, 0.05 * 2.03);
 }
 
-TEST(SimMotor, Ec45WithDatasheetInductanceTorqueNeverExceedsEq8AndMeetsItAtStallAndNoLoad) {
+TEST(SimMotor, Ec45WithDatasheetInductanceTorqueNeverExceedsEq8AndMeetsItAtStallAndNoLoad)
+{
     for (double duty : {0.4, 1.0}) {
         const double u = duty * 14.8;
         for (double load_fraction : {0.0, 0.2, 0.5, 0.8}) {
@@ -111,21 +121,23 @@ TEST(SimMotor, Ec45WithDatasheetInductanceTorqueNeverExceedsEq8AndMeetsItAtStall
     }
 }
 
-TEST(SimMotor, StallCurrentEqualsVoltageOverTerminalResistanceWithinOnePercent) {
+TEST(SimMotor, StallCurrentEqualsVoltageOverTerminalResistanceWithinOnePercent)
+{
     for (double angle : {0.0, 0.1, 0.5, 1.3, 2.9}) {
         BldcMotor m(ec45_flat_30w());
         m.set_angle_rad(angle);
         m.set_command(drive(HAL_DRIVE_FORWARD, 1.0));
         MotorStepResult r;
         for (int k = 0; k < 10; ++k) {
-            r = m.advance(0.001, 12.0);  // rotor held: speed stays 0
+            r = m.advance(0.001, 12.0); // rotor held: speed stays 0
         }
         EXPECT_NEAR(r.torque_current_a, 12.0 / 1.2, 0.1) << "angle " << angle;
         EXPECT_NEAR(r.supply_current_a, 12.0 / 1.2, 0.1);
     }
 }
 
-TEST(SimMotor, NoLoadSpeedIsKnTimesVoltageLessTheNoLoadCurrentDropWithinTwoPercent) {
+TEST(SimMotor, NoLoadSpeedIsKnTimesVoltageLessTheNoLoadCurrentDropWithinTwoPercent)
+{
     for (double v : {6.0, 12.0, 14.8}) {
         BldcMotor m(ec45_flat_30w());
         m.set_command(drive(HAL_DRIVE_FORWARD, 1.0));
@@ -135,7 +147,7 @@ TEST(SimMotor, NoLoadSpeedIsKnTimesVoltageLessTheNoLoadCurrentDropWithinTwoPerce
         EXPECT_NEAR(s.speed_rad_s, kn * (v - 1.2 * i0), 0.02 * kn * v) << v << " V";
         EXPECT_NEAR(s.speed_rad_s, kn * v, 0.04 * kn * v) << v << " V";
         if (v == 12.0) {
-            EXPECT_NEAR(i0, 0.144, 0.03);  // Maxon: 144 mA no-load current at 12 V
+            EXPECT_NEAR(i0, 0.144, 0.03); // Maxon: 144 mA no-load current at 12 V
         }
     }
     // Maxon's 12 V no-load speed is 4380 rpm.
@@ -145,7 +157,8 @@ TEST(SimMotor, NoLoadSpeedIsKnTimesVoltageLessTheNoLoadCurrentDropWithinTwoPerce
     EXPECT_NEAR(rpm, 4380.0, 0.02 * 4380.0);
 }
 
-TEST(SimMotor, Ec16DribblerNoLoadSpeedIsAbout13000To14500RpmAtNominalBattery) {
+TEST(SimMotor, Ec16DribblerNoLoadSpeedIsAbout13000To14500RpmAtNominalBattery)
+{
     BldcMotor m(ec16_15w());
     m.set_command(drive(HAL_DRIVE_FORWARD, 1.0));
     const double rpm = run_to_steady_state(m, 14.8, 0.0).speed_rad_s * 60.0 / (2.0 * kPi);
@@ -153,7 +166,8 @@ TEST(SimMotor, Ec16DribblerNoLoadSpeedIsAbout13000To14500RpmAtNominalBattery) {
     EXPECT_LT(rpm, 14500.0);
 }
 
-TEST(SimMotor, HallVisits513264ForwardWith48StatesPerEc45Revolution) {
+TEST(SimMotor, HallVisits513264ForwardWith48StatesPerEc45Revolution)
+{
     BldcMotor m(ec45_flat_30w());
     std::vector<std::uint8_t> seq;
     const int samples = 48 * 20;
@@ -170,7 +184,8 @@ TEST(SimMotor, HallVisits513264ForwardWith48StatesPerEc45Revolution) {
     }
 }
 
-TEST(SimMotor, HallStatesOfEc16ChangeSixTimesPerRevolution) {
+TEST(SimMotor, HallStatesOfEc16ChangeSixTimesPerRevolution)
+{
     BldcMotor m(ec16_15w());
     int changes = 0;
     std::uint8_t last = m.hall();
@@ -182,7 +197,8 @@ TEST(SimMotor, HallStatesOfEc16ChangeSixTimesPerRevolution) {
     EXPECT_EQ(changes, 6);
 }
 
-TEST(SimMotor, HallEdgesWhileRunningMatchTheRotorAngle) {
+TEST(SimMotor, HallEdgesWhileRunningMatchTheRotorAngle)
+{
     BldcMotor m(ec45_flat_30w());
     m.set_command(drive(HAL_DRIVE_FORWARD, 0.5));
     for (int k = 0; k < 300; ++k) {
@@ -197,15 +213,16 @@ TEST(SimMotor, HallEdgesWhileRunningMatchTheRotorAngle) {
     }
 }
 
-TEST(SimMotor, HallEdgeTimesInsideAStepMatchTheRotorSpeedToANanosecond) {
+TEST(SimMotor, HallEdgeTimesInsideAStepMatchTheRotorSpeedToANanosecond)
+{
     BldcMotor m(ec16_15w());
     m.set_angle_rad(0.1);
-    m.set_speed_rad_s(1361.0);  // 13000 rpm: an edge every 769 us
+    m.set_speed_rad_s(1361.0); // 13000 rpm: an edge every 769 us
     std::vector<double> times;
     double t0 = 0.0;
     for (int k = 0; k < 20; ++k) {
         m.advance(0.002, 14.8);
-        for (const HallEdge& e : m.last_hall_edges()) {
+        for (const HallEdge &e : m.last_hall_edges()) {
             times.push_back(t0 + e.time_s);
         }
         if (!m.last_hall_edges().empty()) {
@@ -221,7 +238,8 @@ TEST(SimMotor, HallEdgeTimesInsideAStepMatchTheRotorSpeedToANanosecond) {
     }
 }
 
-TEST(SimMotor, Encoder1440CountsPerRevolutionWrappingAt16Bits) {
+TEST(SimMotor, Encoder1440CountsPerRevolutionWrappingAt16Bits)
+{
     BldcMotor m(ec45_flat_30w());
     m.set_angle_rad(2.0 * kPi + 1e-9);
     EXPECT_EQ(m.encoder_count(), 1440u);
@@ -234,7 +252,8 @@ TEST(SimMotor, Encoder1440CountsPerRevolutionWrappingAt16Bits) {
     EXPECT_EQ(m.encoder_count(), 30u);
 }
 
-TEST(SimMotor, ForwardDriveGivesPositiveTorqueAtEveryAngleAndReverseNegative) {
+TEST(SimMotor, ForwardDriveGivesPositiveTorqueAtEveryAngleAndReverseNegative)
+{
     for (int k = 0; k < 96; ++k) {
         for (hal_drive_t d : {HAL_DRIVE_FORWARD, HAL_DRIVE_REVERSE}) {
             BldcMotor m(ec45_flat_30w());
@@ -250,7 +269,8 @@ TEST(SimMotor, ForwardDriveGivesPositiveTorqueAtEveryAngleAndReverseNegative) {
     }
 }
 
-TEST(SimMotor, FloatingPhaseCurrentDecaysThroughDiodesWithinHalfAMillisecond) {
+TEST(SimMotor, FloatingPhaseCurrentDecaysThroughDiodesWithinHalfAMillisecond)
+{
     BldcMotor m(ec45_flat_30w());
     m.set_command(drive(HAL_DRIVE_FORWARD, 1.0));
     m.advance(0.005, 14.8);
@@ -260,10 +280,11 @@ TEST(SimMotor, FloatingPhaseCurrentDecaysThroughDiodesWithinHalfAMillisecond) {
     for (double i : m.phase_currents_a()) {
         EXPECT_EQ(i, 0.0);
     }
-    EXPECT_LT(r.supply_current_a, 0.0);  // the inductive energy went back to the battery
+    EXPECT_LT(r.supply_current_a, 0.0); // the inductive energy went back to the battery
 }
 
-TEST(SimMotor, CommutatedOutgoingPhaseDecaysWhileTheNextPhaseTakesOver) {
+TEST(SimMotor, CommutatedOutgoingPhaseDecaysWhileTheNextPhaseTakesOver)
+{
     // Rotor turning at 300 rad/s under drive: every phase current stays bounded by the
     // stall current and the three always sum to zero (star point).
     BldcMotor m(ec45_flat_30w());
@@ -279,20 +300,21 @@ TEST(SimMotor, CommutatedOutgoingPhaseDecaysWhileTheNextPhaseTakesOver) {
     }
 }
 
-TEST(SimMotor, SwitchLevelDeadtimeLowersStallCurrentByTheLostVoltSeconds) {
+TEST(SimMotor, SwitchLevelDeadtimeLowersStallCurrentByTheLostVoltSeconds)
+{
     const double v = 12.0;
     const double duty = 0.5;
     BldcMotor avg(ec45_flat_30w(), PwmMode::Averaged);
     BldcMotor sw(ec45_flat_30w(), PwmMode::SwitchLevel);
-    for (BldcMotor* m : {&avg, &sw}) {
+    for (BldcMotor *m : {&avg, &sw}) {
         PowerStageCommand c = drive(HAL_DRIVE_FORWARD, duty);
-        c.deadtime_clocks = 60;  // 2 us
+        c.deadtime_clocks = 60; // 2 us
         m->set_angle_rad(0.1);
         m->set_command(c);
         m->advance(0.01, v);
     }
     const double i_avg = avg.advance(0.001, v).torque_current_a;
-    const double i_sw = sw.advance(0.001, v).torque_current_a;  // 20 whole PWM periods
+    const double i_sw = sw.advance(0.001, v).torque_current_a; // 20 whole PWM periods
     EXPECT_NEAR(i_avg, duty * v / 1.2, 0.01);
     // During dead-time the positive phase current freewheels through the low-side diode.
     const double period = 50e-6;
@@ -302,7 +324,8 @@ TEST(SimMotor, SwitchLevelDeadtimeLowersStallCurrentByTheLostVoltSeconds) {
     EXPECT_LT(i_sw, i_avg);
 }
 
-TEST(SimMotor, CommutationTableEnergisesTwoDistinctPhasesForEveryValidHall) {
+TEST(SimMotor, CommutationTableEnergisesTwoDistinctPhasesForEveryValidHall)
+{
     std::set<std::pair<int, int>> steps;
     for (std::uint8_t h = 1; h <= 6; ++h) {
         const CommutationStep s = commutation(h, HAL_DRIVE_FORWARD);
@@ -318,7 +341,8 @@ TEST(SimMotor, CommutationTableEnergisesTwoDistinctPhasesForEveryValidHall) {
     EXPECT_EQ(commutation(5, HAL_DRIVE_OFF).high, kNoPhase);
 }
 
-TEST(SimMotor, TheSensorsSectorOrderIsTheFirmwaresPositiveRotation) {
+TEST(SimMotor, TheSensorsSectorOrderIsTheFirmwaresPositiveRotation)
+{
     // The firmware numbers sectors in the direction of positive rotation; the simulated
     // sensors must produce them in that order when the rotor turns positively.
     for (int s = 0; s < 6; ++s) {
@@ -326,9 +350,10 @@ TEST(SimMotor, TheSensorsSectorOrderIsTheFirmwaresPositiveRotation) {
     }
 }
 
-TEST(SimMotor, AHallLineStuckLowGivesInvalidStatesAndFloatsThePhasesThere) {
+TEST(SimMotor, AHallLineStuckLowGivesInvalidStatesAndFloatsThePhasesThere)
+{
     BldcMotor m(ec45_flat_30w());
-    m.set_hall_fault(0x1, 0x0);  // H1 dead
+    m.set_hall_fault(0x1, 0x0); // H1 dead
     int invalid = 0;
     for (int s = 0; s < 48; ++s) {
         m.set_angle_rad(s * (2.0 * M_PI / 48.0) + 0.01);
@@ -337,8 +362,8 @@ TEST(SimMotor, AHallLineStuckLowGivesInvalidStatesAndFloatsThePhasesThere) {
             EXPECT_EQ(commutation(m.hall(), HAL_DRIVE_FORWARD).high, kNoPhase);
         }
     }
-    EXPECT_EQ(invalid, 8);  // sector 1 (hall 001 -> 000) once per electrical turn
+    EXPECT_EQ(invalid, 8); // sector 1 (hall 001 -> 000) once per electrical turn
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -6,10 +6,13 @@
 #include "power.h"
 #include "world.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
-TEST(SimPower, BatteryTerminalSagsByInternalResistanceTimesLoadCurrent) {
+TEST(SimPower, BatteryTerminalSagsByInternalResistanceTimesLoadCurrent)
+{
     Battery b;
     EXPECT_NEAR(b.open_circuit_v(), 14.8, 1e-9);
     b.update(20.0, 0.001);
@@ -18,21 +21,23 @@ TEST(SimPower, BatteryTerminalSagsByInternalResistanceTimesLoadCurrent) {
     EXPECT_NEAR(b.terminal_v(), 14.8, 1e-3);
 }
 
-TEST(SimPower, BatteryStateOfChargeFallsByDrawnAmpHours) {
+TEST(SimPower, BatteryStateOfChargeFallsByDrawnAmpHours)
+{
     Battery b;
     for (int k = 0; k < 3600; ++k) {
-        b.update(2.2, 1.0);  // 2.2 A for one hour = 100 % of 2.2 Ah, clamped at empty
+        b.update(2.2, 1.0); // 2.2 A for one hour = 100 % of 2.2 Ah, clamped at empty
     }
     EXPECT_NEAR(b.state_of_charge(), 0.0, 1e-9);
     EXPECT_NEAR(b.open_circuit_v(), 12.8, 1e-9);
 }
 
-TEST(SimPower, SharedBatterySagsMoreThanOneVoltWhenFourWheelsStartAtFullDuty) {
+TEST(SimPower, SharedBatterySagsMoreThanOneVoltWhenFourWheelsStartAtFullDuty)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.step();
     const double idle_v = world.robot(r).battery().terminal_v();
-    EXPECT_NEAR(idle_v, 14.8 - 0.08 * 0.25, 0.01);  // logic only
+    EXPECT_NEAR(idle_v, 14.8 - 0.08 * 0.25, 0.01); // logic only
     for (unsigned m = 0; m < 4; ++m) {
         world.robot(r).set_motor_command(m, HAL_DRIVE_FORWARD, HAL_PWM_PERIOD_CLOCKS);
     }
@@ -45,14 +50,15 @@ TEST(SimPower, SharedBatterySagsMoreThanOneVoltWhenFourWheelsStartAtFullDuty) {
     EXPECT_NEAR(world.robot(r).sensors().adc[HAL_ADC_BATTERY] * 0.005, loaded_v, 0.02);
 }
 
-TEST(SimPower, MotorCurrentAdcReadsFiveMilliampsPerCountAroundMidScaleWithTheConfiguredNoise) {
+TEST(SimPower, MotorCurrentAdcReadsFiveMilliampsPerCountAroundMidScaleWithTheConfiguredNoise)
+{
     WorldConfig cfg;
     cfg.current_noise_sigma_counts = 2.0;
     World world(cfg);
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
-    RobotPlant& p = world.robot(r);
+    RobotPlant &p = world.robot(r);
     p.set_dribbler_jammed(true);
-    p.set_motor_command(HAL_MOTOR_DRIBBLER, HAL_DRIVE_FORWARD, 300);  // ~0.87 A stall
+    p.set_motor_command(HAL_MOTOR_DRIBBLER, HAL_DRIVE_FORWARD, 300); // ~0.87 A stall
     world.run_for(0.05);
     double sum = 0.0;
     double sum2 = 0.0;
@@ -64,7 +70,7 @@ TEST(SimPower, MotorCurrentAdcReadsFiveMilliampsPerCountAroundMidScaleWithTheCon
         const double err = p.sensors().adc[HAL_ADC_CURRENT_0 + HAL_MOTOR_DRIBBLER] - expected;
         sum += err;
         sum2 += err * err;
-        const double idle = p.sensors().adc[HAL_ADC_CURRENT_0 + 1] - 2048.0;  // wheel 1: off
+        const double idle = p.sensors().adc[HAL_ADC_CURRENT_0 + 1] - 2048.0; // wheel 1: off
         idle_sum2 += idle * idle;
     }
     EXPECT_GT(p.motor_current_a(HAL_MOTOR_DRIBBLER), 0.8);
@@ -75,8 +81,9 @@ TEST(SimPower, MotorCurrentAdcReadsFiveMilliampsPerCountAroundMidScaleWithTheCon
     EXPECT_FALSE(p.dribbler_fuse().blown());
 }
 
-TEST(SimPower, FuseHoldsAtRatedCurrentAndAtOnePointFourTimesRatedForAnHour) {
-    Fuse f;  // 1 A rated
+TEST(SimPower, FuseHoldsAtRatedCurrentAndAtOnePointFourTimesRatedForAnHour)
+{
+    Fuse f; // 1 A rated
     for (int k = 0; k < 3600; ++k) {
         f.update(1.0, 1.0);
     }
@@ -88,8 +95,9 @@ TEST(SimPower, FuseHoldsAtRatedCurrentAndAtOnePointFourTimesRatedForAnHour) {
     EXPECT_FALSE(g.blown());
 }
 
-TEST(SimPower, FuseBlowsAfterAboutItsI2tOverCurrentSquaredAtHighCurrent) {
-    Fuse f;  // 0.5 A^2 s
+TEST(SimPower, FuseBlowsAfterAboutItsI2tOverCurrentSquaredAtHighCurrent)
+{
+    Fuse f; // 0.5 A^2 s
     double t = 0.0;
     while (!f.blown() && t < 10.0) {
         f.update(10.0, 0.0001);
@@ -99,10 +107,11 @@ TEST(SimPower, FuseBlowsAfterAboutItsI2tOverCurrentSquaredAtHighCurrent) {
     EXPECT_NEAR(t, 0.5 / 100.0, 0.2 * 0.005);
 }
 
-TEST(SimPower, StalledDribblerAtFullDutyBlowsItsFuseWithin10To100Milliseconds) {
+TEST(SimPower, StalledDribblerAtFullDutyBlowsItsFuseWithin10To100Milliseconds)
+{
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
-    RobotPlant& p = world.robot(r);
+    RobotPlant &p = world.robot(r);
     p.set_dribbler_jammed(true);
     p.set_motor_command(HAL_MOTOR_DRIBBLER, HAL_DRIVE_FORWARD, HAL_PWM_PERIOD_CLOCKS);
     double t = 0.0;
@@ -115,17 +124,18 @@ TEST(SimPower, StalledDribblerAtFullDutyBlowsItsFuseWithin10To100Milliseconds) {
     EXPECT_TRUE(p.dribbler_fuse().blown());
     EXPECT_GT(t, 0.010);
     EXPECT_LT(t, 0.100);
-    EXPECT_NEAR(peak_a, 14.8 / 3.4, 0.3);  // stall current V / R
+    EXPECT_NEAR(peak_a, 14.8 / 3.4, 0.3); // stall current V / R
     // A blown fuse leaves the dribbler without supply.
     world.run_for(0.01);
     EXPECT_NEAR(p.motor_current_a(HAL_MOTOR_DRIBBLER), 0.0, 1e-6);
 }
 
-TEST(SimPower, StalledDribblerWithDutyLimitedToKeepCurrentUnderRatedKeepsItsFuse) {
+TEST(SimPower, StalledDribblerWithDutyLimitedToKeepCurrentUnderRatedKeepsItsFuse)
+{
     // The paper's Fig. 3 protection: lower the duty while the current is above the limit.
     World world;
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
-    RobotPlant& p = world.robot(r);
+    RobotPlant &p = world.robot(r);
     p.set_dribbler_jammed(true);
     int duty = HAL_PWM_PERIOD_CLOCKS;
     for (int k = 0; k < 2000; ++k) {
@@ -137,5 +147,5 @@ TEST(SimPower, StalledDribblerWithDutyLimitedToKeepCurrentUnderRatedKeepsItsFuse
     EXPECT_FALSE(p.dribbler_fuse().blown());
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

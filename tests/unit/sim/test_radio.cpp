@@ -6,26 +6,29 @@
 
 #include "radio_channel.h"
 
-namespace skuba::sim {
-namespace {
+namespace skuba::sim
+{
+namespace
+{
 
 constexpr int kFrames = 20000;
 
 struct Outcome {
     std::size_t delivered = 0;
     std::size_t unique = 0;
-    std::size_t inversions = 0;  // a frame arriving after a later-sent one
+    std::size_t inversions = 0; // a frame arriving after a later-sent one
     std::vector<RadioDelivery> all;
 };
 
-Outcome run(const RadioChannelConfig& cfg, std::uint64_t seed) {
+Outcome run(const RadioChannelConfig &cfg, std::uint64_t seed)
+{
     RadioChannel ch(cfg, seed, 1);
     Outcome o;
     std::set<std::uint64_t> seen;
     std::uint64_t max_seq = 0;
     bool any = false;
     auto take = [&](std::vector<RadioDelivery> v) {
-        for (auto& d : v) {
+        for (auto &d : v) {
             ++o.delivered;
             if (seen.insert(d.sequence).second) {
                 ++o.unique;
@@ -43,7 +46,7 @@ Outcome run(const RadioChannelConfig& cfg, std::uint64_t seed) {
     std::int64_t t = 0;
     for (int k = 0; k < kFrames; ++k) {
         ch.send(t, {static_cast<std::uint8_t>(k), static_cast<std::uint8_t>(k >> 8)});
-        t += 16667;  // 60 Hz commands
+        t += 16667; // 60 Hz commands
         take(ch.receive(t));
     }
     take(ch.receive(t + 1000000));
@@ -52,7 +55,8 @@ Outcome run(const RadioChannelConfig& cfg, std::uint64_t seed) {
 
 double four_se(double p) { return 4.0 * std::sqrt(p * (1.0 - p) / kFrames); }
 
-TEST(SimRadio, LossRateMatchesProbabilityWithinFourStandardErrors) {
+TEST(SimRadio, LossRateMatchesProbabilityWithinFourStandardErrors)
+{
     RadioChannelConfig cfg;
     cfg.loss_probability = 0.1;
     const Outcome o = run(cfg, 1);
@@ -61,7 +65,8 @@ TEST(SimRadio, LossRateMatchesProbabilityWithinFourStandardErrors) {
     EXPECT_EQ(o.inversions, 0u);
 }
 
-TEST(SimRadio, DuplicationRateMatchesProbabilityWithinFourStandardErrors) {
+TEST(SimRadio, DuplicationRateMatchesProbabilityWithinFourStandardErrors)
+{
     RadioChannelConfig cfg;
     cfg.duplicate_probability = 0.05;
     const Outcome o = run(cfg, 2);
@@ -69,7 +74,8 @@ TEST(SimRadio, DuplicationRateMatchesProbabilityWithinFourStandardErrors) {
     EXPECT_NEAR(static_cast<double>(o.delivered - o.unique) / kFrames, 0.05, four_se(0.05));
 }
 
-TEST(SimRadio, ReorderRateMatchesProbabilityWithinFourStandardErrors) {
+TEST(SimRadio, ReorderRateMatchesProbabilityWithinFourStandardErrors)
+{
     RadioChannelConfig cfg;
     cfg.reorder_probability = 0.08;
     const Outcome o = run(cfg, 3);
@@ -79,13 +85,14 @@ TEST(SimRadio, ReorderRateMatchesProbabilityWithinFourStandardErrors) {
     EXPECT_NEAR(static_cast<double>(o.inversions) / kFrames, expected, four_se(expected));
 }
 
-TEST(SimRadio, EveryFrameArrivesExactlyTheLatencyAfterItWasSent) {
+TEST(SimRadio, EveryFrameArrivesExactlyTheLatencyAfterItWasSent)
+{
     RadioChannelConfig cfg;
     cfg.latency_s = 0.0042;
     RadioChannel ch(cfg, 9, 0);
     for (std::int64_t t = 0; t < 100000; t += 1000) {
         ch.send(t, {1, 2, 3});
-        for (const RadioDelivery& d : ch.receive(t)) {
+        for (const RadioDelivery &d : ch.receive(t)) {
             EXPECT_EQ(d.time_us, static_cast<std::int64_t>(d.sequence) * 1000 + 4200);
             EXPECT_EQ(d.payload, (std::vector<std::uint8_t>{1, 2, 3}));
         }
@@ -94,7 +101,8 @@ TEST(SimRadio, EveryFrameArrivesExactlyTheLatencyAfterItWasSent) {
     EXPECT_EQ(ch.stats().sent, 100u);
 }
 
-TEST(SimRadio, JitterDelaysFramesUniformlyWithinTheConfiguredBound) {
+TEST(SimRadio, JitterDelaysFramesUniformlyWithinTheConfiguredBound)
+{
     RadioChannelConfig cfg;
     cfg.latency_s = 0.002;
     cfg.jitter_s = 0.003;
@@ -103,8 +111,9 @@ TEST(SimRadio, JitterDelaysFramesUniformlyWithinTheConfiguredBound) {
     int n = 0;
     for (int k = 0; k < 5000; ++k) {
         ch.send(k * 10000LL, {});
-        for (const RadioDelivery& d : ch.receive(k * 10000LL + 9999)) {
-            const double delay = static_cast<double>(d.time_us - static_cast<std::int64_t>(d.sequence) * 10000);
+        for (const RadioDelivery &d : ch.receive(k * 10000LL + 9999)) {
+            const double delay =
+                static_cast<double>(d.time_us - static_cast<std::int64_t>(d.sequence) * 10000);
             EXPECT_GE(delay, 2000.0);
             EXPECT_LE(delay, 5000.0);
             sum += delay;
@@ -115,7 +124,8 @@ TEST(SimRadio, JitterDelaysFramesUniformlyWithinTheConfiguredBound) {
     EXPECT_NEAR(sum / n, 3500.0, 40.0);
 }
 
-TEST(SimRadio, HeldFrameIsReleasedWhenNoNextFrameComes) {
+TEST(SimRadio, HeldFrameIsReleasedWhenNoNextFrameComes)
+{
     RadioChannelConfig cfg;
     cfg.reorder_probability = 1.0;
     RadioChannel ch(cfg, 5, 0);
@@ -126,7 +136,8 @@ TEST(SimRadio, HeldFrameIsReleasedWhenNoNextFrameComes) {
     EXPECT_EQ(late[0].payload[0], 42);
 }
 
-TEST(SimRadio, LinkDirectionsUseIndependentStreams) {
+TEST(SimRadio, LinkDirectionsUseIndependentStreams)
+{
     RadioChannelConfig cfg;
     cfg.loss_probability = 0.5;
     RadioLink link(cfg, 77, 0, 3);
@@ -138,15 +149,15 @@ TEST(SimRadio, LinkDirectionsUseIndependentStreams) {
     const auto a = link.to_robot.receive(1000000);
     const auto b = link.to_host.receive(1000000);
     std::set<std::uint64_t> sa;
-    for (const auto& d : a) {
+    for (const auto &d : a) {
         sa.insert(d.sequence);
     }
-    for (const auto& d : b) {
+    for (const auto &d : b) {
         same += sa.count(d.sequence) ? 1 : 0;
     }
     EXPECT_NE(a.size(), 0u);
-    EXPECT_LT(same, static_cast<int>(std::min(a.size(), b.size())));  // not the same frames lost
+    EXPECT_LT(same, static_cast<int>(std::min(a.size(), b.size()))); // not the same frames lost
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -7,262 +7,285 @@
 
 #include "skuba/ai/control/trajectory_2d.h"
 
-namespace skuba::ai {
-namespace {
+namespace skuba::ai
+{
+namespace
+{
 
 constexpr double kFrameS = 1.0 / 60.0;
 constexpr double kPi = 3.14159265358979323846;
 
 struct Case2D {
-  State2D start, goal;
-  Limits2D lim;
+    State2D start, goal;
+    Limits2D lim;
 };
 
-Case2D random_case(std::mt19937_64& rng, bool nonzero_final_vel) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_real_distribution<double> p(0.0, 1.0);
-  Case2D c;
-  c.lim.max_acc_x_m_s2 = 1.0 + 4.0 * p(rng);
-  c.lim.max_acc_y_m_s2 = c.lim.max_acc_x_m_s2 * (0.5 + 0.5 * p(rng));  // sideways slower
-  c.lim.max_vel_x_m_s = 0.8 + 2.2 * p(rng);
-  c.lim.max_vel_y_m_s = c.lim.max_vel_x_m_s * (0.5 + 0.5 * p(rng));
-  c.start.pos_m = {4.0 * u(rng), 3.0 * u(rng)};
-  c.goal.pos_m = p(rng) < 0.2 ? c.start.pos_m + Eigen::Vector2d(0.05 * u(rng), 0.05 * u(rng))
-                              : Eigen::Vector2d(4.0 * u(rng), 3.0 * u(rng));
-  c.start.vel_m_s = {1.2 * c.lim.max_vel_x_m_s * u(rng), 1.2 * c.lim.max_vel_y_m_s * u(rng)};
-  if (p(rng) < 0.1) c.start.vel_m_s.setZero();
-  if (nonzero_final_vel) {
-    c.goal.vel_m_s = {0.6 * c.lim.max_vel_x_m_s * u(rng), 0.6 * c.lim.max_vel_y_m_s * u(rng)};
-  }
-  c.start.angle_rad = kPi * u(rng);
-  c.goal.angle_rad = kPi * u(rng);
-  c.start.ang_vel_rad_s = 3.0 * u(rng);
-  return c;
+Case2D random_case(std::mt19937_64 &rng, bool nonzero_final_vel)
+{
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::uniform_real_distribution<double> p(0.0, 1.0);
+    Case2D c;
+    c.lim.max_acc_x_m_s2 = 1.0 + 4.0 * p(rng);
+    c.lim.max_acc_y_m_s2 = c.lim.max_acc_x_m_s2 * (0.5 + 0.5 * p(rng)); // sideways slower
+    c.lim.max_vel_x_m_s = 0.8 + 2.2 * p(rng);
+    c.lim.max_vel_y_m_s = c.lim.max_vel_x_m_s * (0.5 + 0.5 * p(rng));
+    c.start.pos_m = {4.0 * u(rng), 3.0 * u(rng)};
+    c.goal.pos_m = p(rng) < 0.2 ? c.start.pos_m + Eigen::Vector2d(0.05 * u(rng), 0.05 * u(rng))
+                                : Eigen::Vector2d(4.0 * u(rng), 3.0 * u(rng));
+    c.start.vel_m_s = {1.2 * c.lim.max_vel_x_m_s * u(rng), 1.2 * c.lim.max_vel_y_m_s * u(rng)};
+    if (p(rng) < 0.1)
+        c.start.vel_m_s.setZero();
+    if (nonzero_final_vel) {
+        c.goal.vel_m_s = {0.6 * c.lim.max_vel_x_m_s * u(rng), 0.6 * c.lim.max_vel_y_m_s * u(rng)};
+    }
+    c.start.angle_rad = kPi * u(rng);
+    c.goal.angle_rad = kPi * u(rng);
+    c.start.ang_vel_rad_s = 3.0 * u(rng);
+    return c;
 }
 
 // At the translation time: the early axis (at most the sync tolerance early) has moved on at its
 // final velocity for that long, so the position is within tolerance * |v1|.
-void expect_at_goal(const Trajectory2D& tr, const State2D& goal_pos_vel, double vel_scale,
-                    double sync_tol_s = Trajectory2DOptions{}.sync_tolerance_s) {
-  const State2D end = tr.state_at(tr.translation_time_s);
-  const Eigen::Vector2d v1 = vel_scale * goal_pos_vel.vel_m_s;
-  EXPECT_NEAR(end.pos_m.x(), goal_pos_vel.pos_m.x(), 1e-9 + sync_tol_s * std::abs(v1.x()));
-  EXPECT_NEAR(end.pos_m.y(), goal_pos_vel.pos_m.y(), 1e-9 + sync_tol_s * std::abs(v1.y()));
-  EXPECT_NEAR(end.vel_m_s.x(), v1.x(), 1e-9);
-  EXPECT_NEAR(end.vel_m_s.y(), v1.y(), 1e-9);
+void expect_at_goal(const Trajectory2D &tr, const State2D &goal_pos_vel, double vel_scale,
+                    double sync_tol_s = Trajectory2DOptions{}.sync_tolerance_s)
+{
+    const State2D end = tr.state_at(tr.translation_time_s);
+    const Eigen::Vector2d v1 = vel_scale * goal_pos_vel.vel_m_s;
+    EXPECT_NEAR(end.pos_m.x(), goal_pos_vel.pos_m.x(), 1e-9 + sync_tol_s * std::abs(v1.x()));
+    EXPECT_NEAR(end.pos_m.y(), goal_pos_vel.pos_m.y(), 1e-9 + sync_tol_s * std::abs(v1.y()));
+    EXPECT_NEAR(end.vel_m_s.x(), v1.x(), 1e-9);
+    EXPECT_NEAR(end.vel_m_s.y(), v1.y(), 1e-9);
 }
 
 // The split keeps the acceleration inside the ellipse (ax/Ax)^2 + (ay/Ay)^2 <= 1.
-void expect_inside_limit_ellipse(const Trajectory2D& tr, const Limits2D& lim) {
-  double ax = 0.0, ay = 0.0;
-  for (std::size_t i = 0; i < tr.x.phase_count; ++i) ax = std::max(ax, std::abs(tr.x.phases[i].acc_m_s2));
-  for (std::size_t i = 0; i < tr.y.phase_count; ++i) ay = std::max(ay, std::abs(tr.y.phases[i].acc_m_s2));
-  EXPECT_LE(std::hypot(ax / lim.max_acc_x_m_s2, ay / lim.max_acc_y_m_s2), 1.0 + 1e-9);
+void expect_inside_limit_ellipse(const Trajectory2D &tr, const Limits2D &lim)
+{
+    double ax = 0.0, ay = 0.0;
+    for (std::size_t i = 0; i < tr.x.phase_count; ++i)
+        ax = std::max(ax, std::abs(tr.x.phases[i].acc_m_s2));
+    for (std::size_t i = 0; i < tr.y.phase_count; ++i)
+        ay = std::max(ay, std::abs(tr.y.phases[i].acc_m_s2));
+    EXPECT_LE(std::hypot(ax / lim.max_acc_x_m_s2, ay / lim.max_acc_y_m_s2), 1.0 + 1e-9);
 }
 
 // Independent check of a gap: on a dense alpha grid no split gives equal axis times.
-bool some_alpha_synchronises(const State2D& s, const State2D& g, const Limits2D& lim, double tol) {
-  const Eigen::Vector2d d = g.pos_m - s.pos_m;
-  for (int i = 1; i < 20000; ++i) {
-    const double a = 0.5 * kPi * i / 20000.0;
-    const double tx = trajectory_1d_time(d.x(), s.vel_m_s.x(), g.vel_m_s.x(),
-                                         lim.max_acc_x_m_s2 * std::sin(a), lim.max_vel_x_m_s * std::sin(a), true);
-    const double ty = trajectory_1d_time(d.y(), s.vel_m_s.y(), g.vel_m_s.y(),
-                                         lim.max_acc_y_m_s2 * std::cos(a), lim.max_vel_y_m_s * std::cos(a), true);
-    if (std::abs(tx - ty) <= tol) return true;
-  }
-  return false;
-}
-
-TEST(Trajectory2D, ZeroFinalVelocityAxesArriveTogetherWithin1msAndEndAtGoal) {
-  std::mt19937_64 rng(42);
-  const Trajectory2DOptions opt;
-  for (int i = 0; i < 2000; ++i) {
-    const Case2D c = random_case(rng, false);
-    SCOPED_TRACE(::testing::Message() << "case " << i);
-    const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
-    ASSERT_NE(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
-    ASSERT_NE(tr.sync, SyncStatus::kUnsynchronised);
-    if (tr.sync == SyncStatus::kSynchronised) {
-      EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
+bool some_alpha_synchronises(const State2D &s, const State2D &g, const Limits2D &lim, double tol)
+{
+    const Eigen::Vector2d d = g.pos_m - s.pos_m;
+    for (int i = 1; i < 20000; ++i) {
+        const double a = 0.5 * kPi * i / 20000.0;
+        const double tx =
+            trajectory_1d_time(d.x(), s.vel_m_s.x(), g.vel_m_s.x(), lim.max_acc_x_m_s2 * std::sin(a),
+                               lim.max_vel_x_m_s * std::sin(a), true);
+        const double ty =
+            trajectory_1d_time(d.y(), s.vel_m_s.y(), g.vel_m_s.y(), lim.max_acc_y_m_s2 * std::cos(a),
+                               lim.max_vel_y_m_s * std::cos(a), true);
+        if (std::abs(tx - ty) <= tol)
+            return true;
     }
-    EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s) , kFrameS)
-        << "waiting axes are idle ones only when the start is at rest";
-    EXPECT_LE(tr.iterations, opt.max_iterations);
-    expect_at_goal(tr, c.goal, 1.0);
-    expect_inside_limit_ellipse(tr, c.lim);
-  }
+    return false;
 }
 
-TEST(Trajectory2D, NonzeroFinalVelocityGapIsDetectedAndFallbackReducesFinalVelocity) {
-  // x must reach 1.5 m/s from 1 m/s within 0.3 m (direct ramp needs A_x >= 2.08 m/s^2);
-  // y needs most of the limits for 1 m: when x can make it directly it arrives far too
-  // early, otherwise it must go round and arrives far too late. No split synchronises.
-  State2D s, g;
-  s.vel_m_s = {1.0, 0.0};
-  g.pos_m = {0.3, 1.0};
-  g.vel_m_s = {1.5, 0.5};
-  const Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
-  const Trajectory2DOptions opt;
-  ASSERT_FALSE(some_alpha_synchronises(s, g, lim, opt.sync_tolerance_s));
-  const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
-  EXPECT_EQ(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
-  EXPECT_LT(tr.final_vel_scale, 1.0);
-  EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
-  expect_at_goal(tr, g, tr.final_vel_scale);
-}
-
-TEST(Trajectory2D, KeepAxesIndependentFallbackReachesEachEndStateAndReportsUnsynchronised) {
-  State2D s, g;
-  s.vel_m_s = {1.0, 0.0};
-  g.pos_m = {0.3, 1.0};
-  g.vel_m_s = {1.5, 0.5};
-  Trajectory2DOptions opt;
-  opt.fallback = SyncFallback::kKeepAxesIndependent;
-  const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0), opt);
-  EXPECT_EQ(tr.sync, SyncStatus::kUnsynchronised);
-  EXPECT_GT(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
-  const State1D ex = tr.x.state_at(tr.x.total_time_s);
-  const State1D ey = tr.y.state_at(tr.y.total_time_s);
-  EXPECT_NEAR(ex.pos_m, 0.3, 1e-9);
-  EXPECT_NEAR(ex.vel_m_s, 1.5, 1e-9);
-  EXPECT_NEAR(ey.pos_m, 1.0, 1e-9);
-  EXPECT_NEAR(ey.vel_m_s, 0.5, 1e-9);
-}
-
-TEST(Trajectory2D, NonzeroFinalVelocitySyncStatusIsRightOnSeededCases) {
-  std::mt19937_64 rng(4242);
-  const Trajectory2DOptions opt;
-  int gaps = 0;
-  int missed = 0;
-  for (int i = 0; i < 1500; ++i) {
-    const Case2D c = random_case(rng, true);
-    SCOPED_TRACE(::testing::Message() << "case " << i);
-    const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
-    const double dt = std::abs(tr.x.total_time_s - tr.y.total_time_s);
-    switch (tr.sync) {
-      case SyncStatus::kSynchronised:
-        EXPECT_LE(dt, opt.sync_tolerance_s);
-        expect_at_goal(tr, c.goal, 1.0);
-        break;
-      case SyncStatus::kSynchronisedAxisWaits: {
-        // The early axis ends at rest.
-        const Profile1D& early = tr.x.total_time_s < tr.y.total_time_s ? tr.x : tr.y;
-        EXPECT_EQ(early.final_vel_m_s, 0.0);
-        break;
-      }
-      case SyncStatus::kFallbackReducedFinalVelocity:
-        ++gaps;
-        // Independent check that no split synchronises (a dense alpha scan). With a start
-        // above the split velocity cap the axis times are not monotone in alpha and the
-        // planner's coarse rescue scan can miss a very narrow window: counted, not failed.
-        if (!tr.final_velocity_clamped &&
-            some_alpha_synchronises(c.start, c.goal, c.lim, opt.sync_tolerance_s)) {
-          ++missed;
+TEST(Trajectory2D, ZeroFinalVelocityAxesArriveTogetherWithin1msAndEndAtGoal)
+{
+    std::mt19937_64 rng(42);
+    const Trajectory2DOptions opt;
+    for (int i = 0; i < 2000; ++i) {
+        const Case2D c = random_case(rng, false);
+        SCOPED_TRACE(::testing::Message() << "case " << i);
+        const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
+        ASSERT_NE(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
+        ASSERT_NE(tr.sync, SyncStatus::kUnsynchronised);
+        if (tr.sync == SyncStatus::kSynchronised) {
+            EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
         }
-        EXPECT_LE(dt, opt.sync_tolerance_s);
-        expect_at_goal(tr, c.goal, tr.final_vel_scale);
-        break;
-      case SyncStatus::kUnsynchronised:
-        ADD_FAILURE() << "zero final velocity always synchronises";
-        break;
+        EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), kFrameS)
+            << "waiting axes are idle ones only when the start is at rest";
+        EXPECT_LE(tr.iterations, opt.max_iterations);
+        expect_at_goal(tr, c.goal, 1.0);
+        expect_inside_limit_ellipse(tr, c.lim);
     }
-    expect_inside_limit_ellipse(tr, c.lim);
-  }
-  EXPECT_GT(gaps, 0) << "the seeded cases should contain non-synchronisable ones";
-  EXPECT_LE(missed, gaps / 20 + 1) << missed << " of " << gaps << " fallbacks had a window";
-  std::printf("%d fallbacks in 1500 cases, %d with a narrow synchronising window\n", gaps, missed);
 }
 
-TEST(Trajectory2D, RotationStartsAtAngularVelocityNotAngleAndFitsInsideTranslationTime) {
-  State2D s, g;
-  s.angle_rad = 3.0;
-  s.ang_vel_rad_s = 2.0;
-  g.pos_m = {3.0, 1.0};
-  g.angle_rad = -3.0;  // 0.283 rad away across +-pi
-  const Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
-  const Trajectory2DOptions opt;
-  const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
-  EXPECT_DOUBLE_EQ(tr.rot.start_vel_m_s, 2.0);
-  EXPECT_TRUE(tr.rotation_fits);
-  EXPECT_LE(tr.rot.total_time_s, tr.translation_time_s);
-  const State2D end = tr.state_at(tr.total_time_s);
-  EXPECT_NEAR(wrap_angle(end.angle_rad - g.angle_rad), 0.0, 1e-9);
-  EXPECT_NEAR(end.ang_vel_rad_s, 0.0, 1e-9);
-  // The factor is the smallest that fits (to the bisection's resolution).
-  const double dth = wrap_angle(g.angle_rad - s.angle_rad);
-  EXPECT_NEAR(dth, 2 * kPi - 6.0, 1e-12);
-  if (tr.rot_acc_factor > opt.min_rot_acc_factor + 1e-12) {
-    const double smaller = tr.rot_acc_factor - (1.0 - opt.min_rot_acc_factor) / 16.0;
-    EXPECT_GT(trajectory_1d_time(dth, 2.0, 0.0, lim.max_ang_acc_rad_s2 * smaller,
-                                 lim.max_ang_vel_rad_s), tr.translation_time_s);
-  }
+TEST(Trajectory2D, NonzeroFinalVelocityGapIsDetectedAndFallbackReducesFinalVelocity)
+{
+    // x must reach 1.5 m/s from 1 m/s within 0.3 m (direct ramp needs A_x >= 2.08 m/s^2);
+    // y needs most of the limits for 1 m: when x can make it directly it arrives far too
+    // early, otherwise it must go round and arrives far too late. No split synchronises.
+    State2D s, g;
+    s.vel_m_s = {1.0, 0.0};
+    g.pos_m = {0.3, 1.0};
+    g.vel_m_s = {1.5, 0.5};
+    const Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
+    const Trajectory2DOptions opt;
+    ASSERT_FALSE(some_alpha_synchronises(s, g, lim, opt.sync_tolerance_s));
+    const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
+    EXPECT_EQ(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
+    EXPECT_LT(tr.final_vel_scale, 1.0);
+    EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
+    expect_at_goal(tr, g, tr.final_vel_scale);
 }
 
-TEST(Trajectory2D, RotationLongerThanTranslationUsesFullAngularAccelerationAndSaysSo) {
-  State2D s, g;
-  g.pos_m = {0.01, 0.0};
-  g.angle_rad = 3.0;
-  const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 10.0, 4.0));
-  EXPECT_FALSE(tr.rotation_fits);
-  EXPECT_DOUBLE_EQ(tr.rot_acc_factor, 1.0);
-  EXPECT_GT(tr.total_time_s, tr.translation_time_s);
-  EXPECT_NEAR(tr.total_time_s, trajectory_1d_time(3.0, 0.0, 0.0, 10.0, 4.0), 1e-12);
+TEST(Trajectory2D, KeepAxesIndependentFallbackReachesEachEndStateAndReportsUnsynchronised)
+{
+    State2D s, g;
+    s.vel_m_s = {1.0, 0.0};
+    g.pos_m = {0.3, 1.0};
+    g.vel_m_s = {1.5, 0.5};
+    Trajectory2DOptions opt;
+    opt.fallback = SyncFallback::kKeepAxesIndependent;
+    const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0), opt);
+    EXPECT_EQ(tr.sync, SyncStatus::kUnsynchronised);
+    EXPECT_GT(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
+    const State1D ex = tr.x.state_at(tr.x.total_time_s);
+    const State1D ey = tr.y.state_at(tr.y.total_time_s);
+    EXPECT_NEAR(ex.pos_m, 0.3, 1e-9);
+    EXPECT_NEAR(ex.vel_m_s, 1.5, 1e-9);
+    EXPECT_NEAR(ey.pos_m, 1.0, 1e-9);
+    EXPECT_NEAR(ey.vel_m_s, 0.5, 1e-9);
 }
 
-TEST(Trajectory2D, ForwardMoveIsFasterThanSidewaysMoveWithForwardLimitsLarger) {
-  Limits2D lim{4.0, 2.0, 3.0, 1.5, 20.0, 6.0};  // x = forward, y = sideways
-  State2D s, fwd, side;
-  fwd.pos_m = {2.0, 0.0};
-  side.pos_m = {0.0, 2.0};
-  const double t_fwd = trajectory_2d(s, fwd, lim).total_time_s;
-  const double t_side = trajectory_2d(s, side, lim).total_time_s;
-  EXPECT_NEAR(t_fwd, trajectory_1d_time(2.0, 0, 0, 4.0, 3.0), 1e-9);
-  EXPECT_NEAR(t_side, trajectory_1d_time(2.0, 0, 0, 2.0, 1.5), 1e-9);
-  EXPECT_LT(t_fwd, t_side);
-}
-
-TEST(Trajectory2D, PerFrameCommandsIntegrateToGoalWithinADt2) {
-  std::mt19937_64 rng(99);
-  for (int i = 0; i < 300; ++i) {
-    const Case2D c = random_case(rng, false);
-    const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim);
-    Eigen::Vector2d p = c.start.pos_m, v = c.start.vel_m_s;
-    const int frames = static_cast<int>(std::ceil(tr.translation_time_s / kFrameS)) + 1;
-    for (int k = 0; k < frames; ++k) {
-      const double t0 = k * kFrameS;
-      const Eigen::Vector2d a(tr.x.mean_acceleration(t0, kFrameS), tr.y.mean_acceleration(t0, kFrameS));
-      p += v * kFrameS + 0.5 * a * kFrameS * kFrameS;
-      v += a * kFrameS;
+TEST(Trajectory2D, NonzeroFinalVelocitySyncStatusIsRightOnSeededCases)
+{
+    std::mt19937_64 rng(4242);
+    const Trajectory2DOptions opt;
+    int gaps = 0;
+    int missed = 0;
+    for (int i = 0; i < 1500; ++i) {
+        const Case2D c = random_case(rng, true);
+        SCOPED_TRACE(::testing::Message() << "case " << i);
+        const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
+        const double dt = std::abs(tr.x.total_time_s - tr.y.total_time_s);
+        switch (tr.sync) {
+        case SyncStatus::kSynchronised:
+            EXPECT_LE(dt, opt.sync_tolerance_s);
+            expect_at_goal(tr, c.goal, 1.0);
+            break;
+        case SyncStatus::kSynchronisedAxisWaits: {
+            // The early axis ends at rest.
+            const Profile1D &early = tr.x.total_time_s < tr.y.total_time_s ? tr.x : tr.y;
+            EXPECT_EQ(early.final_vel_m_s, 0.0);
+            break;
+        }
+        case SyncStatus::kFallbackReducedFinalVelocity:
+            ++gaps;
+            // Independent check that no split synchronises (a dense alpha scan). With a start
+            // above the split velocity cap the axis times are not monotone in alpha and the
+            // planner's coarse rescue scan can miss a very narrow window: counted, not failed.
+            if (!tr.final_velocity_clamped &&
+                some_alpha_synchronises(c.start, c.goal, c.lim, opt.sync_tolerance_s)) {
+                ++missed;
+            }
+            EXPECT_LE(dt, opt.sync_tolerance_s);
+            expect_at_goal(tr, c.goal, tr.final_vel_scale);
+            break;
+        case SyncStatus::kUnsynchronised:
+            ADD_FAILURE() << "zero final velocity always synchronises";
+            break;
+        }
+        expect_inside_limit_ellipse(tr, c.lim);
     }
-    const double amax = std::max(c.lim.max_acc_x_m_s2, c.lim.max_acc_y_m_s2);
-    EXPECT_NEAR((p - c.goal.pos_m).norm(), 0.0, 1.5 * amax * kFrameS * kFrameS) << "case " << i;
-    EXPECT_NEAR(v.norm(), 0.0, 1e-9);
-    const Command2D cmd = tr.next_command(kFrameS);
-    EXPECT_NEAR((cmd.vel_m_s - tr.state_at(kFrameS).vel_m_s).norm(), 0.0, 1e-12);
-  }
+    EXPECT_GT(gaps, 0) << "the seeded cases should contain non-synchronisable ones";
+    EXPECT_LE(missed, gaps / 20 + 1) << missed << " of " << gaps << " fallbacks had a window";
+    std::printf("%d fallbacks in 1500 cases, %d with a narrow synchronising window\n", gaps, missed);
 }
 
-TEST(Trajectory2D, FinalVelocityOutsideVelocityEllipseIsScaledOntoIt) {
-  State2D s, g;
-  g.pos_m = {3.0, 3.0};
-  g.vel_m_s = {2.0, 2.0};
-  const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0));
-  EXPECT_TRUE(tr.final_velocity_clamped);
-  EXPECT_LE(std::hypot(tr.x.final_vel_m_s, tr.y.final_vel_m_s), 2.0);
+TEST(Trajectory2D, RotationStartsAtAngularVelocityNotAngleAndFitsInsideTranslationTime)
+{
+    State2D s, g;
+    s.angle_rad = 3.0;
+    s.ang_vel_rad_s = 2.0;
+    g.pos_m = {3.0, 1.0};
+    g.angle_rad = -3.0; // 0.283 rad away across +-pi
+    const Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
+    const Trajectory2DOptions opt;
+    const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
+    EXPECT_DOUBLE_EQ(tr.rot.start_vel_m_s, 2.0);
+    EXPECT_TRUE(tr.rotation_fits);
+    EXPECT_LE(tr.rot.total_time_s, tr.translation_time_s);
+    const State2D end = tr.state_at(tr.total_time_s);
+    EXPECT_NEAR(wrap_angle(end.angle_rad - g.angle_rad), 0.0, 1e-9);
+    EXPECT_NEAR(end.ang_vel_rad_s, 0.0, 1e-9);
+    // The factor is the smallest that fits (to the bisection's resolution).
+    const double dth = wrap_angle(g.angle_rad - s.angle_rad);
+    EXPECT_NEAR(dth, 2 * kPi - 6.0, 1e-12);
+    if (tr.rot_acc_factor > opt.min_rot_acc_factor + 1e-12) {
+        const double smaller = tr.rot_acc_factor - (1.0 - opt.min_rot_acc_factor) / 16.0;
+        EXPECT_GT(trajectory_1d_time(dth, 2.0, 0.0, lim.max_ang_acc_rad_s2 * smaller, lim.max_ang_vel_rad_s),
+                  tr.translation_time_s);
+    }
 }
 
-TEST(Trajectory2D, NonPositiveLimitThrows) {
-  Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
-  lim.max_vel_y_m_s = 0.0;
-  EXPECT_THROW(trajectory_2d(State2D{}, State2D{}, lim), std::invalid_argument);
+TEST(Trajectory2D, RotationLongerThanTranslationUsesFullAngularAccelerationAndSaysSo)
+{
+    State2D s, g;
+    g.pos_m = {0.01, 0.0};
+    g.angle_rad = 3.0;
+    const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 10.0, 4.0));
+    EXPECT_FALSE(tr.rotation_fits);
+    EXPECT_DOUBLE_EQ(tr.rot_acc_factor, 1.0);
+    EXPECT_GT(tr.total_time_s, tr.translation_time_s);
+    EXPECT_NEAR(tr.total_time_s, trajectory_1d_time(3.0, 0.0, 0.0, 10.0, 4.0), 1e-12);
 }
 
-TEST(Trajectory2D, WrapAngleMapsIntoMinusPiToPi) {
-  EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-12);
-  EXPECT_NEAR(wrap_angle(-kPi), kPi, 1e-12);
-  EXPECT_NEAR(wrap_angle(0.5 - 4 * kPi), 0.5, 1e-12);
+TEST(Trajectory2D, ForwardMoveIsFasterThanSidewaysMoveWithForwardLimitsLarger)
+{
+    Limits2D lim{4.0, 2.0, 3.0, 1.5, 20.0, 6.0}; // x = forward, y = sideways
+    State2D s, fwd, side;
+    fwd.pos_m = {2.0, 0.0};
+    side.pos_m = {0.0, 2.0};
+    const double t_fwd = trajectory_2d(s, fwd, lim).total_time_s;
+    const double t_side = trajectory_2d(s, side, lim).total_time_s;
+    EXPECT_NEAR(t_fwd, trajectory_1d_time(2.0, 0, 0, 4.0, 3.0), 1e-9);
+    EXPECT_NEAR(t_side, trajectory_1d_time(2.0, 0, 0, 2.0, 1.5), 1e-9);
+    EXPECT_LT(t_fwd, t_side);
 }
 
-}  // namespace
-}  // namespace skuba::ai
+TEST(Trajectory2D, PerFrameCommandsIntegrateToGoalWithinADt2)
+{
+    std::mt19937_64 rng(99);
+    for (int i = 0; i < 300; ++i) {
+        const Case2D c = random_case(rng, false);
+        const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim);
+        Eigen::Vector2d p = c.start.pos_m, v = c.start.vel_m_s;
+        const int frames = static_cast<int>(std::ceil(tr.translation_time_s / kFrameS)) + 1;
+        for (int k = 0; k < frames; ++k) {
+            const double t0 = k * kFrameS;
+            const Eigen::Vector2d a(tr.x.mean_acceleration(t0, kFrameS), tr.y.mean_acceleration(t0, kFrameS));
+            p += v * kFrameS + 0.5 * a * kFrameS * kFrameS;
+            v += a * kFrameS;
+        }
+        const double amax = std::max(c.lim.max_acc_x_m_s2, c.lim.max_acc_y_m_s2);
+        EXPECT_NEAR((p - c.goal.pos_m).norm(), 0.0, 1.5 * amax * kFrameS * kFrameS) << "case " << i;
+        EXPECT_NEAR(v.norm(), 0.0, 1e-9);
+        const Command2D cmd = tr.next_command(kFrameS);
+        EXPECT_NEAR((cmd.vel_m_s - tr.state_at(kFrameS).vel_m_s).norm(), 0.0, 1e-12);
+    }
+}
+
+TEST(Trajectory2D, FinalVelocityOutsideVelocityEllipseIsScaledOntoIt)
+{
+    State2D s, g;
+    g.pos_m = {3.0, 3.0};
+    g.vel_m_s = {2.0, 2.0};
+    const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0));
+    EXPECT_TRUE(tr.final_velocity_clamped);
+    EXPECT_LE(std::hypot(tr.x.final_vel_m_s, tr.y.final_vel_m_s), 2.0);
+}
+
+TEST(Trajectory2D, NonPositiveLimitThrows)
+{
+    Limits2D lim = Limits2D::isotropic(3.0, 2.0, 20.0, 6.0);
+    lim.max_vel_y_m_s = 0.0;
+    EXPECT_THROW(trajectory_2d(State2D{}, State2D{}, lim), std::invalid_argument);
+}
+
+TEST(Trajectory2D, WrapAngleMapsIntoMinusPiToPi)
+{
+    EXPECT_NEAR(wrap_angle(3 * kPi), kPi, 1e-12);
+    EXPECT_NEAR(wrap_angle(-kPi), kPi, 1e-12);
+    EXPECT_NEAR(wrap_angle(0.5 - 4 * kPi), 0.5, 1e-12);
+}
+
+} // namespace
+} // namespace skuba::ai

@@ -6,8 +6,10 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace skuba::ai {
-namespace {
+namespace skuba::ai
+{
+namespace
+{
 
 TEST(RadioLink, ACommandDecodesOnTheRobotToTheSameValuesInMillimetresPerSecond)
 {
@@ -49,7 +51,7 @@ TEST(RadioLink, SequenceNumbersCountPerRobotAndValuesAreClampedToTheProtocolRang
     RadioLink link(RADIO_TEAM_YELLOW);
     RadioCommand a;
     a.robot_id = 1;
-    a.vx_m_s = 99.0;  // beyond +-5 m/s
+    a.vx_m_s = 99.0; // beyond +-5 m/s
     RadioCommand b;
     b.robot_id = 2;
     radio_command_t c;
@@ -92,9 +94,9 @@ TEST(RadioLink, FeedbackDecodesToVoltsAndMetresPerSecondAndOtherTeamsAreIgnored)
     EXPECT_TRUE(m->ball_in_beam);
     EXPECT_EQ(m->fault_flags, static_cast<int32_t>(RADIO_FAULT_HALL));
     EXPECT_FALSE(RadioLink(RADIO_TEAM_YELLOW).decodeFeedback(f).has_value());
-    f.payload[5] ^= 0x40;  // corrupted on air
+    f.payload[5] ^= 0x40; // corrupted on air
     EXPECT_FALSE(RadioLink(RADIO_TEAM_BLUE).decodeFeedback(f).has_value());
 }
 
-}  // namespace
-}  // namespace skuba::ai
+} // namespace
+} // namespace skuba::ai

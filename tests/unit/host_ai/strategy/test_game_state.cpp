@@ -2,8 +2,10 @@
 
 #include "game_state.hpp"
 
-namespace skuba::ai {
-namespace {
+namespace skuba::ai
+{
+namespace
+{
 
 void send(GameStateTracker &g, RefereeCommand c, int32_t counter)
 {
@@ -46,7 +48,7 @@ TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
     send(g, RefereeCommand::PreparePenaltyBlue, 7);
     send(g, RefereeCommand::NormalStart, 8);
     EXPECT_EQ(g.state().play, Play::Penalty);
-    send(g, RefereeCommand::NormalStart, 8);  // the same message again
+    send(g, RefereeCommand::NormalStart, 8); // the same message again
     EXPECT_EQ(g.state().play, Play::Penalty);
     send(g, RefereeCommand::Halt, 9);
     EXPECT_EQ(g.state().play, Play::Halt);
@@ -61,5 +63,5 @@ TEST(GameState, AnUnknownCommandMeansStop)
     EXPECT_EQ(g.state().play, Play::Stop);
 }
 
-}  // namespace
-}  // namespace skuba::ai
+} // namespace
+} // namespace skuba::ai

@@ -5,15 +5,18 @@
 
 #include "strategy.hpp"
 
-namespace skuba::ai {
-namespace {
+namespace skuba::ai
+{
+namespace
+{
 
 constexpr double kPi = 3.14159265358979323846;
 
 StrategyInput sixRobots(Play play, bool ours = true)
 {
     StrategyInput in;
-    const Eigen::Vector2d spots[6] = {{-4.2, 0.0}, {-1.0, 0.5}, {-2.0, -1.0}, {0.5, 1.5}, {-3.0, 1.0}, {1.0, -2.0}};
+    const Eigen::Vector2d spots[6] = {{-4.2, 0.0}, {-1.0, 0.5}, {-2.0, -1.0},
+                                      {0.5, 1.5},  {-3.0, 1.0}, {1.0, -2.0}};
     for (int i = 0; i < 6; ++i) {
         in.own.push_back(RobotView{i, spots[i], 0.0, {0.0, 0.0}, false});
     }
@@ -43,20 +46,20 @@ TEST(Strategy, SixRobotsGetOneGoalieOneAttackerAndDefendersAndSupporters)
     EXPECT_EQ(n[Role::Attacker], 1);
     EXPECT_EQ(n[Role::Defender], 2);
     EXPECT_EQ(n[Role::SupportAttacker], 2);
-    EXPECT_EQ(tasks[0].role, Role::Goalie);    // the referee's goalie id
-    EXPECT_EQ(tasks[1].role, Role::Attacker);  // nearest to the ball (1.1 m)
+    EXPECT_EQ(tasks[0].role, Role::Goalie);   // the referee's goalie id
+    EXPECT_EQ(tasks[1].role, Role::Attacker); // nearest to the ball (1.1 m)
 }
 
 TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
 {
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
-    in.own[1].pos_m = {-1.0, 0.0};  // 1.00 m from the ball
-    in.own[3].pos_m = {1.05, 0.0};  // 1.05 m
+    in.own[1].pos_m = {-1.0, 0.0}; // 1.00 m from the ball
+    in.own[3].pos_m = {1.05, 0.0}; // 1.05 m
     EXPECT_EQ(s.step(in)[1].role, Role::Attacker);
-    in.own[3].pos_m = {0.95, 0.0};  // now 5 cm closer: within the hysteresis
+    in.own[3].pos_m = {0.95, 0.0}; // now 5 cm closer: within the hysteresis
     EXPECT_EQ(s.step(in)[1].role, Role::Attacker);
-    in.own[3].pos_m = {0.5, 0.0};  // half the distance: hand over
+    in.own[3].pos_m = {0.5, 0.0}; // half the distance: hand over
     EXPECT_EQ(s.step(in)[3].role, Role::Attacker);
 }
 
@@ -72,7 +75,7 @@ TEST(Strategy, StopKeepsEveryTargetAtLeastHalfAMetreFromTheBallBelow1p5MetresPer
 {
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Stop);
-    in.ball_m = {-0.9, 0.4};  // next to robot 1
+    in.ball_m = {-0.9, 0.4}; // next to robot 1
     for (const auto &t : s.step(in)) {
         EXPECT_GE((t.target_m - in.ball_m).norm(), 0.5) << roleName(t.role);
         EXPECT_LE(t.max_speed_m_s, 1.5);
@@ -102,7 +105,7 @@ TEST(Strategy, OurKickoffKickerKicksAfterNormalStartOthersHoldPositions)
 {
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Kickoff, true);
-    in.own[1].pos_m = {-0.2, 0.0};  // lined up behind the ball, facing +x
+    in.own[1].pos_m = {-0.2, 0.0}; // lined up behind the ball, facing +x
     const auto tasks = s.step(in);
     EXPECT_EQ(tasks[1].role, Role::Attacker);
     EXPECT_NE(tasks[1].kick, Kick::None);
@@ -133,7 +136,7 @@ TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
     in.ball_m = {2.5, 0.0};
-    in.own[1].pos_m = {2.25, 0.0};  // behind the ball, facing +x: lined up
+    in.own[1].pos_m = {2.25, 0.0}; // behind the ball, facing +x: lined up
     for (int k = 0; k < 5; ++k) {
         in.opponents.push_back(RobotView{k, {4.3, -0.44 + 0.22 * k}, kPi, {0.0, 0.0}, false});
     }
@@ -157,13 +160,13 @@ TEST(Strategy, AttackerGetsBehindTheBallBeforeDrivingOntoIt)
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
     in.ball_m = {1.0, 0.0};
-    in.own[1].pos_m = {1.5, 0.0};  // on the wrong side of the ball
+    in.own[1].pos_m = {1.5, 0.0}; // on the wrong side of the ball
     auto t = s.step(in)[1];
     EXPECT_EQ(t.kick, Kick::None);
-    EXPECT_LT(t.target_m.x(), in.ball_m.x());  // goes round to the near side
+    EXPECT_LT(t.target_m.x(), in.ball_m.x()); // goes round to the near side
     in.own[1].pos_m = {0.8, 0.0};
     t = s.step(in)[1];
-    EXPECT_EQ(t.kick, Kick::Flat);  // open goal: shoot
+    EXPECT_EQ(t.kick, Kick::Flat); // open goal: shoot
     EXPECT_FALSE(t.avoid_ball);
 }
 
@@ -185,17 +188,17 @@ TEST(Strategy, GoalieInterceptsAShotWhereItCrossesTheGoalLine)
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
     in.ball_m = {-2.0, 0.0};
-    in.ball_vel_m_s = {-4.0, -0.8};  // crosses x = -4.36 at y = -0.47
+    in.ball_vel_m_s = {-4.0, -0.8}; // crosses x = -4.36 at y = -0.47
     const auto t = s.step(in)[0];
     EXPECT_EQ(t.note, "intercept shot");
-    EXPECT_NEAR(t.target_m.y(), -0.455, 0.01);  // clamped to the goal mouth
+    EXPECT_NEAR(t.target_m.y(), -0.455, 0.01); // clamped to the goal mouth
 }
 
 TEST(Strategy, OnlyTheGoalieTargetsOurDefenceAreaAndNobodyTheirs)
 {
     StrategyModule s;
     StrategyInput in = sixRobots(Play::Running);
-    in.ball_m = {-4.0, 0.3};  // deep in our defence area
+    in.ball_m = {-4.0, 0.3}; // deep in our defence area
     const GameField &f = s.config().field;
     for (const auto &t : s.step(in)) {
         if (t.role != Role::Goalie) {
@@ -259,5 +262,5 @@ TEST(Strategy, PenaltyPositionsPutTheOthersBehindTheBall)
     }
 }
 
-}  // namespace
-}  // namespace skuba::ai
+} // namespace
+} // namespace skuba::ai

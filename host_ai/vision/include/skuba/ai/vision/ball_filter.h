@@ -8,49 +8,51 @@
 #include "skuba/ai/vision/ball_model.h"
 #include "skuba/ai/vision/config.h"
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
 using BallState = Eigen::Matrix<double, 4, 1>;
 using BallCov = Eigen::Matrix<double, 4, 4>;
 
-class BallFilter {
- public:
-  BallFilter() = default;
-  BallFilter(const BallFilterParams& p, double t_s, const Eigen::Vector2d& z);
+class BallFilter
+{
+  public:
+    BallFilter() = default;
+    BallFilter(const BallFilterParams &p, double t_s, const Eigen::Vector2d &z);
 
-  void predict(const BallFilterParams& p, const BallModelParams& m, double t_s,
-               bool with_covariance = true);
-  double mahalanobis2(const BallFilterParams& p, const Eigen::Vector2d& z) const;
-  void update(const BallFilterParams& p, const Eigen::Vector2d& z);
+    void predict(const BallFilterParams &p, const BallModelParams &m, double t_s,
+                 bool with_covariance = true);
+    double mahalanobis2(const BallFilterParams &p, const Eigen::Vector2d &z) const;
+    void update(const BallFilterParams &p, const Eigen::Vector2d &z);
 
-  // Marks the ball as kicked at kick_time_s: sliding until its speed falls to
-  // roll_speed_ratio * kick speed. The kick speed follows from the current velocity and
-  // the time since the kick, v0 = |v| + slide_decel * (t - kick_time_s).
-  void startSlide(const BallModelParams& m, double kick_time_s);
-  // While sliding, re-derives the switch speed from the (improving) velocity estimate.
-  void refineSlide(const BallModelParams& m);
-  void setVelocity(const Eigen::Vector2d& v_m_s) { x_.tail<2>() = v_m_s; }
+    // Marks the ball as kicked at kick_time_s: sliding until its speed falls to
+    // roll_speed_ratio * kick speed. The kick speed follows from the current velocity and
+    // the time since the kick, v0 = |v| + slide_decel * (t - kick_time_s).
+    void startSlide(const BallModelParams &m, double kick_time_s);
+    // While sliding, re-derives the switch speed from the (improving) velocity estimate.
+    void refineSlide(const BallModelParams &m);
+    void setVelocity(const Eigen::Vector2d &v_m_s) { x_.tail<2>() = v_m_s; }
 
-  const BallState& state() const { return x_; }
-  const BallCov& covariance() const { return P_; }
-  Eigen::Vector2d pos() const { return x_.head<2>(); }
-  Eigen::Vector2d vel() const { return x_.tail<2>(); }
-  bool sliding() const { return sliding_; }
-  double switchSpeed() const { return switch_speed_m_s_; }
-  double time() const { return t_s_; }
-  double lastUpdate() const { return last_update_s_; }
-  int updates() const { return n_updates_; }
-  double posStd() const;
+    const BallState &state() const { return x_; }
+    const BallCov &covariance() const { return P_; }
+    Eigen::Vector2d pos() const { return x_.head<2>(); }
+    Eigen::Vector2d vel() const { return x_.tail<2>(); }
+    bool sliding() const { return sliding_; }
+    double switchSpeed() const { return switch_speed_m_s_; }
+    double time() const { return t_s_; }
+    double lastUpdate() const { return last_update_s_; }
+    int updates() const { return n_updates_; }
+    double posStd() const;
 
- private:
-  BallState x_ = BallState::Zero();
-  BallCov P_ = BallCov::Identity();
-  bool sliding_ = false;
-  double switch_speed_m_s_ = 0.0;
-  double kick_time_s_ = 0.0;
-  double t_s_ = 0.0;
-  double last_update_s_ = 0.0;
-  int n_updates_ = 0;
+  private:
+    BallState x_ = BallState::Zero();
+    BallCov P_ = BallCov::Identity();
+    bool sliding_ = false;
+    double switch_speed_m_s_ = 0.0;
+    double kick_time_s_ = 0.0;
+    double t_s_ = 0.0;
+    double last_update_s_ = 0.0;
+    int n_updates_ = 0;
 };
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

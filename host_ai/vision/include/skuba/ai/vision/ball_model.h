@@ -7,25 +7,25 @@
 
 #include "skuba/ai/vision/config.h"
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
 struct BallStep {
-  double distance_m = 0.0;  // travelled along the initial direction
-  double speed_m_s = 0.0;   // speed at the end of the step
-  bool sliding = false;     // still sliding at the end of the step
+    double distance_m = 0.0; // travelled along the initial direction
+    double speed_m_s = 0.0;  // speed at the end of the step
+    bool sliding = false;    // still sliding at the end of the step
 };
 
 // Advances a ball with the given speed and phase by dt_s. Exact for the piecewise
 // constant deceleration.
-BallStep advanceBall(const BallModelParams& p, double speed_m_s, bool sliding,
-                     double switch_speed_m_s, double dt_s);
+BallStep advanceBall(const BallModelParams &p, double speed_m_s, bool sliding, double switch_speed_m_s,
+                     double dt_s);
 
 struct BallStop {
-  double distance_m = 0.0;  // distance still to travel
-  double time_s = 0.0;      // time until the ball stops
+    double distance_m = 0.0; // distance still to travel
+    double time_s = 0.0;     // time until the ball stops
 };
 
-BallStop ballStop(const BallModelParams& p, double speed_m_s, bool sliding,
-                  double switch_speed_m_s);
+BallStop ballStop(const BallModelParams &p, double speed_m_s, bool sliding, double switch_speed_m_s);
 
-}  // namespace skuba::ai
+} // namespace skuba::ai

@@ -20,47 +20,50 @@
 #include "skuba/ai/vision/config.h"
 #include "skuba/ai/vision/world_state.h"
 
-namespace skuba {
+namespace skuba
+{
 class vision_detection_t;
 }
 
-namespace skuba::ai {
+namespace skuba::ai
+{
 
-class VisionModule {
- public:
-  explicit VisionModule(Config cfg = Config{});
-  ~VisionModule();
-  VisionModule(VisionModule&&) noexcept;
-  VisionModule& operator=(VisionModule&&) noexcept;
-  VisionModule(const VisionModule&) = delete;
-  VisionModule& operator=(const VisionModule&) = delete;
+class VisionModule
+{
+  public:
+    explicit VisionModule(Config cfg = Config{});
+    ~VisionModule();
+    VisionModule(VisionModule &&) noexcept;
+    VisionModule &operator=(VisionModule &&) noexcept;
+    VisionModule(const VisionModule &) = delete;
+    VisionModule &operator=(const VisionModule &) = delete;
 
-  // One camera's frame (mm, rad -> m, rad). Invalid detections (non-finite values, ids
-  // outside 0..15, confidence below min_confidence, far outside the field) are ignored.
-  // Frames may arrive out of capture order within Config::reorder_window_s; a frame
-  // repeated with the same camera id, frame number and capture time is ignored.
-  void addDetection(const skuba::vision_detection_t& msg);
+    // One camera's frame (mm, rad -> m, rad). Invalid detections (non-finite values, ids
+    // outside 0..15, confidence below min_confidence, far outside the field) are ignored.
+    // Frames may arrive out of capture order within Config::reorder_window_s; a frame
+    // repeated with the same camera id, frame number and capture time is ignored.
+    void addDetection(const skuba::vision_detection_t &msg);
 
-  // A velocity command sent to own robot robot_id: robot frame (vx_m_s, vy_m_s,
-  // omega_rad_s), taking effect at t_s (capture time base; in the loop above that is
-  // the WorldState::t_predicted_s the command was computed from). It stays in effect
-  // until the next command or RobotFilterParams::cmd_timeout_s.
-  void noteCommand(int robot_id, double t_s, const Eigen::Vector3d& robot_frame_cmd);
+    // A velocity command sent to own robot robot_id: robot frame (vx_m_s, vy_m_s,
+    // omega_rad_s), taking effect at t_s (capture time base; in the loop above that is
+    // the WorldState::t_predicted_s the command was computed from). It stays in effect
+    // until the next command or RobotFilterParams::cmd_timeout_s.
+    void noteCommand(int robot_id, double t_s, const Eigen::Vector3d &robot_frame_cmd);
 
-  // The world at the newest capture time (t_vision_s) and, for own robots and the ball,
-  // predicted to t_vision_s + latency_s. t_now_s stamps the result; if no frame has
-  // been captured within robot_timeout_s before t_now_s, nothing is reported present.
-  WorldState estimate(double t_now_s) const;
+    // The world at the newest capture time (t_vision_s) and, for own robots and the ball,
+    // predicted to t_vision_s + latency_s. t_now_s stamps the result; if no frame has
+    // been captured within robot_timeout_s before t_now_s, nothing is reported present.
+    WorldState estimate(double t_now_s) const;
 
-  // One robot's estimate propagated to any time t_s >= its filter time (own robots
-  // with their commands, others at constant velocity). Not present if not tracked.
-  RobotEstimate predictRobot(Team team, int robot_id, double t_s) const;
+    // One robot's estimate propagated to any time t_s >= its filter time (own robots
+    // with their commands, others at constant velocity). Not present if not tracked.
+    RobotEstimate predictRobot(Team team, int robot_id, double t_s) const;
 
-  const Config& config() const;
+    const Config &config() const;
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace skuba::ai
+} // namespace skuba::ai
