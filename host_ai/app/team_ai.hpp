@@ -1,0 +1,125 @@
+// TeamAI: one team's host AI over LCM (docs/host_ai.md).
+//
+// Per frame: VisionModule (world estimate, own robots predicted across the latency) ->
+// team frame (we attack +x) -> GameStateTracker + StrategyModule (one task per robot) ->
+// one ControlModule per robot (path + velocity for the next frame, robot frame) ->
+// RadioLink (the firmware's codec) -> SKUBA_RADIO_CMD_<TEAM>, plus ai_debug_t on
+// SKUBA_AI_DEBUG_<TEAM>. Each command is told back to the VisionModule for its latency
+// prediction.
+//
+// Inputs arrive through the Bus: SKUBA_VISION, SKUBA_REFEREE, SKUBA_RADIO_FB_<TEAM>
+// (decoded feedback is republished on SKUBA_FEEDBACK_<TEAM>). Frames run either when
+// the caller calls frame(t) (the simulator's in-process mode) or, in vision-driven mode,
+// from the vision handler. Decisions depend only on message contents and the times
+// passed in, never on the wall clock (ai_debug_t.frame_time_us is informational).
+//
+// Times: frame(t_s) takes t_s in the vision capture time base (t_capture, s); radio
+// frames and debug messages carry utime = t_s in microseconds.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "skuba/ai/control/control_module.h"
+#include "skuba/ai/vision/config.h"
+#include "strategy.hpp"
+
+namespace skuba
+{
+class Bus;
+}
+
+namespace skuba::ai
+{
+
+struct TeamConfig {
+    Team team = Team::kBlue;
+    // Where our goal is in the field frame. false: at -x (the team frame equals the
+    // field frame); true: at +x (the team frame is the field frame turned by 180 deg).
+    bool our_goal_at_positive_x = false;
+    // Follow the referee's blue_team_on_positive_half instead (from the first referee
+    // message on; config().our_goal_at_positive_x then tells the side in use).
+    bool side_from_referee = false;
+    double latency_s = 0.07;     // predicted across by the VisionModule
+    double frame_rate_hz = 60.0; // AI frames per second (ControlModule frame = 1/rate)
+    PlannerChoice planner = PlannerChoice::kAuto;
+    RobotLimits limits; // forward/sideways speed and acceleration limits
+    int max_robots = 6; // robots commanded at most (goalie first, then lowest ids)
+    // Radio mappings.
+    double max_dribbler_rpm = 12000.0;      // dribbler 1.0 -> this rpm
+    double kick_speed_full_power_m_s = 8.0; // kick power = speed / this, clamped to 0..1
+    // Breakbeam state from feedback is trusted for this many AI frames after the newest
+    // feedback of a robot (frame count, not time: the feedback's clock may differ).
+    int has_ball_valid_frames = 15;
+    // The start velocity of each ControlModule step is the previous frame's command
+    // (turned into the field frame at the predicted heading) while the robot follows it:
+    // while the predicted velocity is within this of it (and omega within
+    // follow_tolerance_rad_s). Otherwise the predicted velocity. See docs/host_ai.md.
+    double follow_tolerance_m_s = 0.5;
+    double follow_tolerance_rad_s = 2.0;
+    // Start in normal play (FORCE_START) instead of HALT until the first referee message
+    // (for runs without a game controller).
+    bool start_running = false;
+    // Measure the wall time of each frame for ai_debug_t.frame_time_us (informational;
+    // false writes 0, e.g. for byte-exact debug logs).
+    bool measure_frame_time = true;
+    StrategyConfig strategy;     // includes the field geometry used by the planners
+    Config vision;               // own_team and latency_s are overwritten from above
+    std::uint64_t errt_seed = 1; // robot i's ERRT uses errt_seed + i
+};
+
+struct TeamCounters {
+    std::uint64_t frames = 0;        // AI frames run
+    std::uint64_t commands_sent = 0; // radio frames published
+    std::uint64_t vision_frames = 0; // SKUBA_VISION messages received
+    std::uint64_t referee_messages = 0;
+    std::uint64_t feedback_frames = 0;   // feedback frames of our team accepted
+    std::uint64_t feedback_rejected = 0; // refused by the decoder or of the other team
+    // Estimated from the acknowledged sequence numbers: the robot answers each new command
+    // it accepts (at most one per 600 Hz tick), so a jump of the ack sequence by n > 1
+    // means n - 1 commands (or their answers) were lost or superseded within one tick.
+    // Duplicates and reordered answers are ignored.
+    std::uint64_t frames_lost_estimate = 0;
+    std::uint64_t commands_acknowledged = 0; // distinct sequence numbers acknowledged
+};
+
+class TeamAI
+{
+  public:
+    TeamAI(TeamConfig config, Bus &bus);
+    ~TeamAI();
+    TeamAI(const TeamAI &) = delete;
+    TeamAI &operator=(const TeamAI &) = delete;
+
+    // Runs one AI frame at t_s (capture time base, s): estimate, strategy, control,
+    // radio, debug. Robots not seen by vision get no command.
+    void frame(double t_s);
+
+    // Vision-driven mode: a frame runs (inside the vision handler, after the detection
+    // is added) when a vision message arrives whose capture time is at least one frame
+    // period (1/frame_rate_hz, less a quarter for jitter: 12.5 ms at 60 Hz) after the previous
+    // frame's. Off by default; frame(t) works in either mode.
+    void onVisionDriven() { setVisionDriven(true); }
+    void setVisionDriven(bool on);
+    bool visionDriven() const;
+
+    const TeamCounters &counters() const;
+    const TeamConfig &config() const;
+    // Capture times of the first and newest vision message (nullopt before the first).
+    std::optional<double> firstVisionTime_s() const;
+    std::optional<double> lastVisionTime_s() const;
+    // The channels this team uses.
+    std::string commandChannel() const;
+    std::string debugChannel() const;
+
+    struct Impl;
+
+  private:
+    std::shared_ptr<Impl> impl_; // shared with weak references held by the bus handlers
+};
+
+const char *playName(Play p);
+
+} // namespace skuba::ai
