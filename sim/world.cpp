@@ -625,9 +625,9 @@ struct World::Impl {
         dBodyAddTorque(ball_body.get(), -tau * w[0] / wh, -tau * w[1] / wh, 0.0);
     }
 
-    void step()
+    void step(std::int64_t h_us)
     {
-        const double h = cfg.physics_step_us * 1e-6;
+        const double h = static_cast<double>(h_us) * 1e-6;
         for (std::size_t i = 0; i < plants.size(); ++i) {
             step_robot(i, h);
         }
@@ -650,7 +650,7 @@ struct World::Impl {
             dBodySetAngularVel(b, 0.0, 0.0, w[2]);
             set_yaw(b, theta);
         }
-        time_us += cfg.physics_step_us;
+        time_us += h_us;
         for (std::size_t i = 0; i < plants.size(); ++i) {
             refresh_sensors(i);
         }
@@ -712,14 +712,21 @@ void World::set_pwm_mode(PwmMode mode)
 int World::carpet_index() const { return impl_->carpet; }
 const Carpet &World::carpet() const { return kCarpets[static_cast<std::size_t>(impl_->carpet)]; }
 
-void World::step() { impl_->step(); }
+void World::step() { impl_->step(impl_->cfg.physics_step_us); }
+void World::step_to(std::int64_t time_us)
+{
+    if (time_us <= impl_->time_us) {
+        throw std::invalid_argument("World::step_to: time must advance");
+    }
+    impl_->step(time_us - impl_->time_us);
+}
 
 void World::run_for(double seconds)
 {
     const auto steps =
         static_cast<std::int64_t>(std::ceil(seconds * 1e6 / impl_->cfg.physics_step_us - 1e-9));
     for (std::int64_t k = 0; k < steps; ++k) {
-        impl_->step();
+        impl_->step(impl_->cfg.physics_step_us);
     }
 }
 

@@ -239,6 +239,9 @@ class World
 
     // One physics step of config().physics_step_us.
     void step();
+    // One physics step that ends at time_us (> time_us()): for a caller whose clock sets
+    // the step, e.g. two steps per 600 Hz firmware tick (833 or 834 us).
+    void step_to(std::int64_t time_us);
     // Whole steps covering at least `seconds`.
     void run_for(double seconds);
     std::int64_t time_us() const;

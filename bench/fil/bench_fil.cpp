@@ -2,7 +2,7 @@
 // changing commands over the radio model, cameras on, as fast as possible on one core.
 // Prints the real-time factor (simulated seconds per wall-clock second).
 //
-//   bench_fil [simulated seconds, default 20] [physics step us, default 1000]
+//   bench_fil [simulated seconds, default 20] [physics steps per firmware tick, default 1]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +21,7 @@ int main(int argc, char **argv)
     cfg.camera.drop_probability = 0.01;
     cfg.game.enabled = false;
     if (argc > 2) {
-        cfg.world.physics_step_us = std::atoi(argv[2]);
+        cfg.physics_steps_per_tick = std::atoi(argv[2]);
     }
     skuba::Bus bus("memq://");
     Simulation sim(cfg, bus);
@@ -49,8 +49,8 @@ int main(int argc, char **argv)
     sim.advance(seconds);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const SimulationStats s = sim.stats();
-    std::printf("simulated: %.1f s, 12 robots with firmware, physics step %d us\n", seconds,
-                cfg.world.physics_step_us);
+    std::printf("simulated: %.1f s, 12 robots with firmware, %d physics steps per 600 Hz tick\n", seconds,
+                cfg.physics_steps_per_tick);
     std::printf("vision frames: %llu, radio frames to robots: %llu\n",
                 static_cast<unsigned long long>(s.vision_frames),
                 static_cast<unsigned long long>(s.radio_to_robot_sent));

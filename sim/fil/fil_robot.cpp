@@ -13,7 +13,9 @@ constexpr unsigned kHallSampleUs = 1;        // the FPGA samples the hall lines 
 
 }  // namespace
 
-FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_us) : world_(world), index_(index)
+FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_us,
+                             const std::function<void(robot_config_t &)> &configure)
+    : world_(world), index_(index)
 {
     RobotPlant &plant = world_.robot(index_);
     const std::uint32_t t = firmwareTime(now_us);
@@ -21,6 +23,9 @@ FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_u
     hal_sim_init(&hal_, id, t, kWatchdogUs);
     robot_config_t cfg;
     robot_config_default(&cfg, id.team, id.robot_id);
+    if (configure) {
+        configure(cfg);
+    }
     if (!robot_init(&robot_, &cfg, t)) {
         throw std::runtime_error("FirmwareRobot: the robot firmware rejected its configuration");
     }

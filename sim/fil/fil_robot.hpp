@@ -31,8 +31,10 @@ namespace skuba::sim {
 
 class FirmwareRobot {
 public:
-    // Boots both boards at simulated time now_us for the plant world.robot(index).
-    FirmwareRobot(World &world, std::size_t index, std::int64_t now_us);
+    // Boots both boards at simulated time now_us for the plant world.robot(index);
+    // `configure` (if set) edits the robot's firmware configuration before robot_init.
+    FirmwareRobot(World &world, std::size_t index, std::int64_t now_us,
+                  const std::function<void(robot_config_t &)> &configure = {});
 
     // After each physics step [start_us, end_us]: the FPGA models see the step's hall
     // edges, encoder counts and ADC results.

@@ -42,7 +42,7 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     }
     robots_.reserve(world_->robot_count());
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
-        robots_.emplace_back(*world_, i, 0);
+        robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
     rebuildSensors(skuba::sim_realism_t{
         cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad, cfg_.camera.latency_s,
@@ -73,7 +73,12 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     }
     bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL", [this](const skuba::sim_control_t &m) { control(m); });
 
-    const int64_t physics = int64_t{cfg_.world.physics_step_us} * kClocksPerUs;
+    // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
+    // own instant (a 1 ms step against the 1.667 ms tick left them up to 0.67 ms stale).
+    if (cfg_.physics_steps_per_tick < 1 || cfg_.physics_steps_per_tick > 8) {
+        throw std::invalid_argument("Simulation: 1..8 physics steps per firmware tick");
+    }
+    const int64_t physics = clocksPerPeriod(HAL_TICK_HZ) / cfg_.physics_steps_per_tick;
     scheduler_.add("physics", physics, physics, [this](int64_t t) { physicsStep(t); });
     // The boards start ticking once the FPGAs have sampled the sensors (after the first
     // physics step), as the firmware boots after the bitstream's ADC sequencer runs.
@@ -149,8 +154,8 @@ void Simulation::advance(double seconds) { runUntil(scheduler_.now() + clocksFro
 void Simulation::physicsStep(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
-    const int64_t start_us = end_us - cfg_.world.physics_step_us;
-    world_->step();
+    const int64_t start_us = world_->time_us();
+    world_->step_to(end_us);
     for (auto &r : robots_) {
         r.afterPhysicsStep(start_us, end_us);
     }

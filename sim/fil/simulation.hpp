@@ -3,7 +3,8 @@
 // scheduled on one simulated clock (scheduler.hpp), talking LCM through a Bus.
 //
 // Order of events at one instant (a fixed order, so a run is deterministic):
-//   1. physics      one ODE step; then the FPGA models, cameras, game controller
+//   1. physics      one ODE step (one per firmware tick by default); then the FPGA
+//                   models, cameras, game controller
 //   2. main boards  every robot's 600 Hz tick: radio bytes in, robot_app_tick, power
 //                   stage out, radio bytes out
 //   3. kicker       every robot's kicker board at 1 kHz
@@ -46,6 +47,11 @@ struct SimulationConfig {
     int robots_yellow = 6;
     GameControllerConfig game;
     double ground_truth_hz = 60.0;
+    int physics_steps_per_tick = 1;  // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
+    // Optional: edits each robot's firmware configuration (robot_config_default for its
+    // team and id, in cfg.team / cfg.robot_id) before the robot boots, e.g. a test that
+    // switches the dribbler's current limiter off.
+    std::function<void(robot_config_t &)> configure_robot;
 };
 
 struct Goal {

@@ -47,7 +47,7 @@ const char *simUsage()
            "  --kickoff TEAM         team of the first kick-off (default blue)\n"
            "  --blue-side SIDE       left (blue defends -x, default) or right\n"
            "  --ideal                no vision noise, no radio loss (deterministic sensors)\n"
-           "  --physics-step-us N    ODE step, 250..5000 (default 1000)\n"
+           "  --physics-per-tick N   ODE steps per 600 Hz firmware tick, 1..8 (default 1: 1667 us)\n"
            "  --help\n";
 }
 
@@ -100,8 +100,8 @@ SimOptions parseSimOptions(int argc, const char *const *argv)
             o.config.camera.angle_sigma_rad = 0.0;
             o.config.camera.drop_probability = 0.0;
             o.config.radio.loss_probability = 0.0;
-        } else if (std::strcmp(a, "--physics-step-us") == 0) {
-            o.config.world.physics_step_us = static_cast<int>(number(a, value(), 250, 5000));
+        } else if (std::strcmp(a, "--physics-per-tick") == 0) {
+            o.config.physics_steps_per_tick = static_cast<int>(number(a, value(), 1, 8));
         } else {
             throw std::invalid_argument(std::string("unknown option '") + a + "'");
         }

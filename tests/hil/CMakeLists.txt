@@ -1,3 +1,13 @@
 # Hardware-in-the-loop tests: the firmware, unchanged, drives simulated robots.
 skuba_gtest(test_hil_motion SOURCES test_hil_motion.cpp hil_fixture.hpp
   LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_trapezoid SOURCES test_hil_trapezoid.cpp hil_rig.hpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_dribbler SOURCES test_hil_dribbler.cpp hil_rig.hpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_hall_fault SOURCES test_hil_hall_fault.cpp hil_rig.hpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_kicker SOURCES test_hil_kicker.cpp hil_rig.hpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_determinism SOURCES test_hil_determinism.cpp hil_rig.hpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
