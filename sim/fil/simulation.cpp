@@ -13,6 +13,8 @@ namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDefenseDepthM = 1.0;  // Division B defence area (the AI's field geometry)
+constexpr double kDefenseWidthM = 2.0;
 
 int teamIndex(Team t) { return static_cast<int>(t); }
 
@@ -332,9 +334,15 @@ void Simulation::gameController()
             next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
             setCommand(skuba::referee_t::COMMAND_STOP);
         } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 || std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
-            // Out of play: the controller puts the ball back at the nearest point inside.
-            const double x = std::clamp(bx, -fc.length_m / 2.0 + 0.2, fc.length_m / 2.0 - 0.2);
+            // Out of play: the controller puts the ball back at the nearest point inside,
+            // 0.2 m from the lines and out of the defence areas (1 m x 2 m), where no
+            // attacker may go.
+            double x = std::clamp(bx, -fc.length_m / 2.0 + 0.2, fc.length_m / 2.0 - 0.2);
             const double y = std::clamp(ball.position_m.y(), -fc.width_m / 2.0 + 0.2, fc.width_m / 2.0 - 0.2);
+            const double defense_front = fc.length_m / 2.0 - kDefenseDepthM - 0.2;
+            if (std::abs(y) < kDefenseWidthM / 2.0 + 0.2 && std::abs(x) > defense_front) {
+                x = std::copysign(defense_front, x);
+            }
             world_->place_ball({x, y, world_->config().ball.radius_m});
             setCommand(skuba::referee_t::COMMAND_FORCE_START);
         }

@@ -94,6 +94,7 @@ int main(int argc, char **argv)
             tc.side_from_referee = true;
             tc.our_goal_at_positive_x = (t == sim::Team::Blue) == opt.config.game.blue_on_positive_half;
             tc.errt_seed = opt.config.world.seed;
+            tc.measure_frame_time = !opt.fast;  // wall-clock figures would make the log irreproducible
             teams.push_back(std::make_unique<ai::TeamAI>(tc, bus));
             ai::TeamAI *team = teams.back().get();
             simulation.addTask(t == sim::Team::Blue ? "ai blue" : "ai yellow", sim::clocksPerPeriod(60),
