@@ -5,10 +5,8 @@
 
 #include "random.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 double wrap_angle(double a)

@@ -12,8 +12,7 @@
 #include "skuba/vision_detection_t.hpp"
 #include "world.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 struct CameraConfig {
     int cameras = 2;
@@ -30,9 +29,8 @@ struct CameraConfig {
     double image_height_px = 580.0;
 };
 
-class CameraSystem
-{
-  public:
+class CameraSystem {
+public:
     CameraSystem(const CameraConfig &config, const FieldConfig &field, std::uint64_t run_seed);
 
     const CameraConfig &config() const { return config_; }
@@ -45,7 +43,7 @@ class CameraSystem
     bool sees(int camera, double x_m, double y_m) const;
     std::int64_t next_capture_us() const { return next_capture_us_; }
 
-  private:
+private:
     skuba::vision_detection_t capture(int camera, const VisionScene &scene);
 
     CameraConfig config_;

@@ -4,8 +4,7 @@
 
 #include <array>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 struct Carpet {
     const char *name;

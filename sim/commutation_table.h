@@ -31,8 +31,7 @@ extern "C" {
 }
 #include "skuba/hal.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 constexpr int kPhaseA = 0;
 constexpr int kPhaseB = 1;

@@ -5,10 +5,8 @@
 
 #include <Eigen/Dense>
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 

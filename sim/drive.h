@@ -8,8 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 constexpr double kGravity_m_s2 = 9.81;
 

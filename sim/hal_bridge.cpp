@@ -1,7 +1,6 @@
 #include "hal_bridge.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 void write_sensors_to_hal(const RobotSensors &sensors, skuba_hal_t *hal)
 {

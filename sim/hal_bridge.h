@@ -6,8 +6,7 @@
 #include "hal_sim.h"
 #include "world.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 // Writes raw hall states, encoder counts and ADC results into hal->live. The FPGA core
 // fields derived from hall edges (edges, edge times, invalid flags) belong to the

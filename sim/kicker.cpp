@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 KickerPlant::KickerPlant(const KickerParams &params) : params_(params) {}
 

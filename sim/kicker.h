@@ -2,8 +2,7 @@
 // solenoid pulses (flat and chip), see docs/simulator.md, "Kicker".
 #pragma once
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 enum class KickType { Flat, Chip };
 
@@ -31,9 +30,8 @@ struct KickResult {
     double ball_speed_m_s = 0.0; // along the launch direction, if a ball is there
 };
 
-class KickerPlant
-{
-  public:
+class KickerPlant {
+public:
     explicit KickerPlant(const KickerParams &params = {});
     const KickerParams &params() const { return params_; }
 
@@ -53,7 +51,7 @@ class KickerPlant
     // The speed fire() would give, without discharging.
     double predicted_speed_m_s(KickType type, double pulse_s, double capacitor_v) const;
 
-  private:
+private:
     KickerParams params_;
     bool charge_enable_ = false;
     double capacitor_v_ = 0.0;

@@ -17,8 +17,7 @@
 
 #include "skuba/hal.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 struct MotorParams {
     double terminal_resistance_ohm;    // R between two terminals (2 phases in series)
@@ -62,9 +61,8 @@ struct HallEdge {
     std::uint8_t hall;
 };
 
-class BldcMotor
-{
-  public:
+class BldcMotor {
+public:
     explicit BldcMotor(const MotorParams &params, PwmMode mode = PwmMode::Averaged);
 
     const MotorParams &params() const { return params_; }
@@ -112,7 +110,7 @@ class BldcMotor
     double torque_current_a() const;
     double torque_nm() const;
 
-  private:
+private:
     struct Terminals; // per-interval terminal conditions
     double back_emf_shape(int phase, double theta_e) const;
     double time_to_next_edge() const;

@@ -2,10 +2,8 @@
 
 #include <mutex>
 
-namespace skuba::sim::ode
-{
-namespace
-{
+namespace skuba::sim::ode {
+namespace {
 
 struct Runtime {
     Runtime()

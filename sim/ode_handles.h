@@ -5,8 +5,7 @@
 
 #include <ode/ode.h>
 
-namespace skuba::sim::ode
-{
+namespace skuba::sim::ode {
 
 // dInitODE2 / dCloseODE exactly once per process while any user holds a reference:
 // every World holds one; the last one to go closes ODE.

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 Battery::Battery(const BatteryParams &params) : params_(params), soc_(params.initial_state_of_charge)
 {

@@ -1,8 +1,7 @@
 // Robot power: the 4-cell LiPo shared by every load, and an i^2 t fuse.
 #pragma once
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 struct BatteryParams {
     int cells = 4;
@@ -13,9 +12,8 @@ struct BatteryParams {
 
 // Open-circuit voltage per cell: 3.2 V empty .. 4.2 V full, linear in the state of
 // charge (the flat middle of a LiPo curve); terminal = OCV - R_int * I.
-class Battery
-{
-  public:
+class Battery {
+public:
     explicit Battery(const BatteryParams &params = {});
 
     double open_circuit_v() const;
@@ -28,7 +26,7 @@ class Battery
     // Draws current_a (negative: charging) for dt_s.
     void update(double current_a, double dt_s);
 
-  private:
+private:
     BatteryParams params_;
     double soc_;
     double load_current_a_ = 0.0;
@@ -44,9 +42,8 @@ struct FuseParams {
 // Thermal i^2 t model: dH/dt = i^2 - H / tau, blows when H reaches the melting integral;
 // tau = i2t / (ratio * rated)^2 so that the fuse holds below ratio * rated forever and
 // blows after about i2t / i^2 for large currents.
-class Fuse
-{
-  public:
+class Fuse {
+public:
     explicit Fuse(const FuseParams &params = {});
     void update(double current_a, double dt_s);
     bool blown() const { return blown_; }
@@ -58,7 +55,7 @@ class Fuse
         heat_a2s_ = 0.0;
     }
 
-  private:
+private:
     FuseParams params_;
     double tau_s_;
     double heat_a2s_ = 0.0;

@@ -5,8 +5,7 @@
 
 #include "random.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 RadioChannel::RadioChannel(const RadioChannelConfig &config, std::uint64_t run_seed, std::uint64_t channel_id)
     : config_(config), rng_(make_rng(run_seed, stream::kRadioBase + channel_id))

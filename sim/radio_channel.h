@@ -10,8 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 struct RadioChannelConfig {
     double latency_s = 0.004;
@@ -36,9 +35,8 @@ struct RadioChannelStats {
     std::uint64_t reordered = 0;
 };
 
-class RadioChannel
-{
-  public:
+class RadioChannel {
+public:
     RadioChannel(const RadioChannelConfig &config, std::uint64_t run_seed, std::uint64_t channel_id);
 
     // Hands a frame to the radio at time_us; returns its sequence number.
@@ -50,7 +48,7 @@ class RadioChannel
     const RadioChannelConfig &config() const { return config_; }
     std::size_t in_flight() const { return queue_.size() + (held_ ? 1u : 0u); }
 
-  private:
+private:
     void schedule(RadioDelivery d);
 
     RadioChannelConfig config_;

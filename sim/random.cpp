@@ -2,8 +2,7 @@
 
 #include <cmath>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 double standard_normal(std::mt19937_64 &rng)
 {

@@ -6,13 +6,11 @@
 #include <cstdint>
 #include <random>
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 // Stream ids (documented in docs/simulator.md). Robots use their (team, id) so that the
 // order in which robots are added does not change their noise.
-namespace stream
-{
+namespace stream {
 constexpr std::uint64_t kCameraBase = 0x100;        // + camera id
 constexpr std::uint64_t kRadioBase = 0x1000;        // + channel id given by the caller
 constexpr std::uint64_t kRobotSensorBase = 0x10000; // + (team * 16 + robot id)

@@ -9,10 +9,8 @@
 
 #include "ode_handles.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr unsigned kCatFloor = 1u;

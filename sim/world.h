@@ -23,8 +23,7 @@
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/hal.h"
 
-namespace skuba::sim
-{
+namespace skuba::sim {
 
 enum class Team : std::int8_t { Blue = 0, Yellow = 1 };
 
@@ -123,9 +122,8 @@ struct RobotSensors {
 };
 
 // Everything the world knows about one robot besides its rigid body.
-class RobotPlant
-{
-  public:
+class RobotPlant {
+public:
     RobotPlant(const WorldConfig &config, Team team, int id);
 
     Team team() const { return team_; }
@@ -165,7 +163,7 @@ class RobotPlant
     const KickResult &last_kick() const { return last_kick_; }
     bool last_kick_hit_ball() const { return last_kick_hit_; }
 
-  private:
+private:
     friend class World;
 
     Team team_;
@@ -204,9 +202,8 @@ struct VisionScene {
     std::vector<Robot> robots;
 };
 
-class World
-{
-  public:
+class World {
+public:
     explicit World(const WorldConfig &config = {});
     ~World();
     World(const World &) = delete;
@@ -254,7 +251,7 @@ class World
     // positive outside; a ball resting against the robot reads its radius.
     double ball_distance_to_hull_m(std::size_t index) const;
 
-  private:
+private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

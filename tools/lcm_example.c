@@ -38,7 +38,7 @@ static void emit(const sink_t *sink, const char *type, const char *channel, cons
     printf("\n");
 }
 
-#define EMIT(type, channel, msg)                                                                                      \
+#define EMIT(type, channel, msg)                                                                             \
     do {                                                                                                     \
         int len = type##_encoded_size(&(msg));                                                               \
         void *buf = malloc((size_t)len);                                                                     \
@@ -46,7 +46,7 @@ static void emit(const sink_t *sink, const char *type, const char *channel, cons
             fprintf(stderr, "encoding " #type " failed\n");                                                  \
             return 1;                                                                                        \
         }                                                                                                    \
-        emit(sink, #type, channel, buf, len);                                                                               \
+        emit(sink, #type, channel, buf, len);                                                                \
         free(buf);                                                                                           \
     } while (0)
 

@@ -10,8 +10,7 @@
 #include "skuba/ai/control/trajectory_1d.h"
 #include "skuba/ai/control/trajectory_2d.h"
 
-namespace
-{
+namespace {
 
 using namespace skuba::ai;
 using Eigen::Vector2d;

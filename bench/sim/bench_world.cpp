@@ -12,8 +12,7 @@
 #include "radio_channel.h"
 #include "world.h"
 
-namespace
-{
+namespace {
 
 using namespace skuba::sim;
 

@@ -9,8 +9,7 @@
 #include "skuba/ai/vision/vision_module.h"
 #include "skuba/vision_detection_t.hpp"
 
-namespace
-{
+namespace {
 
 using skuba::ai::Team;
 

@@ -36,8 +36,9 @@ bool kicker_app_tick(skuba_kicker_hal_t *hal, kicker_app_t *app)
     kicker_step(k, &in, &out);
     kicker_hal_charger_enable(hal, out.charger_enable);
     if (out.pulse_start) {
-        (void)kicker_hal_pulse_start(hal, out.pulse_coil == KICKER_COIL_CHIP ? KICKER_HAL_COIL_CHIP : KICKER_HAL_COIL_KICK,
-                                     out.pulse_us);
+        (void)kicker_hal_pulse_start(
+            hal, out.pulse_coil == KICKER_COIL_CHIP ? KICKER_HAL_COIL_CHIP : KICKER_HAL_COIL_KICK,
+            out.pulse_us);
     }
 
     if (k->link.parser.accepted != accepted_before ||

@@ -146,7 +146,8 @@ static void supervise(robot_t *r, const robot_inputs_t *in, bool new_cmd, const 
 }
 
 /* 4. Motor commands from the robot command (kinematics for body velocity). */
-static void motor_commands(const robot_t *r, const radio_command_t *cmd, motor_channel_command_t mc[HAL_MOTOR_COUNT])
+static void motor_commands(const robot_t *r, const radio_command_t *cmd,
+                           motor_channel_command_t mc[HAL_MOTOR_COUNT])
 {
     memset(mc, 0, sizeof(motor_channel_command_t) * HAL_MOTOR_COUNT);
     if (r->state == ROBOT_BRAKING) {
@@ -205,8 +206,8 @@ static void kicker_request(const robot_t *r, bool new_cmd, const radio_command_t
     const bool running = r->state == ROBOT_RUNNING;
     kr->target_v = r->cfg.kicker_target_v;
     kr->charge_enable = running && cmd->charge_enable;
-    kr->discharge = cmd->discharge || r->state == ROBOT_IDLE || r->state == ROBOT_ESTOP ||
-                    r->state == ROBOT_BATTERY;
+    kr->discharge =
+        cmd->discharge || r->state == ROBOT_IDLE || r->state == ROBOT_ESTOP || r->state == ROBOT_BATTERY;
     if (running && cmd->kick_device != RADIO_KICK_NONE) {
         kr->action = cmd->kick_device == RADIO_KICK_CHIP ? KLINK_ACTION_CHIP : KLINK_ACTION_KICK;
         kr->on_breakbeam = cmd->kick_trigger == RADIO_TRIGGER_BREAKBEAM;
@@ -228,13 +229,15 @@ static size_t feedback(const robot_t *r, time_us_t now, uint8_t sequence, uint16
     kin_wheels_q16_t wheels;
     for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
         wheels.rad_s_q16[w] = r->motor_out[w].speed_rad_s_q16;
-        fb.wheel_crad_s[w] = (int16_t)clamp_i32(kin_centi_from_q16(wheels.rad_s_q16[w]), -RADIO_WHEEL_MAX_CRAD_S,
-                                                RADIO_WHEEL_MAX_CRAD_S);
+        fb.wheel_crad_s[w] = (int16_t)clamp_i32(kin_centi_from_q16(wheels.rad_s_q16[w]),
+                                                -RADIO_WHEEL_MAX_CRAD_S, RADIO_WHEEL_MAX_CRAD_S);
     }
     kin_body_q16_t body;
     kin_wheels_to_body(&wheels, &body);
-    fb.vx_mm_s = (int16_t)clamp_i32(kin_milli_from_q16(body.vx_m_s_q16), -RADIO_VXY_MAX_MM_S, RADIO_VXY_MAX_MM_S);
-    fb.vy_mm_s = (int16_t)clamp_i32(kin_milli_from_q16(body.vy_m_s_q16), -RADIO_VXY_MAX_MM_S, RADIO_VXY_MAX_MM_S);
+    fb.vx_mm_s =
+        (int16_t)clamp_i32(kin_milli_from_q16(body.vx_m_s_q16), -RADIO_VXY_MAX_MM_S, RADIO_VXY_MAX_MM_S);
+    fb.vy_mm_s =
+        (int16_t)clamp_i32(kin_milli_from_q16(body.vy_m_s_q16), -RADIO_VXY_MAX_MM_S, RADIO_VXY_MAX_MM_S);
     fb.omega_mrad_s = (int16_t)clamp_i32(kin_milli_from_q16(body.omega_rad_s_q16), -RADIO_OMEGA_MAX_MRAD_S,
                                          RADIO_OMEGA_MAX_MRAD_S);
     fb.battery_mv = battery_mv;
@@ -257,8 +260,8 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
     ++r->ticks;
 
     /* 1. inputs */
-    const uint16_t battery_mv =
-        (uint16_t)clamp_i32((int32_t)in->adc[HAL_ADC_BATTERY] * HAL_ADC_BATTERY_MV_PER_COUNT, 0, RADIO_BATTERY_MAX_MV);
+    const uint16_t battery_mv = (uint16_t)clamp_i32(
+        (int32_t)in->adc[HAL_ADC_BATTERY] * HAL_ADC_BATTERY_MV_PER_COUNT, 0, RADIO_BATTERY_MAX_MV);
     if (in->tick_overruns != r->last_overruns) {
         r->sticky_faults |= RADIO_FAULT_TICK_OVERRUN;
         r->last_overruns = in->tick_overruns;
@@ -309,14 +312,15 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
         out->duty_clocks[m] = r->motor_out[m].duty_clocks;
         out->clear_hall_fault[m] = r->motor_out[m].clear_hall_fault;
     }
-    r->ticks_since_rearm = rearmed ? 1u : (r->ticks_since_rearm < 2u ? (uint8_t)(r->ticks_since_rearm + 1u) : 2u);
+    r->ticks_since_rearm =
+        rearmed ? 1u : (r->ticks_since_rearm < 2u ? (uint8_t)(r->ticks_since_rearm + 1u) : 2u);
 
     /* 6. outputs: the kicker command every tick, feedback for each new command */
     kicker_request_t kr;
     kicker_request(r, new_cmd, &cmd, &kr);
     const size_t k_len = in->kicker_rx_len < ROBOT_KICKER_RX_MAX ? in->kicker_rx_len : ROBOT_KICKER_RX_MAX;
-    out->kicker_tx_len = kicker_driver_step(&r->kicker, now, in->kicker_rx, in->kicker_rx ? k_len : 0u, &kr,
-                                            out->kicker_tx);
+    out->kicker_tx_len =
+        kicker_driver_step(&r->kicker, now, in->kicker_rx, in->kicker_rx ? k_len : 0u, &kr, out->kicker_tx);
     if (new_cmd) {
         out->radio_tx_len = feedback(r, now, r->last_sequence, battery_mv, out->radio_tx);
         r->sticky_faults = 0u; /* reported */

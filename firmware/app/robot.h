@@ -44,16 +44,16 @@ extern "C" {
 #define ROBOT_KICKER_RX_MAX 64u
 
 typedef struct {
-    uint8_t team;                    /* from the DIP switches */
+    uint8_t team; /* from the DIP switches */
     uint8_t robot_id;
-    uint32_t command_timeout_us;     /* brake to stop (100 ms) */
-    uint32_t discharge_timeout_us;   /* motors off, kicker discharge (1 s) */
-    uint16_t battery_cutoff_mv;      /* 13,200 mV (3.3 V per cell) */
-    uint32_t battery_cutoff_us;      /* below the cut-off this long: latch (0.5 s) */
-    q16_t wheel_limit_rad_s_q16;     /* largest wheel speed the kinematics commands */
-    uint8_t kicker_target_v;         /* capacitor target when charging is enabled */
-    uint16_t kick_max_pulse_us;      /* pulse width at kick power 255 */
-    motor_channel_config_t wheel;    /* configuration of each wheel channel */
+    uint32_t command_timeout_us;   /* brake to stop (100 ms) */
+    uint32_t discharge_timeout_us; /* motors off, kicker discharge (1 s) */
+    uint16_t battery_cutoff_mv;    /* 13,200 mV (3.3 V per cell) */
+    uint32_t battery_cutoff_us;    /* below the cut-off this long: latch (0.5 s) */
+    q16_t wheel_limit_rad_s_q16;   /* largest wheel speed the kinematics commands */
+    uint8_t kicker_target_v;       /* capacitor target when charging is enabled */
+    uint16_t kick_max_pulse_us;    /* pulse width at kick power 255 */
+    motor_channel_config_t wheel;  /* configuration of each wheel channel */
     motor_channel_config_t dribbler;
 } robot_config_t;
 
@@ -97,13 +97,13 @@ typedef struct {
     kicker_driver_t kicker;
     motor_channel_t motor[HAL_MOTOR_COUNT];
     motor_channel_output_t motor_out[HAL_MOTOR_COUNT];
-    uint8_t state;            /* robot_state_t */
-    uint8_t last_sequence;    /* of the newest command run */
+    uint8_t state;         /* robot_state_t */
+    uint8_t last_sequence; /* of the newest command run */
     bool have_sequence;
-    bool battery_low;         /* below the cut-off now */
+    bool battery_low; /* below the cut-off now */
     time_us_t battery_low_since_us;
     uint32_t last_overruns;
-    uint16_t sticky_faults;   /* RADIO_FAULT_* events kept until the next feedback frame */
+    uint16_t sticky_faults;    /* RADIO_FAULT_* events kept until the next feedback frame */
     uint8_t ticks_since_rearm; /* 0..2: motors' faults are cleared on the first two */
     uint32_t ticks;
 } robot_t;

@@ -16,8 +16,7 @@
 #include "bus.hpp"
 #include "team_ai.hpp"
 
-namespace
-{
+namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 

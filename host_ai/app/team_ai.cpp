@@ -19,11 +19,9 @@
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // Vision-driven mode: a frame is due a period after the previous one, less this share of

@@ -26,13 +26,11 @@
 #include "skuba/ai/vision/config.h"
 #include "strategy.hpp"
 
-namespace skuba
-{
+namespace skuba {
 class Bus;
 }
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 struct TeamConfig {
     Team team = Team::kBlue;
@@ -85,9 +83,8 @@ struct TeamCounters {
     std::uint64_t commands_acknowledged = 0; // distinct sequence numbers acknowledged
 };
 
-class TeamAI
-{
-  public:
+class TeamAI {
+public:
     TeamAI(TeamConfig config, Bus &bus);
     ~TeamAI();
     TeamAI(const TeamAI &) = delete;
@@ -116,7 +113,7 @@ class TeamAI
 
     struct Impl;
 
-  private:
+private:
     std::shared_ptr<Impl> impl_; // shared with weak references held by the bus handlers
 };
 

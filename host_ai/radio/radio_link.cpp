@@ -8,11 +8,9 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 
 int16_t clampRound(double v, int limit)
 {

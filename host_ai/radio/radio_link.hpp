@@ -10,8 +10,7 @@
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class KickDevice { None, Straight, Chip };
 
@@ -29,9 +28,8 @@ struct RadioCommand {
     bool stop = false;  // every motor off (halt)
 };
 
-class RadioLink
-{
-  public:
+class RadioLink {
+public:
     explicit RadioLink(int team) : team_(team) {}
 
     // The frame for one robot, with the next sequence number of that robot. Values
@@ -44,7 +42,7 @@ class RadioLink
 
     uint64_t sent() const { return sent_; }
 
-  private:
+private:
     int team_;
     uint8_t sequence_[16] = {};
     uint64_t sent_ = 0;

@@ -1,7 +1,6 @@
 #include "game_state.hpp"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 bool GameStateTracker::isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const
 {

@@ -11,8 +11,7 @@
 
 #include "skuba/ai/vision/world_state.h" // Team
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class Play {
     Halt,           // no robot moves
@@ -55,9 +54,8 @@ enum class RefereeCommand : int8_t {
     BallPlacementBlue = 17
 };
 
-class GameStateTracker
-{
-  public:
+class GameStateTracker {
+public:
     explicit GameStateTracker(Team us) : us_(us) {}
 
     // A referee message: `command_counter` tells a new command from a repeated one.
@@ -73,7 +71,7 @@ class GameStateTracker
 
     static constexpr double kInPlayDistance_m = 0.05;
 
-  private:
+private:
     bool isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const;
 
     Team us_;

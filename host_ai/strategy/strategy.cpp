@@ -5,11 +5,9 @@
 #include <limits>
 #include <utility>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -15,8 +15,7 @@
 #include "game_state.hpp"
 #include "skuba/ai/control/geometry.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 // The field as the rules see it (team frame, metres): the planner's geometry plus the
 // marks the rules refer to. Defence areas are the rectangles of FieldGeometry.
@@ -98,9 +97,8 @@ std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d
 bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents);
 
-class StrategyModule
-{
-  public:
+class StrategyModule {
+public:
     explicit StrategyModule(StrategyConfig config = {}) : cfg_(std::move(config)) {}
 
     // One task per robot in `in.own`, in the same order.
@@ -108,7 +106,7 @@ class StrategyModule
 
     const StrategyConfig &config() const { return cfg_; }
 
-  private:
+private:
     void assignRoles(const StrategyInput &in, std::vector<RobotTask> &tasks);
     void normalPlay(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
     void attackerTask(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,

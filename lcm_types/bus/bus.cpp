@@ -32,7 +32,7 @@ void Bus::publishRaw(const std::string &channel, const void *data, size_t len)
         ev.timestamp = utime_;
         ev.channel = channel;
         ev.datalen = static_cast<int32_t>(len);
-        ev.data = const_cast<void *>(data);  // the C API takes a non-const pointer; it only reads
+        ev.data = const_cast<void *>(data); // the C API takes a non-const pointer; it only reads
         if (log_->writeEvent(&ev) != 0) {
             throw std::runtime_error("Bus: writing the LCM log failed");
         }
@@ -62,4 +62,4 @@ int Bus::handleReady()
 
 int Bus::handleTimeout(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
 
-}  // namespace skuba
+} // namespace skuba

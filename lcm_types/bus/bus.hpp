@@ -87,4 +87,4 @@ private:
     uint64_t undecodable_ = 0;
 };
 
-}  // namespace skuba
+} // namespace skuba

@@ -8,10 +8,10 @@ namespace skuba::sim {
 
 namespace {
 
-constexpr std::uint32_t kWatchdogUs = 5000;  // as robot_main.c / kicker_main.c
-constexpr unsigned kHallSampleUs = 1;        // the FPGA samples the hall lines at 1 MHz
+constexpr std::uint32_t kWatchdogUs = 5000; // as robot_main.c / kicker_main.c
+constexpr unsigned kHallSampleUs = 1;       // the FPGA samples the hall lines at 1 MHz
 
-}  // namespace
+} // namespace
 
 FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_us,
                              const std::function<void(robot_config_t &)> &configure)
@@ -58,7 +58,8 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
         for (const HallEdge &e : plant.motor(m).last_hall_edges()) {
             const auto t_us = start_us + static_cast<std::int64_t>(std::llround(e.time_s * 1e6));
             for (unsigned k = 0; k < hc.filter_samples; ++k) {
-                hall_capture_step(&hc, e.hall, firmwareTime(t_us + static_cast<std::int64_t>(k * kHallSampleUs)));
+                hall_capture_step(&hc, e.hall,
+                                  firmwareTime(t_us + static_cast<std::int64_t>(k * kHallSampleUs)));
             }
         }
         hal_hall_t &h = hal_.live.hall[m];
@@ -77,7 +78,8 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
     }
     // The kicker board's capacitor ADC converts continuously; its breakbeam input.
     const double counts = s.capacitor_v * 1000.0 / KICKER_HAL_CAP_MV_PER_COUNT;
-    kicker_hal_.cap_counts = static_cast<std::uint16_t>(std::clamp(std::lround(counts), 0L, long{KICKER_HAL_ADC_MAX}));
+    kicker_hal_.cap_counts =
+        static_cast<std::uint16_t>(std::clamp(std::lround(counts), 0L, long{KICKER_HAL_ADC_MAX}));
     ++kicker_hal_.cap_seq;
     kicker_hal_.breakbeam_blocked = s.breakbeam;
     hal_sim_set_time(&hal_, firmwareTime(end_us));
@@ -148,4 +150,4 @@ std::vector<std::uint8_t> FirmwareRobot::radioTransmit()
     return out;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

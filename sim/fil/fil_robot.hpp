@@ -82,4 +82,4 @@ private:
     TickRecorder recorder_;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -43,4 +43,4 @@ void Scheduler::runUntil(int64_t until_clocks)
     now_ = until_clocks;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

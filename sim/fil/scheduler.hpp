@@ -52,4 +52,4 @@ private:
     int64_t now_ = 0;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -13,12 +13,12 @@ namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDefenseDepthM = 1.0;  // Division B defence area (the AI's field geometry)
+constexpr double kDefenseDepthM = 1.0; // Division B defence area (the AI's field geometry)
 constexpr double kDefenseWidthM = 2.0;
 
 int teamIndex(Team t) { return static_cast<int>(t); }
 
-}  // namespace
+} // namespace
 
 std::string Simulation::radioCommandChannel(Team t)
 {
@@ -31,7 +31,8 @@ std::string Simulation::radioFeedbackChannel(Team t)
 }
 
 Simulation::Simulation(const SimulationConfig &config, Bus &bus)
-    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world)), next_kickoff_(config.game.first_kickoff)
+    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world)),
+      next_kickoff_(config.game.first_kickoff)
 {
     if (cfg_.robots_blue < 0 || cfg_.robots_blue > 16 || cfg_.robots_yellow < 0 || cfg_.robots_yellow > 16) {
         throw std::invalid_argument("Simulation: 0..16 robots per team");
@@ -46,11 +47,11 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
-    rebuildSensors(skuba::sim_realism_t{
-        cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad, cfg_.camera.latency_s,
-        cfg_.camera.drop_probability, cfg_.radio.latency_s, cfg_.radio.loss_probability,
-        cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
-        cfg_.world.pwm_mode == PwmMode::SwitchLevel});
+    rebuildSensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
+                                        cfg_.camera.latency_s, cfg_.camera.drop_probability,
+                                        cfg_.radio.latency_s, cfg_.radio.loss_probability,
+                                        cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
+                                        cfg_.world.pwm_mode == PwmMode::SwitchLevel});
 
     referee_.stage = skuba::referee_t::STAGE_NORMAL_FIRST_HALF;
     referee_.command = skuba::referee_t::COMMAND_HALT;
@@ -64,16 +65,18 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     }
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
-        bus_.subscribe<skuba::radio_frame_t>(radioCommandChannel(team), [this, team](const skuba::radio_frame_t &f) {
-            ++stats_.commands_received;
-            FirmwareRobot *r = robot(team, f.robot_id);
-            if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
-                return;  // no such robot on the field: the frame goes nowhere
-            }
-            links_[r->index()]->to_robot.send(nowUs(), f.payload);
-        });
+        bus_.subscribe<skuba::radio_frame_t>(
+            radioCommandChannel(team), [this, team](const skuba::radio_frame_t &f) {
+                ++stats_.commands_received;
+                FirmwareRobot *r = robot(team, f.robot_id);
+                if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
+                    return; // no such robot on the field: the frame goes nowhere
+                }
+                links_[r->index()]->to_robot.send(nowUs(), f.payload);
+            });
     }
-    bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL", [this](const skuba::sim_control_t &m) { control(m); });
+    bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL",
+                                         [this](const skuba::sim_control_t &m) { control(m); });
 
     // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
     // own instant (a 1 ms step against the 1.667 ms tick left them up to 0.67 ms stale).
@@ -293,8 +296,8 @@ void Simulation::placeForKickoff()
     // Ball on the centre mark; each team in its own half in a fixed formation.
     world_->place_ball({0.0, 0.0, world_->config().ball.radius_m});
     const double half_len = world_->config().field.length_m / 2.0;
-    const Pose2d spots[6] = {{-half_len + 0.3, 0.0, 0.0}, {-1.0, 0.0, 0.0},  {-1.5, 1.2, 0.0},
-                             {-1.5, -1.2, 0.0},           {-2.5, 0.8, 0.0},  {-2.5, -0.8, 0.0}};
+    const Pose2d spots[6] = {{-half_len + 0.3, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {-1.5, 1.2, 0.0},
+                             {-1.5, -1.2, 0.0},           {-2.5, 0.8, 0.0}, {-2.5, -0.8, 0.0}};
     for (auto &r : robots_) {
         const RobotPlant &p = world_->robot(r.index());
         const bool positive_half = (p.team() == Team::Blue) == cfg_.game.blue_on_positive_half;
@@ -328,12 +331,14 @@ void Simulation::gameController()
         if (in_mouth && std::abs(bx) > line) {
             // The team defending the other goal scored.
             const bool positive_goal = bx > 0.0;
-            const Team scorer = (positive_goal != cfg_.game.blue_on_positive_half) ? Team::Blue : Team::Yellow;
+            const Team scorer =
+                (positive_goal != cfg_.game.blue_on_positive_half) ? Team::Blue : Team::Yellow;
             stats_.goals.push_back(Goal{t, scorer});
             (scorer == Team::Blue ? referee_.blue : referee_.yellow).score += 1;
             next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
             setCommand(skuba::referee_t::COMMAND_STOP);
-        } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 || std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
+        } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 ||
+                   std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
             // Out of play: the controller puts the ball back at the nearest point inside,
             // 0.2 m from the lines and out of the defence areas (1 m x 2 m), where no
             // attacker may go.
@@ -348,8 +353,8 @@ void Simulation::gameController()
         }
     }
     if (nowUs() - last_referee_us_ >= 100'000) {
-        publishReferee();  // 10 Hz, like the SSL game controller
+        publishReferee(); // 10 Hz, like the SSL game controller
     }
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -34,8 +34,8 @@ namespace skuba::sim {
 struct GameControllerConfig {
     bool enabled = true;
     Team first_kickoff = Team::Blue;
-    double ready_s = 2.0;          // PREPARE_KICKOFF -> NORMAL_START
-    double after_goal_s = 1.0;     // STOP after a goal, then the next kick-off
+    double ready_s = 2.0;      // PREPARE_KICKOFF -> NORMAL_START
+    double after_goal_s = 1.0; // STOP after a goal, then the next kick-off
     bool blue_on_positive_half = false;
 };
 
@@ -47,7 +47,7 @@ struct SimulationConfig {
     int robots_yellow = 6;
     GameControllerConfig game;
     double ground_truth_hz = 60.0;
-    int physics_steps_per_tick = 1;  // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
+    int physics_steps_per_tick = 1; // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
     // Optional: edits each robot's firmware configuration (robot_config_default for its
     // team and id, in cfg.team / cfg.robot_id) before the robot boots, e.g. a test that
     // switches the dribbler's current limiter off.
@@ -65,7 +65,7 @@ struct SimulationStats {
     std::uint64_t radio_to_robot_lost = 0;
     std::uint64_t radio_to_host_sent = 0;
     std::uint64_t radio_to_host_lost = 0;
-    std::uint64_t commands_received = 0;  // radio_frame_t messages taken from the bus
+    std::uint64_t commands_received = 0; // radio_frame_t messages taken from the bus
     std::vector<Goal> goals;
 };
 
@@ -117,7 +117,7 @@ private:
     std::vector<std::unique_ptr<RadioLink>> links_;
     Scheduler scheduler_;
     bool paused_ = false;
-    std::int64_t step_end_clocks_ = -1;  // RUN_STEP: pause again at this time
+    std::int64_t step_end_clocks_ = -1; // RUN_STEP: pause again at this time
     SimulationStats stats_;
     std::uint64_t radio_seed_salt_ = 0;
 
@@ -128,4 +128,4 @@ private:
     Team next_kickoff_ = Team::Blue;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

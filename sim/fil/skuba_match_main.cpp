@@ -30,7 +30,7 @@ const char *kUsage = "usage: skuba-match [--ai blue|yellow]... [--goals N] [skub
                      "The simulator's options (skuba-sim --help) apply; the default URL here is memq://\n"
                      "and the default pacing is --fast.\n";
 
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {
@@ -94,7 +94,7 @@ int main(int argc, char **argv)
             tc.side_from_referee = true;
             tc.our_goal_at_positive_x = (t == sim::Team::Blue) == opt.config.game.blue_on_positive_half;
             tc.errt_seed = opt.config.world.seed;
-            tc.measure_frame_time = !opt.fast;  // wall-clock figures would make the log irreproducible
+            tc.measure_frame_time = !opt.fast; // wall-clock figures would make the log irreproducible
             teams.push_back(std::make_unique<ai::TeamAI>(tc, bus));
             ai::TeamAI *team = teams.back().get();
             simulation.addTask(t == sim::Team::Blue ? "ai blue" : "ai yellow", sim::clocksPerPeriod(60),
@@ -106,7 +106,8 @@ int main(int argc, char **argv)
             if (!opt.fast) {
                 std::this_thread::sleep_until(wall0 + std::chrono::microseconds(simulation.nowUs()));
             }
-            if (stop_after_goals > 0 && static_cast<int>(simulation.stats().goals.size()) >= stop_after_goals) {
+            if (stop_after_goals > 0 &&
+                static_cast<int>(simulation.stats().goals.size()) >= stop_after_goals) {
                 break;
             }
         }
@@ -115,7 +116,8 @@ int main(int argc, char **argv)
         std::printf("skuba-match: %.2f s simulated in %.2f s (%.1fx real time), seed %llu, carpet %d\n",
                     simulation.nowS(), wall, wall > 0 ? simulation.nowS() / wall : 0.0,
                     static_cast<unsigned long long>(opt.config.world.seed), opt.config.world.carpet);
-        std::printf("  robots: %d blue, %d yellow; AI for:", opt.config.robots_blue, opt.config.robots_yellow);
+        std::printf("  robots: %d blue, %d yellow; AI for:", opt.config.robots_blue,
+                    opt.config.robots_yellow);
         for (const sim::Team t : ai_teams) {
             std::printf(" %s", t == sim::Team::Blue ? "blue" : "yellow");
         }
@@ -130,14 +132,15 @@ int main(int argc, char **argv)
         }
         for (const auto &t : teams) {
             const ai::TeamCounters &c = t->counters();
-            std::printf("  %s AI: %llu frames, %llu commands sent, %llu acknowledged, about %llu frames lost, "
-                        "%llu feedback frames, %llu vision frames\n",
-                        t->config().team == ai::Team::kBlue ? "blue" : "yellow",
-                        static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.commands_sent),
-                        static_cast<unsigned long long>(c.commands_acknowledged),
-                        static_cast<unsigned long long>(c.frames_lost_estimate),
-                        static_cast<unsigned long long>(c.feedback_frames),
-                        static_cast<unsigned long long>(c.vision_frames));
+            std::printf(
+                "  %s AI: %llu frames, %llu commands sent, %llu acknowledged, about %llu frames lost, "
+                "%llu feedback frames, %llu vision frames\n",
+                t->config().team == ai::Team::kBlue ? "blue" : "yellow",
+                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.commands_sent),
+                static_cast<unsigned long long>(c.commands_acknowledged),
+                static_cast<unsigned long long>(c.frames_lost_estimate),
+                static_cast<unsigned long long>(c.feedback_frames),
+                static_cast<unsigned long long>(c.vision_frames));
         }
         std::printf("  radio channel: to robots %llu sent / %llu lost, to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.radio_to_robot_sent),
@@ -146,7 +149,8 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_host_lost));
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events): lcm-logplayer %s, and tools/lcm-spy.sh to watch it\n",
-                        opt.log.c_str(), static_cast<unsigned long long>(bus.loggedEvents()), opt.log.c_str());
+                        opt.log.c_str(), static_cast<unsigned long long>(bus.loggedEvents()),
+                        opt.log.c_str());
         }
         return s.goals.empty() && stop_after_goals > 0 ? 3 : 0;
     } catch (const std::exception &e) {

@@ -25,7 +25,7 @@ std::atomic<bool> g_stop{false};
 
 void onSignal(int) { g_stop = true; }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {
@@ -68,7 +68,8 @@ int main(int argc, char **argv)
                 std::this_thread::sleep_until(due);
             }
             if (opt.progress && sim.nowClocks() >= next_progress) {
-                const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+                const double wall =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
                 std::fprintf(stderr, "\rskuba-sim: %7.1f s simulated, %6.1fx real time", sim.nowS(),
                              wall > 0 ? sim.nowS() / wall : 0.0);
                 next_progress += clocksFromSeconds(1.0);

@@ -13,8 +13,8 @@ double number(const char *opt, const char *v, double lo, double hi)
     char *end = nullptr;
     const double x = std::strtod(v, &end);
     if (end == v || *end != '\0' || !(x >= lo && x <= hi)) {
-        throw std::invalid_argument(std::string(opt) + ": '" + v + "' is not a number in [" + std::to_string(lo) +
-                                    ", " + std::to_string(hi) + "]");
+        throw std::invalid_argument(std::string(opt) + ": '" + v + "' is not a number in [" +
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     return x;
 }
@@ -30,7 +30,7 @@ Team team(const char *opt, const char *v)
     throw std::invalid_argument(std::string(opt) + ": '" + v + "' is neither blue nor yellow");
 }
 
-}  // namespace
+} // namespace
 
 const char *simUsage()
 {
@@ -41,7 +41,8 @@ const char *simUsage()
            "  --duration S           simulated seconds to run, 0 = until interrupted (default 0)\n"
            "  --fast                 as fast as possible (default: paced by the wall clock)\n"
            "  --progress             show simulated time and speed on stderr\n"
-           "  --url URL              LCM URL (default udpm://239.255.76.67:7667?ttl=0: nothing leaves the host)\n"
+           "  --url URL              LCM URL (default udpm://239.255.76.67:7667?ttl=0: nothing leaves the "
+           "host)\n"
            "  --log FILE             write an LCM event log of everything published (simulated time stamps)\n"
            "  --no-referee           no built-in game controller (kick-offs, goals)\n"
            "  --kickoff TEAM         team of the first kick-off (default blue)\n"
@@ -109,4 +110,4 @@ SimOptions parseSimOptions(int argc, const char *const *argv)
     return o;
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

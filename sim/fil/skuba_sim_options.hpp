@@ -21,4 +21,4 @@ struct SimOptions {
 SimOptions parseSimOptions(int argc, const char *const *argv);
 const char *simUsage();
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -76,4 +76,4 @@ inline Eigen::Vector2d robotFrameVelocity(const RobotState &s)
     return {c * s.velocity.vx_m_s + sn * s.velocity.vy_m_s, -sn * s.velocity.vx_m_s + c * s.velocity.vy_m_s};
 }
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

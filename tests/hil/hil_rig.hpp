@@ -131,4 +131,4 @@ private:
     std::uint64_t frames_sent_ = 0;
 };
 
-}  // namespace skuba::sim
+} // namespace skuba::sim

@@ -13,15 +13,15 @@ namespace skuba::sim {
 namespace {
 
 struct Recording {
-    std::vector<double> trajectory;  // per physics step: robot pose and twist, ball position and velocity
-    std::vector<std::vector<std::uint8_t>> vision;  // SKUBA_VISION messages as published
+    std::vector<double> trajectory; // per physics step: robot pose and twist, ball position and velocity
+    std::vector<std::vector<std::uint8_t>> vision; // SKUBA_VISION messages as published
     std::size_t feedback_frames = 0;
     std::uint64_t radio_lost = 0;
 };
 
 Recording drive(std::uint64_t seed)
 {
-    SimulationConfig cfg;  // default camera noise (2 mm, 0.01 rad) and ADC noise (1 count)
+    SimulationConfig cfg; // default camera noise (2 mm, 0.01 rad) and ADC noise (1 count)
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
     cfg.game.enabled = false;
@@ -60,11 +60,12 @@ Recording drive(std::uint64_t seed)
     run.radio_lost = rig.sim().stats().radio_to_robot_lost + rig.sim().stats().radio_to_host_lost;
     const RobotState s = rig.state();
     const BallState b = rig.world().ball_state();
-    std::printf("seed %llu: robot at (%.4f, %.4f, %.4f), ball at (%.4f, %.4f), %zu vision messages, %zu feedback "
-                "frames, %llu radio frames lost\n",
-                static_cast<unsigned long long>(seed), s.pose.x_m, s.pose.y_m, s.pose.theta_rad, b.position_m.x(),
-                b.position_m.y(), run.vision.size(), run.feedback_frames,
-                static_cast<unsigned long long>(run.radio_lost));
+    std::printf(
+        "seed %llu: robot at (%.4f, %.4f, %.4f), ball at (%.4f, %.4f), %zu vision messages, %zu feedback "
+        "frames, %llu radio frames lost\n",
+        static_cast<unsigned long long>(seed), s.pose.x_m, s.pose.y_m, s.pose.theta_rad, b.position_m.x(),
+        b.position_m.y(), run.vision.size(), run.feedback_frames,
+        static_cast<unsigned long long>(run.radio_lost));
     return run;
 }
 
@@ -79,14 +80,14 @@ TEST(HilDeterminism, SameSeedGivesBitIdenticalTrajectoriesAndVisionOver3SecondsA
     const Recording b = drive(7);
     const Recording c = drive(8);
 
-    ASSERT_GE(a.trajectory.size(), 1800u * 12u);  // 3 s of physics steps, at least one per 600 Hz tick
+    ASSERT_GE(a.trajectory.size(), 1800u * 12u); // 3 s of physics steps, at least one per 600 Hz tick
     EXPECT_TRUE(bitIdentical(a.trajectory, b.trajectory));
     EXPECT_EQ(a.vision, b.vision);
     EXPECT_EQ(a.feedback_frames, b.feedback_frames);
     EXPECT_EQ(a.radio_lost, b.radio_lost);
     // The run did something: the robot moved, the radio lost frames, the cameras saw it.
     EXPECT_GT(a.radio_lost, 0u);
-    EXPECT_GE(a.vision.size(), 2u * 60u * 3u - 4u);  // 2 cameras at 60 Hz
+    EXPECT_GE(a.vision.size(), 2u * 60u * 3u - 4u); // 2 cameras at 60 Hz
     EXPECT_GT(a.trajectory[a.trajectory.size() - 12], -1.0 + 0.5);
 
     // Another seed: other noise on every vision message that carries a detection (a
@@ -101,12 +102,12 @@ TEST(HilDeterminism, SameSeedGivesBitIdenticalTrajectoriesAndVisionOver3SecondsA
             differing += a.vision[i] != c.vision[i];
         }
     }
-    std::printf("%zu of the %zu vision messages with detections (of %zu) differ between seeds 7 and 8\n", differing,
-                with_detections, a.vision.size());
+    std::printf("%zu of the %zu vision messages with detections (of %zu) differ between seeds 7 and 8\n",
+                differing, with_detections, a.vision.size());
     EXPECT_GT(with_detections, a.vision.size() / 2);
     EXPECT_EQ(differing, with_detections);
-    EXPECT_FALSE(bitIdentical(a.trajectory, c.trajectory));  // radio loss and ADC noise differ too
+    EXPECT_FALSE(bitIdentical(a.trajectory, c.trajectory)); // radio loss and ADC noise differ too
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -15,14 +15,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSetpointRpm = 10000.0;
-constexpr double kSetpointRadS = kSetpointRpm * 2.0 * kPi / 60.0;  // 1047 rad/s
-constexpr double kJamS = 0.6;        // spun up by then
+constexpr double kSetpointRadS = kSetpointRpm * 2.0 * kPi / 60.0; // 1047 rad/s
+constexpr double kJamS = 0.6;                                     // spun up by then
 constexpr double kJamLengthS = 1.0;
-constexpr double kThresholdA = 2.0;  // motor_channel_default_dribbler: 2000 mA
+constexpr double kThresholdA = 2.0; // motor_channel_default_dribbler: 2000 mA
 
 struct Step {
     double t;
-    double current_a;  // the step's mean torque-producing current (what the ADC samples)
+    double current_a; // the step's mean torque-producing current (what the ADC samples)
     double speed_rad_s;
     bool fuse_blown;
     double fuse_heat_a2s;
@@ -41,7 +41,7 @@ DribblerRun runStall(bool limiter)
     }
     HilRig rig(cfg);
     rig.place(Pose2d{0.0, 0.0, 0.0});
-    rig.world().place_ball({3.0, 2.0, rig.world().config().ball.radius_m});  // far from the bar
+    rig.world().place_ball({3.0, 2.0, rig.world().config().ball.radius_m}); // far from the bar
     rig.command = [](double) {
         ai::RadioCommand c;
         c.dribbler_rpm = kSetpointRpm;
@@ -77,7 +77,8 @@ double meanSpeed(const DribblerRun &run, double from_s, double to_s)
     return n > 0 ? sum / n : 0.0;
 }
 
-TEST(HilDribbler, WithTheLimiterAJammedBarDrawsTwoAmpsWithin15PercentKeepsItsFuseAndRecoversItsSpeedWithin5Percent)
+TEST(HilDribbler,
+     WithTheLimiterAJammedBarDrawsTwoAmpsWithin15PercentKeepsItsFuseAndRecoversItsSpeedWithin5Percent)
 {
     const DribblerRun run = runStall(true);
     const double release_s = kJamS + kJamLengthS;
@@ -97,19 +98,21 @@ TEST(HilDribbler, WithTheLimiterAJammedBarDrawsTwoAmpsWithin15PercentKeepsItsFus
                 hi_a = std::max(hi_a, std::abs(s.current_a));
             }
         }
-        if (recovered_s < 0.0 && s.t > release_s && std::abs(s.speed_rad_s - speed_before) < 0.05 * speed_before) {
+        if (recovered_s < 0.0 && s.t > release_s &&
+            std::abs(s.speed_rad_s - speed_before) < 0.05 * speed_before) {
             recovered_s = s.t - release_s;
         }
     }
     const double speed_after = meanSpeed(run, release_s + 0.4, release_s + 0.5);
-    std::printf("limiter on: speed before the jam %.1f rad/s (setpoint %.1f), peak %.3f A, %.3f..%.3f A from 30 ms "
-                "after the onset, fuse heat max %.4f of %.2f A^2 s, within 5 %% of the speed before after %.3f s, "
-                "%.1f rad/s at the end\n",
-                speed_before, kSetpointRadS, peak_a, lo_a, hi_a, max_heat, run.melting_i2t_a2s, recovered_s,
-                speed_after);
+    std::printf(
+        "limiter on: speed before the jam %.1f rad/s (setpoint %.1f), peak %.3f A, %.3f..%.3f A from 30 ms "
+        "after the onset, fuse heat max %.4f of %.2f A^2 s, within 5 %% of the speed before after %.3f s, "
+        "%.1f rad/s at the end\n",
+        speed_before, kSetpointRadS, peak_a, lo_a, hi_a, max_heat, run.melting_i2t_a2s, recovered_s,
+        speed_after);
 
-    EXPECT_GT(speed_before, 0.9 * kSetpointRadS);  // spun up (see the disabled test below for the setpoint)
-    EXPECT_GT(peak_a, kThresholdA);                // the stall did overload the motor first
+    EXPECT_GT(speed_before, 0.9 * kSetpointRadS); // spun up (see the disabled test below for the setpoint)
+    EXPECT_GT(peak_a, kThresholdA);               // the stall did overload the motor first
     EXPECT_FALSE(blown);
     // The fuse's heat settles at i^2 tau for the supply current (duty x 2 A at stall):
     // well below its melting integral.
@@ -148,7 +151,8 @@ TEST(HilDribbler, WithoutTheLimiterAJammedBarDrawsItsStallCurrentAndBlowsTheFuse
             }
         }
     }
-    std::printf("limiter off: peak %.3f A after the jam, fuse blown %.3f s after it\n", peak_a, blown_after_s);
+    std::printf("limiter off: peak %.3f A after the jam, fuse blown %.3f s after it\n", peak_a,
+                blown_after_s);
     // Stalled at full duty the EC16 draws V/R = 14.8 V / 3.4 ohm = 4.4 A and the 0.5 A^2 s
     // fuse melts after about 0.5 / 4.4^2 = 26 ms (the speed loop needs a few ticks to
     // reach full duty).
@@ -157,5 +161,5 @@ TEST(HilDribbler, WithoutTheLimiterAJammedBarDrawsItsStallCurrentAndBlowsTheFuse
     EXPECT_LT(blown_after_s, 0.2);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

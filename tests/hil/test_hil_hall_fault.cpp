@@ -32,7 +32,7 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
         for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
             const bool off = hal_sim_drive(&hal, w) == HAL_DRIVE_OFF;
             if (t < 0.2) {
-                continue;  // arming
+                continue; // arming
             }
             if (w == kWheel) {
                 if (t < kFaultS && off) {
@@ -50,7 +50,8 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     const RobotState before = rig.state();
     const std::size_t frames_before = rig.feedback().size();
     for (std::size_t i = 0; i < frames_before; ++i) {
-        EXPECT_EQ(rig.feedback()[i].fault_flags & RADIO_FAULT_HALL, 0u) << "frame " << i << " before the fault";
+        EXPECT_EQ(rig.feedback()[i].fault_flags & RADIO_FAULT_HALL, 0u)
+            << "frame " << i << " before the fault";
     }
     rig.plant().motor(kWheel).set_hall_fault(/*stuck_low=*/0x01, /*stuck_high=*/0x00);
     rig.advanceTo(kEndS);
@@ -69,12 +70,13 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     for (std::size_t i = first_hall; i < fb.size(); ++i) {
         hall_frames_after_first += (fb[i].fault_flags & RADIO_FAULT_HALL) != 0u;
     }
-    std::printf("wheel %u off %.4f s after the fault (faults 0x%02x); %zu feedback frames before, %zu after, the "
-                "first with RADIO_FAULT_HALL %zu frames after the fault, %zu of the %zu from there on have it; "
-                "robot-frame velocity %.3f, %.3f m/s before, %.3f, %.3f m/s after; %d ticks with another wheel off\n",
-                kWheel, off_at_s - kFaultS, fw.motor_out[kWheel].faults, frames_before, fb.size() - frames_before,
-                first_hall - frames_before, hall_frames_after_first, fb.size() - first_hall, v_before.x(),
-                v_before.y(), v_after.x(), v_after.y(), other_off_ticks);
+    std::printf(
+        "wheel %u off %.4f s after the fault (faults 0x%02x); %zu feedback frames before, %zu after, the "
+        "first with RADIO_FAULT_HALL %zu frames after the fault, %zu of the %zu from there on have it; "
+        "robot-frame velocity %.3f, %.3f m/s before, %.3f, %.3f m/s after; %d ticks with another wheel off\n",
+        kWheel, off_at_s - kFaultS, fw.motor_out[kWheel].faults, frames_before, fb.size() - frames_before,
+        first_hall - frames_before, hall_frames_after_first, fb.size() - first_hall, v_before.x(),
+        v_before.y(), v_after.x(), v_after.y(), other_off_ticks);
 
     // Safe-off: the stuck line shows 000 within an electrical turn (8 pole pairs at
     // ~21 rad/s: 37 ms), the channel faults within the next tick.
@@ -105,5 +107,5 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     EXPECT_GT(after.pose.x_m - before.pose.x_m, 0.5 * (kEndS - kFaultS));
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -15,18 +15,18 @@ extern "C" {
 namespace skuba::sim {
 namespace {
 
-constexpr double kChargedS = 2.5;     // 0 -> 200 V takes ~2 s (docs/simulator.md)
-constexpr double kKickPower = 0.2;    // of the maximum pulse: 51/255 of 10 ms = 2 ms
+constexpr double kChargedS = 2.5;  // 0 -> 200 V takes ~2 s (docs/simulator.md)
+constexpr double kKickPower = 0.2; // of the maximum pulse: 51/255 of 10 ms = 2 ms
 constexpr double kGravity = 9.81;
 
 struct KickRig {
     HilRig rig;
-    bool kick_frame = false;   // the next frame carries the kick
+    bool kick_frame = false; // the next frame carries the kick
     ai::KickDevice device = ai::KickDevice::Straight;
     bool force = false;
-    double v_cap_prev = 0.0;   // capacitor voltage after the previous physics step
+    double v_cap_prev = 0.0; // capacitor voltage after the previous physics step
     double v_cap_before_kick = -1.0;
-    double kick_t = -1.0;      // end of the physics step in which the plant fired
+    double kick_t = -1.0; // end of the physics step in which the plant fired
     std::uint32_t kicks_seen = 0;
     double z_max = 0.0;
 
@@ -44,7 +44,7 @@ struct KickRig {
             if (kick_frame) {
                 c.kick = device;
                 c.kick_power = kKickPower;
-                c.kick_on_breakbeam = false;  // immediate: refused without the ball
+                c.kick_on_breakbeam = false; // immediate: refused without the ball
                 kick_frame = false;
             }
             return std::optional<ai::RadioCommand>(c);
@@ -71,7 +71,8 @@ struct KickRig {
 double predictedPulseS()
 {
     // klink_pulse_from_power(round(0.2 * 255), 10 ms), as the robot loop maps kick power.
-    return klink_pulse_from_power(static_cast<std::uint8_t>(std::lround(kKickPower * 255.0)), KLINK_PULSE_MAX_US) *
+    return klink_pulse_from_power(static_cast<std::uint8_t>(std::lround(kKickPower * 255.0)),
+                                  KLINK_PULSE_MAX_US) *
            1e-6;
 }
 
@@ -96,11 +97,14 @@ TEST(HilKicker, StraightKickWithTheBallInTheBeamLeavesAtTheKickerModelsSpeedWith
     const double predicted = plant.predicted_speed_m_s(KickType::Flat, pulse_s, k.v_cap_before_kick);
     const double speed = std::hypot(ball.velocity_m_s.x(), ball.velocity_m_s.y());
     const KickerParams &kp = plant.params();
-    const double v_after_expected = k.v_cap_before_kick * std::exp(-pulse_s / (kp.coil_resistance_ohm * kp.capacitance_f));
-    std::printf("straight: charged to %.1f V, fired %.4f s after the command, pulse %u us, capacitor %.2f -> %.2f V "
-                "(model %.2f V), ball %.3f m/s (vx %.3f, vy %.3f, z %.4f m) vs predicted %.3f m/s\n",
-                v_charged, k.kick_t - sent, kfw.pulse_us, k.v_cap_before_kick, k.rig.plant().last_kick().capacitor_after_v,
-                v_after_expected, speed, ball.velocity_m_s.x(), ball.velocity_m_s.y(), ball.position_m.z(), predicted);
+    const double v_after_expected =
+        k.v_cap_before_kick * std::exp(-pulse_s / (kp.coil_resistance_ohm * kp.capacitance_f));
+    std::printf(
+        "straight: charged to %.1f V, fired %.4f s after the command, pulse %u us, capacitor %.2f -> %.2f V "
+        "(model %.2f V), ball %.3f m/s (vx %.3f, vy %.3f, z %.4f m) vs predicted %.3f m/s\n",
+        v_charged, k.kick_t - sent, kfw.pulse_us, k.v_cap_before_kick,
+        k.rig.plant().last_kick().capacitor_after_v, v_after_expected, speed, ball.velocity_m_s.x(),
+        ball.velocity_m_s.y(), ball.position_m.z(), predicted);
 
     // Charged to the firmware's 200 V target (kicker_target_v), within its 10 V hysteresis.
     EXPECT_GT(v_charged, 190.0);
@@ -112,8 +116,8 @@ TEST(HilKicker, StraightKickWithTheBallInTheBeamLeavesAtTheKickerModelsSpeedWith
     // 2 %: the sliding loss over the 5 ms (0.25 % at ~6 m/s) plus the ball's contact with
     // the hull it leaves from.
     EXPECT_NEAR(speed, predicted, 0.02 * predicted);
-    EXPECT_GT(ball.velocity_m_s.x(), 0.99 * speed);  // straight ahead (the robot faces +x)
-    EXPECT_LT(ball.position_m.z(), k.rig.world().config().ball.radius_m + 0.002);  // flat: on the carpet
+    EXPECT_GT(ball.velocity_m_s.x(), 0.99 * speed); // straight ahead (the robot faces +x)
+    EXPECT_LT(ball.position_m.z(), k.rig.world().config().ball.radius_m + 0.002); // flat: on the carpet
 }
 
 TEST(HilKicker, WithoutTheBallAnImmediateKickIsRefusedAndTheCapacitorKeepsItsVoltageWithin2Volts)
@@ -127,8 +131,8 @@ TEST(HilKicker, WithoutTheBallAnImmediateKickIsRefusedAndTheCapacitorKeepsItsVol
     k.rig.advanceTo(kChargedS + 0.1);
     const double v1 = k.rig.plant().kicker().capacitor_v();
     const kicker_t &kfw = k.rig.fw().kicker().kicker;
-    std::printf("no ball: capacitor %.2f -> %.2f V, kicks %u, refused %u -> %u\n", v0, v1, kfw.kicks - k.kicks_seen,
-                refused0, kfw.refused);
+    std::printf("no ball: capacitor %.2f -> %.2f V, kicks %u, refused %u -> %u\n", v0, v1,
+                kfw.kicks - k.kicks_seen, refused0, kfw.refused);
     EXPECT_GT(v0, 190.0);
     EXPECT_LT(k.kick_t, 0.0) << "the plant fired";
     EXPECT_EQ(kfw.kicks, k.kicks_seen);
@@ -147,7 +151,8 @@ TEST(HilKicker, WithoutTheBallAForcedKickFiresAndDrawsTheCapacitorDownToV0TimesE
     k.rig.advanceTo(kChargedS + 0.04);
     const kicker_t &kfw = k.rig.fw().kicker().kicker;
     const KickerParams &kp = k.rig.plant().kicker().params();
-    const double expected = k.v_cap_before_kick * std::exp(-predictedPulseS() / (kp.coil_resistance_ohm * kp.capacitance_f));
+    const double expected =
+        k.v_cap_before_kick * std::exp(-predictedPulseS() / (kp.coil_resistance_ohm * kp.capacitance_f));
     std::printf("forced: capacitor %.2f V, fired, %.2f -> %.2f V (model %.2f V), ball hit %d\n", v0,
                 k.v_cap_before_kick, k.rig.plant().last_kick().capacitor_after_v, expected,
                 k.rig.plant().last_kick_hit_ball());
@@ -177,9 +182,9 @@ TEST(HilKicker, ChipKickLiftsTheBallToItsBallisticApexWithin5Percent)
     k.rig.advanceTo(sent + 1.0);
     std::printf("chip: pulse %u us, predicted %.3f m/s at %.0f deg, apex %.4f m, reached %.4f m\n",
                 k.rig.fw().kicker().kicker.pulse_us, v, plant.params().chip_angle_deg, apex, k.z_max);
-    EXPECT_GT(k.z_max, r + 0.1);  // flies
+    EXPECT_GT(k.z_max, r + 0.1); // flies
     EXPECT_NEAR(k.z_max, apex, 0.05 * (apex - r));
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

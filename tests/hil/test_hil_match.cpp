@@ -51,14 +51,14 @@ TEST(HilMatch, WithinA4sKickoffPreparationEveryRobotSettlesInItsOwnHalfOutsideTh
     for (auto &r : m.sim->robots()) {
         before.push_back(m.sim->world().robot_state(r.index()));
     }
-    m.sim->advance(0.5);  // NORMAL_START comes at 4.0 s
+    m.sim->advance(0.5); // NORMAL_START comes at 4.0 s
     ASSERT_EQ(m.sim->referee().command, static_cast<int>(skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE));
     int inside_circle = 0;
     for (auto &r : m.sim->robots()) {
         const RobotState s = m.sim->world().robot_state(r.index());
-        EXPECT_LT(s.pose.x_m, 0.0) << "robot " << s.id;  // blue's own half is x < 0
+        EXPECT_LT(s.pose.x_m, 0.0) << "robot " << s.id; // blue's own half is x < 0
         if (std::hypot(s.pose.x_m, s.pose.y_m) < 0.5 + 0.09) {
-            ++inside_circle;  // only our kicker may be inside the circle
+            ++inside_circle; // only our kicker may be inside the circle
         }
         // Arrived: over the last half second it moved less than 8 cm (it holds its spot
         // against vision noise and latency).
@@ -71,7 +71,7 @@ TEST(HilMatch, WithinA4sKickoffPreparationEveryRobotSettlesInItsOwnHalfOutsideTh
 
 TEST(HilMatch, WithNoOpponentsTheAttackerScoresWithin10sOfTheKickoffOnEachOfFiveSeeds)
 {
-    for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {  // seed 4 misses first and scores on the retry
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) { // seed 4 misses first and scores on the retry
         Match m(seed);
         while (m.sim->nowS() < 12.0 && m.sim->stats().goals.empty()) {
             m.sim->advance(0.1);
@@ -79,12 +79,12 @@ TEST(HilMatch, WithNoOpponentsTheAttackerScoresWithin10sOfTheKickoffOnEachOfFive
         const SimulationStats s = m.sim->stats();
         ASSERT_FALSE(s.goals.empty()) << "seed " << seed;
         EXPECT_EQ(s.goals.front().scored_by, Team::Blue);
-        EXPECT_LT(s.goals.front().time_s - 2.0, 10.0) << "seed " << seed;  // NORMAL_START at 2 s
+        EXPECT_LT(s.goals.front().time_s - 2.0, 10.0) << "seed " << seed; // NORMAL_START at 2 s
         // The robots answered: feedback frames came back for most commands.
         const ai::TeamCounters &c = m.team->counters();
         EXPECT_GT(c.feedback_frames, c.commands_sent * 9 / 10) << "seed " << seed;
     }
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -46,8 +46,8 @@ TEST(HilMotion, APositiveOmegaTurnsTheRobotCounterClockwiseAt2RadPerSecond)
     f.sim().advance(1.0);
     const RobotState s = f.state(Team::Blue, 0);
     EXPECT_NEAR(s.velocity.omega_rad_s, 2.0, 0.1);
-    EXPECT_GT(std::remainder(s.pose.theta_rad, 2.0 * M_PI), 0.5);  // counter-clockwise
-    EXPECT_LT(std::hypot(s.pose.x_m, s.pose.y_m), 0.05);           // turning on the spot
+    EXPECT_GT(std::remainder(s.pose.theta_rad, 2.0 * M_PI), 0.5); // counter-clockwise
+    EXPECT_LT(std::hypot(s.pose.x_m, s.pose.y_m), 0.05);          // turning on the spot
 }
 
 TEST(HilMotion, RadioSilenceStopsTheRobotWithinTheTimeoutPlusBrakingDistance)
@@ -70,5 +70,5 @@ TEST(HilMotion, RadioSilenceStopsTheRobotWithinTheTimeoutPlusBrakingDistance)
     EXPECT_EQ(f.sim().robots()[0].firmware().state, ROBOT_BRAKING);
 }
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -28,11 +28,12 @@ struct Table2Case {
 };
 
 // Paper, Table 2.
-constexpr Table2Case kCases[] = {{1, 90.0, 2.0, 3.0}, {2, 90.0, 1.5, 2.0}, {3, 45.0, 0.8, 1.0}, {4, 0.0, 0.8, 1.0}};
+constexpr Table2Case kCases[] = {
+    {1, 90.0, 2.0, 3.0}, {2, 90.0, 1.5, 2.0}, {3, 45.0, 0.8, 1.0}, {4, 0.0, 0.8, 1.0}};
 
-constexpr double kDistanceM = 3.0;    // along the robot's x axis
-constexpr double kStartS = 0.2;       // zero commands first: the robot arms, wheels held
-constexpr double kSettleS = 0.6;      // zero commands after the profile: the robot stops
+constexpr double kDistanceM = 3.0; // along the robot's x axis
+constexpr double kStartS = 0.2;    // zero commands first: the robot arms, wheels held
+constexpr double kSettleS = 0.6;   // zero commands after the profile: the robot stops
 
 // A symmetric trapezoid from rest to rest over kDistanceM.
 struct Trapezoid {
@@ -57,10 +58,10 @@ struct Trapezoid {
 
 struct Eq8Sample {
     unsigned wheel;
-    double tau_measured_nm;  // km * i (the step's mean torque-producing current)
-    double tau_eq8_nm;       // (km/R) u - (km/(R kn)) phi_dot
-    double stall_nm;         // (km/R) Vbat
-    double speed_rad_s;      // phi_dot
+    double tau_measured_nm; // km * i (the step's mean torque-producing current)
+    double tau_eq8_nm;      // (km/R) u - (km/(R kn)) phi_dot
+    double stall_nm;        // (km/R) Vbat
+    double speed_rad_s;     // phi_dot
 };
 
 struct Param {
@@ -154,8 +155,9 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
                 const double km = mp.torque_constant_nm_per_a();
                 const double r = mp.terminal_resistance_ohm;
                 const double kn = mp.speed_constant_rad_s_per_v;
-                const double sign =
-                    used.drive[w] == HAL_DRIVE_FORWARD ? 1.0 : (used.drive[w] == HAL_DRIVE_REVERSE ? -1.0 : 0.0);
+                const double sign = used.drive[w] == HAL_DRIVE_FORWARD
+                                        ? 1.0
+                                        : (used.drive[w] == HAL_DRIVE_REVERSE ? -1.0 : 0.0);
                 const double u = sign * used.duty[w] / double{HAL_PWM_PERIOD_CLOCKS} * vbat_prev;
                 eq8.push_back({w, km * plant.motor_current_a(w), km / r * u - km / (r * kn) * speed_prev[w],
                                km / r * vbat_prev, speed_prev[w]});
@@ -187,11 +189,12 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
         stall += e.stall_nm;
     }
     stall /= static_cast<double>(std::max<std::size_t>(eq8.size(), 1));
-    std::printf("case %d carpet %d: moved %.4f m (along %.4f, across %.4f), heading change %.4f rad, field margin "
-                "%.3f m, speed at the end %.4f m/s; eq. 8 over %zu wheel-steps, stall %.4f N m, worst |residual| "
-                "%.4f of stall, mean deficit per wheel",
-                p.c.number, p.carpet, moved.norm(), along, across, heading_change, worst_field_margin_m,
-                std::hypot(end.velocity.vx_m_s, end.velocity.vy_m_s), eq8.size(), stall, worst_res);
+    std::printf(
+        "case %d carpet %d: moved %.4f m (along %.4f, across %.4f), heading change %.4f rad, field margin "
+        "%.3f m, speed at the end %.4f m/s; eq. 8 over %zu wheel-steps, stall %.4f N m, worst |residual| "
+        "%.4f of stall, mean deficit per wheel",
+        p.c.number, p.carpet, moved.norm(), along, across, heading_change, worst_field_margin_m,
+        std::hypot(end.velocity.vx_m_s, end.velocity.vy_m_s), eq8.size(), stall, worst_res);
     for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
         ASSERT_GT(n[w], 100) << "wheel " << w;
         mean_res[w] /= n[w];
@@ -210,8 +213,8 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
     // 10-19 mm otherwise); the heading barely changes (measured <= 0.008 rad).
     EXPECT_LT(std::abs(across), 0.05 * kDistanceM);
     EXPECT_LT(std::abs(heading_change), 0.05);
-    EXPECT_GT(worst_field_margin_m, 0.09);  // the whole robot (radius 90 mm) inside the field lines
-    EXPECT_LT(std::hypot(end.velocity.vx_m_s, end.velocity.vy_m_s), 0.01);  // and stopped
+    EXPECT_GT(worst_field_margin_m, 0.09); // the whole robot (radius 90 mm) inside the field lines
+    EXPECT_LT(std::hypot(end.velocity.vx_m_s, end.velocity.vy_m_s), 0.01); // and stopped
 
     // Eq. 8 in steady cruise. Per wheel, averaged over the cruise, the torque meets eq. 8
     // within 1 % of stall (the motor model's quasi-static accuracy, tests/unit/sim) and is
@@ -224,11 +227,11 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
         EXPECT_GT(deficit[w], -0.001) << "wheel " << w;
         EXPECT_LT(deficit[w], 0.01) << "wheel " << w;
     }
-    // Per physics step (h = 1.667 ms, one per tick): the firmware moves the duty by up to ~70 clocks (4.7 % of Vbat, so
-    // 4.7 % of stall in eq. 8) from one tick to the next, and the current follows a duty
-    // change with tau_e: a step's mean current lags the new eq. 8 value by up to
-    // (tau_e/h)(1 - exp(-h/tau_e)) = 27 % of that change (~1.3 % of stall), plus the
-    // commutation dip when the step holds a hall edge. 5 % of stall (measured <= 3.7 %).
+    // Per physics step (h = 1.667 ms, one per tick): the firmware moves the duty by up to ~70 clocks (4.7 %
+    // of Vbat, so 4.7 % of stall in eq. 8) from one tick to the next, and the current follows a duty change
+    // with tau_e: a step's mean current lags the new eq. 8 value by up to (tau_e/h)(1 - exp(-h/tau_e)) = 27 %
+    // of that change (~1.3 % of stall), plus the commutation dip when the step holds a hall edge. 5 % of
+    // stall (measured <= 3.7 %).
     EXPECT_LT(worst_res, 0.05);
 }
 
@@ -245,5 +248,5 @@ std::vector<Param> allParams()
 
 INSTANTIATE_TEST_SUITE_P(Table2OnEachCarpet, HilTable2, testing::ValuesIn(allParams()), paramName);
 
-}  // namespace
-}  // namespace skuba::sim
+} // namespace
+} // namespace skuba::sim

@@ -8,8 +8,7 @@ extern "C" {
 #include "hal_sim.h"
 }
 
-namespace
-{
+namespace {
 
 skuba_hal_t powered(uint32_t t0_us = 0u)
 {

@@ -10,8 +10,7 @@ extern "C" {
 #include "hal_target.h"
 }
 
-namespace
-{
+namespace {
 
 struct RegisterFile {
     std::array<uint32_t, 0x600 / 4> words{};
@@ -19,9 +18,8 @@ struct RegisterFile {
     uintptr_t base() { return reinterpret_cast<uintptr_t>(words.data()); }
 };
 
-class HalTarget : public ::testing::Test
-{
-  protected:
+class HalTarget : public ::testing::Test {
+protected:
     void SetUp() override
     {
         regs.at(SYS_ID) = FPGA_ID_VALUE;

@@ -13,8 +13,7 @@
 #include "skuba/ai/control/trajectory_1d.h"
 #include "skuba/ai/control/trajectory_2d.h"
 
-namespace
-{
+namespace {
 
 using skuba::ai::Limits2D;
 using skuba::ai::Profile1D;

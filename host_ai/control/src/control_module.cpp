@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using Eigen::Vector2d;
 
-namespace
-{
+namespace {
 
 Eigen::Matrix2d rotation(double a)
 {

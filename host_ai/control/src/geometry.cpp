@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using Eigen::Vector2d;
 
@@ -17,8 +16,7 @@ double distance_point_segment(const Vector2d &p, const Vector2d &a, const Vector
     return (a + t * ab - p).norm();
 }
 
-namespace
-{
+namespace {
 
 double cross(const Vector2d &a, const Vector2d &b) { return a.x() * b.y() - a.y() * b.x(); }
 

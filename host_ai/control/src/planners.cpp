@@ -5,13 +5,11 @@
 #include <limits>
 #include <optional>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using Eigen::Vector2d;
 
-namespace
-{
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -2,8 +2,7 @@
 
 #include "skuba/ai/control/planners.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using Eigen::Vector2d;
 

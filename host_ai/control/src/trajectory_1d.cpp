@@ -7,8 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using detail::Shape;
 using detail::solve_shape;

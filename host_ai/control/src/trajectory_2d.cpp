@@ -8,10 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxBisection = 40;

@@ -5,11 +5,9 @@
 
 #include <Eigen/LU>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 // Below this speed the model's linearisation uses constant velocity (the direction of a
 // nearly stationary ball is noise).
 constexpr double kLinearSpeedMps = 0.05;

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 BallStep advanceBall(const BallModelParams &p, double speed_m_s, bool sliding, double switch_speed_m_s,
                      double dt_s)

@@ -6,11 +6,9 @@
 
 #include <Eigen/LU>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kCmdSubstepS = 0.005; // integration step of the command model

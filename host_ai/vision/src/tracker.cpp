@@ -4,11 +4,9 @@
 #include <cmath>
 #include <limits>
 
-namespace skuba::ai::detail
-{
+namespace skuba::ai::detail {
 
-namespace
-{
+namespace {
 
 constexpr double kSameTimeS = 1e-6; // capture times closer than this count as one instant
 

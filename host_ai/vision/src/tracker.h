@@ -11,8 +11,7 @@
 #include "skuba/ai/vision/config.h"
 #include "skuba/ai/vision/robot_filter.h"
 
-namespace skuba::ai::detail
-{
+namespace skuba::ai::detail {
 
 struct RobotDetection {
     int id = 0;
@@ -59,9 +58,8 @@ struct TrackerCounters {
     long ball_detections_on_robots = 0;
 };
 
-class Tracker
-{
-  public:
+class Tracker {
+public:
     static constexpr int kBallCandidates = 4;
 
     void apply(const Frame &frame, const Config &cfg, const OwnCommands &own_commands);
@@ -73,7 +71,7 @@ class Tracker
     double t_latest_s = 0.0; // newest capture time applied
     TrackerCounters counters;
 
-  private:
+private:
     void applyRobots(Team team, const std::vector<RobotDetection> &dets, double t_s, const Config &cfg,
                      const OwnCommands &own_commands);
     void applyBall(const std::vector<BallDetection> &dets, double t_s, const Config &cfg);

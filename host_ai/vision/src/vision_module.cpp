@@ -8,11 +8,9 @@
 #include "skuba/vision_detection_t.hpp"
 #include "tracker.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-namespace
-{
+namespace {
 
 constexpr double kMmToM = 1e-3;
 constexpr double kMaxAbsCoordM = 20.0; // far outside any SSL field

@@ -9,8 +9,8 @@
 //
 //   record_robot_trace <out.c>     (docs/robot.md, "Processor in the loop")
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -108,7 +108,7 @@ private:
 
 void encodeInt(RangeEncoder &rc, robot_trace_int_model_t &m, std::uint32_t residual)
 {
-    const std::uint32_t z = (residual << 1) ^ (0u - (residual >> 31));  // zigzag
+    const std::uint32_t z = (residual << 1) ^ (0u - (residual >> 31)); // zigzag
     if (z == 0u) {
         rc.bit(&m.zero[m.last_zero], 0u);
         m.last_zero = 1u;
@@ -167,7 +167,7 @@ std::vector<std::uint8_t> encodeTrace(const std::vector<Tick> &ticks)
             const unsigned bits = robot_trace_field_bits(f);
             const std::uint32_t pred = robot_trace_predict(f, m->hist, v);
             std::uint32_t r = v[f] - pred;
-            if (bits < 32u) {  // sign-extend from the field's width
+            if (bits < 32u) { // sign-extend from the field's width
                 const std::uint32_t mask = (1u << bits) - 1u;
                 r &= mask;
                 if ((r >> (bits - 1u)) != 0u) {
@@ -208,7 +208,8 @@ bool verify(const std::vector<std::uint8_t> &bytes, const std::vector<Tick> &tic
         robot_trace_flatten(&in, a);
         robot_trace_flatten(&ticks[k].in, b);
         const Tick &t = ticks[k];
-        if (std::memcmp(a, b, sizeof a) != 0 || std::memcmp(in.radio_rx, t.radio.data(), t.radio.size()) != 0 ||
+        if (std::memcmp(a, b, sizeof a) != 0 ||
+            std::memcmp(in.radio_rx, t.radio.data(), t.radio.size()) != 0 ||
             std::memcmp(in.kicker_rx, t.kicker.data(), t.kicker.size()) != 0) {
             std::cerr << "verify: tick " << k << " decodes differently\n";
             return false;
@@ -247,35 +248,35 @@ bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
 {
     radio_command_stop(&c, RADIO_TEAM_BLUE, kRobotId);
     c.charge_enable = true;
-    if (t < 0.25 || inSilence(t) || t > kDurationS - kLastFrameBeforeEndS) {  // boot: disarmed
+    if (t < 0.25 || inSilence(t) || t > kDurationS - kLastFrameBeforeEndS) { // boot: disarmed
         segment = t < 0.25 ? 0 : (t < kSilence[1][0] ? 6 : 10);
         return false;
     }
     c.mode = RADIO_MODE_BODY;
     if (t < 1.5) {
         segment = 1;
-        c.vx_mm_s = 1000;  // forward
+        c.vx_mm_s = 1000; // forward
     } else if (t < 2.5) {
         segment = 2;
-        c.vy_mm_s = 800;  // sideways, to the left
+        c.vy_mm_s = 800; // sideways, to the left
     } else if (t < 3.5) {
         segment = 3;
-        c.omega_mrad_s = 3000;  // on the spot, counter-clockwise
+        c.omega_mrad_s = 3000; // on the spot, counter-clockwise
     } else if (t < 4.0) {
         segment = 4;
         c.mode = RADIO_MODE_STOP;
     } else if (t < 5.2) {
-        segment = 5;  // onto the ball with the dribbler, kick when it is in the beam
+        segment = 5; // onto the ball with the dribbler, kick when it is in the beam
         c.vx_mm_s = 400;
         c.dribbler_rpm = 6000;
-        if (t >= 4.5 && t < 5.0) {  // the host repeats a breakbeam kick until the ball is in
+        if (t >= 4.5 && t < 5.0) { // the host repeats a breakbeam kick until the ball is in
             c.kick_device = RADIO_KICK_STRAIGHT;
             c.kick_trigger = RADIO_TRIGGER_BREAKBEAM;
             c.kick_power = 160;
         }
     } else if (t < kSilence[0][0]) {
         segment = 5;
-        c.vx_mm_s = -500;  // back off; a chip without the ball is refused
+        c.vx_mm_s = -500; // back off; a chip without the ball is refused
         if (t >= 5.5 && !sc.chipped) {
             sc.chipped = true;
             c.kick_device = RADIO_KICK_CHIP;
@@ -283,14 +284,14 @@ bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
             c.kick_power = 100;
         }
     } else if (t < 7.5) {
-        segment = 7;  // wheel speeds (calibration mode)
+        segment = 7; // wheel speeds (calibration mode)
         c.mode = RADIO_MODE_WHEEL;
         const std::int16_t w = t < 7.0 ? 3000 : -2000;
         for (unsigned i = 0; i < RADIO_WHEELS; ++i) {
             c.wheel_crad_s[i] = static_cast<std::int16_t>(i % 2u == 0u || t < 7.0 ? w : -w);
         }
     } else if (t < 8.2) {
-        segment = 8;  // direct duty (bench mode)
+        segment = 8; // direct duty (bench mode)
         c.mode = RADIO_MODE_DUTY;
         for (unsigned i = 0; i < RADIO_WHEELS; ++i) {
             c.duty_q15[i] = static_cast<std::int16_t>(i < 2u ? 6000 : -6000);
@@ -300,7 +301,7 @@ bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
         c.mode = RADIO_MODE_STOP;
         c.charge_enable = false;
     } else {
-        segment = 11;  // re-armed from idle: a combined motion
+        segment = 11; // re-armed from idle: a combined motion
         c.vx_mm_s = 1500;
         c.vy_mm_s = 300;
         c.omega_mrad_s = 1000;
@@ -308,7 +309,8 @@ bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
     return true;
 }
 
-void writeSource(const std::string &path, const robot_trace_info_t &info, const std::vector<std::uint8_t> &bytes)
+void writeSource(const std::string &path, const robot_trace_info_t &info,
+                 const std::vector<std::uint8_t> &bytes)
 {
     std::ostringstream s;
     s << "/*\n"
@@ -328,9 +330,11 @@ void writeSource(const std::string &path, const robot_trace_info_t &info, const 
       << "    " << info.commands_sent << "u, /* command frames sent */\n"
       << "    " << info.duplicates_sent << "u, /* of those, duplicates */\n"
       << "    " << info.kick_frames_sent << "u, /* frames with a kick */\n"
-      << "    {" << info.silence_start_us[0] << "u, " << info.silence_start_us[1] << "u}, /* silences, us */\n"
+      << "    {" << info.silence_start_us[0] << "u, " << info.silence_start_us[1]
+      << "u}, /* silences, us */\n"
       << "    {" << info.silence_end_us[0] << "u, " << info.silence_end_us[1] << "u},\n"
-      << "    0x" << std::hex << info.recorded_output_digest << std::dec << "u, /* outputs of the recording run */\n"
+      << "    0x" << std::hex << info.recorded_output_digest << std::dec
+      << "u, /* outputs of the recording run */\n"
       << "};\n\n"
       << "const size_t robot_trace_bytes_len = " << bytes.size() << "u;\n"
       << "const uint8_t robot_trace_bytes[] = {\n";
@@ -349,7 +353,7 @@ void writeSource(const std::string &path, const robot_trace_info_t &info, const 
     }
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char **argv)
 {
@@ -391,7 +395,7 @@ int main(int argc, char **argv)
     Script sc;
     sim.addTask("script", skuba::sim::clocksPerPeriod(60), [&](std::int64_t) {
         const double t = sim.nowS();
-        if (t >= 4.15 && !sc.ball_placed) {  // a ball 0.25 m ahead of the robot
+        if (t >= 4.15 && !sc.ball_placed) { // a ball 0.25 m ahead of the robot
             sc.ball_placed = true;
             const skuba::sim::RobotState s = sim.world().robot_state(robot.index());
             const double d = 0.25;
@@ -462,7 +466,7 @@ int main(int argc, char **argv)
     robot_trace_info_t info{};
     info.team = RADIO_TEAM_BLUE;
     info.robot_id = kRobotId;
-    info.init_us = 0u;  // FirmwareRobot boots at simulated time 0
+    info.init_us = 0u; // FirmwareRobot boots at simulated time 0
     info.ticks = static_cast<std::uint32_t>(ticks.size());
     info.seed = kSeed;
     info.commands_sent = sc.commands_sent;
@@ -486,15 +490,16 @@ int main(int argc, char **argv)
         kicker_bytes += t.kicker.size();
     }
     const auto &k = robot.kicker().kicker;
-    std::cerr << "record_robot_trace: " << ticks.size() << " ticks, " << radio_bytes << " radio bytes, " << kicker_bytes
-              << " kicker bytes -> " << bytes.size() << " bytes; " << sc.commands_sent << " commands ("
-              << sc.duplicates_sent << " duplicates, " << sc.kick_frames_sent << " with a kick); kicker kicks "
-              << k.kicks << ", refused " << k.refused << "; ticks per state:";
+    std::cerr << "record_robot_trace: " << ticks.size() << " ticks, " << radio_bytes << " radio bytes, "
+              << kicker_bytes << " kicker bytes -> " << bytes.size() << " bytes; " << sc.commands_sent
+              << " commands (" << sc.duplicates_sent << " duplicates, " << sc.kick_frames_sent
+              << " with a kick); kicker kicks " << k.kicks << ", refused " << k.refused
+              << "; ticks per state:";
     for (unsigned s = 0; s < 6; ++s) {
         std::cerr << ' ' << state_ticks[s];
     }
     std::cerr << "; output digest 0x" << std::hex << digest.h << std::dec << "\n";
-    if (std::getenv("RECORD_ROBOT_TRACE_STATS") != nullptr) {  // bytes spent per field
+    if (std::getenv("RECORD_ROBOT_TRACE_STATS") != nullptr) { // bytes spent per field
         for (std::size_t f = 0; f < g_bits.size(); ++f) {
             std::cerr << "  field " << f << ": " << static_cast<long>(g_bits[f] / 8.0) << " bytes\n";
         }

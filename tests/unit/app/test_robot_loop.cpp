@@ -10,16 +10,14 @@ extern "C" {
 #include "app/robot.h"
 }
 
-namespace
-{
+namespace {
 
 constexpr uint8_t kTeam = RADIO_TEAM_YELLOW;
 constexpr uint8_t kId = 4;
 constexpr uint32_t kTickUs = 1667; // 600 Hz, rounded
 
-class RobotLoop : public ::testing::Test
-{
-  protected:
+class RobotLoop : public ::testing::Test {
+protected:
     void SetUp() override { boot(1000u); }
 
     void boot(time_us_t t0)

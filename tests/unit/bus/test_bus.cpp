@@ -8,10 +8,8 @@
 #include "bus.hpp"
 #include "skuba/radio_frame_t.hpp"
 
-namespace skuba
-{
-namespace
-{
+namespace skuba {
+namespace {
 
 skuba::radio_frame_t frame(int32_t seq)
 {

@@ -5,10 +5,8 @@
 
 #include "scheduler.hpp"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 TEST(Scheduler, EveryRateOfTheSystemIsAnExactNumberOfClocks)
 {

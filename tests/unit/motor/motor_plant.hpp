@@ -12,8 +12,7 @@ extern "C" {
 #include "motor/motor_channel.h"
 }
 
-namespace skuba_test
-{
+namespace skuba_test {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTickS = 1.0 / 600.0;
@@ -37,9 +36,8 @@ inline MotorData wheel_data() { return {0.0255, 1.2, 0.56e-3, 2.5e-4, 1.0e-5, 0.
 // rotor plus dribbler bar 1e-6 kg*m^2.
 inline MotorData dribbler_data() { return {0.0106, 2.0, 0.1e-3, 1.0e-6, 2.0e-7, 0.0005, 1, 0}; }
 
-class MotorPlant
-{
-  public:
+class MotorPlant {
+public:
     explicit MotorPlant(const MotorData &d, double battery_v = 14.8) : d_(d), vbat_(battery_v)
     {
         hall_capture_init(&hall_, HALL_CAPTURE_FILTER_DEFAULT, raw_hall());
@@ -112,7 +110,7 @@ class MotorPlant
         return in;
     }
 
-  private:
+private:
     uint8_t raw_hall() const
     {
         // Sector k spans electrical angles [30 + 60k, 90 + 60k) degrees.

@@ -60,8 +60,7 @@ TEST(MotorSupervisor, AFaultLatchesAndAClearNeedsTheFaultGoneAndThenAFreshEnable
     EXPECT_TRUE(motor_supervisor_step(&s, true, false, 0));
 }
 
-namespace
-{
+namespace {
 struct Channel {
     motor_channel_t ch{};
     motor_channel_command_t cmd{};

@@ -11,16 +11,14 @@
 
 using namespace skuba_test;
 
-namespace
-{
+namespace {
 
 struct Trace {
     std::vector<double> t, w, i, duty;
 };
 
-class Rig
-{
-  public:
+class Rig {
+public:
     Rig(const motor_channel_config_t &cfg, const MotorData &d, int substeps) : plant(d), substeps_(substeps)
     {
         EXPECT_TRUE(motor_channel_init(&ch, &cfg));
@@ -54,7 +52,7 @@ class Rig
     motor_channel_output_t last{};
     double t = 0.0;
 
-  private:
+private:
     int substeps_;
     bool fault_reported_ = false;
 };

@@ -8,8 +8,7 @@ extern "C" {
 #include "motor/hall_capture.h"
 }
 
-namespace
-{
+namespace {
 const uint8_t kForwardHalls[6] = {5, 1, 3, 2, 6, 4};
 }
 

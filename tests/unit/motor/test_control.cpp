@@ -11,8 +11,7 @@ extern "C" {
 #include "control/torque_control.h"
 }
 
-namespace
-{
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 fir_t speed_fir()
@@ -164,8 +163,7 @@ TEST(Pi, NegativeGainsAreRejected)
     EXPECT_EQ(pi_step(&pi, 1000 * 65536, -100, 100), 0);
 }
 
-namespace
-{
+namespace {
 torque_model_t ec45()
 {
     torque_model_t m;
@@ -251,8 +249,7 @@ TEST(TorqueControl, RatioIsSaturatedAndZeroForBadSupply)
     EXPECT_EQ(torque_to_duty_q15(&m, TORQUE_TO_DUTY_EXACT, 1000, 0, 0), 0);
 }
 
-namespace
-{
+namespace {
 // Stall plant: I = duty * V / R (EC16 on 14.8 V, R = 2 ohm), measured one tick later.
 struct StallPlant {
     double duty = 0;

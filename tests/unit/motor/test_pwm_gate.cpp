@@ -8,8 +8,7 @@ extern "C" {
 #include "motor/pwm_gate.h"
 }
 
-namespace
-{
+namespace {
 
 constexpr uint16_t P = PWM_PERIOD_CLOCKS;
 constexpr uint16_t T = PWM_DEADTIME_DEFAULT_CLOCKS;

@@ -5,8 +5,7 @@ extern "C" {
 #include "motor/quadrature.h"
 }
 
-namespace
-{
+namespace {
 const uint8_t kSeq[4] = {0, 1, 3, 2}; // forward: A leads B
 }
 

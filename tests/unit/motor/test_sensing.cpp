@@ -9,8 +9,7 @@ extern "C" {
 #include "motor/hall_speed.h"
 }
 
-namespace
-{
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 hall_speed_t make_hall_speed(uint8_t pole_pairs)
@@ -75,8 +74,7 @@ TEST(HallSpeed, ImplausiblyShortPeriodsSaturateInsteadOfOverflowing)
     EXPECT_FALSE(hall_speed_init(&hs, &bad));
 }
 
-namespace
-{
+namespace {
 hall_encoder_check_t make_check()
 {
     hall_encoder_check_t c;

@@ -10,8 +10,7 @@ extern "C" {
 #include "kicker/kicker.h"
 }
 
-namespace
-{
+namespace {
 
 constexpr uint16_t kAll = (1u << KC_COUNT_BITS) - 1u;
 

@@ -11,8 +11,7 @@ extern "C" {
 #include "kicker_hal_sim.h"
 }
 
-namespace
-{
+namespace {
 
 TEST(KickerHalSim, PulseEndsByItselfAndGatesTheChargerOffMeanwhile)
 {

@@ -10,8 +10,7 @@ extern "C" {
 #include "kicker_hal_target.h"
 }
 
-namespace
-{
+namespace {
 
 struct RegisterFile {
     std::array<uint32_t, 0x500 / 4> words{};

@@ -9,8 +9,7 @@ extern "C" {
 #include "kicker/link.h"
 }
 
-namespace
-{
+namespace {
 
 kicker_command_t kick_command(uint8_t seq = 3)
 {

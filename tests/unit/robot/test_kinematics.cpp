@@ -10,8 +10,7 @@ extern "C" {
 #include "robot/kinematics.h"
 }
 
-namespace
-{
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 const double kAlphaDeg[4] = {33.0, 147.0, 225.0, 315.0};

@@ -11,8 +11,7 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace
-{
+namespace {
 
 constexpr uint8_t kTeam = RADIO_TEAM_YELLOW;
 constexpr uint8_t kId = 7;

@@ -5,10 +5,8 @@
 
 #include "world.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 0.0215;

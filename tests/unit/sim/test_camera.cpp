@@ -6,10 +6,8 @@
 
 #include "camera.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 VisionScene scene_with_robot(double x, double y, double theta)
 {

@@ -8,10 +8,8 @@
 #include "radio_channel.h"
 #include "world.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 struct Trace {
     std::vector<double> physics;

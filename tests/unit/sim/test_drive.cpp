@@ -6,10 +6,8 @@
 #include "drive.h"
 #include "world.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -3,10 +3,8 @@
 
 #include "hal_bridge.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 TEST(SimHalBridge, PlantSensorsAppearInTheLiveRegistersAndFirmwareSeesThemAfterLatching)
 {
@@ -94,10 +92,8 @@ TEST(SimWorld, TwoMillisecondPhysicsStepKeepsWheelKinematicsAndBallRolling)
 } // namespace
 } // namespace skuba::sim
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 TEST(SimWorld, SwitchLevelInverterDrivesTheRobotLikeTheAveragedOneLessTheDeadtimeLoss)
 {

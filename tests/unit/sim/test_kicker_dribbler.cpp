@@ -6,10 +6,8 @@
 #include "kicker.h"
 #include "world.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr double kR = 0.0215;
 constexpr double kFront = 0.075;

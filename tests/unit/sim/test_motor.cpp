@@ -9,10 +9,8 @@
 #include "commutation_table.h"
 #include "motor.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // Table 1 of the paper.

@@ -6,10 +6,8 @@
 #include "power.h"
 #include "world.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 TEST(SimPower, BatteryTerminalSagsByInternalResistanceTimesLoadCurrent)
 {

@@ -6,10 +6,8 @@
 
 #include "radio_channel.h"
 
-namespace skuba::sim
-{
-namespace
-{
+namespace skuba::sim {
+namespace {
 
 constexpr int kFrames = 20000;
 

@@ -13,8 +13,7 @@
 #error "SKUBA_AI_EXE must name the skuba-ai executable"
 #endif
 
-namespace
-{
+namespace {
 
 struct ProgramRun {
     int exit_code = -1;

@@ -23,10 +23,8 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 constexpr double kFrameS = 1.0 / 60.0;
 constexpr double kPi = 3.14159265358979323846;

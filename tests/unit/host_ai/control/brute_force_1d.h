@@ -18,12 +18,10 @@
 #include <cmath>
 #include <limits>
 
-namespace skuba::ai::test
-{
+namespace skuba::ai::test {
 
-class BruteForce1D
-{
-  public:
+class BruteForce1D {
+public:
     BruteForce1D(double d, double v0, double v1, double a, double v_cap)
         : a_(a), vc_(v_cap), v1_(std::clamp(v1, -v_cap, v_cap))
     {
@@ -80,7 +78,7 @@ class BruteForce1D
         return pre_s_ + best;
     }
 
-  private:
+private:
     // Integral over [0, T] of min(u0 + A t, V, v1 + A (T - t)) for sign = +1.
     double envelope(double T, double /*sign*/) const
     {

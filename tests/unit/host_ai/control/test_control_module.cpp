@@ -4,10 +4,8 @@
 
 #include "skuba/ai/control/control_module.h"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 using Eigen::Vector2d;
 

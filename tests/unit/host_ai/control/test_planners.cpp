@@ -7,10 +7,8 @@
 #include "skuba/ai/control/planners.h"
 #include "skuba/ai/control/scenario.h"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 using Eigen::Vector2d;
 

@@ -16,10 +16,8 @@
 #error "SKUBA_TRAJ_EXE must name the skuba-traj executable"
 #endif
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 struct ToolRun {
     int exit_code = -1;

@@ -8,10 +8,8 @@
 #include "brute_force_1d.h"
 #include "skuba/ai/control/trajectory_1d.h"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 constexpr double kFrameS = 1.0 / 60.0;
 

@@ -7,10 +7,8 @@
 
 #include "skuba/ai/control/trajectory_2d.h"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 constexpr double kFrameS = 1.0 / 60.0;
 constexpr double kPi = 3.14159265358979323846;

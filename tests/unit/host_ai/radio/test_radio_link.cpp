@@ -6,10 +6,8 @@ extern "C" {
 #include "robot/radio.h"
 }
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 TEST(RadioLink, ACommandDecodesOnTheRobotToTheSameValuesInMillimetresPerSecond)
 {

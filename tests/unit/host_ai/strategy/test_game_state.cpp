@@ -2,10 +2,8 @@
 
 #include "game_state.hpp"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 void send(GameStateTracker &g, RefereeCommand c, int32_t counter)
 {

@@ -5,10 +5,8 @@
 
 #include "strategy.hpp"
 
-namespace skuba::ai
-{
-namespace
-{
+namespace skuba::ai {
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 

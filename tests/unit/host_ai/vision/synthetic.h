@@ -11,8 +11,7 @@
 #include "skuba/ai/vision/vision_module.h"
 #include "skuba/vision_detection_t.hpp"
 
-namespace skuba::ai::test
-{
+namespace skuba::ai::test {
 
 constexpr double kFrameDtS = 1.0 / 60.0;
 constexpr double kPosNoiseM = 0.002;
@@ -25,9 +24,8 @@ struct TrueRobot {
 };
 
 // Builds detection frames; noise from one seeded generator.
-class FrameMaker
-{
-  public:
+class FrameMaker {
+public:
     explicit FrameMaker(unsigned seed, double pos_noise_m = kPosNoiseM,
                         double angle_noise_rad = kAngleNoiseRad)
         : rng_(seed), pos_(0.0, pos_noise_m), ang_(0.0, angle_noise_rad)
@@ -91,7 +89,7 @@ class FrameMaker
 
     std::mt19937 &rng() { return rng_; }
 
-  private:
+private:
     std::mt19937 rng_;
     std::normal_distribution<double> pos_;
     std::normal_distribution<double> ang_;

@@ -8,10 +8,8 @@
 #include "skuba/ai/vision/ball_model.h"
 #include "synthetic.h"
 
-namespace skuba::ai::test
-{
-namespace
-{
+namespace skuba::ai::test {
+namespace {
 
 constexpr double kSlide = 4.0, kRoll = 0.4, kRatio = 5.0 / 7.0;
 

@@ -9,10 +9,8 @@
 
 #include "synthetic.h"
 
-namespace skuba::ai::test
-{
-namespace
-{
+namespace skuba::ai::test {
+namespace {
 
 // Camera 0 sees x < +0.25 m, camera 1 sees x > -0.25 m: a 0.5 m wide overlap.
 constexpr double kOverlapHalfWidthM = 0.25;

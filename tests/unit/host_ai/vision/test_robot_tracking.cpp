@@ -8,10 +8,8 @@
 
 #include "synthetic.h"
 
-namespace skuba::ai::test
-{
-namespace
-{
+namespace skuba::ai::test {
+namespace {
 
 struct Stats {
     double sum2 = 0.0;

@@ -7,10 +7,8 @@
 
 #include "synthetic.h"
 
-namespace skuba::ai::test
-{
-namespace
-{
+namespace skuba::ai::test {
+namespace {
 
 Config opponentConfig()
 {

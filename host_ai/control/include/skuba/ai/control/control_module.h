@@ -17,8 +17,7 @@
 #include "skuba/ai/control/planners.h"
 #include "skuba/ai/control/trajectory_2d.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class PlannerChoice {
     kAuto,    // Sub-Goal when it finds a path, ERRT otherwise
@@ -85,9 +84,8 @@ struct RobotCommand {
     bool reached = false;                                       // at the goal (position within tolerance)
 };
 
-class ControlModule
-{
-  public:
+class ControlModule {
+public:
     explicit ControlModule(const ControlConfig &config = {});
 
     // One frame for one robot. `robot` is the (predicted) field-frame state.
@@ -97,7 +95,7 @@ class ControlModule
     ObstacleMap obstacle_map(const NavigationGoal &goal, const WorldView &world) const;
     const ControlConfig &config() const { return config_; }
 
-  private:
+private:
     ControlConfig config_;
     ErrtPlanner errt_;
     SubGoalPlanner subgoal_;

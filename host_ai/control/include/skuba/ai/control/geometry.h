@@ -6,8 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class DefenseAreaShape {
     kRectangle, // depth x width rectangle in front of each goal
@@ -58,9 +57,8 @@ double distance_segment_box(const Eigen::Vector2d &a, const Eigen::Vector2d &b, 
 // checking: a robot centre is free when it is at least clearance_m away from every
 // obstacle and inside the field boundary (shrunk by nothing: the boundary constrains the
 // centre). Other robots are circles of their radius, the ball a circle of its radius.
-class ObstacleMap
-{
-  public:
+class ObstacleMap {
+public:
     ObstacleMap(const FieldGeometry &field, double clearance_m);
 
     void add_robot(const Eigen::Vector2d &centre_m); // a circle of field.robot_radius_m
@@ -88,7 +86,7 @@ class ObstacleMap
     // e.g. touching another robot: it may then leave).
     ObstacleMap without_obstacles_at(const Eigen::Vector2d &p) const;
 
-  private:
+private:
     FieldGeometry field_;
     double clearance_;
     Box bounds_;

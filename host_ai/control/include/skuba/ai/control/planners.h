@@ -10,8 +10,7 @@
 
 #include "skuba/ai/control/geometry.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class PlanStatus {
     kFound,
@@ -42,15 +41,14 @@ std::vector<Eigen::Vector2d> smooth_path(const ObstacleMap &map, std::vector<Eig
 
 // Small deterministic RNG (splitmix64 seeding, xoshiro256**): the same seed gives the same
 // numbers on every platform.
-class Rng
-{
-  public:
+class Rng {
+public:
     explicit Rng(std::uint64_t seed);
     std::uint64_t next();
     double uniform01(); // [0, 1)
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
 
-  private:
+private:
     std::uint64_t s_[4];
 };
 
@@ -75,16 +73,15 @@ struct ErrtConfig {
 // points) so that narrow passages between robots are found. The cache keeps the waypoints of
 // earlier plans (random replacement when full), so re-planning in a slowly changing
 // world reuses the last path. Deterministic for a given seed and call sequence.
-class ErrtPlanner
-{
-  public:
+class ErrtPlanner {
+public:
     explicit ErrtPlanner(const ErrtConfig &config = {});
     PlanResult plan(const ObstacleMap &map, const Eigen::Vector2d &start, const Eigen::Vector2d &goal);
     void clear_cache() { cache_.clear(); }
     const std::vector<Eigen::Vector2d> &cache() const { return cache_; }
     const ErrtConfig &config() const { return config_; }
 
-  private:
+private:
     ErrtConfig config_;
     Rng rng_;
     std::vector<Eigen::Vector2d> cache_;
@@ -118,13 +115,12 @@ struct SubGoalConfig {
 // the first obstacle that blocks it (left and right of the line, just clear of the
 // obstacle, sliding further out while the spot is taken), and the two halves are planned
 // recursively (depth-bounded); the shorter solution wins.
-class SubGoalPlanner
-{
-  public:
+class SubGoalPlanner {
+public:
     explicit SubGoalPlanner(const SubGoalConfig &config = {}) : config_(config) {}
     PlanResult plan(const ObstacleMap &map, const Eigen::Vector2d &start, const Eigen::Vector2d &goal) const;
 
-  private:
+private:
     bool solve(const ObstacleMap &map, const Eigen::Vector2d &a, const Eigen::Vector2d &b, int depth,
                std::vector<Eigen::Vector2d> &out, int &calls) const;
     SubGoalConfig config_;
@@ -139,13 +135,12 @@ struct VisibilityGraphConfig {
     int circle_vertices = 24;
 };
 
-class VisibilityGraphPlanner
-{
-  public:
+class VisibilityGraphPlanner {
+public:
     explicit VisibilityGraphPlanner(const VisibilityGraphConfig &config = {}) : config_(config) {}
     PlanResult plan(const ObstacleMap &map, const Eigen::Vector2d &start, const Eigen::Vector2d &goal) const;
 
-  private:
+private:
     VisibilityGraphConfig config_;
 };
 

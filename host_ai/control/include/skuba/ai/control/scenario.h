@@ -10,8 +10,7 @@
 
 #include "skuba/ai/control/geometry.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 struct RandomField {
     std::vector<Eigen::Vector2d> robots_m;

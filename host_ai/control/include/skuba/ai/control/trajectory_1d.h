@@ -17,8 +17,7 @@
 #include <array>
 #include <cstddef>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 // One constant-acceleration phase.
 struct Phase1D {

@@ -25,8 +25,7 @@
 
 #include "skuba/ai/control/trajectory_1d.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 struct State2D {
     Eigen::Vector2d pos_m = Eigen::Vector2d::Zero();

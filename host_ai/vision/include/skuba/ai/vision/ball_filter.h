@@ -8,15 +8,13 @@
 #include "skuba/ai/vision/ball_model.h"
 #include "skuba/ai/vision/config.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using BallState = Eigen::Matrix<double, 4, 1>;
 using BallCov = Eigen::Matrix<double, 4, 4>;
 
-class BallFilter
-{
-  public:
+class BallFilter {
+public:
     BallFilter() = default;
     BallFilter(const BallFilterParams &p, double t_s, const Eigen::Vector2d &z);
 
@@ -44,7 +42,7 @@ class BallFilter
     int updates() const { return n_updates_; }
     double posStd() const;
 
-  private:
+private:
     BallState x_ = BallState::Zero();
     BallCov P_ = BallCov::Identity();
     bool sliding_ = false;

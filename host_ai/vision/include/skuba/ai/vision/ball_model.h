@@ -7,8 +7,7 @@
 
 #include "skuba/ai/vision/config.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 struct BallStep {
     double distance_m = 0.0; // travelled along the initial direction

@@ -4,8 +4,7 @@
 
 #include "skuba/ai/vision/world_state.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 // Ball on the carpet: a kicked ball slides (kinetic friction, large deceleration) until
 // its spin matches its speed, then rolls (rolling resistance, small deceleration).

@@ -10,8 +10,7 @@
 
 #include "skuba/ai/vision/config.h"
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 using RobotState = Eigen::Matrix<double, 6, 1>;
 using RobotCov = Eigen::Matrix<double, 6, 6>;
@@ -22,9 +21,8 @@ double wrapAngle(double a_rad);
 
 // The commands sent to one robot: robot-frame (vx_m_s, vy_m_s, omega_rad_s), each taking
 // effect at its time and staying in effect until the next one or cmd_timeout_s.
-class CommandHistory
-{
-  public:
+class CommandHistory {
+public:
     void add(double t_s, const Eigen::Vector3d &cmd);
     // The command in effect at t_s, or nullptr when none is (none sent yet, or the newest
     // one before t_s is older than timeout_s). The pointer is valid until the next add/prune.
@@ -34,7 +32,7 @@ class CommandHistory
     void pruneBefore(double t_s); // keeps the command in effect at t_s
     std::size_t size() const { return cmds_.size(); }
 
-  private:
+private:
     struct Entry {
         double t_s;
         Eigen::Vector3d cmd;
@@ -42,9 +40,8 @@ class CommandHistory
     std::deque<Entry> cmds_;
 };
 
-class RobotFilter
-{
-  public:
+class RobotFilter {
+public:
     RobotFilter() = default;
     RobotFilter(const RobotFilterParams &p, double t_s, const RobotMeas &z);
 
@@ -73,7 +70,7 @@ class RobotFilter
     double distrustUntil() const { return distrust_until_s_; }
     void setDistrustUntil(double t_s) { distrust_until_s_ = t_s; }
 
-  private:
+private:
     void stepCv(const RobotFilterParams &p, double dt, bool with_cov);
     void stepCmd(const RobotFilterParams &p, double dt, const Eigen::Vector3d &cmd, bool with_cov);
 

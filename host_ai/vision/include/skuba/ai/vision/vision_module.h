@@ -20,17 +20,14 @@
 #include "skuba/ai/vision/config.h"
 #include "skuba/ai/vision/world_state.h"
 
-namespace skuba
-{
+namespace skuba {
 class vision_detection_t;
 }
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
-class VisionModule
-{
-  public:
+class VisionModule {
+public:
     explicit VisionModule(Config cfg = Config{});
     ~VisionModule();
     VisionModule(VisionModule &&) noexcept;
@@ -61,7 +58,7 @@ class VisionModule
 
     const Config &config() const;
 
-  private:
+private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -6,8 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace skuba::ai
-{
+namespace skuba::ai {
 
 enum class Team : int { kBlue = 0, kYellow = 1 }; // the radio's and LCM's numbering
 

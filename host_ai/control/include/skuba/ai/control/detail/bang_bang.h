@@ -6,8 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace skuba::ai::detail
-{
+namespace skuba::ai::detail {
 
 // The shape of the time-optimal profile, shared by the full and the time-only solver so
 // that both always agree.
