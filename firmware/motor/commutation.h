@@ -46,7 +46,7 @@ typedef struct {
     uint8_t high_phase;         /* PHASE_A..C, or PHASE_NONE */
     uint8_t low_phase;
     uint8_t float_phase; /* PHASE_NONE in all three when !valid */
-    bool valid;          /* false: invalid hall, drive off or bad input: all float */
+    bool valid;          /* false: invalid hall, drive off or bad input: no phase driven */
 } commutation_t;
 
 /* Sector 0..5 of a hall state, HALL_SECTOR_INVALID for 000, 111 or a value above 7.
