@@ -208,9 +208,12 @@ bool verify(const std::vector<std::uint8_t> &bytes, const std::vector<Tick> &tic
         robot_trace_flatten(&in, a);
         robot_trace_flatten(&ticks[k].in, b);
         const Tick &t = ticks[k];
-        if (std::memcmp(a, b, sizeof a) != 0 ||
-            std::memcmp(in.radio_rx, t.radio.data(), t.radio.size()) != 0 ||
-            std::memcmp(in.kicker_rx, t.kicker.data(), t.kicker.size()) != 0) {
+        // memcmp may not be given a null pointer, even for zero bytes.
+        const auto same = [](const uint8_t *p, const std::vector<uint8_t> &v) {
+            return v.empty() || std::memcmp(p, v.data(), v.size()) == 0;
+        };
+        if (std::memcmp(a, b, sizeof a) != 0 || !same(in.radio_rx, t.radio) ||
+            !same(in.kicker_rx, t.kicker)) {
             std::cerr << "verify: tick " << k << " decodes differently\n";
             return false;
         }

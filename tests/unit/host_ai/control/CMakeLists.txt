@@ -1,7 +1,8 @@
 # Tests of host_ai/control (docs/host_ai_control.md).
 skuba_gtest(test_ai_trajectory_1d SOURCES test_trajectory_1d.cpp LIBS skuba_ai_control)
 skuba_gtest(test_ai_trajectory_2d SOURCES test_trajectory_2d.cpp LIBS skuba_ai_control)
-skuba_gtest(test_ai_planners SOURCES test_planners.cpp LIBS skuba_ai_control)
+# 1000 seeded fields: 18 s in RelWithDebInfo, several minutes under the sanitizers.
+skuba_gtest(test_ai_planners SOURCES test_planners.cpp LIBS skuba_ai_control TIMEOUT 900)
 skuba_gtest(test_ai_control_module SOURCES test_control_module.cpp LIBS skuba_ai_control)
 # skuba-traj end to end (batch mode against the library, errors and exit codes).
 skuba_gtest(test_ai_skuba_traj SOURCES test_skuba_traj.cpp LIBS skuba_ai_control)
