@@ -89,7 +89,9 @@ void FirmwareRobot::mainBoardTick(std::int64_t now_us)
 {
     hal_sim_set_time(&hal_, firmwareTime(now_us));
     hal_sim_tick(&hal_);
-    if (!recorder_) {
+    if (halted_) {
+        // nothing runs on the soft core
+    } else if (!recorder_) {
         if (robot_app_tick(&hal_, &robot_)) {
             ++ticks_;
         }

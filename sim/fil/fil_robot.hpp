@@ -53,6 +53,9 @@ public:
     std::vector<std::uint8_t> radioTransmit();
 
     void setEstop(bool pressed) { hal_.estop = pressed; }
+    // A crashed soft core: the main board's firmware stops running (its outputs stay as
+    // last written); only the FPGA's watchdog stands between the motors and the supply.
+    void setSoftCoreHalted(bool halted) { halted_ = halted; }
 
     // Optional: called after every main-board tick with exactly what robot_step saw and
     // returned (tests/pil/robot/record_robot_trace.cpp records the inputs). The byte
@@ -79,6 +82,7 @@ private:
     std::array<hall_capture_t, HAL_MOTOR_COUNT> hall_capture_{};
     std::array<std::uint32_t, 2> pulses_seen_{};
     std::uint64_t ticks_ = 0;
+    bool halted_ = false;
     TickRecorder recorder_;
 };
 

@@ -72,3 +72,41 @@ TEST(HilMotion, RadioSilenceStopsTheRobotWithinTheTimeoutPlusBrakingDistance)
 
 } // namespace
 } // namespace skuba::sim
+
+namespace skuba::sim {
+namespace {
+
+TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5msAndTheRobotCoasts)
+{
+    HilFixture f(quietConfig(1, 0));
+    f.place(Team::Blue, 0, -2.0, 0.0, 0.0);
+    ai::RadioCommand c;
+    c.vx_m_s = 1.0;
+    c.dribbler_rpm = 5000.0;
+    f.commands[{0, 0}] = c;
+    f.sim().advance(1.0);
+    FirmwareRobot &r = f.sim().robots()[0];
+    ASSERT_NE(r.hal().out.drive[0], HAL_DRIVE_OFF); // the firmware drives, commands keep coming
+    const double halted_at_s = f.sim().nowS();
+    r.setSoftCoreHalted(true); // its last outputs stay in the FPGA's registers
+    f.sim().advance(0.004);
+    EXPECT_FALSE(hal_sim_gates_forced_off(&r.hal())); // within the 5 ms timeout
+    f.sim().advance(0.004);
+    EXPECT_TRUE(hal_sim_gates_forced_off(&r.hal()));
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        EXPECT_EQ(hal_sim_drive(&r.hal(), m), HAL_DRIVE_OFF) << "motor " << m;
+        EXPECT_EQ(f.sim().world().robot(0).motor(m).command().drive, HAL_DRIVE_OFF) << "motor " << m;
+    }
+    const double v_halt =
+        std::hypot(f.state(Team::Blue, 0).velocity.vx_m_s, f.state(Team::Blue, 0).velocity.vy_m_s);
+    f.sim().advance(1.0); // coasting: no motor current, slowed by the carpet alone
+    const RobotState s = f.state(Team::Blue, 0);
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        EXPECT_LT(std::abs(f.sim().world().robot(0).motor_current_a(m)), 0.01) << "motor " << m;
+    }
+    EXPECT_LT(std::hypot(s.velocity.vx_m_s, s.velocity.vy_m_s), v_halt);
+    EXPECT_GT(f.sim().nowS() - halted_at_s, 1.0);
+}
+
+} // namespace
+} // namespace skuba::sim
