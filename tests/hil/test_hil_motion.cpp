@@ -89,8 +89,10 @@ TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5ms
     ASSERT_NE(r.hal().out.drive[0], HAL_DRIVE_OFF); // the firmware drives, commands keep coming
     const double halted_at_s = f.sim().nowS();
     r.setSoftCoreHalted(true); // its last outputs stay in the FPGA's registers
-    f.sim().advance(0.004);
-    EXPECT_FALSE(hal_sim_gates_forced_off(&r.hal())); // within the 5 ms timeout
+    // The last kick came at most one tick (1.67 ms) before the halt: 3 ms later the
+    // 5 ms timeout has not run out, 7 ms later it has.
+    f.sim().advance(0.003);
+    EXPECT_FALSE(hal_sim_gates_forced_off(&r.hal()));
     f.sim().advance(0.004);
     EXPECT_TRUE(hal_sim_gates_forced_off(&r.hal()));
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
