@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hal_bridge.h"
+
 namespace skuba::sim {
 
 namespace {
@@ -47,6 +49,9 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
 {
     RobotPlant &plant = world_.robot(index_);
     const RobotSensors &s = plant.sensors();
+    // Encoder counts and ADC results as they are; the hall registers come from the
+    // capture core's model below.
+    write_sensors_to_hal(s, &hal_);
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         hall_capture_t &hc = hall_capture_[m];
         if (hal_.out.hall_fault_clear[m]) {
@@ -70,12 +75,6 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
         h.last_edge_us = hc.out.last_edge_us;
         h.edge_period_us = hc.out.edge_period_us;
     }
-    for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
-        hal_.live.encoder[w].count = s.encoder[w];
-    }
-    for (unsigned c = 0; c < HAL_ADC_CHANNELS; ++c) {
-        hal_.live.adc[c] = s.adc[c];
-    }
     // The kicker board's capacitor ADC converts continuously; its breakbeam input.
     const double counts = s.capacitor_v * 1000.0 / KICKER_HAL_CAP_MV_PER_COUNT;
     kicker_hal_.cap_counts =
@@ -89,28 +88,26 @@ void FirmwareRobot::mainBoardTick(std::int64_t now_us)
 {
     hal_sim_set_time(&hal_, firmwareTime(now_us));
     hal_sim_tick(&hal_);
-    if (halted_) {
-        // nothing runs on the soft core
-    } else if (!recorder_) {
-        if (robot_app_tick(&hal_, &robot_)) {
-            ++ticks_;
-        }
-    } else {
-        // robot_app_tick in its two halves, so the recorder sees robot_step's inputs.
-        robot_inputs_t in;
-        std::uint8_t radio_rx[ROBOT_RADIO_RX_MAX];
-        std::uint8_t kicker_rx[ROBOT_KICKER_RX_MAX];
-        if (robot_app_read_inputs(&hal_, &in, radio_rx, kicker_rx)) {
-            robot_outputs_t out;
-            robot_step(&robot_, &in, &out);
-            robot_app_write_outputs(&hal_, &out);
+    robot_inputs_t in;
+    std::uint8_t radio_rx[ROBOT_RADIO_RX_MAX];
+    std::uint8_t kicker_rx[ROBOT_KICKER_RX_MAX];
+    // robot_app_tick in its halves, so that a recorder sees what robot_step saw; a
+    // halted soft core runs nothing.
+    if (!halted_ && robot_app_read_inputs(&hal_, &in, radio_rx, kicker_rx)) {
+        robot_outputs_t out;
+        robot_step(&robot_, &in, &out);
+        robot_app_write_outputs(&hal_, &out);
+        if (recorder_) {
             recorder_(in, out);
-            ++ticks_;
         }
+        ++ticks_;
     }
+    // The power stage: the firmware's drive and duty, every gate off after a watchdog
+    // expiry. (The charger belongs to the kicker board.)
+    const RobotCommands power = read_commands_from_hal(&hal_);
     RobotPlant &plant = world_.robot(index_);
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-        plant.set_motor_command(m, hal_sim_drive(&hal_, m), hal_.out.duty_clocks[m]);
+        plant.set_motor_command(m, power.motor[m].drive, power.motor[m].duty_clocks);
     }
     plant.set_deadtime_clocks(hal_.out.deadtime_clocks);
 }
