@@ -60,6 +60,7 @@ endif()
 include(SkubaBuild)
 include(Hygiene)
 
+add_subdirectory(common)
 add_subdirectory(lcm_types)
 add_subdirectory(hal)
 add_subdirectory(firmware)

@@ -20,6 +20,12 @@ packages=(
   clang-format cppcheck
   # lcm-spy smoke test under a virtual display; multicast routes in a private namespace
   xvfb x11-apps x11-utils imagemagick iproute2 util-linux
+  # league protocols (protobuf for C++ and Python)
+  protobuf-compiler libprotobuf-dev python3-protobuf
+  # field viewer (Boost.Beast, header-only) and its browser test
+  libboost-dev chromium
+  # figures, reports and tournaments
+  python3-matplotlib python3-numpy python3-distributed
 )
 
 SUDO=""
