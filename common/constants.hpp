@@ -14,9 +14,12 @@ constexpr double kMmPerM = 1000.0;
 constexpr double kGravity_m_s2 = 9.80665;
 constexpr std::int64_t kUsPerS = 1'000'000;
 
-// An angle in (-pi, pi].
+// An angle in (-pi, pi]; 0 for a non-finite angle.
 inline double wrap_angle(double rad)
 {
+    if (!std::isfinite(rad)) {
+        return 0.0;
+    }
     double a = std::remainder(rad, kTwoPi); // in [-pi, pi]
     if (a <= -kPi) {
         a += kTwoPi;

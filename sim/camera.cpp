@@ -1,25 +1,18 @@
-#include "camera.h"
+#include "sim/camera.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "random.h"
+#include "common/constants.hpp"
+#include "sim/random.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
-double wrap_angle(double a)
-{
-    a = std::fmod(a + kPi, 2.0 * kPi);
-    if (a <= 0.0) {
-        a += 2.0 * kPi;
-    }
-    return a - kPi; // (-pi, pi]
-}
 } // namespace
 
-CameraSystem::CameraSystem(const CameraConfig &config, const FieldConfig &field, std::uint64_t run_seed)
+CameraSystem::CameraSystem(const CameraConfig &config, const FieldGeometry &field, std::uint64_t run_seed)
     : config_(config)
 {
     config_.cameras = std::max(1, config_.cameras);

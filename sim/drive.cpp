@@ -1,4 +1,4 @@
-#include "drive.h"
+#include "sim/drive.hpp"
 
 #include <algorithm>
 #include <cmath>

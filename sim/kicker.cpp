@@ -1,4 +1,4 @@
-#include "kicker.h"
+#include "sim/kicker.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,18 +25,18 @@ double KickerPlant::update(double dt_s, double battery_v)
     return battery_a;
 }
 
-double KickerPlant::predicted_speed_m_s(KickType type, double pulse_s, double capacitor_v) const
+double KickerPlant::predicted_speed_m_s(KickKind type, double pulse_s, double capacitor_v) const
 {
     const KickerParams &p = params_;
     const double t = std::clamp(pulse_s, 0.0, p.max_pulse_s);
     const double rc = p.coil_resistance_ohm * p.capacitance_f;
     const double energy = 0.5 * p.capacitance_f * capacitor_v * capacitor_v * (1.0 - std::exp(-2.0 * t / rc));
-    const double eta = type == KickType::Flat ? p.flat_efficiency : p.chip_efficiency;
-    const double cap = type == KickType::Flat ? p.max_flat_speed_m_s : p.max_chip_speed_m_s;
+    const double eta = type == KickKind::Flat ? p.flat_efficiency : p.chip_efficiency;
+    const double cap = type == KickKind::Flat ? p.max_flat_speed_m_s : p.max_chip_speed_m_s;
     return std::min(cap, std::sqrt(2.0 * eta * energy / p.ball_mass_kg));
 }
 
-KickResult KickerPlant::fire(KickType type, double pulse_s)
+KickResult KickerPlant::fire(KickKind type, double pulse_s)
 {
     const KickerParams &p = params_;
     KickResult r;

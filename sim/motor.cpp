@@ -1,16 +1,15 @@
-#include "motor.h"
+#include "sim/motor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "commutation_table.h"
+#include "sim/commutation_table.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kSectorRad = kPi / 3.0;
 constexpr double kClockS = 1.0 / static_cast<double>(HAL_FPGA_CLOCK_HZ);
 constexpr double kPwmPeriodS = static_cast<double>(HAL_PWM_PERIOD_CLOCKS) * kClockS;

@@ -1,4 +1,4 @@
-#include "ode_handles.h"
+#include "sim/ode_handles.hpp"
 
 #include <mutex>
 

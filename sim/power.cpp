@@ -1,4 +1,4 @@
-#include "power.h"
+#include "sim/power.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "radio_channel.h"
+#include "sim/radio_channel.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "random.h"
+#include "sim/random.hpp"
 
 namespace skuba::sim {
 

@@ -1,12 +1,12 @@
-#include "random.h"
+#include "sim/random.hpp"
 
 #include <cmath>
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 
 double standard_normal(std::mt19937_64 &rng)
 {
-    constexpr double kTwoPi = 6.283185307179586476925286766559;
     double u1 = uniform01(rng);
     const double u2 = uniform01(rng);
     if (u1 < 1e-300) {

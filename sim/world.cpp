@@ -1,4 +1,4 @@
-#include "world.h"
+#include "sim/world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +7,12 @@
 
 #include <Eigen/Geometry>
 
-#include "ode_handles.h"
+#include "sim/ode_handles.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr unsigned kCatFloor = 1u;
 constexpr unsigned kCatWall = 2u;
 constexpr unsigned kCatBall = 4u;
@@ -87,7 +87,7 @@ void RobotPlant::set_deadtime_clocks(std::uint16_t clocks)
     }
 }
 
-void RobotPlant::request_kick(KickType type, double pulse_s)
+void RobotPlant::request_kick(KickKind type, double pulse_s)
 {
     kick_pending_ = true;
     kick_type_ = type;
@@ -173,7 +173,7 @@ struct World::Impl {
 
     void build_field()
     {
-        const FieldConfig &f = cfg.field;
+        const FieldGeometry &f = cfg.field;
         floor.reset(dCreatePlane(nullptr, 0, 0, 1, 0));
         dGeomSetData(floor.get(), &floor_tag);
         dGeomSetCategoryBits(floor.get(), kCatFloor);
@@ -190,7 +190,7 @@ struct World::Impl {
         const double gw = 0.5 * f.goal_width_m;
         const double gd = f.goal_depth_m;
         const double gt = f.goal_wall_thickness_m;
-        const double gh = f.goal_wall_height_m;
+        const double gh = f.goal_height_m;
         for (double s : {1.0, -1.0}) {
             add_static_box(s * (gx + gd + 0.5 * gt), 0, 0.5 * gh, gt, 2 * (gw + gt), gh); // back
             add_static_box(s * (gx + 0.5 * (gd + gt)), gw + 0.5 * gt, 0.5 * gh, gd + gt, gt, gh);
@@ -412,7 +412,7 @@ struct World::Impl {
                 const double sn = std::sin(s.pose.theta_rad);
                 double horizontal = p.last_kick_.ball_speed_m_s;
                 double vertical = 0.0;
-                if (p.kick_type_ == KickType::Chip) {
+                if (p.kick_type_ == KickKind::Chip) {
                     const double a = cfg.kicker.chip_angle_deg * kPi / 180.0;
                     horizontal = p.last_kick_.ball_speed_m_s * std::cos(a);
                     vertical = p.last_kick_.ball_speed_m_s * std::sin(a);

@@ -8,13 +8,15 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "bus.hpp"
-#include "radio_link.hpp"
-#include "simulation.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "host_ai/radio/radio_link.hpp"
+#include "sim/fil/simulation.hpp"
 
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
+    using skuba::Team;
+    using skuba::FieldGeometry;
     const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
     SimulationConfig cfg; // default realism: vision noise, drops, latency; radio latency
     cfg.radio.loss_probability = 0.01;
@@ -27,8 +29,8 @@ int main(int argc, char **argv)
     Simulation sim(cfg, bus);
     skuba::ai::RadioLink blue(0), yellow(1);
     // Every robot drives a different slow figure: commands change every AI frame.
-    sim.addTask("commands", clocksPerPeriod(60), [&](int64_t) {
-        const double t = sim.nowS();
+    sim.add_task("commands", clocks_per_period(60), [&](int64_t) {
+        const double t = sim.now_s();
         for (int team = 0; team < 2; ++team) {
             for (int id = 0; id < 6; ++id) {
                 skuba::ai::RadioCommand c;
@@ -38,9 +40,9 @@ int main(int argc, char **argv)
                 c.vy_m_s = 0.6 * std::cos(0.5 * t + phase);
                 c.omega_rad_s = 1.5 * std::sin(0.3 * t + phase);
                 c.dribbler_rpm = id % 2 ? 6000.0 : 0.0;
-                bus.setTime(sim.nowUs());
-                bus.publish(Simulation::radioCommandChannel(team ? Team::Yellow : Team::Blue),
-                            (team ? yellow : blue).encode(c, sim.nowUs()));
+                bus.set_time(sim.now_us());
+                bus.publish(Simulation::radio_command_channel(team ? Team::Yellow : Team::Blue),
+                            (team ? yellow : blue).encode(c, sim.now_us()));
             }
         }
     });

@@ -5,14 +5,16 @@
 #include <random>
 #include <vector>
 
-#include "skuba/ai/control/planners.h"
-#include "skuba/ai/control/scenario.h"
-#include "skuba/ai/control/trajectory_1d.h"
-#include "skuba/ai/control/trajectory_2d.h"
+#include "host_ai/control/planners.hpp"
+#include "host_ai/control/scenario.hpp"
+#include "host_ai/control/trajectory_1d.hpp"
+#include "host_ai/control/trajectory_2d.hpp"
 
 namespace {
 
 using namespace skuba::ai;
+using skuba::Team;
+using skuba::FieldGeometry;
 using Eigen::Vector2d;
 
 struct Case2D {
@@ -79,7 +81,7 @@ void BM_Trajectory2D(benchmark::State &st)
     for (auto _ : st) {
         const Case2D &c = v[i++ & 1023];
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, kLimits);
-        fallbacks += tr.sync == SyncStatus::kFallbackReducedFinalVelocity;
+        fallbacks += tr.sync == SyncStatus::FallbackReducedFinalVelocity;
         iterations += tr.iterations;
         benchmark::DoNotOptimize(tr);
     }

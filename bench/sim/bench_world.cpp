@@ -8,13 +8,15 @@
 #include <memory>
 #include <vector>
 
-#include "camera.h"
-#include "radio_channel.h"
-#include "world.h"
+#include "sim/camera.hpp"
+#include "sim/radio_channel.hpp"
+#include "sim/world.hpp"
 
 namespace {
 
 using namespace skuba::sim;
+using skuba::Team;
+using skuba::FieldGeometry;
 
 struct Match {
     World world;

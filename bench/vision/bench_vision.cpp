@@ -6,12 +6,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "skuba/ai/vision/vision_module.h"
+#include "host_ai/vision/vision_module.hpp"
 #include "skuba/vision_detection_t.hpp"
 
 namespace {
 
-using skuba::ai::Team;
+using skuba::Team;
 
 constexpr double kFrameDtS = 1.0 / 60.0;
 
@@ -19,7 +19,7 @@ struct Scene {
     std::mt19937 rng{7};
     std::normal_distribution<double> noise{0.0, 2.0}; // mm
 
-    static void addRobot(std::vector<skuba::vision_robot_t> &v, int id, double x_mm, double y_mm, double th)
+    static void add_robot(std::vector<skuba::vision_robot_t> &v, int id, double x_mm, double y_mm, double th)
     {
         skuba::vision_robot_t r{};
         r.confidence = 0.9f;
@@ -46,7 +46,7 @@ struct Scene {
                 if ((cam == 0 && x > 250.0) || (cam == 1 && x < -250.0))
                     continue;
                 auto &v = team == 0 ? f.robots_yellow : f.robots_blue;
-                addRobot(v, id, x + noise(rng), y + noise(rng), t + phase + 0.01 * noise(rng) / 2.0);
+                add_robot(v, id, x + noise(rng), y + noise(rng), t + phase + 0.01 * noise(rng) / 2.0);
             }
         }
         const double bx = 1500.0 * std::sin(0.9 * t);
@@ -64,7 +64,7 @@ struct Scene {
     }
 };
 
-std::vector<skuba::vision_detection_t> makeFrames(int n)
+std::vector<skuba::vision_detection_t> make_frames(int n)
 {
     Scene s;
     std::vector<skuba::vision_detection_t> frames;
@@ -78,9 +78,9 @@ std::vector<skuba::vision_detection_t> makeFrames(int n)
 void BM_TwoCameraFrame6v6(benchmark::State &state)
 {
     const int n = 3600;
-    const auto frames = makeFrames(n);
+    const auto frames = make_frames(n);
     skuba::ai::Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     skuba::ai::VisionModule vm(cfg);
     std::size_t i = 0;
     for (auto _ : state) {
@@ -91,10 +91,10 @@ void BM_TwoCameraFrame6v6(benchmark::State &state)
             state.ResumeTiming();
         }
         const double t = frames[i].t_capture;
-        vm.addDetection(frames[i]);
-        vm.addDetection(frames[i + 1]);
+        vm.add_detection(frames[i]);
+        vm.add_detection(frames[i + 1]);
         for (int id = 0; id < 6; ++id)
-            vm.noteCommand(id, t + cfg.latency_s, Eigen::Vector3d(1.0, 0.2, 0.5));
+            vm.note_command(id, t + cfg.latency_s, Eigen::Vector3d(1.0, 0.2, 0.5));
         i += 2;
     }
 }
@@ -103,9 +103,9 @@ BENCHMARK(BM_TwoCameraFrame6v6)->Unit(benchmark::kMicrosecond);
 // The same with camera 1's frame delivered before camera 0's (every frame replayed).
 void BM_TwoCameraFrame6v6OutOfOrder(benchmark::State &state)
 {
-    const auto frames = makeFrames(3600);
+    const auto frames = make_frames(3600);
     skuba::ai::Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     skuba::ai::VisionModule vm(cfg);
     std::size_t i = 0;
     for (auto _ : state) {
@@ -115,8 +115,8 @@ void BM_TwoCameraFrame6v6OutOfOrder(benchmark::State &state)
             i = 0;
             state.ResumeTiming();
         }
-        vm.addDetection(frames[i + 1]);
-        vm.addDetection(frames[i]);
+        vm.add_detection(frames[i + 1]);
+        vm.add_detection(frames[i]);
         i += 2;
     }
 }
@@ -125,15 +125,15 @@ BENCHMARK(BM_TwoCameraFrame6v6OutOfOrder)->Unit(benchmark::kMicrosecond);
 // estimate(): all tracks to the vision time, own robots across the latency with commands.
 void BM_Estimate6v6(benchmark::State &state)
 {
-    const auto frames = makeFrames(120);
+    const auto frames = make_frames(120);
     skuba::ai::Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     skuba::ai::VisionModule vm(cfg);
     for (std::size_t i = 0; i < frames.size(); i += 2) {
-        vm.addDetection(frames[i]);
-        vm.addDetection(frames[i + 1]);
+        vm.add_detection(frames[i]);
+        vm.add_detection(frames[i + 1]);
         for (int id = 0; id < 6; ++id)
-            vm.noteCommand(id, frames[i].t_capture + cfg.latency_s, Eigen::Vector3d(1.0, 0.2, 0.5));
+            vm.note_command(id, frames[i].t_capture + cfg.latency_s, Eigen::Vector3d(1.0, 0.2, 0.5));
     }
     const double t = frames.back().t_capture;
     for (auto _ : state) {

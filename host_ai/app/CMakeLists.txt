@@ -1,7 +1,7 @@
 # host_ai/app: TeamAI (vision -> strategy -> control -> radio over LCM) and the skuba-ai
 # program. See docs/host_ai.md.
 add_library(skuba_ai_team STATIC team_ai.cpp)
-target_include_directories(skuba_ai_team PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(skuba_ai_team PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skuba_ai_team PUBLIC skuba_ai_strategy skuba_ai_control skuba_ai_vision
   skuba_ai_radio skuba_bus skuba_lcm_cpp)
 target_compile_features(skuba_ai_team PUBLIC cxx_std_17)

@@ -13,14 +13,14 @@
 #include <exception>
 #include <string>
 
-#include "bus.hpp"
-#include "team_ai.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "host_ai/app/team_ai.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
-extern "C" void onSignal(int) { g_stop = 1; }
+extern "C" void on_signal(int) { g_stop = 1; }
 
 void usage(std::FILE *out)
 {
@@ -80,9 +80,9 @@ int main(int argc, char **argv)
         } else if (a == "--team") {
             const std::string v = value();
             if (v == "blue") {
-                cfg.team = skuba::ai::Team::kBlue;
+                cfg.team = skuba::Team::Blue;
             } else if (v == "yellow") {
-                cfg.team = skuba::ai::Team::kYellow;
+                cfg.team = skuba::Team::Yellow;
             } else {
                 fail("--team: '" + v + "' is neither blue nor yellow");
             }
@@ -106,11 +106,11 @@ int main(int argc, char **argv)
         } else if (a == "--planner") {
             const std::string v = value();
             if (v == "auto") {
-                cfg.planner = skuba::ai::PlannerChoice::kAuto;
+                cfg.planner = skuba::ai::PlannerChoice::Auto;
             } else if (v == "subgoal") {
-                cfg.planner = skuba::ai::PlannerChoice::kSubGoal;
+                cfg.planner = skuba::ai::PlannerChoice::SubGoal;
             } else if (v == "errt") {
-                cfg.planner = skuba::ai::PlannerChoice::kErrt;
+                cfg.planner = skuba::ai::PlannerChoice::Errt;
             } else {
                 fail("--planner: '" + v + "' is not auto, subgoal or errt");
             }
@@ -127,7 +127,7 @@ int main(int argc, char **argv)
 
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
-    sa.sa_handler = onSignal;
+    sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
@@ -135,8 +135,8 @@ int main(int argc, char **argv)
     try {
         skuba::Bus bus(url);
         skuba::ai::TeamAI ai(cfg, bus);
-        ai.onVisionDriven();
-        const char *team = cfg.team == skuba::ai::Team::kBlue ? "blue" : "yellow";
+        ai.on_vision_driven();
+        const char *team = cfg.team == skuba::Team::Blue ? "blue" : "yellow";
         if (!quiet) {
             std::printf("skuba-ai: team %s, our goal at %s, latency %.3f s, %.0f Hz, on %s\n", team,
                         cfg.side_from_referee        ? "(from the referee)"
@@ -147,8 +147,8 @@ int main(int argc, char **argv)
         }
         double next_report_s = 5.0;
         while (!g_stop) {
-            bus.handleTimeout(100);
-            bus.handleReady();
+            bus.handle_timeout(100);
+            bus.handle_ready();
             const auto t0 = ai.firstVisionTime_s();
             const auto t1 = ai.lastVisionTime_s();
             const double elapsed_s = (t0 && t1) ? *t1 - *t0 : 0.0;

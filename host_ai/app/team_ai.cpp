@@ -1,4 +1,4 @@
-#include "team_ai.hpp"
+#include "host_ai/app/team_ai.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,22 +8,22 @@
 #include <stdexcept>
 #include <vector>
 
-#include "bus.hpp"
-#include "game_state.hpp"
-#include "radio_link.hpp"
-#include "skuba/ai/vision/vision_module.h"
+#include "lcm_types/bus/bus.hpp"
+#include "host_ai/strategy/game_state.hpp"
+#include "host_ai/radio/radio_link.hpp"
+#include "host_ai/vision/vision_module.hpp"
 #include "skuba/ai_debug_t.hpp"
 #include "skuba/ai_robot_debug_t.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::ai {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Vision-driven mode: a frame is due a period after the previous one, less this share of
 // the period for capture-time jitter and quantisation (a simulator stepping 1 ms captures
 // its 60 Hz frames 16 or 17 ms apart).
@@ -31,7 +31,7 @@ constexpr double kJitterToleranceShare = 0.25;
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
-const char *teamSuffix(Team t) { return t == Team::kBlue ? "BLUE" : "YELLOW"; }
+const char *team_suffix(Team t) { return t == Team::Blue ? "BLUE" : "YELLOW"; }
 
 // Field frame <-> team frame: the identity, or a rotation by 180 deg (its own inverse).
 struct Frame {
@@ -40,22 +40,9 @@ struct Frame {
     double angle(double a) const { return flip ? wrap(a + kPi) : a; }
 };
 
-KickDevice kickDevice(Kick k)
-{
-    switch (k) {
-    case Kick::Flat:
-        return KickDevice::Straight;
-    case Kick::Chip:
-        return KickDevice::Chip;
-    case Kick::None:
-        break;
-    }
-    return KickDevice::None;
-}
-
 } // namespace
 
-const char *playName(Play p)
+const char *play_name(Play p)
 {
     switch (p) {
     case Play::Halt:
@@ -84,7 +71,7 @@ const char *playName(Play p)
 
 struct TeamAI::Impl {
     Impl(TeamConfig c, Bus &b)
-        : cfg(std::move(c)), bus(b), frame_conv{cfg.our_goal_at_positive_x}, vision(visionConfig(cfg)),
+        : cfg(std::move(c)), bus(b), frame_conv{cfg.our_goal_at_positive_x}, vision(vision_config(cfg)),
           tracker(cfg.team), strategy(cfg.strategy), radio(static_cast<int>(cfg.team))
     {
         if (!(cfg.frame_rate_hz > 0.0) || !std::isfinite(cfg.frame_rate_hz)) {
@@ -98,17 +85,17 @@ struct TeamAI::Impl {
         }
         if (cfg.start_running) {
             // A counter no game controller sends first: the first real message replaces it.
-            tracker.onReferee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,
+            tracker.on_referee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,
                               Eigen::Vector2d::Zero(), 0);
         }
-        const std::string s = teamSuffix(cfg.team);
+        const std::string s = team_suffix(cfg.team);
         cmd_channel = "SKUBA_RADIO_CMD_" + s;
         fb_channel = "SKUBA_RADIO_FB_" + s;
         feedback_channel = "SKUBA_FEEDBACK_" + s;
         debug_channel = "SKUBA_AI_DEBUG_" + s;
     }
 
-    static Config visionConfig(const TeamConfig &c)
+    static Config vision_config(const TeamConfig &c)
     {
         Config v = c.vision;
         v.own_team = c.team;
@@ -131,10 +118,10 @@ struct TeamAI::Impl {
         return it->second;
     }
 
-    void onVision(const vision_detection_t &msg)
+    void on_vision(const vision_detection_t &msg)
     {
         ++counters.vision_frames;
-        vision.addDetection(msg);
+        vision.add_detection(msg);
         const double t = msg.t_capture + cfg.vision.capture_time_offset_s;
         if (!std::isfinite(t)) {
             return;
@@ -145,17 +132,17 @@ struct TeamAI::Impl {
         last_vision_s = last_vision_s ? std::max(*last_vision_s, t) : t;
         if (vision_driven &&
             (!last_frame_s || t >= *last_frame_s + (1.0 - kJitterToleranceShare) / cfg.frame_rate_hz)) {
-            runFrame(t);
+            run_frame(t);
         }
     }
 
-    void onReferee(const referee_t &msg)
+    void on_referee(const referee_t &msg)
     {
         ++counters.referee_messages;
-        const referee_team_t &us = cfg.team == Team::kBlue ? msg.blue : msg.yellow;
+        const referee_team_t &us = cfg.team == Team::Blue ? msg.blue : msg.yellow;
         if (cfg.side_from_referee) {
             // SSL: blue_team_on_positive_half = the blue goal is on the field's +x side.
-            const bool goal_at_plus_x = msg.blue_team_on_positive_half == (cfg.team == Team::kBlue);
+            const bool goal_at_plus_x = msg.blue_team_on_positive_half == (cfg.team == Team::Blue);
             if (goal_at_plus_x != frame_conv.flip) {
                 frame_conv.flip = goal_at_plus_x;
                 cfg.our_goal_at_positive_x = goal_at_plus_x;
@@ -164,12 +151,12 @@ struct TeamAI::Impl {
             }
         }
         const Eigen::Vector2d target_field(msg.designated_x_mm / 1000.0, msg.designated_y_mm / 1000.0);
-        tracker.onReferee(msg.command, msg.command_counter, frame_conv.vec(target_field), us.goalie);
+        tracker.on_referee(msg.command, msg.command_counter, frame_conv.vec(target_field), us.goalie);
     }
 
-    void onFeedback(const radio_frame_t &frame)
+    void on_feedback(const radio_frame_t &frame)
     {
-        const auto fb = radio.decodeFeedback(frame);
+        const auto fb = radio.decode_feedback(frame);
         if (!fb || fb->robot_id < 0 || fb->robot_id > kMaxRobotId) {
             ++counters.feedback_rejected;
             return;
@@ -191,7 +178,7 @@ struct TeamAI::Impl {
         bus.publish(feedback_channel, *fb);
     }
 
-    void runFrame(double t_s);
+    void run_frame(double t_s);
 
     struct RobotLinkState {
         bool has_ball = false;
@@ -221,7 +208,7 @@ struct TeamAI::Impl {
     std::string cmd_channel, fb_channel, feedback_channel, debug_channel;
 };
 
-void TeamAI::Impl::runFrame(double t_s)
+void TeamAI::Impl::run_frame(double t_s)
 {
     const auto wall_start = std::chrono::steady_clock::now(); // informational only
     last_frame_s = t_s;
@@ -229,7 +216,7 @@ void TeamAI::Impl::runFrame(double t_s)
     const std::int64_t utime = std::llround(t_s * 1e6);
     const WorldState ws = vision.estimate(t_s);
     const Team us = cfg.team;
-    const Team them = us == Team::kBlue ? Team::kYellow : Team::kBlue;
+    const Team them = us == Team::Blue ? Team::Yellow : Team::Blue;
 
     // The world in the team frame, own robots and the ball at the predicted time.
     StrategyInput in;
@@ -269,7 +256,7 @@ void TeamAI::Impl::runFrame(double t_s)
         if (!ws.robot(them, id).present) {
             continue;
         }
-        const RobotEstimate e = vision.predictRobot(them, id, std::max(ws.t_predicted_s, ws.t_vision_s));
+        const RobotEstimate e = vision.predict_robot(them, id, std::max(ws.t_predicted_s, ws.t_vision_s));
         const RobotEstimate &src = e.present ? e : ws.robot(them, id);
         RobotView rv;
         rv.id = id;
@@ -282,7 +269,7 @@ void TeamAI::Impl::runFrame(double t_s)
     if (ws.ball.present) {
         last_ball_team_m = frame_conv.vec(ws.ball.predicted_pos_m);
         in.ball_vel_m_s = frame_conv.vec(ws.ball.predicted_vel_m_s);
-        tracker.onBall(last_ball_team_m);
+        tracker.on_ball(last_ball_team_m);
     }
     in.ball_m = last_ball_team_m;
     in.game = tracker.state();
@@ -292,7 +279,7 @@ void TeamAI::Impl::runFrame(double t_s)
     ai_debug_t dbg;
     dbg.utime = utime;
     dbg.team = static_cast<int8_t>(us);
-    dbg.play = playName(in.game.play);
+    dbg.play = play_name(in.game.play);
     dbg.ours = in.game.ours;
     const Eigen::Vector2d ball_field = frame_conv.vec(in.ball_m);
     const Eigen::Vector2d ball_vel_field = frame_conv.vec(in.ball_vel_m_s);
@@ -308,7 +295,7 @@ void TeamAI::Impl::runFrame(double t_s)
         rc.robot_id = task.id;
         ai_robot_debug_t rd;
         rd.robot_id = static_cast<int8_t>(task.id);
-        rd.role = roleName(task.role);
+        rd.role = role_name(task.role);
         rd.note = task.note;
         const Eigen::Vector2d target_field = frame_conv.vec(task.target_m);
         rd.target_x = target_field.x();
@@ -344,7 +331,7 @@ void TeamAI::Impl::runFrame(double t_s)
             goal.angle_rad = task.target_theta_rad;
             goal.avoid_ball = task.avoid_ball && in.ball_visible;
             // 1 cm less than asked, so that a target placed exactly at the clearance
-            // (the strategy's pushOut) is not inside the obstacle by rounding.
+            // (the strategy's push_out) is not inside the obstacle by rounding.
             goal.ball_clearance_m = std::max(0.0, task.ball_clearance_m - 0.01);
             // A robot already inside the clearance (e.g. when STOP comes) keeps the ball
             // as an obstacle just smaller than its distance, so that it leaves without
@@ -376,7 +363,7 @@ void TeamAI::Impl::runFrame(double t_s)
             rc.vy_m_s = v.y();
             rc.omega_rad_s = cmd.ang_vel_rad_s;
             rc.dribbler_rpm = std::clamp(task.dribbler, 0.0, 1.0) * cfg.max_dribbler_rpm;
-            rc.kick = kickDevice(task.kick);
+            rc.kick = task.kick;
             rc.kick_power = std::clamp(task.kick_speed_m_s / cfg.kick_speed_full_power_m_s, 0.0, 1.0);
             rc.kick_on_breakbeam = task.kick_on_breakbeam;
             rc.charge = true;
@@ -391,7 +378,7 @@ void TeamAI::Impl::runFrame(double t_s)
         const radio_frame_t rf = radio.encode(rc, utime);
         bus.publish(cmd_channel, rf);
         ++counters.commands_sent;
-        vision.noteCommand(task.id, ws.t_predicted_s, sent);
+        vision.note_command(task.id, ws.t_predicted_s, sent);
         RobotLinkState &link = links[static_cast<size_t>(task.id)];
         link.last_cmd = sent;
         link.last_cmd_moving = !task.stop;
@@ -423,17 +410,17 @@ TeamAI::TeamAI(TeamConfig config, Bus &bus) : impl_(std::make_shared<Impl>(std::
     const std::weak_ptr<Impl> weak = impl_;
     bus.subscribe<vision_detection_t>("SKUBA_VISION", [weak](const vision_detection_t &m) {
         if (auto p = weak.lock()) {
-            p->onVision(m);
+            p->on_vision(m);
         }
     });
     bus.subscribe<referee_t>("SKUBA_REFEREE", [weak](const referee_t &m) {
         if (auto p = weak.lock()) {
-            p->onReferee(m);
+            p->on_referee(m);
         }
     });
     bus.subscribe<radio_frame_t>(impl_->fb_channel, [weak](const radio_frame_t &m) {
         if (auto p = weak.lock()) {
-            p->onFeedback(m);
+            p->on_feedback(m);
         }
     });
 }
@@ -445,16 +432,16 @@ void TeamAI::frame(double t_s)
     if (!std::isfinite(t_s)) {
         throw std::invalid_argument("TeamAI::frame: time must be finite");
     }
-    impl_->runFrame(t_s);
+    impl_->run_frame(t_s);
 }
 
-void TeamAI::setVisionDriven(bool on) { impl_->vision_driven = on; }
-bool TeamAI::visionDriven() const { return impl_->vision_driven; }
+void TeamAI::set_vision_driven(bool on) { impl_->vision_driven = on; }
+bool TeamAI::vision_driven() const { return impl_->vision_driven; }
 const TeamCounters &TeamAI::counters() const { return impl_->counters; }
 const TeamConfig &TeamAI::config() const { return impl_->cfg; }
 std::optional<double> TeamAI::firstVisionTime_s() const { return impl_->first_vision_s; }
 std::optional<double> TeamAI::lastVisionTime_s() const { return impl_->last_vision_s; }
-std::string TeamAI::commandChannel() const { return impl_->cmd_channel; }
-std::string TeamAI::debugChannel() const { return impl_->debug_channel; }
+std::string TeamAI::command_channel() const { return impl_->cmd_channel; }
+std::string TeamAI::debug_channel() const { return impl_->debug_channel; }
 
 } // namespace skuba::ai

@@ -22,9 +22,9 @@
 #include <optional>
 #include <string>
 
-#include "skuba/ai/control/control_module.h"
-#include "skuba/ai/vision/config.h"
-#include "strategy.hpp"
+#include "host_ai/control/control_module.hpp"
+#include "host_ai/vision/config.hpp"
+#include "host_ai/strategy/strategy.hpp"
 
 namespace skuba {
 class Bus;
@@ -33,7 +33,7 @@ class Bus;
 namespace skuba::ai {
 
 struct TeamConfig {
-    Team team = Team::kBlue;
+    Team team = Team::Blue;
     // Where our goal is in the field frame. false: at -x (the team frame equals the
     // field frame); true: at +x (the team frame is the field frame turned by 180 deg).
     bool our_goal_at_positive_x = false;
@@ -42,7 +42,7 @@ struct TeamConfig {
     bool side_from_referee = false;
     double latency_s = 0.07;     // predicted across by the VisionModule
     double frame_rate_hz = 60.0; // AI frames per second (ControlModule frame = 1/rate)
-    PlannerChoice planner = PlannerChoice::kAuto;
+    PlannerChoice planner = PlannerChoice::Auto;
     RobotLimits limits; // forward/sideways speed and acceleration limits
     int max_robots = 6; // robots commanded at most (goalie first, then lowest ids)
     // Radio mappings.
@@ -98,9 +98,9 @@ public:
     // is added) when a vision message arrives whose capture time is at least one frame
     // period (1/frame_rate_hz, less a quarter for jitter: 12.5 ms at 60 Hz) after the previous
     // frame's. Off by default; frame(t) works in either mode.
-    void onVisionDriven() { setVisionDriven(true); }
-    void setVisionDriven(bool on);
-    bool visionDriven() const;
+    void on_vision_driven() { set_vision_driven(true); }
+    void set_vision_driven(bool on);
+    bool vision_driven() const;
 
     const TeamCounters &counters() const;
     const TeamConfig &config() const;
@@ -108,8 +108,8 @@ public:
     std::optional<double> firstVisionTime_s() const;
     std::optional<double> lastVisionTime_s() const;
     // The channels this team uses.
-    std::string commandChannel() const;
-    std::string debugChannel() const;
+    std::string command_channel() const;
+    std::string debug_channel() const;
 
     struct Impl;
 
@@ -117,6 +117,6 @@ private:
     std::shared_ptr<Impl> impl_; // shared with weak references held by the bus handlers
 };
 
-const char *playName(Play p);
+const char *play_name(Play p);
 
 } // namespace skuba::ai

@@ -1,5 +1,5 @@
 # The host's radio: RobotCommand -> exact on-air frames with the firmware's own codec.
 add_library(skuba_ai_radio STATIC radio_link.cpp)
-target_include_directories(skuba_ai_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skuba_ai_radio PUBLIC skuba_lcm_cpp PRIVATE skuba_fw_robot)
+target_include_directories(skuba_ai_radio PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(skuba_ai_radio PUBLIC skuba_common skuba_lcm_cpp PRIVATE skuba_fw_robot)
 target_compile_options(skuba_ai_radio PRIVATE -Wall -Wextra -Werror)

@@ -1,4 +1,4 @@
-#include "radio_link.hpp"
+#include "host_ai/radio/radio_link.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@ namespace skuba::ai {
 
 namespace {
 
-int16_t clampRound(double v, int limit)
+int16_t clamp_round(double v, int limit)
 {
     const double r = std::round(v);
     return static_cast<int16_t>(std::clamp(r, -static_cast<double>(limit), static_cast<double>(limit)));
@@ -30,13 +30,13 @@ skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
     c.sequence = sequence_[cmd.robot_id]++;
     if (!cmd.stop) {
         c.mode = RADIO_MODE_BODY;
-        c.vx_mm_s = clampRound(cmd.vx_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
-        c.vy_mm_s = clampRound(cmd.vy_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
-        c.omega_mrad_s = clampRound(cmd.omega_rad_s * 1000.0, RADIO_OMEGA_MAX_MRAD_S);
-        c.dribbler_rpm = clampRound(cmd.dribbler_rpm, RADIO_DRIBBLER_MAX_RPM);
+        c.vx_mm_s = clamp_round(cmd.vx_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.vy_mm_s = clamp_round(cmd.vy_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.omega_mrad_s = clamp_round(cmd.omega_rad_s * 1000.0, RADIO_OMEGA_MAX_MRAD_S);
+        c.dribbler_rpm = clamp_round(cmd.dribbler_rpm, RADIO_DRIBBLER_MAX_RPM);
         c.charge_enable = cmd.charge;
-        if (cmd.kick != KickDevice::None) {
-            c.kick_device = cmd.kick == KickDevice::Chip ? RADIO_KICK_CHIP : RADIO_KICK_STRAIGHT;
+        if (cmd.kick != KickKind::None) {
+            c.kick_device = cmd.kick == KickKind::Chip ? RADIO_KICK_CHIP : RADIO_KICK_STRAIGHT;
             c.kick_trigger = cmd.kick_on_breakbeam ? RADIO_TRIGGER_BREAKBEAM : RADIO_TRIGGER_IMMEDIATE;
             c.kick_power = static_cast<uint8_t>(std::clamp(std::round(cmd.kick_power * 255.0), 1.0, 255.0));
         }
@@ -55,7 +55,7 @@ skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
     return f;
 }
 
-std::optional<skuba::robot_feedback_t> RadioLink::decodeFeedback(const skuba::radio_frame_t &frame) const
+std::optional<skuba::robot_feedback_t> RadioLink::decode_feedback(const skuba::radio_frame_t &frame) const
 {
     radio_feedback_t fb;
     if (frame.payload.empty() ||

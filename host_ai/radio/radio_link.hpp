@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <optional>
 
+#include "common/team.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 
 namespace skuba::ai {
 
-enum class KickDevice { None, Straight, Chip };
 
 // What the AI wants from one robot for the next frame, in SI units, robot frame.
 struct RadioCommand {
@@ -21,7 +21,7 @@ struct RadioCommand {
     double vy_m_s = 0.0;      // to the left
     double omega_rad_s = 0.0; // counter-clockwise
     double dribbler_rpm = 0.0;
-    KickDevice kick = KickDevice::None;
+    KickKind kick = KickKind::None;
     double kick_power = 0.0; // 0..1 of the kicker's maximum pulse
     bool kick_on_breakbeam = true;
     bool charge = true; // keep the capacitor charged
@@ -38,7 +38,7 @@ public:
 
     // A feedback frame of this team, decoded into SI units; nullopt for a frame that
     // the firmware's decoder rejects or that belongs to the other team.
-    std::optional<skuba::robot_feedback_t> decodeFeedback(const skuba::radio_frame_t &frame) const;
+    std::optional<skuba::robot_feedback_t> decode_feedback(const skuba::radio_frame_t &frame) const;
 
     uint64_t sent() const { return sent_; }
 

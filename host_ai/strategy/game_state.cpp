@@ -1,14 +1,14 @@
-#include "game_state.hpp"
+#include "host_ai/strategy/game_state.hpp"
 
 namespace skuba::ai {
 
-bool GameStateTracker::isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const
+bool GameStateTracker::is_ours(RefereeCommand yellow_variant, RefereeCommand cmd) const
 {
     const bool yellow = cmd == yellow_variant;
-    return yellow == (us_ == Team::kYellow);
+    return yellow == (us_ == Team::Yellow);
 }
 
-void GameStateTracker::onReferee(int8_t command, int32_t command_counter,
+void GameStateTracker::on_referee(int8_t command, int32_t command_counter,
                                  const Eigen::Vector2d &placement_target_m, int goalie_id)
 {
     state_.goalie_id = goalie_id;
@@ -41,24 +41,24 @@ void GameStateTracker::onReferee(int8_t command, int32_t command_counter,
     case RefereeCommand::PrepareKickoffYellow:
     case RefereeCommand::PrepareKickoffBlue:
         state_.play = Play::KickoffPrepare;
-        state_.ours = isOurs(RefereeCommand::PrepareKickoffYellow, cmd);
+        state_.ours = is_ours(RefereeCommand::PrepareKickoffYellow, cmd);
         break;
     case RefereeCommand::PreparePenaltyYellow:
     case RefereeCommand::PreparePenaltyBlue:
         state_.play = Play::PenaltyPrepare;
-        state_.ours = isOurs(RefereeCommand::PreparePenaltyYellow, cmd);
+        state_.ours = is_ours(RefereeCommand::PreparePenaltyYellow, cmd);
         break;
     case RefereeCommand::DirectFreeYellow:
     case RefereeCommand::DirectFreeBlue:
         state_.play = Play::FreeKick;
         state_.indirect = false;
-        state_.ours = isOurs(RefereeCommand::DirectFreeYellow, cmd);
+        state_.ours = is_ours(RefereeCommand::DirectFreeYellow, cmd);
         break;
     case RefereeCommand::IndirectFreeYellow:
     case RefereeCommand::IndirectFreeBlue:
         state_.play = Play::FreeKick;
         state_.indirect = true;
-        state_.ours = isOurs(RefereeCommand::IndirectFreeYellow, cmd);
+        state_.ours = is_ours(RefereeCommand::IndirectFreeYellow, cmd);
         break;
     case RefereeCommand::TimeoutYellow:
     case RefereeCommand::TimeoutBlue:
@@ -67,7 +67,7 @@ void GameStateTracker::onReferee(int8_t command, int32_t command_counter,
     case RefereeCommand::BallPlacementYellow:
     case RefereeCommand::BallPlacementBlue:
         state_.play = Play::BallPlacement;
-        state_.ours = isOurs(RefereeCommand::BallPlacementYellow, cmd);
+        state_.ours = is_ours(RefereeCommand::BallPlacementYellow, cmd);
         state_.placement_target_m = placement_target_m;
         break;
     default:
@@ -76,7 +76,7 @@ void GameStateTracker::onReferee(int8_t command, int32_t command_counter,
     }
 }
 
-void GameStateTracker::onBall(const Eigen::Vector2d &ball_m)
+void GameStateTracker::on_ball(const Eigen::Vector2d &ball_m)
 {
     const bool waiting =
         state_.play == Play::Kickoff || state_.play == Play::Penalty || state_.play == Play::FreeKick;

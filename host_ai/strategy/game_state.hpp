@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "skuba/ai/vision/world_state.h" // Team
+#include "host_ai/vision/world_state.hpp" // Team
 
 namespace skuba::ai {
 
@@ -60,19 +60,19 @@ public:
 
     // A referee message: `command_counter` tells a new command from a repeated one.
     // `placement_target_m` is in the team's frame; `goalie_id` is our goalkeeper.
-    void onReferee(int8_t command, int32_t command_counter, const Eigen::Vector2d &placement_target_m,
+    void on_referee(int8_t command, int32_t command_counter, const Eigen::Vector2d &placement_target_m,
                    int goalie_id);
 
     // The ball's position this frame (team frame): a kick-off, penalty or free kick is
     // in play once the ball moved 0.05 m from where it lay at NORMAL_START / the free kick.
-    void onBall(const Eigen::Vector2d &ball_m);
+    void on_ball(const Eigen::Vector2d &ball_m);
 
     const GameState &state() const { return state_; }
 
     static constexpr double kInPlayDistance_m = 0.05;
 
 private:
-    bool isOurs(RefereeCommand yellow_variant, RefereeCommand cmd) const;
+    bool is_ours(RefereeCommand yellow_variant, RefereeCommand cmd) const;
 
     Team us_;
     GameState state_;

@@ -1,35 +1,35 @@
-#include "strategy.hpp"
+#include "host_ai/strategy/strategy.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
+#include "common/constants.hpp"
 
 namespace skuba::ai {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
-double headingOf(const Eigen::Vector2d &v) { return std::atan2(v.y(), v.x()); }
+double heading_of(const Eigen::Vector2d &v) { return std::atan2(v.y(), v.x()); }
 
-Eigen::Vector2d unitOr(const Eigen::Vector2d &v, const Eigen::Vector2d &fallback)
+Eigen::Vector2d unit_or(const Eigen::Vector2d &v, const Eigen::Vector2d &fallback)
 {
     const double n = v.norm();
     return n > 1e-9 ? Eigen::Vector2d(v / n) : fallback;
 }
 
 // Moves p out of the disc (c, r): onto its rim, along c->p (or towards -x if p == c).
-Eigen::Vector2d pushOut(const Eigen::Vector2d &p, const Eigen::Vector2d &c, double r)
+Eigen::Vector2d push_out(const Eigen::Vector2d &p, const Eigen::Vector2d &c, double r)
 {
     const Eigen::Vector2d d = p - c;
     if (d.norm() >= r) {
         return p;
     }
-    return c + unitOr(d, Eigen::Vector2d(-1.0, 0.0)) * r;
+    return c + unit_or(d, Eigen::Vector2d(-1.0, 0.0)) * r;
 }
 
-double segmentDistance(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const Eigen::Vector2d &p)
+double segment_distance(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const Eigen::Vector2d &p)
 {
     const Eigen::Vector2d ab = b - a;
     const double len2 = ab.squaredNorm();
@@ -39,7 +39,7 @@ double segmentDistance(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const
 
 } // namespace
 
-const char *roleName(Role r)
+const char *role_name(Role r)
 {
     switch (r) {
     case Role::Goalie:
@@ -56,21 +56,7 @@ const char *roleName(Role r)
     return "?";
 }
 
-bool GameField::inDefenseArea(const Eigen::Vector2d &p, bool own, double margin_m) const
-{
-    const double goal_x = own ? -length_m / 2.0 : length_m / 2.0;
-    const double depth = std::abs(p.x() - goal_x);
-    const bool in_front = own ? p.x() >= goal_x - margin_m : p.x() <= goal_x + margin_m;
-    return in_front && depth <= defense_depth_m + margin_m &&
-           std::abs(p.y()) <= defense_width_m / 2.0 + margin_m;
-}
-
-bool GameField::inField(const Eigen::Vector2d &p, double margin_m) const
-{
-    return std::abs(p.x()) <= length_m / 2.0 - margin_m && std::abs(p.y()) <= width_m / 2.0 - margin_m;
-}
-
-std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d &from,
+std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
                                    const std::vector<RobotView> &opponents)
 {
     const double gx = field.length_m / 2.0;
@@ -87,7 +73,7 @@ std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d
         if (d.x() <= -block_r || d.norm() < 1e-6) {
             continue; // behind the shooter
         }
-        const double c = headingOf(d);
+        const double c = heading_of(d);
         const double half = std::asin(std::min(1.0, block_r / d.norm()));
         std::vector<std::pair<double, double>> next;
         for (const auto &[lo, hi] : open) {
@@ -115,12 +101,12 @@ std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d
     return ShotTarget{Eigen::Vector2d(gx, y), widest->second - widest->first};
 }
 
-bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
+bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents)
 {
     const double r = field.robot_radius_m + field.ball_radius_m;
     return std::none_of(opponents.begin(), opponents.end(),
-                        [&](const RobotView &o) { return segmentDistance(a, b, o.pos_m) < r; });
+                        [&](const RobotView &o) { return segment_distance(a, b, o.pos_m) < r; });
 }
 
 std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
@@ -135,8 +121,8 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     if (tasks.empty()) {
         return tasks;
     }
-    assignRoles(in, tasks);
-    const GameField &f = cfg_.field;
+    assign_roles(in, tasks);
+    const FieldGeometry &f = cfg_.field;
     const GameState &g = in.game;
 
     switch (g.play) {
@@ -155,25 +141,25 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
         if (g.ours) {
             for (size_t i = 0; i < tasks.size(); ++i) {
                 if (tasks[i].role == Role::Attacker) {
-                    attackerTask(in, in.own[i], tasks, tasks[i], true);
+                    attacker_task(in, in.own[i], tasks, tasks[i], true);
                 }
             }
         }
         break;
     case Play::PenaltyPrepare:
     case Play::Penalty:
-        penaltyPositions(in, tasks);
+        penalty_positions(in, tasks);
         break;
     case Play::FreeKick:
-        normalPlay(in, tasks);
+        normal_play(in, tasks);
         if (!g.ours) {
             for (auto &t : tasks) {
                 if (t.role == Role::Attacker) {
                     // Stand between the ball and our goal, at the legal distance.
-                    const Eigen::Vector2d u = unitOr(f.ownGoal() - in.ball_m, Eigen::Vector2d(-1.0, 0.0));
+                    const Eigen::Vector2d u = unit_or(f.goal_centre(Side::Left) - in.ball_m, Eigen::Vector2d(-1.0, 0.0));
                     t.target_m = in.ball_m + u * cfg_.stop_clearance_m;
-                    t.target_theta_rad = headingOf(-u);
-                    t.kick = Kick::None;
+                    t.target_theta_rad = heading_of(-u);
+                    t.kick = KickKind::None;
                     t.dribbler = 0.0;
                     t.note = "block free kick";
                 }
@@ -183,17 +169,17 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
         }
         break;
     case Play::BallPlacement:
-        normalPlay(in, tasks);
+        normal_play(in, tasks);
         for (size_t i = 0; i < tasks.size(); ++i) {
             RobotTask &t = tasks[i];
             if (g.ours && t.role == Role::Attacker) {
                 const RobotView &me = in.own[i];
                 const Eigen::Vector2d to_target = g.placement_target_m - in.ball_m;
                 const Eigen::Vector2d u =
-                    unitOr(to_target, unitOr(in.ball_m - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
+                    unit_or(to_target, unit_or(in.ball_m - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
                 const double reach = f.robot_radius_m + f.ball_radius_m;
-                t.kick = Kick::None;
-                t.target_theta_rad = headingOf(u);
+                t.kick = KickKind::None;
+                t.target_theta_rad = heading_of(u);
                 if (to_target.norm() < 0.08 && !me.has_ball) {
                     t.target_m = in.ball_m - u * (reach + 0.3); // placed: back off
                     t.dribbler = 0.0;
@@ -212,34 +198,34 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
                     t.note = "fetch ball for placement";
                 }
             } else {
-                t.kick = Kick::None;
+                t.kick = KickKind::None;
                 t.dribbler = 0.0;
-                t.target_m = pushOut(t.target_m, in.ball_m, cfg_.stop_clearance_m);
-                t.target_m = pushOut(t.target_m, g.placement_target_m, cfg_.stop_clearance_m);
+                t.target_m = push_out(t.target_m, in.ball_m, cfg_.stop_clearance_m);
+                t.target_m = push_out(t.target_m, g.placement_target_m, cfg_.stop_clearance_m);
                 t.ball_clearance_m = cfg_.stop_clearance_m;
                 t.avoid_ball = true;
             }
         }
         break;
     case Play::Stop:
-        normalPlay(in, tasks);
+        normal_play(in, tasks);
         for (auto &t : tasks) {
             if (t.role == Role::Attacker) {
-                const Eigen::Vector2d u = unitOr(f.oppGoal() - in.ball_m, Eigen::Vector2d(1.0, 0.0));
+                const Eigen::Vector2d u = unit_or(f.goal_centre(Side::Right) - in.ball_m, Eigen::Vector2d(1.0, 0.0));
                 t.target_m = in.ball_m - u * cfg_.stop_clearance_m;
-                t.target_theta_rad = headingOf(u);
+                t.target_theta_rad = heading_of(u);
                 t.note = "wait behind ball (stop)";
             }
-            t.target_m = pushOut(t.target_m, in.ball_m, cfg_.stop_clearance_m);
+            t.target_m = push_out(t.target_m, in.ball_m, cfg_.stop_clearance_m);
             t.ball_clearance_m = cfg_.stop_clearance_m;
             t.avoid_ball = true;
-            t.kick = Kick::None;
+            t.kick = KickKind::None;
             t.dribbler = 0.0;
             t.max_speed_m_s = std::min(t.max_speed_m_s, cfg_.stop_max_speed_m_s);
         }
         break;
     case Play::Running:
-        normalPlay(in, tasks);
+        normal_play(in, tasks);
         break;
     }
 
@@ -249,7 +235,7 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
         t.target_m.x() = std::clamp(t.target_m.x(), -f.length_m / 2.0 + m, f.length_m / 2.0 - m);
         t.target_m.y() = std::clamp(t.target_m.y(), -f.width_m / 2.0 + m, f.width_m / 2.0 - m);
         for (const bool own : {true, false}) {
-            if ((own && t.role == Role::Goalie) || !f.inDefenseArea(t.target_m, own, m)) {
+            if ((own && t.role == Role::Goalie) || !f.in_defense_area(t.target_m, own ? Side::Left : Side::Right, m)) {
                 continue;
             }
             const double gx = own ? -f.length_m / 2.0 : f.length_m / 2.0;
@@ -266,7 +252,7 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     return tasks;
 }
 
-void StrategyModule::assignRoles(const StrategyInput &in, std::vector<RobotTask> &tasks)
+void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask> &tasks)
 {
     std::vector<size_t> free;
     for (size_t i = 0; i < in.own.size(); ++i) {
@@ -303,43 +289,43 @@ void StrategyModule::assignRoles(const StrategyInput &in, std::vector<RobotTask>
     }
 }
 
-void StrategyModule::normalPlay(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
         t.ball_clearance_m = cfg_.field.robot_radius_m + cfg_.field.ball_radius_m + 0.05;
         if (t.role == Role::Goalie) {
-            goalieTask(in, t);
+            goalie_task(in, t);
         }
     }
-    defenderTasks(in, tasks);
-    supportTasks(in, tasks);
+    defender_tasks(in, tasks);
+    support_tasks(in, tasks);
     for (size_t i = 0; i < tasks.size(); ++i) {
         if (tasks[i].role == Role::Attacker) {
             const bool may_shoot = !(in.game.play == Play::FreeKick && in.game.indirect);
-            attackerTask(in, in.own[i], tasks, tasks[i], may_shoot);
+            attacker_task(in, in.own[i], tasks, tasks[i], may_shoot);
         }
     }
 }
 
-void StrategyModule::goalieTask(const StrategyInput &in, RobotTask &t) const
+void StrategyModule::goalie_task(const StrategyInput &in, RobotTask &t) const
 {
-    const GameField &f = cfg_.field;
-    const Eigen::Vector2d goal = f.ownGoal();
+    const FieldGeometry &f = cfg_.field;
+    const Eigen::Vector2d goal = f.goal_centre(Side::Left);
     const double line_x = goal.x() + f.robot_radius_m + 0.05;
     const double max_y = f.goal_width_m / 2.0 - f.robot_radius_m * 0.5;
     t.avoid_defense_areas = false;
-    t.target_theta_rad = headingOf(in.ball_m - goal);
+    t.target_theta_rad = heading_of(in.ball_m - goal);
     const Eigen::Vector2d &b = in.ball_m;
     const Eigen::Vector2d &v = in.ball_vel_m_s;
-    if (f.inDefenseArea(b, true) && v.norm() < 0.5) {
+    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5) {
         // A slow ball in our defence area: clear it with a chip towards the other half.
-        const Eigen::Vector2d u = unitOr(b - goal, Eigen::Vector2d(1.0, 0.0));
+        const Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
         t.target_m = b - u * (f.robot_radius_m + f.ball_radius_m - 0.01);
-        t.target_theta_rad = headingOf(u);
+        t.target_theta_rad = heading_of(u);
         t.avoid_ball = false;
         t.dribbler = 0.3;
-        t.kick = Kick::Chip;
+        t.kick = KickKind::Chip;
         t.kick_speed_m_s = 4.0;
         t.note = "clear ball";
         return;
@@ -358,9 +344,9 @@ void StrategyModule::goalieTask(const StrategyInput &in, RobotTask &t) const
     t.max_speed_m_s = cfg_.robot_max_speed_m_s;
 }
 
-void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::defender_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const GameField &f = cfg_.field;
+    const FieldGeometry &f = cfg_.field;
     std::vector<size_t> who;
     for (size_t i = 0; i < tasks.size(); ++i) {
         if (tasks[i].role == Role::Defender) {
@@ -372,8 +358,8 @@ void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTas
     }
     // Spots on the ray from our goal to the ball, just outside the defence area, spread
     // sideways by a robot diameter and a bit.
-    const Eigen::Vector2d goal = f.ownGoal();
-    const Eigen::Vector2d u = unitOr(in.ball_m - goal, Eigen::Vector2d(1.0, 0.0));
+    const Eigen::Vector2d goal = f.goal_centre(Side::Left);
+    const Eigen::Vector2d u = unit_or(in.ball_m - goal, Eigen::Vector2d(1.0, 0.0));
     const double hx = f.defense_depth_m + f.robot_radius_m + 0.05;
     const double hy = f.defense_width_m / 2.0 + f.robot_radius_m + 0.05;
     // Distance along u to leave the box |dx| <= hx, |dy| <= hy.
@@ -406,14 +392,14 @@ void StrategyModule::defenderTasks(const StrategyInput &in, std::vector<RobotTas
         used_robot[br] = used_spot[bs] = true;
         RobotTask &t = tasks[who[br]];
         t.target_m = spots[bs];
-        t.target_theta_rad = headingOf(in.ball_m - spots[bs]);
+        t.target_theta_rad = heading_of(in.ball_m - spots[bs]);
         t.note = "defend";
     }
 }
 
-void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const GameField &f = cfg_.field;
+    const FieldGeometry &f = cfg_.field;
     const double side = in.ball_m.y() >= 0.0 ? -1.0 : 1.0; // the half away from the ball
     const std::vector<Eigen::Vector2d> spots = {
         {std::clamp(in.ball_m.x() + 1.5, 0.5, f.length_m / 2.0 - f.defense_depth_m - 0.5),
@@ -429,26 +415,26 @@ void StrategyModule::supportTasks(const StrategyInput &in, std::vector<RobotTask
         if (k >= spots.size()) {
             t.target_m.x() -= 0.5 * static_cast<double>(k - spots.size() + 1);
         }
-        t.target_theta_rad = headingOf(in.ball_m - t.target_m);
+        t.target_theta_rad = heading_of(in.ball_m - t.target_m);
         t.note = "get open";
         ++k;
     }
 }
 
-void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
+void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
                                   const std::vector<RobotTask> &tasks, RobotTask &t, bool may_shoot) const
 {
-    const GameField &f = cfg_.field;
+    const FieldGeometry &f = cfg_.field;
     const Eigen::Vector2d &b = in.ball_m;
     // Where to send the ball: an open shot, else a pass to a supporting attacker with a
     // clear lane (and a shot of his own), else a chip towards the goal.
-    Eigen::Vector2d aim = f.oppGoal();
-    Kick kick = Kick::Chip;
+    Eigen::Vector2d aim = f.goal_centre(Side::Right);
+    KickKind kick = KickKind::Chip;
     double speed = 4.0;
-    const auto shot = bestShot(f, b, in.opponents);
+    const auto shot = best_shot(f, b, in.opponents);
     if (may_shoot && shot && shot->open_angle_rad >= cfg_.shoot_min_open_rad) {
         aim = shot->point_m;
-        kick = Kick::Flat;
+        kick = KickKind::Flat;
         speed = cfg_.shot_speed_m_s;
         t.note = "shoot";
     } else {
@@ -458,10 +444,10 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
                 continue;
             }
             const Eigen::Vector2d &mate = in.own[j].pos_m;
-            if ((mate - b).norm() < 0.5 || !laneClear(f, b, mate, in.opponents)) {
+            if ((mate - b).norm() < 0.5 || !lane_clear(f, b, mate, in.opponents)) {
                 continue;
             }
-            const auto mate_shot = bestShot(f, mate, in.opponents);
+            const auto mate_shot = best_shot(f, mate, in.opponents);
             const double open = mate_shot ? mate_shot->open_angle_rad : 0.0;
             if (open > best_open) {
                 best_open = open;
@@ -470,7 +456,7 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
         }
         if (best_open >= 0.0) {
             const double d = (aim - b).norm();
-            kick = Kick::Flat;
+            kick = KickKind::Flat;
             speed = std::min(cfg_.max_kick_speed_m_s,
                              std::sqrt(cfg_.pass_arrival_speed_m_s * cfg_.pass_arrival_speed_m_s +
                                        2.0 * cfg_.ball_rolling_decel_m_s2 * d));
@@ -479,14 +465,14 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
             t.note = may_shoot ? "chip at goal" : "chip forward (indirect)";
         }
     }
-    const Eigen::Vector2d u = unitOr(aim - b, Eigen::Vector2d(1.0, 0.0));
+    const Eigen::Vector2d u = unit_or(aim - b, Eigen::Vector2d(1.0, 0.0));
     const double reach = f.robot_radius_m + f.ball_radius_m;
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
     const double along = rel.dot(-u); // how far behind the ball
     const double lateral = std::abs(rel.dot(Eigen::Vector2d(-u.y(), u.x())));
-    const double facing_err = std::abs(std::remainder(me.theta_rad - headingOf(u), 2.0 * kPi));
-    t.target_theta_rad = headingOf(u);
+    const double facing_err = std::abs(std::remainder(me.theta_rad - heading_of(u), 2.0 * kPi));
+    t.target_theta_rad = heading_of(u);
     if (me.has_ball || (along > 0.0 && lateral < 0.04 && facing_err < 0.15)) {
         // Lined up: drive onto the ball; the kicker fires when the breakbeam sees it.
         t.target_m = b - u * (reach - 0.02);
@@ -499,14 +485,14 @@ void StrategyModule::attackerTask(const StrategyInput &in, const RobotView &me,
         t.target_m = behind;
         t.avoid_ball = true;
         t.dribbler = 0.0;
-        t.kick = Kick::None;
+        t.kick = KickKind::None;
         t.note += " (get behind ball)";
     }
 }
 
 void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &tasks, bool ours) const
 {
-    const GameField &f = cfg_.field;
+    const FieldGeometry &f = cfg_.field;
     const double keep = f.center_circle_radius_m + f.robot_radius_m + 0.1;
     // Own half, outside the centre circle; the kicker (ours) close behind the ball.
     const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0}, {-1.2, 1.2}, {-1.2, -1.2}, {-2.2, 0.6},
@@ -514,12 +500,12 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
     size_t k = 1;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
-        t.kick = Kick::None;
+        t.kick = KickKind::None;
         t.dribbler = 0.0;
         t.avoid_ball = true;
         t.ball_clearance_m = keep;
         if (t.role == Role::Goalie) {
-            goalieTask(in, t);
+            goalie_task(in, t);
             continue;
         }
         if (t.role == Role::Attacker) {
@@ -535,9 +521,9 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
     }
 }
 
-void StrategyModule::penaltyPositions(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::penalty_positions(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
-    const GameField &f = cfg_.field;
+    const FieldGeometry &f = cfg_.field;
     const bool ours = in.game.ours;
     const double gx = ours ? f.length_m / 2.0 : -f.length_m / 2.0;
     const Eigen::Vector2d mark(gx + (ours ? -1.0 : 1.0) * f.penalty_mark_distance_m, 0.0);
@@ -546,23 +532,23 @@ void StrategyModule::penaltyPositions(const StrategyInput &in, std::vector<Robot
     double y = -1.5;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
-        t.kick = Kick::None;
+        t.kick = KickKind::None;
         t.dribbler = 0.0;
         if (t.role == Role::Goalie) {
             if (ours) {
-                t.target_m = Eigen::Vector2d(f.ownGoal().x() + f.robot_radius_m + 0.05, 0.0);
+                t.target_m = Eigen::Vector2d(f.goal_centre(Side::Left).x() + f.robot_radius_m + 0.05, 0.0);
                 t.avoid_defense_areas = false;
                 t.note = "goalie (our penalty)";
             } else {
-                goalieTask(in, t);
-                t.target_m.x() = f.ownGoal().x() + f.robot_radius_m; // on the goal line
+                goalie_task(in, t);
+                t.target_m.x() = f.goal_centre(Side::Left).x() + f.robot_radius_m; // on the goal line
                 t.note = "goalie on the line (penalty)";
             }
             continue;
         }
         if (ours && t.role == Role::Attacker) {
             if (in.game.play == Play::Penalty) {
-                attackerTask(in, in.own[i], tasks, t, true);
+                attacker_task(in, in.own[i], tasks, t, true);
             } else {
                 t.target_m = in.ball_m - Eigen::Vector2d(f.robot_radius_m + f.ball_radius_m + 0.1, 0.0);
                 t.target_theta_rad = 0.0;

@@ -12,24 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "game_state.hpp"
-#include "skuba/ai/control/geometry.h"
+#include "host_ai/strategy/game_state.hpp"
+#include "host_ai/control/geometry.hpp"
 
 namespace skuba::ai {
-
-// The field as the rules see it (team frame, metres): the planner's geometry plus the
-// marks the rules refer to. Defence areas are the rectangles of FieldGeometry.
-struct GameField : FieldGeometry {
-    double goal_width_m = 1.0;
-    double center_circle_radius_m = 0.50;
-    double penalty_mark_distance_m = 6.0; // from the opponent goal centre (Division B)
-
-    Eigen::Vector2d ownGoal() const { return {-length_m / 2.0, 0.0}; }
-    Eigen::Vector2d oppGoal() const { return {length_m / 2.0, 0.0}; }
-    // True when `p` is inside (or within margin_m of) our (own = true) or their defence area.
-    bool inDefenseArea(const Eigen::Vector2d &p, bool own, double margin_m = 0.0) const;
-    bool inField(const Eigen::Vector2d &p, double margin_m = 0.0) const;
-};
 
 struct RobotView {
     int id = 0;
@@ -52,7 +38,7 @@ struct StrategyInput {
 enum class Role { Goalie, Attacker, SupportAttacker, Defender, Idle };
 enum class Kick { None, Flat, Chip };
 
-const char *roleName(Role r);
+const char *role_name(Role r);
 
 struct RobotTask {
     int id = 0;
@@ -65,14 +51,14 @@ struct RobotTask {
     double ball_clearance_m = 0.0;
     bool avoid_defense_areas = true; // only the goalie may enter our defence area
     double dribbler = 0.0;           // 0..1 of the dribbler's top speed
-    Kick kick = Kick::None;
+    KickKind kick = KickKind::None;
     double kick_speed_m_s = 0.0;
     bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam
     std::string note;              // why: for the debug channel
 };
 
 struct StrategyConfig {
-    GameField field;
+    FieldGeometry field;
     double stop_clearance_m = 0.55;   // rules: 0.5 m, plus a margin
     double stop_max_speed_m_s = 1.4;  // rules: 1.5 m/s
     double attacker_hysteresis = 0.8; // a new attacker must be this much closer (time ratio)
@@ -90,11 +76,11 @@ struct ShotTarget {
     Eigen::Vector2d point_m;
     double open_angle_rad;
 };
-std::optional<ShotTarget> bestShot(const GameField &field, const Eigen::Vector2d &from,
+std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
                                    const std::vector<RobotView> &opponents);
 
 // True when a ball from `a` to `b` passes no opponent closer than robot + ball radius.
-bool laneClear(const GameField &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
+bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
                const std::vector<RobotView> &opponents);
 
 class StrategyModule {
@@ -107,15 +93,15 @@ public:
     const StrategyConfig &config() const { return cfg_; }
 
 private:
-    void assignRoles(const StrategyInput &in, std::vector<RobotTask> &tasks);
-    void normalPlay(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
-    void attackerTask(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
+    void assign_roles(const StrategyInput &in, std::vector<RobotTask> &tasks);
+    void normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void attacker_task(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
                       RobotTask &t, bool may_shoot) const;
-    void goalieTask(const StrategyInput &in, RobotTask &t) const;
-    void defenderTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
-    void supportTasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void goalie_task(const StrategyInput &in, RobotTask &t) const;
+    void defender_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
     void formation(const StrategyInput &in, std::vector<RobotTask> &tasks, bool ours) const;
-    void penaltyPositions(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void penalty_positions(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
 
     StrategyConfig cfg_;
     int attacker_id_ = -1; // hysteresis across frames

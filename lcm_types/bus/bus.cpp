@@ -1,4 +1,4 @@
-#include "bus.hpp"
+#include "lcm_types/bus/bus.hpp"
 
 #include <utility>
 
@@ -12,7 +12,7 @@ Bus::Bus(const std::string &url) : lcm_(url)
     }
 }
 
-void Bus::openLog(const std::string &path)
+void Bus::open_log(const std::string &path)
 {
     auto log = std::make_unique<lcm::LogFile>(path, "w");
     if (!log->good()) {
@@ -21,7 +21,7 @@ void Bus::openLog(const std::string &path)
     log_ = std::move(log);
 }
 
-void Bus::publishRaw(const std::string &channel, const void *data, size_t len)
+void Bus::publish_raw(const std::string &channel, const void *data, size_t len)
 {
     if (lcm_.publish(channel, data, static_cast<unsigned>(len)) != 0) {
         throw std::runtime_error("Bus: publishing on " + channel + " failed");
@@ -40,7 +40,7 @@ void Bus::publishRaw(const std::string &channel, const void *data, size_t len)
     }
 }
 
-void Bus::subscribeRaw(const std::string &channel, std::function<void(const void *, size_t)> handler)
+void Bus::subscribe_raw(const std::string &channel, std::function<void(const void *, size_t)> handler)
 {
     handlers_.push_back(std::make_unique<Handler>(Handler{std::move(handler)}));
     lcm_.subscribeFunction(channel, &Bus::dispatch, handlers_.back().get());
@@ -51,7 +51,7 @@ void Bus::dispatch(const lcm::ReceiveBuffer *rbuf, const std::string &, Handler 
     h->fn(rbuf->data, rbuf->data_size);
 }
 
-int Bus::handleReady()
+int Bus::handle_ready()
 {
     int n = 0;
     while (lcm_.handleTimeout(0) > 0) {
@@ -60,6 +60,6 @@ int Bus::handleReady()
     return n;
 }
 
-int Bus::handleTimeout(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
+int Bus::handle_timeout(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) > 0 ? 1 : 0; }
 
 } // namespace skuba

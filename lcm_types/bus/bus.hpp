@@ -5,10 +5,10 @@
 //   Bus bus("udpm://239.255.76.67:7667?ttl=0");   // between processes on this host
 //   bus.subscribe<skuba::vision_detection_t>("SKUBA_VISION", [&](const auto &m) {...});
 //   bus.publish("SKUBA_RADIO_CMD_BLUE", frame);
-//   bus.handleReady();                    // dispatch what has arrived, never blocks
+//   bus.handle_ready();                    // dispatch what has arrived, never blocks
 //
 // With a log open, every message this bus publishes is also written to the log with the
-// bus's current time (setTime, simulated microseconds in headless runs), so the same run
+// bus's current time (set_time, simulated microseconds in headless runs), so the same run
 // gives the same log bit for bit, and lcm-logplayer replays it at simulated speed.
 #pragma once
 
@@ -30,14 +30,14 @@ public:
     Bus &operator=(const Bus &) = delete;
 
     // Time stamped on logged events, microseconds.
-    void setTime(int64_t utime) { utime_ = utime; }
+    void set_time(int64_t utime) { utime_ = utime; }
     int64_t time() const { return utime_; }
 
     // Starts writing every published message to an LCM event log at `path`.
-    void openLog(const std::string &path);
-    uint64_t loggedEvents() const { return logged_; }
+    void open_log(const std::string &path);
+    uint64_t logged_events() const { return logged_; }
 
-    void publishRaw(const std::string &channel, const void *data, size_t len);
+    void publish_raw(const std::string &channel, const void *data, size_t len);
 
     template <class Msg> void publish(const std::string &channel, const Msg &msg)
     {
@@ -46,14 +46,14 @@ public:
         if (msg.encode(buffer_.data(), 0, len) != len) {
             throw std::runtime_error("Bus: cannot encode a message for " + channel);
         }
-        publishRaw(channel, buffer_.data(), buffer_.size());
+        publish_raw(channel, buffer_.data(), buffer_.size());
     }
 
     // Calls handler for every message of type Msg on `channel`; undecodable messages are
     // counted (undecodable()) and dropped.
     template <class Msg> void subscribe(const std::string &channel, std::function<void(const Msg &)> handler)
     {
-        subscribeRaw(channel, [this, handler = std::move(handler)](const void *data, size_t len) {
+        subscribe_raw(channel, [this, handler = std::move(handler)](const void *data, size_t len) {
             Msg msg;
             if (msg.decode(data, 0, static_cast<int>(len)) < 0) {
                 ++undecodable_;
@@ -63,12 +63,12 @@ public:
         });
     }
 
-    void subscribeRaw(const std::string &channel, std::function<void(const void *, size_t)> handler);
+    void subscribe_raw(const std::string &channel, std::function<void(const void *, size_t)> handler);
 
     // Dispatches every message that has already arrived; returns how many. Never blocks.
-    int handleReady();
+    int handle_ready();
     // Waits up to timeout_ms for a message and dispatches it; returns 0 on timeout.
-    int handleTimeout(int timeout_ms);
+    int handle_timeout(int timeout_ms);
 
     uint64_t undecodable() const { return undecodable_; }
 

@@ -1,7 +1,6 @@
 # Firmware in the loop: the simulated clock and scheduler, the binding of firmware
 # instances to simulated robots, the simulation that schedules everything, skuba-sim.
-add_library(skuba_sim_fil STATIC scheduler.cpp fil_robot.cpp simulation.cpp)
-target_include_directories(skuba_sim_fil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(skuba_sim_fil STATIC scheduler.cpp hal_bridge.cpp fil_robot.cpp simulation.cpp)
 target_link_libraries(skuba_sim_fil PUBLIC skuba_sim skuba_bus skuba_fw_app skuba_hal_sim skuba_kicker_hal_sim)
 target_compile_options(skuba_sim_fil PRIVATE -Wall -Wextra -Werror)
 
@@ -13,8 +12,3 @@ add_executable(skuba-sim skuba_sim_main.cpp)
 target_link_libraries(skuba-sim PRIVATE skuba_sim_options)
 target_compile_options(skuba-sim PRIVATE -Wall -Wextra -Werror)
 set_target_properties(skuba-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-
-add_executable(skuba-match skuba_match_main.cpp)
-target_link_libraries(skuba-match PRIVATE skuba_sim_options skuba_ai_team)
-target_compile_options(skuba-match PRIVATE -Wall -Wextra -Werror)
-set_target_properties(skuba-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,10 +1,10 @@
-#include "fil_robot.hpp"
+#include "sim/fil/fil_robot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "hal_bridge.h"
+#include "sim/fil/hal_bridge.hpp"
 
 namespace skuba::sim {
 
@@ -20,7 +20,7 @@ FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_u
     : world_(world), index_(index)
 {
     RobotPlant &plant = world_.robot(index_);
-    const std::uint32_t t = firmwareTime(now_us);
+    const std::uint32_t t = firmware_time(now_us);
     const hal_identity_t id{static_cast<std::uint8_t>(plant.id()), static_cast<std::uint8_t>(plant.team())};
     hal_sim_init(&hal_, id, t, kWatchdogUs);
     robot_config_t cfg;
@@ -45,7 +45,7 @@ FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_u
     }
 }
 
-void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
+void FirmwareRobot::after_physics_step(std::int64_t start_us, std::int64_t end_us)
 {
     RobotPlant &plant = world_.robot(index_);
     const RobotSensors &s = plant.sensors();
@@ -64,7 +64,7 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
             const auto t_us = start_us + static_cast<std::int64_t>(std::llround(e.time_s * 1e6));
             for (unsigned k = 0; k < hc.filter_samples; ++k) {
                 hall_capture_step(&hc, e.hall,
-                                  firmwareTime(t_us + static_cast<std::int64_t>(k * kHallSampleUs)));
+                                  firmware_time(t_us + static_cast<std::int64_t>(k * kHallSampleUs)));
             }
         }
         hal_hall_t &h = hal_.live.hall[m];
@@ -81,12 +81,12 @@ void FirmwareRobot::afterPhysicsStep(std::int64_t start_us, std::int64_t end_us)
         static_cast<std::uint16_t>(std::clamp(std::lround(counts), 0L, long{KICKER_HAL_ADC_MAX}));
     ++kicker_hal_.cap_seq;
     kicker_hal_.breakbeam_blocked = s.breakbeam;
-    hal_sim_set_time(&hal_, firmwareTime(end_us));
+    hal_sim_set_time(&hal_, firmware_time(end_us));
 }
 
-void FirmwareRobot::mainBoardTick(std::int64_t now_us)
+void FirmwareRobot::main_board_tick(std::int64_t now_us)
 {
-    hal_sim_set_time(&hal_, firmwareTime(now_us));
+    hal_sim_set_time(&hal_, firmware_time(now_us));
     hal_sim_tick(&hal_);
     robot_inputs_t in;
     std::uint8_t radio_rx[ROBOT_RADIO_RX_MAX];
@@ -112,7 +112,7 @@ void FirmwareRobot::mainBoardTick(std::int64_t now_us)
     plant.set_deadtime_clocks(hal_.out.deadtime_clocks);
 }
 
-void FirmwareRobot::kickerBoardTick(std::int64_t now_us)
+void FirmwareRobot::kicker_board_tick(std::int64_t now_us)
 {
     // The serial link between the boards: bytes arrive within the tick (460800 baud
     // carries a 14-byte frame in 0.3 ms).
@@ -122,7 +122,7 @@ void FirmwareRobot::kickerBoardTick(std::int64_t now_us)
     n = hal_sim_queue_pop(&kicker_hal_.link_tx, buf, sizeof buf);
     hal_sim_queue_push(&hal_.kicker_rx, buf, n);
 
-    kicker_hal_sim_set_time(&kicker_hal_, firmwareTime(now_us));
+    kicker_hal_sim_set_time(&kicker_hal_, firmware_time(now_us));
     kicker_hal_sim_tick(&kicker_hal_);
     kicker_app_tick(&kicker_hal_, &kicker_);
 
@@ -131,18 +131,18 @@ void FirmwareRobot::kickerBoardTick(std::int64_t now_us)
     for (unsigned coil = 0; coil < 2; ++coil) {
         if (kicker_hal_.pulses[coil] != pulses_seen_[coil]) {
             pulses_seen_[coil] = kicker_hal_.pulses[coil];
-            plant.request_kick(coil == KICKER_HAL_COIL_CHIP ? KickType::Chip : KickType::Flat,
+            plant.request_kick(coil == KICKER_HAL_COIL_CHIP ? KickKind::Chip : KickKind::Flat,
                                kicker_hal_.pulse_width_us * 1e-6);
         }
     }
 }
 
-void FirmwareRobot::radioReceive(const std::vector<std::uint8_t> &bytes)
+void FirmwareRobot::radio_receive(const std::vector<std::uint8_t> &bytes)
 {
     hal_sim_queue_push(&hal_.radio_rx, bytes.data(), bytes.size());
 }
 
-std::vector<std::uint8_t> FirmwareRobot::radioTransmit()
+std::vector<std::uint8_t> FirmwareRobot::radio_transmit()
 {
     std::vector<std::uint8_t> out(hal_.radio_tx.count);
     out.resize(hal_sim_queue_pop(&hal_.radio_tx, out.data(), out.size()));

@@ -25,7 +25,7 @@ extern "C" {
 #include "kicker_hal_sim.h"
 #include "motor/hall_capture.h"
 }
-#include "world.h"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 
@@ -38,30 +38,30 @@ public:
 
     // After each physics step [start_us, end_us]: the FPGA models see the step's hall
     // edges, encoder counts and ADC results.
-    void afterPhysicsStep(std::int64_t start_us, std::int64_t end_us);
+    void after_physics_step(std::int64_t start_us, std::int64_t end_us);
 
     // The main board's 600 Hz timer fired at now_us: run one robot tick and apply its
     // power stage outputs to the plant.
-    void mainBoardTick(std::int64_t now_us);
+    void main_board_tick(std::int64_t now_us);
 
     // The kicker board's 1 kHz timer fired: move the link bytes, run one kicker tick,
     // apply charger and pulse to the plant.
-    void kickerBoardTick(std::int64_t now_us);
+    void kicker_board_tick(std::int64_t now_us);
 
     // Radio bytes arriving at the robot's radio module / sent by it since the last call.
-    void radioReceive(const std::vector<std::uint8_t> &bytes);
-    std::vector<std::uint8_t> radioTransmit();
+    void radio_receive(const std::vector<std::uint8_t> &bytes);
+    std::vector<std::uint8_t> radio_transmit();
 
-    void setEstop(bool pressed) { hal_.estop = pressed; }
+    void set_estop(bool pressed) { hal_.estop = pressed; }
     // A crashed soft core: the main board's firmware stops running (its outputs stay as
     // last written); only the FPGA's watchdog stands between the motors and the supply.
-    void setSoftCoreHalted(bool halted) { halted_ = halted; }
+    void set_soft_core_halted(bool halted) { halted_ = halted; }
 
     // Optional: called after every main-board tick with exactly what robot_step saw and
     // returned (tests/pil/robot/record_robot_trace.cpp records the inputs). The byte
     // pointers of the inputs are valid during the call only.
     using TickRecorder = std::function<void(const robot_inputs_t &, const robot_outputs_t &)>;
-    void setTickRecorder(TickRecorder recorder) { recorder_ = std::move(recorder); }
+    void set_tick_recorder(TickRecorder recorder) { recorder_ = std::move(recorder); }
 
     std::size_t index() const { return index_; }
     const robot_t &firmware() const { return robot_; }
@@ -70,7 +70,7 @@ public:
     std::uint64_t ticks() const { return ticks_; }
 
     // Firmware time: the boards' free-running microsecond counters (they wrap).
-    static std::uint32_t firmwareTime(std::int64_t sim_us) { return static_cast<std::uint32_t>(sim_us); }
+    static std::uint32_t firmware_time(std::int64_t sim_us) { return static_cast<std::uint32_t>(sim_us); }
 
 private:
     World &world_;

@@ -1,4 +1,4 @@
-#include "scheduler.hpp"
+#include "sim/fil/scheduler.hpp"
 
 #include <stdexcept>
 #include <utility>
@@ -14,15 +14,15 @@ size_t Scheduler::add(std::string name, int64_t period_clocks, int64_t phase_clo
     return tasks_.size() - 1;
 }
 
-void Scheduler::setPeriod(size_t id, int64_t period_clocks)
+void Scheduler::set_period(size_t id, int64_t period_clocks)
 {
     if (period_clocks <= 0) {
-        throw std::invalid_argument("Scheduler::setPeriod: period must be > 0");
+        throw std::invalid_argument("Scheduler::set_period: period must be > 0");
     }
     tasks_.at(id).period = period_clocks;
 }
 
-void Scheduler::runUntil(int64_t until_clocks)
+void Scheduler::run_until(int64_t until_clocks)
 {
     for (;;) {
         // The earliest due task; ties go to the one added first (a fixed order).

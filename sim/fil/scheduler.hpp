@@ -17,9 +17,9 @@ namespace skuba::sim {
 
 constexpr int64_t kClockHz = 30'000'000;
 
-constexpr int64_t clocksFromSeconds(double s) { return static_cast<int64_t>(s * kClockHz + 0.5); }
-constexpr double secondsFromClocks(int64_t c) { return static_cast<double>(c) / kClockHz; }
-constexpr int64_t clocksPerPeriod(int64_t rate_hz) { return kClockHz / rate_hz; }
+constexpr int64_t clocks_from_seconds(double s) { return static_cast<int64_t>(s * kClockHz + 0.5); }
+constexpr double seconds_from_clocks(int64_t c) { return static_cast<double>(c) / kClockHz; }
+constexpr int64_t clocks_per_period(int64_t rate_hz) { return kClockHz / rate_hz; }
 
 class Scheduler {
 public:
@@ -30,11 +30,11 @@ public:
     size_t add(std::string name, int64_t period_clocks, int64_t phase_clocks, Task task);
 
     // Changes a task's period from its next run on.
-    void setPeriod(size_t id, int64_t period_clocks);
+    void set_period(size_t id, int64_t period_clocks);
 
     // Runs every task due at or before until_clocks, in time order, then sets now() to
     // until_clocks. Tasks may call now() and add nothing while running.
-    void runUntil(int64_t until_clocks);
+    void run_until(int64_t until_clocks);
 
     int64_t now() const { return now_; }
     const std::string &name(size_t id) const { return tasks_.at(id).name; }

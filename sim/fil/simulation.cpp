@@ -1,4 +1,4 @@
-#include "simulation.hpp"
+#include "sim/fil/simulation.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,26 +6,24 @@
 
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/vision_detection_t.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 
 namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDefenseDepthM = 1.0; // Division B defence area (the AI's field geometry)
 constexpr double kDefenseWidthM = 2.0;
 
-int teamIndex(Team t) { return static_cast<int>(t); }
-
 } // namespace
 
-std::string Simulation::radioCommandChannel(Team t)
+std::string Simulation::radio_command_channel(Team t)
 {
     return t == Team::Blue ? "SKUBA_RADIO_CMD_BLUE" : "SKUBA_RADIO_CMD_YELLOW";
 }
 
-std::string Simulation::radioFeedbackChannel(Team t)
+std::string Simulation::radio_feedback_channel(Team t)
 {
     return t == Team::Blue ? "SKUBA_RADIO_FB_BLUE" : "SKUBA_RADIO_FB_YELLOW";
 }
@@ -47,7 +45,7 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
-    rebuildSensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
+    rebuild_sensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
                                         cfg_.camera.latency_s, cfg_.camera.drop_probability,
                                         cfg_.radio.latency_s, cfg_.radio.loss_probability,
                                         cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
@@ -58,21 +56,21 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     referee_.yellow.name = "yellow";
     referee_.blue.name = "blue";
     referee_.blue_team_on_positive_half = cfg_.game.blue_on_positive_half;
-    placeForKickoff();
+    place_for_kickoff();
     if (cfg_.game.enabled) {
-        setCommand(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
+        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
                                                : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
     }
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
         bus_.subscribe<skuba::radio_frame_t>(
-            radioCommandChannel(team), [this, team](const skuba::radio_frame_t &f) {
+            radio_command_channel(team), [this, team](const skuba::radio_frame_t &f) {
                 ++stats_.commands_received;
                 FirmwareRobot *r = robot(team, f.robot_id);
                 if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
                     return; // no such robot on the field: the frame goes nowhere
                 }
-                links_[r->index()]->to_robot.send(nowUs(), f.payload);
+                links_[r->index()]->to_robot.send(now_us(), f.payload);
             });
     }
     bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL",
@@ -83,19 +81,19 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     if (cfg_.physics_steps_per_tick < 1 || cfg_.physics_steps_per_tick > 8) {
         throw std::invalid_argument("Simulation: 1..8 physics steps per firmware tick");
     }
-    const int64_t physics = clocksPerPeriod(HAL_TICK_HZ) / cfg_.physics_steps_per_tick;
-    scheduler_.add("physics", physics, physics, [this](int64_t t) { physicsStep(t); });
+    const int64_t physics = clocks_per_period(HAL_TICK_HZ) / cfg_.physics_steps_per_tick;
+    scheduler_.add("physics", physics, physics, [this](int64_t t) { physics_step(t); });
     // The boards start ticking once the FPGAs have sampled the sensors (after the first
     // physics step), as the firmware boots after the bitstream's ADC sequencer runs.
-    scheduler_.add("main boards", clocksPerPeriod(HAL_TICK_HZ), clocksPerPeriod(HAL_TICK_HZ),
-                   [this](int64_t t) { mainBoards(t); });
-    scheduler_.add("kicker boards", clocksPerPeriod(KICKER_HAL_TICK_HZ), clocksPerPeriod(KICKER_HAL_TICK_HZ),
-                   [this](int64_t t) { kickerBoards(t); });
+    scheduler_.add("main boards", clocks_per_period(HAL_TICK_HZ), clocks_per_period(HAL_TICK_HZ),
+                   [this](int64_t t) { main_boards(t); });
+    scheduler_.add("kicker boards", clocks_per_period(KICKER_HAL_TICK_HZ), clocks_per_period(KICKER_HAL_TICK_HZ),
+                   [this](int64_t t) { kicker_boards(t); });
     scheduler_.add("truth", static_cast<int64_t>(kClockHz / cfg_.ground_truth_hz), 0,
-                   [this](int64_t) { publishTruth(); });
+                   [this](int64_t) { publish_truth(); });
 }
 
-void Simulation::rebuildSensors(const skuba::sim_realism_t &r)
+void Simulation::rebuild_sensors(const skuba::sim_realism_t &r)
 {
     // Rebuilt sensors draw from fresh streams of the run seed: a realism change is part
     // of the run's inputs, so the run stays reproducible.
@@ -116,7 +114,7 @@ void Simulation::rebuildSensors(const skuba::sim_realism_t &r)
     links_.clear();
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         const RobotPlant &p = world_->robot(i);
-        links_.push_back(std::make_unique<RadioLink>(radio, seed, teamIndex(p.team()), p.id()));
+        links_.push_back(std::make_unique<RadioLink>(radio, seed, team_index(p.team()), p.id()));
     }
     world_->set_pwm_mode(r.switch_level_pwm ? PwmMode::SwitchLevel : PwmMode::Averaged);
     ++radio_seed_salt_;
@@ -133,59 +131,59 @@ FirmwareRobot *Simulation::robot(Team team, int id)
     return nullptr;
 }
 
-size_t Simulation::addTask(std::string name, std::int64_t period_clocks, Scheduler::Task task)
+size_t Simulation::add_task(std::string name, std::int64_t period_clocks, Scheduler::Task task)
 {
     return scheduler_.add(std::move(name), period_clocks, 0, std::move(task));
 }
 
-void Simulation::runUntil(std::int64_t until_clocks)
+void Simulation::run_until(std::int64_t until_clocks)
 {
     if (paused_) {
-        bus_.handleReady();
+        bus_.handle_ready();
         return;
     }
     if (step_end_clocks_ >= 0 && until_clocks > step_end_clocks_) {
         until_clocks = step_end_clocks_;
     }
-    scheduler_.runUntil(until_clocks);
+    scheduler_.run_until(until_clocks);
     if (step_end_clocks_ >= 0 && scheduler_.now() >= step_end_clocks_) {
         paused_ = true;
         step_end_clocks_ = -1;
     }
 }
 
-void Simulation::advance(double seconds) { runUntil(scheduler_.now() + clocksFromSeconds(seconds)); }
+void Simulation::advance(double seconds) { run_until(scheduler_.now() + clocks_from_seconds(seconds)); }
 
-void Simulation::physicsStep(std::int64_t now_clocks)
+void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
     const int64_t start_us = world_->time_us();
     world_->step_to(end_us);
     for (auto &r : robots_) {
-        r.afterPhysicsStep(start_us, end_us);
+        r.after_physics_step(start_us, end_us);
     }
-    bus_.setTime(end_us);
+    bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
         bus_.publish("SKUBA_VISION", frame);
         ++stats_.vision_frames;
     }
     if (cfg_.game.enabled) {
-        gameController();
+        game_controller();
     }
 }
 
-void Simulation::mainBoards(std::int64_t now_clocks)
+void Simulation::main_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    bus_.setTime(now_us);
-    bus_.handleReady();
+    bus_.set_time(now_us);
+    bus_.handle_ready();
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         for (const RadioDelivery &d : link.to_robot.receive(now_us)) {
-            r.radioReceive(d.payload);
+            r.radio_receive(d.payload);
         }
-        r.mainBoardTick(now_us);
-        std::vector<uint8_t> tx = r.radioTransmit();
+        r.main_board_tick(now_us);
+        std::vector<uint8_t> tx = r.radio_transmit();
         if (!tx.empty()) {
             link.to_host.send(now_us, std::move(tx));
         }
@@ -199,22 +197,22 @@ void Simulation::mainBoards(std::int64_t now_clocks)
             f.sequence = static_cast<int32_t>(d.sequence);
             f.payload = d.payload;
             f.length = static_cast<int16_t>(f.payload.size());
-            bus_.publish(radioFeedbackChannel(p.team()), f);
+            bus_.publish(radio_feedback_channel(p.team()), f);
         }
     }
 }
 
-void Simulation::kickerBoards(std::int64_t now_clocks)
+void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
     for (auto &r : robots_) {
-        r.kickerBoardTick(now_us);
+        r.kicker_board_tick(now_us);
     }
 }
 
-void Simulation::publishTruth()
+void Simulation::publish_truth()
 {
-    bus_.setTime(nowUs());
+    bus_.set_time(now_us());
     bus_.publish("SKUBA_GROUND_TRUTH", world_->ground_truth());
 }
 
@@ -267,31 +265,31 @@ void Simulation::control(const skuba::sim_control_t &m)
         world_->set_carpet(m.carpet);
     }
     if (m.set_realism) {
-        rebuildSensors(m.realism);
+        rebuild_sensors(m.realism);
     }
 }
 
 // ---- A small game controller: kick-offs, goals, scores ------------------------------
 
-void Simulation::setCommand(int8_t command)
+void Simulation::set_command(int8_t command)
 {
     referee_.command = command;
     ++referee_.command_counter;
-    referee_.command_timestamp = nowUs();
-    command_since_s_ = nowS();
-    publishReferee();
+    referee_.command_timestamp = now_us();
+    command_since_s_ = now_s();
+    publish_referee();
 }
 
-void Simulation::publishReferee()
+void Simulation::publish_referee()
 {
-    referee_.utime = nowUs();
-    referee_.packet_timestamp = nowUs();
-    last_referee_us_ = nowUs();
-    bus_.setTime(nowUs());
+    referee_.utime = now_us();
+    referee_.packet_timestamp = now_us();
+    last_referee_us_ = now_us();
+    bus_.set_time(now_us());
     bus_.publish("SKUBA_REFEREE", referee_);
 }
 
-void Simulation::placeForKickoff()
+void Simulation::place_for_kickoff()
 {
     // Ball on the centre mark; each team in its own half in a fixed formation.
     world_->place_ball({0.0, 0.0, world_->config().ball.radius_m});
@@ -310,19 +308,19 @@ void Simulation::placeForKickoff()
     }
 }
 
-void Simulation::gameController()
+void Simulation::game_controller()
 {
-    const double t = nowS();
+    const double t = now_s();
     const auto &fc = world_->config().field;
     const BallState ball = world_->ball_state();
     const int8_t c = referee_.command;
     const bool kickoff_prep = c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE ||
                               c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW;
     if (kickoff_prep && t - command_since_s_ >= cfg_.game.ready_s) {
-        setCommand(skuba::referee_t::COMMAND_NORMAL_START);
+        set_command(skuba::referee_t::COMMAND_NORMAL_START);
     } else if (c == skuba::referee_t::COMMAND_STOP && t - command_since_s_ >= cfg_.game.after_goal_s) {
-        placeForKickoff();
-        setCommand(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
+        place_for_kickoff();
+        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
                                                : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
     } else if (c == skuba::referee_t::COMMAND_NORMAL_START || c == skuba::referee_t::COMMAND_FORCE_START) {
         const double bx = ball.position_m.x();
@@ -336,7 +334,7 @@ void Simulation::gameController()
             stats_.goals.push_back(Goal{t, scorer});
             (scorer == Team::Blue ? referee_.blue : referee_.yellow).score += 1;
             next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
-            setCommand(skuba::referee_t::COMMAND_STOP);
+            set_command(skuba::referee_t::COMMAND_STOP);
         } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 ||
                    std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
             // Out of play: the controller puts the ball back at the nearest point inside,
@@ -349,11 +347,11 @@ void Simulation::gameController()
                 x = std::copysign(defense_front, x);
             }
             world_->place_ball({x, y, world_->config().ball.radius_m});
-            setCommand(skuba::referee_t::COMMAND_FORCE_START);
+            set_command(skuba::referee_t::COMMAND_FORCE_START);
         }
     }
-    if (nowUs() - last_referee_us_ >= 100'000) {
-        publishReferee(); // 10 Hz, like the SSL game controller
+    if (now_us() - last_referee_us_ >= 100'000) {
+        publish_referee(); // 10 Hz, like the SSL game controller
     }
 }
 

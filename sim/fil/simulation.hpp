@@ -9,7 +9,7 @@
 //                   stage out, radio bytes out
 //   3. kicker       every robot's kicker board at 1 kHz
 //   4. truth        ground truth at 60 Hz
-//   5. tasks added by the caller (addTask), e.g. an in-process AI at 60 Hz
+//   5. tasks added by the caller (add_task), e.g. an in-process AI at 60 Hz
 // LCM messages that arrive on the bus are handled at the start of every main-board tick.
 #pragma once
 
@@ -20,14 +20,14 @@
 #include <string>
 #include <vector>
 
-#include "bus.hpp"
-#include "camera.h"
-#include "fil_robot.hpp"
-#include "radio_channel.h"
-#include "scheduler.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/camera.hpp"
+#include "sim/fil/fil_robot.hpp"
+#include "sim/radio_channel.hpp"
+#include "sim/fil/scheduler.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/sim_control_t.hpp"
-#include "world.h"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 
@@ -74,16 +74,16 @@ public:
     Simulation(const SimulationConfig &config, Bus &bus);
 
     // Advances simulated time to `until_clocks` (30 MHz clocks, scheduler.hpp).
-    void runUntil(std::int64_t until_clocks);
+    void run_until(std::int64_t until_clocks);
     // Advances by `seconds` of simulated time.
     void advance(double seconds);
 
-    std::int64_t nowClocks() const { return scheduler_.now(); }
-    std::int64_t nowUs() const { return scheduler_.now() / (kClockHz / 1'000'000); }
-    double nowS() const { return secondsFromClocks(scheduler_.now()); }
+    std::int64_t now_clocks() const { return scheduler_.now(); }
+    std::int64_t now_us() const { return scheduler_.now() / (kClockHz / 1'000'000); }
+    double now_s() const { return seconds_from_clocks(scheduler_.now()); }
 
     // A periodic task after the built-in ones (e.g. an in-process AI).
-    size_t addTask(std::string name, std::int64_t period_clocks, Scheduler::Task task);
+    size_t add_task(std::string name, std::int64_t period_clocks, Scheduler::Task task);
 
     // Applies a sim_control_t (also reachable on SKUBA_SIM_CONTROL).
     void control(const skuba::sim_control_t &msg);
@@ -95,19 +95,19 @@ public:
     SimulationStats stats() const;
     const skuba::referee_t &referee() const { return referee_; }
 
-    static std::string radioCommandChannel(Team t);
-    static std::string radioFeedbackChannel(Team t);
+    static std::string radio_command_channel(Team t);
+    static std::string radio_feedback_channel(Team t);
 
 private:
-    void physicsStep(std::int64_t now_clocks);
-    void mainBoards(std::int64_t now_clocks);
-    void kickerBoards(std::int64_t now_clocks);
-    void publishTruth();
-    void gameController();
-    void setCommand(int8_t command);
-    void publishReferee();
-    void placeForKickoff();
-    void rebuildSensors(const skuba::sim_realism_t &realism);
+    void physics_step(std::int64_t now_clocks);
+    void main_boards(std::int64_t now_clocks);
+    void kicker_boards(std::int64_t now_clocks);
+    void publish_truth();
+    void game_controller();
+    void set_command(int8_t command);
+    void publish_referee();
+    void place_for_kickoff();
+    void rebuild_sensors(const skuba::sim_realism_t &realism);
 
     SimulationConfig cfg_;
     Bus &bus_;

@@ -15,64 +15,66 @@
 #include <string>
 #include <thread>
 
-#include "bus.hpp"
-#include "simulation.hpp"
-#include "skuba_sim_options.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/fil/simulation.hpp"
+#include "sim/fil/skuba_sim_options.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 
-void onSignal(int) { g_stop = true; }
+void on_signal(int) { g_stop = true; }
 
 } // namespace
 
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
+    using skuba::Team;
+    using skuba::FieldGeometry;
     SimOptions opt;
     try {
-        opt = parseSimOptions(argc, argv);
+        opt = parse_sim_options(argc, argv);
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
     }
     if (opt.help) {
-        std::fputs(simUsage(), stdout);
+        std::fputs(sim_usage(), stdout);
         return 0;
     }
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     try {
         skuba::Bus bus(opt.url);
         if (!opt.log.empty()) {
-            bus.openLog(opt.log);
+            bus.open_log(opt.log);
         }
         Simulation sim(opt.config, bus);
         const auto wall0 = std::chrono::steady_clock::now();
-        const int64_t slice = clocksFromSeconds(0.01);
-        int64_t next_progress = clocksFromSeconds(1.0);
-        while (!g_stop && (opt.duration_s <= 0.0 || sim.nowS() < opt.duration_s)) {
-            int64_t until = sim.nowClocks() + slice;
+        const int64_t slice = clocks_from_seconds(0.01);
+        int64_t next_progress = clocks_from_seconds(1.0);
+        while (!g_stop && (opt.duration_s <= 0.0 || sim.now_s() < opt.duration_s)) {
+            int64_t until = sim.now_clocks() + slice;
             if (opt.duration_s > 0.0) {
-                until = std::min(until, clocksFromSeconds(opt.duration_s));
+                until = std::min(until, clocks_from_seconds(opt.duration_s));
             }
-            sim.runUntil(until);
+            sim.run_until(until);
             if (sim.paused()) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(10));
                 continue;
             }
             if (!opt.fast) {
                 // Real time: wait until the wall clock has caught up with simulated time.
-                const auto due = wall0 + std::chrono::microseconds(sim.nowUs());
+                const auto due = wall0 + std::chrono::microseconds(sim.now_us());
                 std::this_thread::sleep_until(due);
             }
-            if (opt.progress && sim.nowClocks() >= next_progress) {
+            if (opt.progress && sim.now_clocks() >= next_progress) {
                 const double wall =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-                std::fprintf(stderr, "\rskuba-sim: %7.1f s simulated, %6.1fx real time", sim.nowS(),
-                             wall > 0 ? sim.nowS() / wall : 0.0);
-                next_progress += clocksFromSeconds(1.0);
+                std::fprintf(stderr, "\rskuba-sim: %7.1f s simulated, %6.1fx real time", sim.now_s(),
+                             wall > 0 ? sim.now_s() / wall : 0.0);
+                next_progress += clocks_from_seconds(1.0);
             }
         }
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -80,8 +82,8 @@ int main(int argc, char **argv)
             std::fputc('\n', stderr);
         }
         const SimulationStats s = sim.stats();
-        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.nowS(), wall,
-                    wall > 0 ? sim.nowS() / wall : 0.0, sim.robots().size());
+        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(), wall,
+                    wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
         std::printf("  vision frames %llu, radio frames taken %llu, to robots %llu sent / %llu lost, "
                     "to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.vision_frames),
@@ -95,7 +97,7 @@ int main(int argc, char **argv)
         }
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events; replay with lcm-logplayer)\n", opt.log.c_str(),
-                        static_cast<unsigned long long>(bus.loggedEvents()));
+                        static_cast<unsigned long long>(bus.logged_events()));
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-sim: %s\n", e.what());

@@ -1,4 +1,4 @@
-#include "skuba_sim_options.hpp"
+#include "sim/fil/skuba_sim_options.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -32,7 +32,7 @@ Team team(const char *opt, const char *v)
 
 } // namespace
 
-const char *simUsage()
+const char *sim_usage()
 {
     return "usage: skuba-sim [options]\n"
            "  --blue N, --yellow N   robots per team, 0..16 (default 6 and 6)\n"
@@ -52,7 +52,7 @@ const char *simUsage()
            "  --help\n";
 }
 
-SimOptions parseSimOptions(int argc, const char *const *argv)
+SimOptions parse_sim_options(int argc, const char *const *argv)
 {
     SimOptions o;
     o.config.radio.loss_probability = 0.01;

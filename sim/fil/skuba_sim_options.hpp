@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "simulation.hpp"
+#include "sim/fil/simulation.hpp"
 
 namespace skuba::sim {
 
@@ -18,7 +18,7 @@ struct SimOptions {
 };
 
 // Throws std::invalid_argument with a message naming the bad option.
-SimOptions parseSimOptions(int argc, const char *const *argv);
-const char *simUsage();
+SimOptions parse_sim_options(int argc, const char *const *argv);
+const char *sim_usage();
 
 } // namespace skuba::sim

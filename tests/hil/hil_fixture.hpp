@@ -7,12 +7,12 @@
 #include <cmath>
 #include <map>
 
-#include "radio_link.hpp"
-#include "simulation.hpp"
+#include "host_ai/radio/radio_link.hpp"
+#include "sim/fil/simulation.hpp"
 
 namespace skuba::sim {
 
-inline SimulationConfig quietConfig(int blue, int yellow)
+inline SimulationConfig quiet_config(int blue, int yellow)
 {
     SimulationConfig c;
     c.robots_blue = blue;
@@ -29,7 +29,7 @@ class HilFixture {
 public:
     explicit HilFixture(const SimulationConfig &cfg) : bus_("memq://"), sim_(cfg, bus_), blue_(0), yellow_(1)
     {
-        sim_.addTask("commands", clocksPerPeriod(60), [this](int64_t) { sendCommands(); });
+        sim_.add_task("commands", clocks_per_period(60), [this](int64_t) { send_commands(); });
     }
 
     // What a robot is told at 60 Hz; robots without an entry get nothing (radio silence).
@@ -51,15 +51,15 @@ public:
     }
 
 private:
-    void sendCommands()
+    void send_commands()
     {
         for (const auto &[key, cmd] : commands) {
             ai::RadioLink &link = key.first == 0 ? blue_ : yellow_;
             ai::RadioCommand c = cmd;
             c.robot_id = key.second;
-            bus_.setTime(sim_.nowUs());
-            bus_.publish(Simulation::radioCommandChannel(key.first == 0 ? Team::Blue : Team::Yellow),
-                         link.encode(c, sim_.nowUs()));
+            bus_.set_time(sim_.now_us());
+            bus_.publish(Simulation::radio_command_channel(key.first == 0 ? Team::Blue : Team::Yellow),
+                         link.encode(c, sim_.now_us()));
         }
     }
 
@@ -70,7 +70,7 @@ private:
 };
 
 // Field-frame velocity of a robot expressed in its own frame.
-inline Eigen::Vector2d robotFrameVelocity(const RobotState &s)
+inline Eigen::Vector2d robot_frame_velocity(const RobotState &s)
 {
     const double c = std::cos(s.pose.theta_rad), sn = std::sin(s.pose.theta_rad);
     return {c * s.velocity.vx_m_s + sn * s.velocity.vy_m_s, -sn * s.velocity.vx_m_s + c * s.velocity.vy_m_s};

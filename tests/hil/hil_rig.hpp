@@ -17,8 +17,8 @@ extern "C" {
 #include "robot/radio.h"
 }
 #include "hil_fixture.hpp"
-#include "radio_link.hpp"
-#include "simulation.hpp"
+#include "host_ai/radio/radio_link.hpp"
+#include "sim/fil/simulation.hpp"
 #include "skuba/radio_frame_t.hpp"
 
 namespace skuba::sim {
@@ -42,19 +42,19 @@ public:
         // Tasks added here run after the built-in ones at the same instant (simulation.hpp):
         // the tick hook sees the outputs of the tick that just ran, the physics hook the
         // state after the step.
-        sim_.addTask("hil commands", clocksPerPeriod(60), [this](int64_t) { send(); });
-        sim_.addTask("hil tick hook", clocksPerPeriod(HAL_TICK_HZ), [this](int64_t) {
+        sim_.add_task("hil commands", clocks_per_period(60), [this](int64_t) { send(); });
+        sim_.add_task("hil tick hook", clocks_per_period(HAL_TICK_HZ), [this](int64_t) {
             if (on_tick) {
-                on_tick(sim_.nowS());
+                on_tick(sim_.now_s());
             }
         });
-        sim_.addTask("hil physics hook", clocksPerPeriod(HAL_TICK_HZ) / cfg.physics_steps_per_tick,
+        sim_.add_task("hil physics hook", clocks_per_period(HAL_TICK_HZ) / cfg.physics_steps_per_tick,
                      [this](int64_t) {
                          if (on_physics) {
-                             on_physics(sim_.nowS());
+                             on_physics(sim_.now_s());
                          }
                      });
-        bus_.subscribe<skuba::radio_frame_t>(Simulation::radioFeedbackChannel(team),
+        bus_.subscribe<skuba::radio_frame_t>(Simulation::radio_feedback_channel(team),
                                              [this](const skuba::radio_frame_t &f) { receive(f); });
     }
 
@@ -67,9 +67,9 @@ public:
     void advance(double seconds)
     {
         sim_.advance(seconds);
-        bus_.handleReady();
+        bus_.handle_ready();
     }
-    void advanceTo(double t_s) { advance(t_s - sim_.nowS()); }
+    void advance_to(double t_s) { advance(t_s - sim_.now_s()); }
 
     Simulation &sim() { return sim_; }
     Bus &bus() { return bus_; }
@@ -81,8 +81,8 @@ public:
 
     // Feedback frames of this robot that the firmware's decoder accepted, in arrival order.
     const std::vector<radio_feedback_t> &feedback() const { return feedback_; }
-    std::uint64_t feedbackRejected() const { return feedback_rejected_; }
-    std::uint64_t framesSent() const { return frames_sent_; }
+    std::uint64_t feedback_rejected() const { return feedback_rejected_; }
+    std::uint64_t frames_sent() const { return frames_sent_; }
 
 private:
     void send()
@@ -90,21 +90,21 @@ private:
         if (!command) {
             return;
         }
-        const double t = sim_.nowS();
+        const double t = sim_.now_s();
         std::optional<ai::RadioCommand> c = command(t);
         if (!c) {
             return;
         }
         c->robot_id = id_;
-        skuba::radio_frame_t f = link_.encode(*c, sim_.nowUs());
+        skuba::radio_frame_t f = link_.encode(*c, sim_.now_us());
         if (edit) {
             radio_command_t rc;
             ASSERT_EQ(radio_decode_command(f.payload.data(), f.payload.size(), &rc), RADIO_OK);
             edit(t, rc);
             ASSERT_EQ(radio_encode_command(&rc, f.payload.data()), RADIO_OK) << "edited command out of range";
         }
-        bus_.setTime(sim_.nowUs());
-        bus_.publish(Simulation::radioCommandChannel(team_), f);
+        bus_.set_time(sim_.now_us());
+        bus_.publish(Simulation::radio_command_channel(team_), f);
         ++frames_sent_;
     }
 

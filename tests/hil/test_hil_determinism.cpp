@@ -34,7 +34,7 @@ Recording drive(std::uint64_t seed)
     rig.place(Pose2d{-1.0, 0.1, 0.0});
     rig.world().place_ball({0.0, 0.0, rig.world().config().ball.radius_m});
     Recording run;
-    rig.bus().subscribeRaw("SKUBA_VISION", [&](const void *data, std::size_t len) {
+    rig.bus().subscribe_raw("SKUBA_VISION", [&](const void *data, std::size_t len) {
         const auto *b = static_cast<const std::uint8_t *>(data);
         run.vision.emplace_back(b, b + len);
     });
@@ -69,7 +69,7 @@ Recording drive(std::uint64_t seed)
     return run;
 }
 
-bool bitIdentical(const std::vector<double> &a, const std::vector<double> &b)
+bool bit_identical(const std::vector<double> &a, const std::vector<double> &b)
 {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
@@ -81,7 +81,7 @@ TEST(HilDeterminism, SameSeedGivesBitIdenticalTrajectoriesAndVisionOver3SecondsA
     const Recording c = drive(8);
 
     ASSERT_GE(a.trajectory.size(), 1800u * 12u); // 3 s of physics steps, at least one per 600 Hz tick
-    EXPECT_TRUE(bitIdentical(a.trajectory, b.trajectory));
+    EXPECT_TRUE(bit_identical(a.trajectory, b.trajectory));
     EXPECT_EQ(a.vision, b.vision);
     EXPECT_EQ(a.feedback_frames, b.feedback_frames);
     EXPECT_EQ(a.radio_lost, b.radio_lost);
@@ -106,7 +106,7 @@ TEST(HilDeterminism, SameSeedGivesBitIdenticalTrajectoriesAndVisionOver3SecondsA
                 differing, with_detections, a.vision.size());
     EXPECT_GT(with_detections, a.vision.size() / 2);
     EXPECT_EQ(differing, with_detections);
-    EXPECT_FALSE(bitIdentical(a.trajectory, c.trajectory)); // radio loss and ADC noise differ too
+    EXPECT_FALSE(bit_identical(a.trajectory, c.trajectory)); // radio loss and ADC noise differ too
 }
 
 } // namespace

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "hil_rig.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSetpointRpm = 10000.0;
 constexpr double kSetpointRadS = kSetpointRpm * 2.0 * kPi / 60.0; // 1047 rad/s
 constexpr double kJamS = 0.6;                                     // spun up by then
@@ -33,9 +33,9 @@ struct DribblerRun {
     double melting_i2t_a2s = 0.0;
 };
 
-DribblerRun runStall(bool limiter)
+DribblerRun run_stall(bool limiter)
 {
-    SimulationConfig cfg = quietConfig(1, 0);
+    SimulationConfig cfg = quiet_config(1, 0);
     if (!limiter) {
         cfg.configure_robot = [](robot_config_t &c) { c.dribbler.current_limit_enabled = false; };
     }
@@ -56,15 +56,15 @@ DribblerRun runStall(bool limiter)
                              p.dribbler_fuse().blown(), p.dribbler_fuse().heat_a2s()});
     };
     EXPECT_EQ(rig.fw().firmware().cfg.dribbler.current_limit_enabled, limiter);
-    rig.advanceTo(kJamS);
+    rig.advance_to(kJamS);
     rig.plant().set_dribbler_jammed(true);
-    rig.advanceTo(kJamS + kJamLengthS);
+    rig.advance_to(kJamS + kJamLengthS);
     rig.plant().set_dribbler_jammed(false);
-    rig.advanceTo(kJamS + kJamLengthS + 0.5);
+    rig.advance_to(kJamS + kJamLengthS + 0.5);
     return run;
 }
 
-double meanSpeed(const DribblerRun &run, double from_s, double to_s)
+double mean_speed(const DribblerRun &run, double from_s, double to_s)
 {
     double sum = 0.0;
     int n = 0;
@@ -80,9 +80,9 @@ double meanSpeed(const DribblerRun &run, double from_s, double to_s)
 TEST(HilDribbler,
      WithTheLimiterAJammedBarDrawsTwoAmpsWithin15PercentKeepsItsFuseAndRecoversItsSpeedWithin5Percent)
 {
-    const DribblerRun run = runStall(true);
+    const DribblerRun run = run_stall(true);
     const double release_s = kJamS + kJamLengthS;
-    const double speed_before = meanSpeed(run, kJamS - 0.1, kJamS);
+    const double speed_before = mean_speed(run, kJamS - 0.1, kJamS);
     double peak_a = 0.0, lo_a = 1e9, hi_a = 0.0, max_heat = 0.0, recovered_s = -1.0;
     bool blown = false;
     for (const Step &s : run.steps) {
@@ -103,7 +103,7 @@ TEST(HilDribbler,
             recovered_s = s.t - release_s;
         }
     }
-    const double speed_after = meanSpeed(run, release_s + 0.4, release_s + 0.5);
+    const double speed_after = mean_speed(run, release_s + 0.4, release_s + 0.5);
     std::printf(
         "limiter on: speed before the jam %.1f rad/s (setpoint %.1f), peak %.3f A, %.3f..%.3f A from 30 ms "
         "after the onset, fuse heat max %.4f of %.2f A^2 s, within 5 %% of the speed before after %.3f s, "
@@ -132,13 +132,13 @@ TEST(HilDribbler,
 // now end on the tick.
 TEST(HilDribbler, HoldsA10000RpmSetpointWithin5Percent)
 {
-    const DribblerRun run = runStall(true);
-    EXPECT_NEAR(meanSpeed(run, kJamS - 0.1, kJamS), kSetpointRadS, 0.05 * kSetpointRadS);
+    const DribblerRun run = run_stall(true);
+    EXPECT_NEAR(mean_speed(run, kJamS - 0.1, kJamS), kSetpointRadS, 0.05 * kSetpointRadS);
 }
 
 TEST(HilDribbler, WithoutTheLimiterAJammedBarDrawsItsStallCurrentAndBlowsTheFuseWithin200ms)
 {
-    const DribblerRun run = runStall(false);
+    const DribblerRun run = run_stall(false);
     double blown_after_s = -1.0, peak_a = 0.0;
     for (const Step &s : run.steps) {
         if (s.t <= kJamS) {

@@ -16,7 +16,7 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     constexpr double kFaultS = 1.0;
     constexpr double kEndS = 1.6;
     constexpr unsigned kWheel = 1;
-    HilRig rig(quietConfig(1, 0));
+    HilRig rig(quiet_config(1, 0));
     rig.place(Pose2d{-2.5, 0.0, 0.0});
     rig.command = [](double) {
         ai::RadioCommand c;
@@ -46,7 +46,7 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
             }
         }
     };
-    rig.advanceTo(kFaultS);
+    rig.advance_to(kFaultS);
     const RobotState before = rig.state();
     const std::size_t frames_before = rig.feedback().size();
     for (std::size_t i = 0; i < frames_before; ++i) {
@@ -54,10 +54,10 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
             << "frame " << i << " before the fault";
     }
     rig.plant().motor(kWheel).set_hall_fault(/*stuck_low=*/0x01, /*stuck_high=*/0x00);
-    rig.advanceTo(kEndS);
+    rig.advance_to(kEndS);
 
     const RobotState after = rig.state();
-    const Eigen::Vector2d v_before = robotFrameVelocity(before), v_after = robotFrameVelocity(after);
+    const Eigen::Vector2d v_before = robot_frame_velocity(before), v_after = robot_frame_velocity(after);
     const robot_t &fw = rig.fw().firmware();
     const std::vector<radio_feedback_t> &fb = rig.feedback();
     std::size_t first_hall = fb.size();
@@ -88,7 +88,7 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     EXPECT_EQ(rig.fw().hal().out.duty_clocks[kWheel], 0u);
     // Reported: the feedback frames (60 Hz, one per command) carry the fault from at most
     // 0.1 s after the failure on, in every frame.
-    EXPECT_EQ(rig.feedbackRejected(), 0u);
+    EXPECT_EQ(rig.feedback_rejected(), 0u);
     ASSERT_LT(first_hall, fb.size());
     EXPECT_LE(first_hall - frames_before, 7u);
     EXPECT_EQ(hall_frames_after_first, fb.size() - first_hall);

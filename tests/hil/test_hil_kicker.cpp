@@ -22,7 +22,7 @@ constexpr double kGravity = 9.81;
 struct KickRig {
     HilRig rig;
     bool kick_frame = false; // the next frame carries the kick
-    ai::KickDevice device = ai::KickDevice::Straight;
+    KickKind device = KickKind::Flat;
     bool force = false;
     double v_cap_prev = 0.0; // capacitor voltage after the previous physics step
     double v_cap_before_kick = -1.0;
@@ -30,7 +30,7 @@ struct KickRig {
     std::uint32_t kicks_seen = 0;
     double z_max = 0.0;
 
-    explicit KickRig(bool ball_at_front) : rig(quietConfig(1, 0))
+    explicit KickRig(bool ball_at_front) : rig(quiet_config(1, 0))
     {
         rig.place(Pose2d{0.0, 0.0, 0.0});
         const WorldConfig &wc = rig.world().config();
@@ -68,7 +68,7 @@ struct KickRig {
     }
 };
 
-double predictedPulseS()
+double predicted_pulse_s()
 {
     // klink_pulse_from_power(round(0.2 * 255), 10 ms), as the robot loop maps kick power.
     return klink_pulse_from_power(static_cast<std::uint8_t>(std::lround(kKickPower * 255.0)),
@@ -79,22 +79,22 @@ double predictedPulseS()
 TEST(HilKicker, StraightKickWithTheBallInTheBeamLeavesAtTheKickerModelsSpeedWithin2Percent)
 {
     KickRig k(true);
-    k.rig.advanceTo(kChargedS);
+    k.rig.advance_to(kChargedS);
     const double v_charged = k.rig.plant().kicker().capacitor_v();
     EXPECT_TRUE(k.rig.plant().sensors().breakbeam);
     ASSERT_LT(k.kick_t, 0.0) << "fired while charging";
     k.kick_frame = true;
-    const double sent = k.rig.sim().nowS();
-    k.rig.advanceTo(sent + 0.04);
+    const double sent = k.rig.sim().now_s();
+    k.rig.advance_to(sent + 0.04);
     ASSERT_GT(k.kick_t, 0.0) << "no kick within 40 ms of the command";
     // The ball 5 ms after the kick: it slides on the carpet meanwhile (mu g = 2.9 m/s^2,
     // i.e. -0.015 m/s), the robot stands still.
-    k.rig.advanceTo(k.kick_t + 0.005);
+    k.rig.advance_to(k.kick_t + 0.005);
     const BallState ball = k.rig.world().ball_state();
     const kicker_t &kfw = k.rig.fw().kicker().kicker;
     const double pulse_s = kfw.pulse_us * 1e-6;
     const KickerPlant &plant = k.rig.plant().kicker();
-    const double predicted = plant.predicted_speed_m_s(KickType::Flat, pulse_s, k.v_cap_before_kick);
+    const double predicted = plant.predicted_speed_m_s(KickKind::Flat, pulse_s, k.v_cap_before_kick);
     const double speed = std::hypot(ball.velocity_m_s.x(), ball.velocity_m_s.y());
     const KickerParams &kp = plant.params();
     const double v_after_expected =
@@ -110,7 +110,7 @@ TEST(HilKicker, StraightKickWithTheBallInTheBeamLeavesAtTheKickerModelsSpeedWith
     EXPECT_GT(v_charged, 190.0);
     EXPECT_LT(v_charged, 205.0);
     EXPECT_EQ(kfw.kicks - k.kicks_seen, 1u);
-    EXPECT_NEAR(pulse_s, predictedPulseS(), 1e-6);
+    EXPECT_NEAR(pulse_s, predicted_pulse_s(), 1e-6);
     EXPECT_NEAR(k.rig.plant().last_kick().capacitor_after_v, v_after_expected, 0.01 * v_after_expected);
     EXPECT_TRUE(k.rig.plant().last_kick_hit_ball());
     // 2 %: the sliding loss over the 5 ms (0.25 % at ~6 m/s) plus the ball's contact with
@@ -123,12 +123,12 @@ TEST(HilKicker, StraightKickWithTheBallInTheBeamLeavesAtTheKickerModelsSpeedWith
 TEST(HilKicker, WithoutTheBallAnImmediateKickIsRefusedAndTheCapacitorKeepsItsVoltageWithin2Volts)
 {
     KickRig k(false);
-    k.rig.advanceTo(kChargedS);
+    k.rig.advance_to(kChargedS);
     EXPECT_FALSE(k.rig.plant().sensors().breakbeam);
     const double v0 = k.rig.plant().kicker().capacitor_v();
     const std::uint32_t refused0 = k.rig.fw().kicker().kicker.refused;
     k.kick_frame = true;
-    k.rig.advanceTo(kChargedS + 0.1);
+    k.rig.advance_to(kChargedS + 0.1);
     const double v1 = k.rig.plant().kicker().capacitor_v();
     const kicker_t &kfw = k.rig.fw().kicker().kicker;
     std::printf("no ball: capacitor %.2f -> %.2f V, kicks %u, refused %u -> %u\n", v0, v1,
@@ -145,14 +145,14 @@ TEST(HilKicker, WithoutTheBallAForcedKickFiresAndDrawsTheCapacitorDownToV0TimesE
 {
     KickRig k(false);
     k.force = true;
-    k.rig.advanceTo(kChargedS);
+    k.rig.advance_to(kChargedS);
     const double v0 = k.rig.plant().kicker().capacitor_v();
     k.kick_frame = true;
-    k.rig.advanceTo(kChargedS + 0.04);
+    k.rig.advance_to(kChargedS + 0.04);
     const kicker_t &kfw = k.rig.fw().kicker().kicker;
     const KickerParams &kp = k.rig.plant().kicker().params();
     const double expected =
-        k.v_cap_before_kick * std::exp(-predictedPulseS() / (kp.coil_resistance_ohm * kp.capacitance_f));
+        k.v_cap_before_kick * std::exp(-predicted_pulse_s() / (kp.coil_resistance_ohm * kp.capacitance_f));
     std::printf("forced: capacitor %.2f V, fired, %.2f -> %.2f V (model %.2f V), ball hit %d\n", v0,
                 k.v_cap_before_kick, k.rig.plant().last_kick().capacitor_after_v, expected,
                 k.rig.plant().last_kick_hit_ball());
@@ -167,19 +167,19 @@ TEST(HilKicker, WithoutTheBallAForcedKickFiresAndDrawsTheCapacitorDownToV0TimesE
 TEST(HilKicker, ChipKickLiftsTheBallToItsBallisticApexWithin5Percent)
 {
     KickRig k(true);
-    k.device = ai::KickDevice::Chip;
-    k.rig.advanceTo(kChargedS);
+    k.device = KickKind::Chip;
+    k.rig.advance_to(kChargedS);
     k.kick_frame = true;
-    const double sent = k.rig.sim().nowS();
-    k.rig.advanceTo(sent + 0.04);
+    const double sent = k.rig.sim().now_s();
+    k.rig.advance_to(sent + 0.04);
     ASSERT_GT(k.kick_t, 0.0) << "no chip kick within 40 ms of the command";
     const double pulse_s = k.rig.fw().kicker().kicker.pulse_us * 1e-6;
     const KickerPlant &plant = k.rig.plant().kicker();
-    const double v = plant.predicted_speed_m_s(KickType::Chip, pulse_s, k.v_cap_before_kick);
+    const double v = plant.predicted_speed_m_s(KickKind::Chip, pulse_s, k.v_cap_before_kick);
     const double angle = plant.params().chip_angle_deg * M_PI / 180.0;
     const double r = k.rig.world().config().ball.radius_m;
     const double apex = r + std::pow(v * std::sin(angle), 2) / (2.0 * kGravity);
-    k.rig.advanceTo(sent + 1.0);
+    k.rig.advance_to(sent + 1.0);
     std::printf("chip: pulse %u us, predicted %.3f m/s at %.0f deg, apex %.4f m, reached %.4f m\n",
                 k.rig.fw().kicker().kicker.pulse_us, v, plant.params().chip_angle_deg, apex, k.z_max);
     EXPECT_GT(k.z_max, r + 0.1); // flies

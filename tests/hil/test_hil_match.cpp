@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "bus.hpp"
-#include "simulation.hpp"
-#include "team_ai.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/fil/simulation.hpp"
+#include "host_ai/app/team_ai.hpp"
 
 namespace skuba::sim {
 namespace {
@@ -26,11 +26,11 @@ struct Match {
         cfg.camera.latency_s = 0.02;
         sim = std::make_unique<Simulation>(cfg, bus);
         ai::TeamConfig tc;
-        tc.team = ai::Team::kBlue;
+        tc.team = skuba::Team::Blue;
         tc.side_from_referee = true;
         tc.errt_seed = seed;
         team = std::make_unique<ai::TeamAI>(tc, bus);
-        sim->addTask("ai", clocksPerPeriod(60), [this](int64_t) { team->frame(sim->nowS()); });
+        sim->add_task("ai", clocks_per_period(60), [this](int64_t) { team->frame(sim->now_s()); });
     }
     Bus bus;
     std::unique_ptr<Simulation> sim;
@@ -73,7 +73,7 @@ TEST(HilMatch, WithNoOpponentsTheAttackerScoresWithin10sOfTheKickoffOnEachOfFive
 {
     for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) { // seed 4 misses first and scores on the retry
         Match m(seed);
-        while (m.sim->nowS() < 12.0 && m.sim->stats().goals.empty()) {
+        while (m.sim->now_s() < 12.0 && m.sim->stats().goals.empty()) {
             m.sim->advance(0.1);
         }
         const SimulationStats s = m.sim->stats();

@@ -9,14 +9,14 @@ namespace {
 
 TEST(HilMotion, ACommandedForwardVelocityOf1MetrePerSecondIsReachedWithin5Percent)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.place(Team::Blue, 0, -2.0, 0.0, 0.0);
     ai::RadioCommand c;
     c.vx_m_s = 1.0;
     f.commands[{0, 0}] = c;
     f.sim().advance(1.5);
     const RobotState s = f.state(Team::Blue, 0);
-    const Eigen::Vector2d v = robotFrameVelocity(s);
+    const Eigen::Vector2d v = robot_frame_velocity(s);
     EXPECT_NEAR(v.x(), 1.0, 0.05);
     EXPECT_NEAR(v.y(), 0.0, 0.05);
     EXPECT_NEAR(s.velocity.omega_rad_s, 0.0, 0.1);
@@ -25,20 +25,20 @@ TEST(HilMotion, ACommandedForwardVelocityOf1MetrePerSecondIsReachedWithin5Percen
 
 TEST(HilMotion, ASidewaysVelocityOf0p5MetrePerSecondIsReachedWithin5Percent)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.place(Team::Blue, 0, 0.0, -1.5, 0.5);
     ai::RadioCommand c;
     c.vy_m_s = 0.5;
     f.commands[{0, 0}] = c;
     f.sim().advance(1.5);
-    const Eigen::Vector2d v = robotFrameVelocity(f.state(Team::Blue, 0));
+    const Eigen::Vector2d v = robot_frame_velocity(f.state(Team::Blue, 0));
     EXPECT_NEAR(v.x(), 0.0, 0.05);
     EXPECT_NEAR(v.y(), 0.5, 0.025);
 }
 
 TEST(HilMotion, APositiveOmegaTurnsTheRobotCounterClockwiseAt2RadPerSecond)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.place(Team::Blue, 0, 0.0, 0.0, 0.0);
     ai::RadioCommand c;
     c.omega_rad_s = 2.0;
@@ -52,7 +52,7 @@ TEST(HilMotion, APositiveOmegaTurnsTheRobotCounterClockwiseAt2RadPerSecond)
 
 TEST(HilMotion, RadioSilenceStopsTheRobotWithinTheTimeoutPlusBrakingDistance)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.place(Team::Blue, 0, -3.0, 0.0, 0.0);
     ai::RadioCommand c;
     c.vx_m_s = 1.5;
@@ -78,7 +78,7 @@ namespace {
 
 TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5msAndTheRobotCoasts)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.place(Team::Blue, 0, -2.0, 0.0, 0.0);
     ai::RadioCommand c;
     c.vx_m_s = 1.0;
@@ -87,8 +87,8 @@ TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5ms
     f.sim().advance(1.0);
     FirmwareRobot &r = f.sim().robots()[0];
     ASSERT_NE(r.hal().out.drive[0], HAL_DRIVE_OFF); // the firmware drives, commands keep coming
-    const double halted_at_s = f.sim().nowS();
-    r.setSoftCoreHalted(true); // its last outputs stay in the FPGA's registers
+    const double halted_at_s = f.sim().now_s();
+    r.set_soft_core_halted(true); // its last outputs stay in the FPGA's registers
     // The last kick came at most one tick (1.67 ms) before the halt: 3 ms later the
     // 5 ms timeout has not run out, 7 ms later it has.
     f.sim().advance(0.003);
@@ -107,7 +107,7 @@ TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5ms
         EXPECT_LT(std::abs(f.sim().world().robot(0).motor_current_a(m)), 0.01) << "motor " << m;
     }
     EXPECT_LT(std::hypot(s.velocity.vx_m_s, s.velocity.vy_m_s), v_halt);
-    EXPECT_GT(f.sim().nowS() - halted_at_s, 1.0);
+    EXPECT_GT(f.sim().now_s() - halted_at_s, 1.0);
 }
 
 } // namespace

@@ -7,7 +7,7 @@
 namespace skuba::sim {
 namespace {
 
-skuba::sim_control_t noChange()
+skuba::sim_control_t no_change()
 {
     skuba::sim_control_t m{};
     m.run = skuba::sim_control_t::RUN_KEEP;
@@ -17,34 +17,34 @@ skuba::sim_control_t noChange()
 
 TEST(HilSimControl, PauseHoldsSimulatedTimeAndStepAdvancesExactly50msThenPausesAgain)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.sim().advance(0.1);
-    skuba::sim_control_t m = noChange();
+    skuba::sim_control_t m = no_change();
     m.run = skuba::sim_control_t::RUN_PAUSE;
     f.bus().publish("SKUBA_SIM_CONTROL", m);
     f.sim().advance(0.01); // the message is handled at the next main-board tick
-    const double paused_at_s = f.sim().nowS();
+    const double paused_at_s = f.sim().now_s();
     f.sim().advance(1.0);
-    EXPECT_DOUBLE_EQ(f.sim().nowS(), paused_at_s);
+    EXPECT_DOUBLE_EQ(f.sim().now_s(), paused_at_s);
     m.run = skuba::sim_control_t::RUN_STEP;
     m.step_us = 50000;
     f.sim().control(m);
     for (int k = 0; k < 10; ++k) {
         f.sim().advance(0.02);
     }
-    EXPECT_NEAR(f.sim().nowS(), paused_at_s + 0.05, 1e-9);
+    EXPECT_NEAR(f.sim().now_s(), paused_at_s + 0.05, 1e-9);
     EXPECT_TRUE(f.sim().paused());
     m.run = skuba::sim_control_t::RUN_RESUME;
     f.sim().control(m);
     f.sim().advance(0.1);
-    EXPECT_NEAR(f.sim().nowS(), paused_at_s + 0.15, 1e-9);
+    EXPECT_NEAR(f.sim().now_s(), paused_at_s + 0.15, 1e-9);
 }
 
 TEST(HilSimControl, TeleportPutsTheRobotAndTheBallWhereAskedWithTheirVelocities)
 {
-    HilFixture f(quietConfig(1, 0));
+    HilFixture f(quiet_config(1, 0));
     f.sim().advance(0.05);
-    skuba::sim_control_t m = noChange();
+    skuba::sim_control_t m = no_change();
     skuba::sim_robot_placement_t p{};
     p.team = 0;
     p.robot_id = 0;
@@ -71,8 +71,8 @@ TEST(HilSimControl, TeleportPutsTheRobotAndTheBallWhereAskedWithTheirVelocities)
 
 TEST(HilSimControl, ACarpetChangeSwitchesTheFrictionAndRealismTurnsVisionNoiseOn)
 {
-    HilFixture f(quietConfig(1, 0));
-    skuba::sim_control_t m = noChange();
+    HilFixture f(quiet_config(1, 0));
+    skuba::sim_control_t m = no_change();
     m.carpet = 0;
     f.sim().control(m);
     EXPECT_EQ(f.sim().world().carpet_index(), 0);

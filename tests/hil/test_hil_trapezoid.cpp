@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "hil_rig.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Table2Case {
     int number;
@@ -75,7 +75,7 @@ void PrintTo(const Param &p, std::ostream *os)
     *os << "Table 2 case " << p.c.number << " on carpet " << p.carpet;
 }
 
-std::string paramName(const testing::TestParamInfo<Param> &info)
+std::string param_name(const testing::TestParamInfo<Param> &info)
 {
     const Param &p = info.param;
     char buf[128];
@@ -90,7 +90,7 @@ class HilTable2 : public testing::TestWithParam<Param> {};
 TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8Within1PercentOfStallOnAverage)
 {
     const Param p = GetParam();
-    SimulationConfig cfg = quietConfig(1, 0);
+    SimulationConfig cfg = quiet_config(1, 0);
     cfg.world.carpet = p.carpet;
     HilRig rig(cfg);
     ASSERT_EQ(rig.world().carpet_index(), p.carpet);
@@ -120,7 +120,7 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
     ASSERT_GT(cruise_to - cruise_from, 0.25) << "too short a cruise for the eq. 8 check";
     std::vector<Eq8Sample> eq8;
     double worst_field_margin_m = 1e9;
-    const FieldConfig &field = rig.world().config().field;
+    const FieldGeometry &field = rig.world().config().field;
     // The firmware's drive and duty, read from the HAL after each tick, with the tick's
     // time. A physics step ending at t ran with the command in force just before t: that
     // of the latest tick strictly before t (a tick at the same instant runs after it).
@@ -167,7 +167,7 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
         vbat_prev = plant.battery().terminal_v();
     };
 
-    rig.advanceTo(kStartS + traj.total() + kSettleS);
+    rig.advance_to(kStartS + traj.total() + kSettleS);
 
     const RobotState end = rig.state();
     const Eigen::Vector2d moved = Eigen::Vector2d(end.pose.x_m, end.pose.y_m) - start;
@@ -235,7 +235,7 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
     EXPECT_LT(worst_res, 0.05);
 }
 
-std::vector<Param> allParams()
+std::vector<Param> all_params()
 {
     std::vector<Param> v;
     for (int carpet = 0; carpet < 3; ++carpet) {
@@ -246,7 +246,7 @@ std::vector<Param> allParams()
     return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(Table2OnEachCarpet, HilTable2, testing::ValuesIn(allParams()), paramName);
+INSTANTIATE_TEST_SUITE_P(Table2OnEachCarpet, HilTable2, testing::ValuesIn(all_params()), param_name);
 
 } // namespace
 } // namespace skuba::sim

@@ -8,13 +8,15 @@
 #include <cstdio>
 #include <cstring>
 
-#include "bus.hpp"
-#include "radio_link.hpp"
-#include "simulation.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "host_ai/radio/radio_link.hpp"
+#include "sim/fil/simulation.hpp"
 
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
+    using skuba::Team;
+    using skuba::FieldGeometry;
     const bool limiter = !(argc > 1 && std::strcmp(argv[1], "--no-limiter") == 0);
     constexpr double kSetpointRpm = 10000.0;
     const double setpoint_rad_s = kSetpointRpm * 2.0 * M_PI / 60.0;
@@ -29,18 +31,18 @@ int main(int argc, char **argv)
     Simulation sim(cfg, bus);
     sim.world().place_ball({3.0, 2.0, sim.world().config().ball.radius_m});
     skuba::ai::RadioLink link(0);
-    sim.addTask("command", clocksPerPeriod(60), [&](int64_t) {
+    sim.add_task("command", clocks_per_period(60), [&](int64_t) {
         skuba::ai::RadioCommand c;
         c.robot_id = 0;
         c.dribbler_rpm = kSetpointRpm;
-        bus.setTime(sim.nowUs());
-        bus.publish(Simulation::radioCommandChannel(Team::Blue), link.encode(c, sim.nowUs()));
+        bus.set_time(sim.now_us());
+        bus.publish(Simulation::radio_command_channel(Team::Blue), link.encode(c, sim.now_us()));
     });
     std::printf("t_s,duty,speed,current_a,fuse_blown\n");
-    sim.addTask("sample", clocksPerPeriod(HAL_TICK_HZ), [&](int64_t) {
+    sim.add_task("sample", clocks_per_period(HAL_TICK_HZ), [&](int64_t) {
         RobotPlant &p = sim.world().robot(0);
         const auto &out = sim.robots()[0].firmware().motor_out[HAL_MOTOR_DRIBBLER];
-        std::printf("%.5f,%.4f,%.4f,%.4f,%d\n", sim.nowS(), out.duty_q15 / 32767.0,
+        std::printf("%.5f,%.4f,%.4f,%.4f,%d\n", sim.now_s(), out.duty_q15 / 32767.0,
                     p.dribbler_speed_rad_s() / setpoint_rad_s, p.motor_current_a(HAL_MOTOR_DRIBBLER),
                     p.dribbler_fuse().blown() ? 1 : 0);
     });

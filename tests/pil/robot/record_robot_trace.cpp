@@ -3,7 +3,7 @@
 // Runs the firmware-in-the-loop simulation (sim/fil) with one blue robot, quiet realism
 // (no sensor noise, a lossless 4 ms radio), sends it a scripted command sequence over
 // the radio at 60 Hz, and records every main-board tick's robot_inputs_t (exactly what
-// robot_step saw, through FirmwareRobot::setTickRecorder) while the kicker board answers
+// robot_step saw, through FirmwareRobot::set_tick_recorder) while the kicker board answers
 // on the link. Writes the compressed trace as C source; a run is deterministic (one
 // seed), so the same build writes the same file.
 //
@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "bus.hpp"
-#include "simulation.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/fil/simulation.hpp"
 #include "skuba/radio_frame_t.hpp"
 
 extern "C" {
@@ -33,7 +33,7 @@ namespace {
 
 using skuba::sim::Simulation;
 using skuba::sim::SimulationConfig;
-using skuba::sim::Team;
+using skuba::Team;
 
 constexpr double kDurationS = 10.1;
 constexpr std::uint32_t kSeed = 1;
@@ -73,19 +73,19 @@ public:
         }
         while (range_ < (1u << 24)) {
             range_ <<= 8;
-            shiftLow();
+            shift_low();
         }
     }
     std::vector<std::uint8_t> finish()
     {
         for (int i = 0; i < 5; ++i) {
-            shiftLow();
+            shift_low();
         }
         return out_;
     }
 
 private:
-    void shiftLow()
+    void shift_low()
     {
         if (static_cast<std::uint32_t>(low_) < 0xFF000000u || (low_ >> 32) != 0u) {
             std::uint8_t temp = cache_;
@@ -106,7 +106,7 @@ private:
     double *sink_ = nullptr;
 };
 
-void encodeInt(RangeEncoder &rc, robot_trace_int_model_t &m, std::uint32_t residual)
+void encode_int(RangeEncoder &rc, robot_trace_int_model_t &m, std::uint32_t residual)
 {
     const std::uint32_t z = (residual << 1) ^ (0u - (residual >> 31)); // zigzag
     if (z == 0u) {
@@ -139,7 +139,7 @@ void encodeInt(RangeEncoder &rc, robot_trace_int_model_t &m, std::uint32_t resid
     }
 }
 
-void encodeByte(RangeEncoder &rc, std::uint16_t probs[256], std::uint8_t *ring, std::uint32_t period,
+void encode_byte(RangeEncoder &rc, std::uint16_t probs[256], std::uint8_t *ring, std::uint32_t period,
                 std::uint32_t pos, std::uint8_t byte)
 {
     const unsigned d = static_cast<std::uint8_t>(byte - robot_trace_predict_byte(ring, period, pos));
@@ -155,7 +155,7 @@ void encodeByte(RangeEncoder &rc, std::uint16_t probs[256], std::uint8_t *ring, 
 // Bits spent per field (0..ROBOT_TRACE_FIELDS-1), on radio bytes and on kicker bytes.
 std::vector<double> g_bits(ROBOT_TRACE_FIELDS + 2u, 0.0);
 
-std::vector<std::uint8_t> encodeTrace(const std::vector<Tick> &ticks)
+std::vector<std::uint8_t> encode_trace(const std::vector<Tick> &ticks)
 {
     auto m = std::make_unique<robot_trace_model_t>();
     robot_trace_model_init(m.get());
@@ -175,17 +175,17 @@ std::vector<std::uint8_t> encodeTrace(const std::vector<Tick> &ticks)
                 }
             }
             rc.account(&g_bits[f]);
-            encodeInt(rc, m->field[f], r);
+            encode_int(rc, m->field[f], r);
         }
         rc.account(&g_bits[ROBOT_TRACE_FIELDS]);
         for (std::uint8_t b : t.radio) {
             const std::uint32_t p = m->radio_pos++ % ROBOT_TRACE_RADIO_PERIOD;
-            encodeByte(rc, m->radio[p], m->radio_ring, ROBOT_TRACE_RADIO_PERIOD, p, b);
+            encode_byte(rc, m->radio[p], m->radio_ring, ROBOT_TRACE_RADIO_PERIOD, p, b);
         }
         rc.account(&g_bits[ROBOT_TRACE_FIELDS + 1u]);
         for (std::uint8_t b : t.kicker) {
             const std::uint32_t p = m->kicker_pos++ % ROBOT_TRACE_KICKER_PERIOD;
-            encodeByte(rc, m->kicker[p], m->kicker_ring, ROBOT_TRACE_KICKER_PERIOD, p, b);
+            encode_byte(rc, m->kicker[p], m->kicker_ring, ROBOT_TRACE_KICKER_PERIOD, p, b);
         }
         std::memmove(m->hist[1], m->hist[0], sizeof m->hist[0] * (ROBOT_TRACE_HISTORY - 1u));
         std::memcpy(m->hist[0], v, sizeof v);
@@ -236,7 +236,7 @@ struct Script {
     bool chipped = false;
 };
 
-bool inSilence(double t)
+bool in_silence(double t)
 {
     for (const auto &s : kSilence) {
         if (t >= s[0] && t < s[1]) {
@@ -247,11 +247,11 @@ bool inSilence(double t)
 }
 
 // The command for time t (s); false for radio silence.
-bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
+bool command_at(double t, Script &sc, radio_command_t &c, int &segment)
 {
     radio_command_stop(&c, RADIO_TEAM_BLUE, kRobotId);
     c.charge_enable = true;
-    if (t < 0.25 || inSilence(t) || t > kDurationS - kLastFrameBeforeEndS) { // boot: disarmed
+    if (t < 0.25 || in_silence(t) || t > kDurationS - kLastFrameBeforeEndS) { // boot: disarmed
         segment = t < 0.25 ? 0 : (t < kSilence[1][0] ? 6 : 10);
         return false;
     }
@@ -312,7 +312,7 @@ bool commandAt(double t, Script &sc, radio_command_t &c, int &segment)
     return true;
 }
 
-void writeSource(const std::string &path, const robot_trace_info_t &info,
+void write_source(const std::string &path, const robot_trace_info_t &info,
                  const std::vector<std::uint8_t> &bytes)
 {
     std::ostringstream s;
@@ -383,7 +383,7 @@ int main(int argc, char **argv)
     pil_digest_t digest;
     pil_digest_init(&digest);
     unsigned state_ticks[6] = {};
-    robot.setTickRecorder([&](const robot_inputs_t &in, const robot_outputs_t &out) {
+    robot.set_tick_recorder([&](const robot_inputs_t &in, const robot_outputs_t &out) {
         Tick t;
         t.in = in;
         t.radio.assign(in.radio_rx, in.radio_rx + in.radio_rx_len);
@@ -396,8 +396,8 @@ int main(int argc, char **argv)
     });
 
     Script sc;
-    sim.addTask("script", skuba::sim::clocksPerPeriod(60), [&](std::int64_t) {
-        const double t = sim.nowS();
+    sim.add_task("script", skuba::sim::clocks_per_period(60), [&](std::int64_t) {
+        const double t = sim.now_s();
         if (t >= 4.15 && !sc.ball_placed) { // a ball 0.25 m ahead of the robot
             sc.ball_placed = true;
             const skuba::sim::RobotState s = sim.world().robot_state(robot.index());
@@ -425,11 +425,11 @@ int main(int argc, char **argv)
             radio_encode_command(&other, f);
             f[9] ^= 0x10u;
             junk.insert(junk.end(), f, f + sizeof f);
-            robot.radioReceive(junk);
+            robot.radio_receive(junk);
         }
         radio_command_t c;
         int segment = 0;
-        if (!commandAt(t, sc, c, segment)) {
+        if (!command_at(t, sc, c, segment)) {
             sc.segment = segment;
             return;
         }
@@ -454,15 +454,15 @@ int main(int argc, char **argv)
         ++sc.commands_sent;
         sc.last_frame = payload;
         skuba::radio_frame_t fr;
-        fr.utime = sim.nowUs();
+        fr.utime = sim.now_us();
         fr.team = skuba::radio_frame_t::TEAM_BLUE;
         fr.robot_id = kRobotId;
         fr.direction = skuba::radio_frame_t::DIR_HOST_TO_ROBOT;
         fr.sequence = static_cast<std::int32_t>(sc.commands_sent);
         fr.length = static_cast<std::int16_t>(payload.size());
         fr.payload = payload;
-        bus.setTime(sim.nowUs());
-        bus.publish(Simulation::radioCommandChannel(Team::Blue), fr);
+        bus.set_time(sim.now_us());
+        bus.publish(Simulation::radio_command_channel(Team::Blue), fr);
     });
     sim.advance(kDurationS);
 
@@ -481,11 +481,11 @@ int main(int argc, char **argv)
     }
     info.recorded_output_digest = digest.h;
 
-    const std::vector<std::uint8_t> bytes = encodeTrace(ticks);
+    const std::vector<std::uint8_t> bytes = encode_trace(ticks);
     if (!verify(bytes, ticks)) {
         return 1;
     }
-    writeSource(argv[1], info, bytes);
+    write_source(argv[1], info, bytes);
 
     std::size_t radio_bytes = 0, kicker_bytes = 0;
     for (const Tick &t : ticks) {

@@ -33,10 +33,10 @@ protected:
         for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
             in_.adc[HAL_ADC_CURRENT_0 + m] = HAL_ADC_CURRENT_ZERO;
         }
-        setBattery(14800);
+        set_battery(14800);
     }
 
-    void setBattery(int mv)
+    void set_battery(int mv)
     {
         in_.adc[HAL_ADC_BATTERY] = static_cast<uint16_t>(mv / HAL_ADC_BATTERY_MV_PER_COUNT);
     }
@@ -85,7 +85,7 @@ protected:
         return out;
     }
 
-    static bool allOff(const robot_outputs_t &o)
+    static bool all_off(const robot_outputs_t &o)
     {
         for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
             if (o.drive[m] != HAL_DRIVE_OFF || o.duty_clocks[m] != 0u) {
@@ -95,7 +95,7 @@ protected:
         return true;
     }
 
-    static kicker_command_t kickerFrame(const robot_outputs_t &o)
+    static kicker_command_t kicker_frame(const robot_outputs_t &o)
     {
         kicker_command_t k{};
         EXPECT_EQ(o.kicker_tx_len, KLINK_COMMAND_BYTES);
@@ -113,13 +113,13 @@ TEST_F(RobotLoop, BootsDisarmedWithEveryMotorOffUntilTheFirstValidCommand)
 {
     for (int k = 0; k < 600; ++k) {
         const auto out = tick();
-        ASSERT_TRUE(allOff(out));
+        ASSERT_TRUE(all_off(out));
         EXPECT_EQ(out.radio_tx_len, 0u);
     }
     EXPECT_EQ(robot_.state, ROBOT_DISARMED);
     const auto out = run(100, 1000);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
-    EXPECT_FALSE(allOff(out));
+    EXPECT_FALSE(all_off(out));
 }
 
 TEST_F(RobotLoop, ForwardBodyVelocityDrivesWheels0And1BackwardAnd2And3Forward)
@@ -153,7 +153,7 @@ TEST_F(RobotLoop, AFrameForAnotherRobotChangesNothing)
     const radio_command_t other = body(1000, 5, kId + 1);
     for (int k = 0; k < 60; ++k) {
         const auto out = tick(&other);
-        ASSERT_TRUE(allOff(out));
+        ASSERT_TRUE(all_off(out));
         ASSERT_EQ(out.radio_tx_len, 0u);
     }
     EXPECT_EQ(robot_.state, ROBOT_DISARMED);
@@ -178,15 +178,15 @@ TEST_F(RobotLoop, RadioSilenceBrakesAfter100msAndDischargesTheKickerAfter1sAcros
     EXPECT_TRUE(robot_faults(&robot_, now_) & RADIO_FAULT_COMMAND_TIMEOUT);
     // Braking: the wheels are held at zero speed, the dribbler is off, no discharge yet.
     EXPECT_EQ(robot_.motor_out[0].state, robot_.motor_out[1].state);
-    EXPECT_FALSE(kickerFrame(out).discharge);
+    EXPECT_FALSE(kicker_frame(out).discharge);
     while (time_elapsed_us(now_, last) < 1000000u) {
         out = tick();
     }
     out = tick();
     EXPECT_EQ(robot_.state, ROBOT_IDLE);
-    EXPECT_TRUE(allOff(out));
-    EXPECT_TRUE(kickerFrame(out).discharge);
-    EXPECT_FALSE(kickerFrame(out).charge_enable);
+    EXPECT_TRUE(all_off(out));
+    EXPECT_TRUE(kicker_frame(out).discharge);
+    EXPECT_FALSE(kicker_frame(out).charge_enable);
     // A new command brings it back.
     run(50, 1000);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
@@ -195,18 +195,18 @@ TEST_F(RobotLoop, RadioSilenceBrakesAfter100msAndDischargesTheKickerAfter1sAcros
 TEST_F(RobotLoop, BatteryBelow13p2VFor500msLatchesTheCutOffButAShortSagDoesNot)
 {
     run(100, 1000);
-    setBattery(12800);
+    set_battery(12800);
     run(300, 1000); // a 0.3 s sag under load
-    setBattery(14000);
+    set_battery(14000);
     run(100, 1000);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
-    setBattery(12800);
+    set_battery(12800);
     const auto out = run(520, 1000);
     EXPECT_EQ(robot_.state, ROBOT_BATTERY);
-    EXPECT_TRUE(allOff(out));
-    EXPECT_TRUE(kickerFrame(out).discharge);
-    setBattery(16000); // latched until power-up
-    EXPECT_TRUE(allOff(run(200, 1000)));
+    EXPECT_TRUE(all_off(out));
+    EXPECT_TRUE(kicker_frame(out).discharge);
+    set_battery(16000); // latched until power-up
+    EXPECT_TRUE(all_off(run(200, 1000)));
     EXPECT_TRUE(robot_faults(&robot_, now_) & RADIO_FAULT_BATTERY_LOW);
 }
 
@@ -216,18 +216,18 @@ TEST_F(RobotLoop, EstopStopsEverythingUntilReleasedAndAStopCommandArrives)
     in_.estop = true;
     auto out = run(100, 1000);
     EXPECT_EQ(robot_.state, ROBOT_ESTOP);
-    EXPECT_TRUE(allOff(out));
-    EXPECT_TRUE(kickerFrame(out).discharge);
+    EXPECT_TRUE(all_off(out));
+    EXPECT_TRUE(kicker_frame(out).discharge);
     in_.estop = false;
     out = run(100, 1000); // released, but motion commands do not re-arm
     EXPECT_EQ(robot_.state, ROBOT_ESTOP);
-    EXPECT_TRUE(allOff(out));
+    EXPECT_TRUE(all_off(out));
     radio_command_t stop;
     radio_command_stop(&stop, kTeam, kId);
     stop.sequence = seq_++;
     tick(&stop);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
-    EXPECT_FALSE(allOff(run(50, 1000)));
+    EXPECT_FALSE(all_off(run(50, 1000)));
 }
 
 TEST_F(RobotLoop, AKickRequestIsSentOncePerCommandWithANewKickId)
@@ -238,16 +238,16 @@ TEST_F(RobotLoop, AKickRequestIsSentOncePerCommandWithANewKickId)
     c.kick_trigger = RADIO_TRIGGER_BREAKBEAM;
     c.kick_power = 255;
     c.charge_enable = true;
-    const auto first = kickerFrame(tick(&c));
+    const auto first = kicker_frame(tick(&c));
     EXPECT_EQ(first.action, KLINK_ACTION_KICK);
     EXPECT_TRUE(first.on_breakbeam);
     EXPECT_TRUE(first.charge_enable);
     EXPECT_EQ(first.pulse_us, KLINK_PULSE_MAX_US);
-    const auto again = kickerFrame(tick()); // the same request: the same kick id
+    const auto again = kicker_frame(tick()); // the same request: the same kick id
     EXPECT_EQ(again.kick_id, first.kick_id);
     c.sequence = seq_++;
     c.kick_device = RADIO_KICK_CHIP;
-    const auto next = kickerFrame(tick(&c));
+    const auto next = kicker_frame(tick(&c));
     EXPECT_NE(next.kick_id, first.kick_id);
     EXPECT_EQ(next.action, KLINK_ACTION_CHIP);
 }

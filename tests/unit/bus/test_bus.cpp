@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "bus.hpp"
+#include "lcm_types/bus/bus.hpp"
 #include "skuba/radio_frame_t.hpp"
 
 namespace skuba {
@@ -34,9 +34,9 @@ TEST(Bus, MemqDeliversPublishedMessagesInOrderToTypedSubscribers)
         bus.publish("SKUBA_RADIO_CMD_BLUE", frame(s));
     }
     bus.publish("SKUBA_RADIO_CMD_YELLOW", frame(99)); // another channel: not delivered
-    EXPECT_EQ(bus.handleReady(), 5);                  // memq keeps no message nobody subscribed to
+    EXPECT_EQ(bus.handle_ready(), 5);                  // memq keeps no message nobody subscribed to
     EXPECT_EQ(got, (std::vector<int32_t>{0, 1, 2, 3, 4}));
-    EXPECT_EQ(bus.handleReady(), 0);
+    EXPECT_EQ(bus.handle_ready(), 0);
 }
 
 TEST(Bus, CountsUndecodableMessages)
@@ -45,8 +45,8 @@ TEST(Bus, CountsUndecodableMessages)
     int ok = 0;
     bus.subscribe<skuba::radio_frame_t>("X", [&](const auto &) { ++ok; });
     const uint8_t junk[3] = {1, 2, 3};
-    bus.publishRaw("X", junk, sizeof junk);
-    bus.handleReady();
+    bus.publish_raw("X", junk, sizeof junk);
+    bus.handle_ready();
     EXPECT_EQ(ok, 0);
     EXPECT_EQ(bus.undecodable(), 1u);
 }
@@ -56,12 +56,12 @@ TEST(Bus, LogHoldsEveryPublishedEventStampedWithSimulatedTime)
     const std::string path = (std::filesystem::temp_directory_path() / "skuba_test_bus.lcmlog").string();
     {
         Bus bus("memq://");
-        bus.openLog(path);
+        bus.open_log(path);
         for (int32_t s = 0; s < 3; ++s) {
-            bus.setTime(1'000'000 + 16'667 * s);
+            bus.set_time(1'000'000 + 16'667 * s);
             bus.publish("SKUBA_RADIO_CMD_BLUE", frame(s));
         }
-        EXPECT_EQ(bus.loggedEvents(), 3u);
+        EXPECT_EQ(bus.logged_events(), 3u);
     }
     lcm::LogFile log(path, "r");
     ASSERT_TRUE(log.good());

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "world.h"
+#include "sim/world.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 0.0215;
 
 double ball_speed(const World &w)

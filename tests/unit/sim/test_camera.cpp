@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "camera.h"
+#include "sim/camera.hpp"
 
 namespace skuba::sim {
 namespace {
@@ -36,7 +36,7 @@ TEST(SimCamera, PositionAndAngleNoiseStandardDeviationsMatchTheConfiguredSigmasW
     CameraConfig cfg;
     cfg.position_sigma_m = 0.002;
     cfg.angle_sigma_rad = 0.01;
-    CameraSystem cams(cfg, FieldConfig{}, 7);
+    CameraSystem cams(cfg, FieldGeometry{}, 7);
     const auto frames = run(cams, scene_with_robot(-1.5, 0.5, 0.7), 60.0);
     std::vector<double> dx, dy, da;
     for (const auto &f : frames) {
@@ -76,7 +76,7 @@ TEST(SimCamera, DroppedDetectionFractionMatchesTheProbabilityWithinFourStandardE
 {
     CameraConfig cfg;
     cfg.drop_probability = 0.2;
-    CameraSystem cams(cfg, FieldConfig{}, 11);
+    CameraSystem cams(cfg, FieldGeometry{}, 11);
     const auto frames = run(cams, scene_with_robot(-1.5, 0.5, 0.0), 60.0);
     std::size_t cam0_frames = 0;
     std::size_t seen = 0;
@@ -95,7 +95,7 @@ TEST(SimCamera, DroppedDetectionFractionMatchesTheProbabilityWithinFourStandardE
 TEST(SimCamera, BothCamerasReportARobotInTheOverlapAndOnlyOneOutsideIt)
 {
     for (const double x : {0.1, -0.2}) {
-        CameraSystem cams(CameraConfig{}, FieldConfig{}, 3);
+        CameraSystem cams(CameraConfig{}, FieldGeometry{}, 3);
         const auto frames = run(cams, scene_with_robot(x, 0.0, 0.0), 0.1);
         int cam0 = 0;
         int cam1 = 0;
@@ -105,7 +105,7 @@ TEST(SimCamera, BothCamerasReportARobotInTheOverlapAndOnlyOneOutsideIt)
         EXPECT_GT(cam0, 0) << x;
         EXPECT_GT(cam1, 0) << x;
     }
-    CameraSystem far(CameraConfig{}, FieldConfig{}, 3);
+    CameraSystem far(CameraConfig{}, FieldGeometry{}, 3);
     const auto frames = run(far, scene_with_robot(-3.0, 0.0, 0.0), 0.1);
     for (const auto &f : frames) {
         EXPECT_EQ(f.robots_blue.size(), f.camera_id == 0 ? 1u : 0u);
@@ -117,7 +117,7 @@ TEST(SimCamera, FramesComeAt60HzPerCameraAndArriveAfterTheConfiguredLatency)
 {
     CameraConfig cfg;
     cfg.latency_s = 0.030;
-    CameraSystem cams(cfg, FieldConfig{}, 5);
+    CameraSystem cams(cfg, FieldGeometry{}, 5);
     VisionScene scene = scene_with_robot(0.0, 0.0, 0.0);
     int frames_cam0 = 0;
     std::int32_t last_number = -1;
@@ -142,7 +142,7 @@ TEST(SimCamera, LiftedBallIsSeenAlongTheCameraRayProjectedOntoTheCarpet)
 {
     CameraConfig cfg;
     cfg.position_sigma_m = 0.0;
-    CameraSystem cams(cfg, FieldConfig{}, 5);
+    CameraSystem cams(cfg, FieldGeometry{}, 5);
     VisionScene s;
     s.ball_m = {-2.0, -1.0, 1.0215}; // 1 m above its resting height; camera 0 above x = -2.4
     const auto frames = run(cams, s, 0.05);
@@ -158,7 +158,7 @@ TEST(SimCamera, ReportsFieldCoordinatesInMillimetresAndBallOnTheGround)
     CameraConfig cfg;
     cfg.position_sigma_m = 0.0;
     cfg.angle_sigma_rad = 0.0;
-    CameraSystem cams(cfg, FieldConfig{}, 5);
+    CameraSystem cams(cfg, FieldGeometry{}, 5);
     const auto frames = run(cams, scene_with_robot(-1.25, 0.75, 3.0), 0.05);
     ASSERT_FALSE(frames.empty());
     const auto &f = frames.front();

@@ -4,9 +4,9 @@
 #include <cstring>
 #include <vector>
 
-#include "camera.h"
-#include "radio_channel.h"
-#include "world.h"
+#include "sim/camera.hpp"
+#include "sim/radio_channel.hpp"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 namespace {

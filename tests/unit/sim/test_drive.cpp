@@ -3,13 +3,13 @@
 
 #include <cmath>
 
-#include "drive.h"
-#include "world.h"
+#include "sim/drive.hpp"
+#include "sim/world.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(SimDrive, OneWheelDrivenAlonePushesRobotAlongMinusSinCosOfItsAngleAndTurnsItCcw)
 {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "kicker.h"
-#include "world.h"
+#include "sim/kicker.hpp"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 namespace {
@@ -17,25 +17,25 @@ TEST(SimKicker, KickSpeedGrowsWithPulseWidthAndCapacitorVoltageAndIsCappedAt8Met
     KickerPlant k;
     double last = 0.0;
     for (double pulse_ms : {0.5, 1.0, 2.0, 3.0}) {
-        const double v = k.predicted_speed_m_s(KickType::Flat, pulse_ms * 1e-3, 150.0);
+        const double v = k.predicted_speed_m_s(KickKind::Flat, pulse_ms * 1e-3, 150.0);
         EXPECT_GT(v, last) << pulse_ms;
         last = v;
     }
     last = 0.0;
     for (double volts : {50.0, 100.0, 150.0}) {
-        const double v = k.predicted_speed_m_s(KickType::Flat, 2e-3, volts);
+        const double v = k.predicted_speed_m_s(KickKind::Flat, 2e-3, volts);
         EXPECT_GT(v, last) << volts;
         last = v;
     }
-    EXPECT_DOUBLE_EQ(k.predicted_speed_m_s(KickType::Flat, 10e-3, 220.0), 8.0);
-    EXPECT_LE(k.predicted_speed_m_s(KickType::Chip, 10e-3, 220.0), 6.0);
+    EXPECT_DOUBLE_EQ(k.predicted_speed_m_s(KickKind::Flat, 10e-3, 220.0), 8.0);
+    EXPECT_LE(k.predicted_speed_m_s(KickKind::Chip, 10e-3, 220.0), 6.0);
 }
 
 TEST(SimKicker, FiringDrawsTheCapacitorsEnergyOverThePulse)
 {
     KickerPlant k;
     k.set_capacitor_v(200.0);
-    const KickResult r = k.fire(KickType::Flat, 4e-3);
+    const KickResult r = k.fire(KickKind::Flat, 4e-3);
     const double rc = 4.0 * 2200e-6;
     EXPECT_NEAR(r.capacitor_after_v, 200.0 * std::exp(-4e-3 / rc), 1e-9);
     EXPECT_NEAR(r.energy_drawn_j, 0.5 * 2200e-6 * (200.0 * 200.0 - r.capacitor_after_v * r.capacitor_after_v),
@@ -77,7 +77,7 @@ TEST(SimKicker, ChipKickFliesAboveTheCarpetAndFlatKickStaysOnIt)
 {
     BallAtFront chip;
     chip.world.robot(chip.robot).kicker().set_capacitor_v(200.0);
-    chip.world.robot(chip.robot).request_kick(KickType::Chip, 4e-3);
+    chip.world.robot(chip.robot).request_kick(KickKind::Chip, 4e-3);
     double max_z = 0.0;
     for (int k = 0; k < 600; ++k) {
         chip.world.step();
@@ -88,7 +88,7 @@ TEST(SimKicker, ChipKickFliesAboveTheCarpetAndFlatKickStaysOnIt)
 
     BallAtFront flat;
     flat.world.robot(flat.robot).kicker().set_capacitor_v(200.0);
-    flat.world.robot(flat.robot).request_kick(KickType::Flat, 4e-3);
+    flat.world.robot(flat.robot).request_kick(KickKind::Flat, 4e-3);
     max_z = 0.0;
     double max_speed = 0.0;
     for (int k = 0; k < 300; ++k) {
@@ -109,7 +109,7 @@ TEST(SimKicker, KickWithoutABallAtTheFrontDischargesButMovesNothing)
     const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
     world.place_ball({1.0, 1.0, kR});
     world.robot(r).kicker().set_capacitor_v(200.0);
-    world.robot(r).request_kick(KickType::Flat, 3e-3);
+    world.robot(r).request_kick(KickKind::Flat, 3e-3);
     world.step();
     EXPECT_FALSE(world.robot(r).last_kick_hit_ball());
     EXPECT_LT(world.robot(r).kicker().capacitor_v(), 200.0);

@@ -6,13 +6,13 @@
 #include <set>
 #include <vector>
 
-#include "commutation_table.h"
-#include "motor.h"
+#include "sim/commutation_table.hpp"
+#include "sim/motor.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Table 1 of the paper.
 constexpr double kKmOverR = 0.02125;     // N m / (A ohm)
 constexpr double kKmOverRKn = 0.0005426; // N m s / rad

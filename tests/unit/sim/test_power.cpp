@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "power.h"
-#include "world.h"
+#include "sim/power.hpp"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 namespace {

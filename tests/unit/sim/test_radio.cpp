@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "radio_channel.h"
+#include "sim/radio_channel.hpp"
 
 namespace skuba::sim {
 namespace {

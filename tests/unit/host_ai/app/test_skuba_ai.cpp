@@ -28,7 +28,7 @@ std::string slurp(const std::string &path)
     return ss.str();
 }
 
-ProgramRun runAi(const std::string &args)
+ProgramRun run_ai(const std::string &args)
 {
     static int counter = 0;
     // ctest runs each TEST as its own process, possibly in parallel: the pid keeps the files apart.
@@ -48,7 +48,7 @@ ProgramRun runAi(const std::string &args)
 
 TEST(SkubaAiProgram, HelpListsEveryOptionAndExitsWith0)
 {
-    const ProgramRun r = runAi("--help");
+    const ProgramRun r = run_ai("--help");
     EXPECT_EQ(r.exit_code, 0);
     for (const char *opt : {"--team", "--side", "--url", "--latency", "--planner", "--rate", "--duration",
                             "--force-start", "--quiet", "--help"}) {
@@ -73,7 +73,7 @@ TEST(SkubaAiProgram, BadOptionsNameTheProblemAndExitWith2)
         {"--frobnicate", "unknown option '--frobnicate'"},
     };
     for (const auto &c : cases) {
-        const ProgramRun r = runAi(c.args);
+        const ProgramRun r = run_ai(c.args);
         EXPECT_EQ(r.exit_code, 2) << c.args;
         EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
         EXPECT_TRUE(r.out.empty()) << c.args;
@@ -82,7 +82,7 @@ TEST(SkubaAiProgram, BadOptionsNameTheProblemAndExitWith2)
 
 TEST(SkubaAiProgram, AnLcmUrlThatCannotOpenExitsWith1)
 {
-    const ProgramRun r = runAi("--url nosuchprovider://x --quiet");
+    const ProgramRun r = run_ai("--url nosuchprovider://x --quiet");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("cannot open LCM"), std::string::npos) << r.err;
 }

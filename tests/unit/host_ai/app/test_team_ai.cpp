@@ -11,23 +11,23 @@
 
 #include <Eigen/Core>
 
-#include "bus.hpp"
+#include "lcm_types/bus/bus.hpp"
 #include "skuba/ai_debug_t.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
-#include "team_ai.hpp"
+#include "host_ai/app/team_ai.hpp"
 
 extern "C" {
 #include "robot/radio.h"
+#include "common/constants.hpp"
 }
 
 namespace skuba::ai {
 namespace {
 
 constexpr double kFrameS = 1.0 / 60.0;
-constexpr double kPi = 3.14159265358979323846;
 
 struct SceneRobot {
     Team team;
@@ -42,7 +42,7 @@ struct Scene {
 };
 
 // Camera 0 sees x <= +0.3 m, camera 1 sees x >= -0.3 m (the overlap is in both).
-void publishVision(Bus &bus, const Scene &s, double t_s, int frame_number)
+void publish_vision(Bus &bus, const Scene &s, double t_s, int frame_number)
 {
     for (int cam = 0; cam < 2; ++cam) {
         auto sees = [cam](double x) { return cam == 0 ? x <= 0.3 : x >= -0.3; };
@@ -63,7 +63,7 @@ void publishVision(Bus &bus, const Scene &s, double t_s, int frame_number)
             d.y = static_cast<float>(r.pose.y() * 1000.0);
             d.orientation = static_cast<float>(r.pose.z());
             d.height = 150.0f;
-            (r.team == Team::kBlue ? f.robots_blue : f.robots_yellow).push_back(d);
+            (r.team == Team::Blue ? f.robots_blue : f.robots_yellow).push_back(d);
         }
         if (s.ball_visible && sees(s.ball_m.x())) {
             vision_ball_t b{};
@@ -80,7 +80,7 @@ void publishVision(Bus &bus, const Scene &s, double t_s, int frame_number)
     }
 }
 
-void publishReferee(Bus &bus, RefereeCommand cmd, int32_t counter, int blue_goalie, int yellow_goalie)
+void publish_referee(Bus &bus, RefereeCommand cmd, int32_t counter, int blue_goalie, int yellow_goalie)
 {
     referee_t r{};
     r.command = static_cast<int8_t>(cmd);
@@ -95,7 +95,7 @@ void publishReferee(Bus &bus, RefereeCommand cmd, int32_t counter, int blue_goal
 struct Sink {
     explicit Sink(Bus &bus, Team team)
     {
-        const std::string s = team == Team::kBlue ? "BLUE" : "YELLOW";
+        const std::string s = team == Team::Blue ? "BLUE" : "YELLOW";
         bus.subscribe<radio_frame_t>("SKUBA_RADIO_CMD_" + s,
                                      [this](const radio_frame_t &m) { radio.push_back(m); });
         bus.subscribe<ai_debug_t>("SKUBA_AI_DEBUG_" + s, [this](const ai_debug_t &m) { debug.push_back(m); });
@@ -119,10 +119,10 @@ void run(Bus &bus, TeamAI &ai, const Scene &s, int first_frame, int n_frames)
 {
     for (int k = first_frame; k < first_frame + n_frames; ++k) {
         const double t = k * kFrameS;
-        publishVision(bus, s, t, k);
-        bus.handleReady();
+        publish_vision(bus, s, t, k);
+        bus.handle_ready();
         ai.frame(t);
-        bus.handleReady();
+        bus.handle_ready();
     }
 }
 
@@ -136,13 +136,13 @@ const ai_robot_debug_t *entry(const ai_debug_t &d, int id)
     return nullptr;
 }
 
-Scene threeBlueRobots()
+Scene three_blue_robots()
 {
     Scene s;
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}},
-                {Team::kBlue, 1, {-0.6, 0.4, 0.0}},
-                {Team::kBlue, 2, {-2.0, -1.0, 0.5}},
-                {Team::kYellow, 3, {1.5, 0.2, kPi}}};
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}},
+                {Team::Blue, 1, {-0.6, 0.4, 0.0}},
+                {Team::Blue, 2, {-2.0, -1.0, 0.5}},
+                {Team::Yellow, 3, {1.5, 0.2, kPi}}};
     s.ball_m = {0.0, 0.0};
     return s;
 }
@@ -150,11 +150,11 @@ Scene threeBlueRobots()
 TEST(TeamAI, SendsOneCommandPerVisibleOwnRobotPerFrameWithSequenceIncreasingByOne)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
-    run(bus, ai, threeBlueRobots(), 0, 30);
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
+    run(bus, ai, three_blue_robots(), 0, 30);
 
     std::map<int64_t, std::vector<int>> ids_per_frame;
     std::map<int, std::vector<int>> seq_per_robot;
@@ -188,15 +188,15 @@ TEST(TeamAI, SendsOneCommandPerVisibleOwnRobotPerFrameWithSequenceIncreasingByOn
 TEST(TeamAI, HaltGivesStopModeWithDribblerOffAndNoKick)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
-    run(bus, ai, threeBlueRobots(), 0, 10);
-    publishReferee(bus, RefereeCommand::Halt, 2, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
+    run(bus, ai, three_blue_robots(), 0, 10);
+    publish_referee(bus, RefereeCommand::Halt, 2, 0, 0);
+    bus.handle_ready();
     const size_t before = sink.radio.size();
-    run(bus, ai, threeBlueRobots(), 10, 10);
+    run(bus, ai, three_blue_robots(), 10, 10);
     ASSERT_EQ(sink.radio.size() - before, 30u);
     for (size_t i = before; i < sink.radio.size(); ++i) {
         const radio_command_t c = decode(sink.radio[i]);
@@ -211,20 +211,20 @@ TEST(TeamAI, HaltGivesStopModeWithDribblerOffAndNoKick)
 TEST(TeamAI, WithoutRefereeMessageRobotsAreHaltedUnlessStartRunningIsSet)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI halted(TeamConfig{}, bus);
-    run(bus, halted, threeBlueRobots(), 0, 5);
+    run(bus, halted, three_blue_robots(), 0, 5);
     ASSERT_FALSE(sink.radio.empty());
     for (const auto &f : sink.radio) {
         EXPECT_EQ(decode(f).mode, RADIO_MODE_STOP);
     }
 
     Bus bus2("memq://");
-    Sink sink2(bus2, Team::kBlue);
+    Sink sink2(bus2, Team::Blue);
     TeamConfig cfg;
     cfg.start_running = true;
     TeamAI running(cfg, bus2);
-    run(bus2, running, threeBlueRobots(), 0, 5);
+    run(bus2, running, three_blue_robots(), 0, 5);
     ASSERT_FALSE(sink2.radio.empty());
     for (const auto &f : sink2.radio) {
         EXPECT_EQ(decode(f).mode, RADIO_MODE_BODY);
@@ -235,13 +235,13 @@ TEST(TeamAI, WithoutRefereeMessageRobotsAreHaltedUnlessStartRunningIsSet)
 TEST(TeamAI, AttackerVelocityInRobotFramePointsTowardsBallWithin20Degrees)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
     Scene s;
     const Eigen::Vector3d me(-1.0, 0.3, 2.0); // facing up-left: the ball is behind-right of it
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}}, {Team::kBlue, 1, me}};
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, me}};
     s.ball_m = {0.5, -0.2};
     run(bus, ai, s, 0, 6);
 
@@ -275,12 +275,12 @@ TEST(TeamAI, AttackerVelocityInRobotFramePointsTowardsBallWithin20Degrees)
 TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower191For6mpsAndDribbler6000Rpm)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}}, {Team::kBlue, 1, {-0.13, 0.0, 0.0}}};
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, {-0.13, 0.0, 0.0}}};
     s.ball_m = {0.0, 0.0};
     run(bus, ai, s, 0, 3);
     ASSERT_FALSE(sink.radio.empty());
@@ -299,17 +299,17 @@ TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower191For6mpsAndDribbler6000Rpm)
 TEST(TeamAI, WithOurGoalAtPlusXTheGoalieStaysWithin0p3mOfXPlus4p5)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kYellow);
+    Sink sink(bus, Team::Yellow);
     TeamConfig cfg;
-    cfg.team = Team::kYellow;
+    cfg.team = Team::Yellow;
     cfg.our_goal_at_positive_x = true;
     TeamAI ai(cfg, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 2);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 2);
+    bus.handle_ready();
     Scene s;
     const Eigen::Vector3d goalie(3.6, 0.4, kPi); // facing -x, towards the field
     s.robots = {
-        {Team::kYellow, 2, goalie}, {Team::kYellow, 4, {1.0, 1.0, kPi}}, {Team::kBlue, 1, {-1.0, 0.0, 0.0}}};
+        {Team::Yellow, 2, goalie}, {Team::Yellow, 4, {1.0, 1.0, kPi}}, {Team::Blue, 1, {-1.0, 0.0, 0.0}}};
     s.ball_m = {-1.5, 0.5};
     run(bus, ai, s, 0, 10);
 
@@ -336,9 +336,9 @@ TEST(TeamAI, WithOurGoalAtPlusXTheGoalieStaysWithin0p3mOfXPlus4p5)
 TEST(TeamAI, SideFromRefereeMovesTheYellowGoalieToXPlus4p36WhenBlueIsOnTheNegativeHalf)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kYellow);
+    Sink sink(bus, Team::Yellow);
     TeamConfig cfg;
-    cfg.team = Team::kYellow;
+    cfg.team = Team::Yellow;
     cfg.side_from_referee = true; // our_goal_at_positive_x stays false: the referee decides
     TeamAI ai(cfg, bus);
     referee_t r{};
@@ -347,9 +347,9 @@ TEST(TeamAI, SideFromRefereeMovesTheYellowGoalieToXPlus4p36WhenBlueIsOnTheNegati
     r.yellow.goalie = 2;
     r.blue_team_on_positive_half = false; // blue defends -x, so yellow defends +x
     bus.publish("SKUBA_REFEREE", r);
-    bus.handleReady();
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kYellow, 2, {0.0, 0.0, 0.0}}, {Team::kYellow, 4, {1.0, 1.0, kPi}}};
+    s.robots = {{Team::Yellow, 2, {0.0, 0.0, 0.0}}, {Team::Yellow, 4, {1.0, 1.0, kPi}}};
     s.ball_m = {-1.0, 0.0};
     run(bus, ai, s, 0, 5);
     EXPECT_TRUE(ai.config().our_goal_at_positive_x);
@@ -359,7 +359,7 @@ TEST(TeamAI, SideFromRefereeMovesTheYellowGoalieToXPlus4p36WhenBlueIsOnTheNegati
     r.command_counter = 2;
     r.blue_team_on_positive_half = true;
     bus.publish("SKUBA_REFEREE", r);
-    bus.handleReady();
+    bus.handle_ready();
     run(bus, ai, s, 5, 5);
     EXPECT_FALSE(ai.config().our_goal_at_positive_x);
     EXPECT_NEAR(entry(sink.debug.back(), 2)->target_x, -4.36, 0.01);
@@ -368,13 +368,13 @@ TEST(TeamAI, SideFromRefereeMovesTheYellowGoalieToXPlus4p36WhenBlueIsOnTheNegati
 TEST(TeamAI, RobotNotInVisionGetsNoCommandAndALostRobotNoneAfter0p6s)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
-    Scene s = threeBlueRobots(); // ids 0, 1, 2; id 5 is never seen
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
+    Scene s = three_blue_robots(); // ids 0, 1, 2; id 5 is never seen
     Scene with3 = s;
-    with3.robots.push_back({Team::kBlue, 3, {-1.0, 2.0, 0.0}});
+    with3.robots.push_back({Team::Blue, 3, {-1.0, 2.0, 0.0}});
     run(bus, ai, with3, 0, 10);
     run(bus, ai, s, 10, 60);
     const double lost_at_s = 9 * kFrameS;
@@ -396,13 +396,13 @@ TEST(TeamAI, RobotNotInVisionGetsNoCommandAndALostRobotNoneAfter0p6s)
 TEST(TeamAI, DebugHasOneEntryPerRobotWithGoalieAttackerDefenderAndFieldFrameBall)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamConfig cfg;
     cfg.measure_frame_time = false;
     TeamAI ai(cfg, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
-    Scene s = threeBlueRobots();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
+    Scene s = three_blue_robots();
     s.ball_m = {0.2, -0.3};
     run(bus, ai, s, 0, 8);
     const ai_debug_t &d = sink.debug.back();
@@ -425,7 +425,7 @@ TEST(TeamAI, DebugHasOneEntryPerRobotWithGoalieAttackerDefenderAndFieldFrameBall
         EXPECT_EQ(r.path_x.size(), static_cast<size_t>(r.n_path));
         // The path starts at the robot (its predicted position, field frame).
         for (const auto &sr : s.robots) {
-            if (sr.team == Team::kBlue && sr.id == r.robot_id) {
+            if (sr.team == Team::Blue && sr.id == r.robot_id) {
                 EXPECT_NEAR(r.path_x[0], sr.pose.x(), 0.1);
                 EXPECT_NEAR(r.path_y[0], sr.pose.y(), 0.1);
             }
@@ -433,7 +433,7 @@ TEST(TeamAI, DebugHasOneEntryPerRobotWithGoalieAttackerDefenderAndFieldFrameBall
     }
 }
 
-radio_frame_t feedbackFrame(int team, int id, int ack, bool ball)
+radio_frame_t feedback_frame(int team, int id, int ack, bool ball)
 {
     radio_feedback_t fb{};
     fb.team = static_cast<uint8_t>(team);
@@ -457,10 +457,10 @@ radio_frame_t feedbackFrame(int team, int id, int ack, bool ball)
 TEST(TeamAI, FeedbackFramesAreDecodedRepublishedAndAckGapsCountAsLostFrames)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    bus.publish("SKUBA_RADIO_FB_BLUE", feedbackFrame(0, 1, 0, true));
-    bus.handleReady();
+    bus.publish("SKUBA_RADIO_FB_BLUE", feedback_frame(0, 1, 0, true));
+    bus.handle_ready();
     ASSERT_EQ(sink.feedback.size(), 1u);
     const robot_feedback_t &m = sink.feedback[0];
     EXPECT_EQ(m.team, 0);
@@ -473,13 +473,13 @@ TEST(TeamAI, FeedbackFramesAreDecodedRepublishedAndAckGapsCountAsLostFrames)
 
     // Acks 0, 1, 4 (2 and 3 lost), 4 again (duplicate), then a yellow frame (rejected).
     for (int ack : {1, 4, 4}) {
-        bus.publish("SKUBA_RADIO_FB_BLUE", feedbackFrame(0, 1, ack, false));
+        bus.publish("SKUBA_RADIO_FB_BLUE", feedback_frame(0, 1, ack, false));
     }
-    bus.publish("SKUBA_RADIO_FB_BLUE", feedbackFrame(1, 1, 5, false));
-    radio_frame_t garbage = feedbackFrame(0, 1, 5, false);
+    bus.publish("SKUBA_RADIO_FB_BLUE", feedback_frame(1, 1, 5, false));
+    radio_frame_t garbage = feedback_frame(0, 1, 5, false);
     garbage.payload[10] ^= 0x40; // CRC no longer matches
     bus.publish("SKUBA_RADIO_FB_BLUE", garbage);
-    bus.handleReady();
+    bus.handle_ready();
     EXPECT_EQ(sink.feedback.size(), 4u);
     EXPECT_EQ(ai.counters().feedback_frames, 4u);
     EXPECT_EQ(ai.counters().feedback_rejected, 2u);
@@ -491,8 +491,8 @@ TEST(TeamAI, FirstFeedbackWithAck3CountsSequences0To2AsLost)
 {
     Bus bus("memq://");
     TeamAI ai(TeamConfig{}, bus);
-    bus.publish("SKUBA_RADIO_FB_BLUE", feedbackFrame(0, 2, 3, false));
-    bus.handleReady();
+    bus.publish("SKUBA_RADIO_FB_BLUE", feedback_frame(0, 2, 3, false));
+    bus.handle_ready();
     EXPECT_EQ(ai.counters().frames_lost_estimate, 3u);
     EXPECT_EQ(ai.counters().commands_acknowledged, 1u);
 }
@@ -500,14 +500,14 @@ TEST(TeamAI, FirstFeedbackWithAck3CountsSequences0To2AsLost)
 TEST(TeamAI, BreakbeamFeedbackMakesTheAttackerArmItsKickFor15FramesOnly)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}}, {Team::kBlue, 1, {-0.5, 0.5, kPi / 2}}}; // not lined up
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, {-0.5, 0.5, kPi / 2}}}; // not lined up
     s.ball_m = {0.0, 0.0};
-    auto lastKick = [&]() {
+    auto last_kick = [&]() {
         for (size_t i = sink.radio.size(); i-- > 0;) {
             if (sink.radio[i].robot_id == 1) {
                 return static_cast<int>(decode(sink.radio[i]).kick_device);
@@ -516,13 +516,13 @@ TEST(TeamAI, BreakbeamFeedbackMakesTheAttackerArmItsKickFor15FramesOnly)
         return -1;
     };
     run(bus, ai, s, 0, 5);
-    EXPECT_EQ(lastKick(), RADIO_KICK_NONE);
-    bus.publish("SKUBA_RADIO_FB_BLUE", feedbackFrame(0, 1, 2, true)); // the ball is in the beam
-    bus.handleReady();
+    EXPECT_EQ(last_kick(), RADIO_KICK_NONE);
+    bus.publish("SKUBA_RADIO_FB_BLUE", feedback_frame(0, 1, 2, true)); // the ball is in the beam
+    bus.handle_ready();
     run(bus, ai, s, 5, 15);
-    EXPECT_EQ(lastKick(), RADIO_KICK_STRAIGHT);
+    EXPECT_EQ(last_kick(), RADIO_KICK_STRAIGHT);
     run(bus, ai, s, 20, 1); // 16 frames after the report: no longer trusted
-    EXPECT_EQ(lastKick(), RADIO_KICK_NONE);
+    EXPECT_EQ(last_kick(), RADIO_KICK_NONE);
 }
 
 TEST(TeamAI, VisionDrivenModeRunsOneFramePerPeriodOfCaptureTime)
@@ -531,12 +531,12 @@ TEST(TeamAI, VisionDrivenModeRunsOneFramePerPeriodOfCaptureTime)
     TeamConfig cfg;
     cfg.frame_rate_hz = 30.0; // cameras at 60 Hz: every other capture instant
     TeamAI ai(cfg, bus);
-    ai.onVisionDriven();
-    EXPECT_TRUE(ai.visionDriven());
-    const Scene s = threeBlueRobots();
+    ai.on_vision_driven();
+    EXPECT_TRUE(ai.vision_driven());
+    const Scene s = three_blue_robots();
     for (int k = 0; k < 60; ++k) {
-        publishVision(bus, s, k * kFrameS, k);
-        bus.handleReady();
+        publish_vision(bus, s, k * kFrameS, k);
+        bus.handle_ready();
     }
     EXPECT_EQ(ai.counters().vision_frames, 120u);
     EXPECT_EQ(ai.counters().frames, 30u);
@@ -551,12 +551,12 @@ TEST(TeamAI, VisionDrivenModeRunsOneFramePerCaptureWhenCapturesAreQuantisedTo1ms
     // 16 or 17 ms apart. Every capture instant is one AI frame at 60 Hz.
     Bus bus("memq://");
     TeamAI ai(TeamConfig{}, bus);
-    ai.onVisionDriven();
-    const Scene s = threeBlueRobots();
+    ai.on_vision_driven();
+    const Scene s = three_blue_robots();
     for (int k = 0; k < 120; ++k) {
         const double t = std::ceil(k * 1000.0 / 60.0) / 1000.0;
-        publishVision(bus, s, t, k);
-        bus.handleReady();
+        publish_vision(bus, s, t, k);
+        bus.handle_ready();
     }
     EXPECT_EQ(ai.counters().frames, 120u);
 }
@@ -564,28 +564,28 @@ TEST(TeamAI, VisionDrivenModeRunsOneFramePerCaptureWhenCapturesAreQuantisedTo1ms
 TEST(TeamAI, TwoTeamAIsOnOneBusWithTheSameInputsSendIdenticalRadioBytes)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamConfig cfg;
-    cfg.planner = PlannerChoice::kErrt; // the randomised planner: seeded, so repeatable
+    cfg.planner = PlannerChoice::Errt; // the randomised planner: seeded, so repeatable
     TeamAI a(cfg, bus);
     TeamAI b(cfg, bus);
-    a.onVisionDriven();
-    b.onVisionDriven();
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
+    a.on_vision_driven();
+    b.on_vision_driven();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
     for (int k = 0; k < 120; ++k) {
         const double t = k * kFrameS;
         Scene s;
         // Our robots drift; an opponent wall stands between robot 2 and the ball.
-        s.robots = {{Team::kBlue, 0, {-4.2, 0.1 * std::sin(t), 0.0}},
-                    {Team::kBlue, 1, {-1.0 + 0.2 * t, 0.5, 0.3 * t}},
-                    {Team::kBlue, 2, {-2.5, -1.5 + 0.1 * t, 0.0}},
-                    {Team::kYellow, 0, {-1.2, -0.8, kPi}},
-                    {Team::kYellow, 1, {-1.2, -0.6, kPi}},
-                    {Team::kYellow, 2, {-1.2, -0.4, kPi}}};
+        s.robots = {{Team::Blue, 0, {-4.2, 0.1 * std::sin(t), 0.0}},
+                    {Team::Blue, 1, {-1.0 + 0.2 * t, 0.5, 0.3 * t}},
+                    {Team::Blue, 2, {-2.5, -1.5 + 0.1 * t, 0.0}},
+                    {Team::Yellow, 0, {-1.2, -0.8, kPi}},
+                    {Team::Yellow, 1, {-1.2, -0.6, kPi}},
+                    {Team::Yellow, 2, {-1.2, -0.4, kPi}}};
         s.ball_m = {0.3 - 0.1 * t, -0.5};
-        publishVision(bus, s, t, k);
-        bus.handleReady();
+        publish_vision(bus, s, t, k);
+        bus.handle_ready();
     }
     EXPECT_EQ(a.counters().frames, 120u);
     EXPECT_EQ(b.counters().frames, 120u);
@@ -616,7 +616,7 @@ TEST(TeamAI, TwoTeamAIsOnOneBusWithTheSameInputsSendIdenticalRadioBytes)
 // takes effect delay_frames frames after it was sent (4 frames = 67 ms, about the AI's
 // 70 ms latency); the body velocity (robot frame) follows it with a first-order lag.
 struct Plant {
-    Team team = Team::kBlue;
+    Team team = Team::Blue;
     int delay_frames = 4;
     std::map<int, std::deque<Eigen::Vector3d>> queued;
     double tau_s = 0.05;                     // first-order response to the command
@@ -655,14 +655,14 @@ struct Plant {
     }
 };
 
-void runClosedLoop(Bus &bus, TeamAI &ai, Sink &sink, Plant &plant, Scene &s, int n_frames)
+void run_closed_loop(Bus &bus, TeamAI &ai, Sink &sink, Plant &plant, Scene &s, int n_frames)
 {
     for (int k = 0; k < n_frames; ++k) {
         const double t = k * kFrameS;
-        publishVision(bus, s, t, k);
-        bus.handleReady();
+        publish_vision(bus, s, t, k);
+        bus.handle_ready();
         ai.frame(t);
-        bus.handleReady();
+        bus.handle_ready();
         plant.step(s, sink.radio, kFrameS);
     }
 }
@@ -670,18 +670,18 @@ void runClosedLoop(Bus &bus, TeamAI &ai, Sink &sink, Plant &plant, Scene &s, int
 TEST(TeamAI, ClosedLoopInStopRobotsLeaveTheBallUntouchedToAtLeast0p5mWithCommandsAtMost1p4mps)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::Stop, 1, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::Stop, 1, 0, 0);
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}},
-                {Team::kBlue, 1, {0.25, 0.0, kPi}},
-                {Team::kBlue, 2, {0.0, 0.3, -kPi / 2}},
-                {Team::kBlue, 3, {-2.5, 2.0, 0.0}}};
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}},
+                {Team::Blue, 1, {0.25, 0.0, kPi}},
+                {Team::Blue, 2, {0.0, 0.3, -kPi / 2}},
+                {Team::Blue, 3, {-2.5, 2.0, 0.0}}};
     s.ball_m = {0.0, 0.0};
     Plant plant;
-    runClosedLoop(bus, ai, sink, plant, s, 240);
+    run_closed_loop(bus, ai, sink, plant, s, 240);
     for (const SceneRobot &r : s.robots) {
         EXPECT_GE((r.pose.head<2>() - s.ball_m).norm(), 0.5) << "robot " << r.id;
     }
@@ -695,19 +695,19 @@ TEST(TeamAI, ClosedLoopInStopRobotsLeaveTheBallUntouchedToAtLeast0p5mWithCommand
 TEST(TeamAI, ClosedLoopWithOurGoalAtPlusXGoalieReachesItsTargetWithin5cmIn3s)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kYellow);
+    Sink sink(bus, Team::Yellow);
     TeamConfig cfg;
-    cfg.team = Team::kYellow;
+    cfg.team = Team::Yellow;
     cfg.our_goal_at_positive_x = true;
     TeamAI ai(cfg, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 1);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 1);
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kYellow, 1, {3.0, 1.2, kPi}}, {Team::kBlue, 0, {-4.2, 0.0, 0.0}}};
+    s.robots = {{Team::Yellow, 1, {3.0, 1.2, kPi}}, {Team::Blue, 0, {-4.2, 0.0, 0.0}}};
     s.ball_m = {-1.0, -0.6};
     Plant plant;
-    plant.team = Team::kYellow;
-    runClosedLoop(bus, ai, sink, plant, s, 180);
+    plant.team = Team::Yellow;
+    run_closed_loop(bus, ai, sink, plant, s, 180);
     const ai_robot_debug_t *d = entry(sink.debug.back(), 1);
     ASSERT_NE(d, nullptr);
     EXPECT_EQ(d->role, "goalie");
@@ -720,21 +720,21 @@ TEST(TeamAI, ClosedLoopWithOurGoalAtPlusXGoalieReachesItsTargetWithin5cmIn3s)
 TEST(TeamAI, ClosedLoopAttackerGetsBehindTheBallFacingTheGoalAndArmsAFlatKickWithin3s)
 {
     Bus bus("memq://");
-    Sink sink(bus, Team::kBlue);
+    Sink sink(bus, Team::Blue);
     TeamAI ai(TeamConfig{}, bus);
-    publishReferee(bus, RefereeCommand::ForceStart, 1, 0, 0);
-    bus.handleReady();
+    publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
+    bus.handle_ready();
     Scene s;
-    s.robots = {{Team::kBlue, 0, {-4.2, 0.0, 0.0}}, {Team::kBlue, 1, {0.8, 1.0, -kPi / 2}}};
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, {0.8, 1.0, -kPi / 2}}};
     s.ball_m = {0.5, 0.0}; // the attacker starts on the wrong side of the ball
     Plant plant;
     int first_kick_frame = -1;
     for (int k = 0; k < 180; ++k) {
         const double t = k * kFrameS;
-        publishVision(bus, s, t, k);
-        bus.handleReady();
+        publish_vision(bus, s, t, k);
+        bus.handle_ready();
         ai.frame(t);
-        bus.handleReady();
+        bus.handle_ready();
         plant.step(s, sink.radio, kFrameS);
         for (size_t i = sink.radio.size(); i-- > 0 && sink.radio[i].utime == std::llround(t * 1e6);) {
             if (sink.radio[i].robot_id == 1 && decode(sink.radio[i]).kick_device == RADIO_KICK_STRAIGHT &&
@@ -793,11 +793,11 @@ TEST(TeamAI, TeamAIDestroyedBeforeTheBusLeavesHandlersHarmless)
     Bus bus("memq://");
     {
         TeamAI ai(TeamConfig{}, bus);
-        ai.onVisionDriven();
+        ai.on_vision_driven();
     }
-    publishVision(bus, threeBlueRobots(), 0.0, 0);
-    publishReferee(bus, RefereeCommand::Stop, 1, 0, 0);
-    EXPECT_EQ(bus.handleReady(), 3);
+    publish_vision(bus, three_blue_robots(), 0.0, 0);
+    publish_referee(bus, RefereeCommand::Stop, 1, 0, 0);
+    EXPECT_EQ(bus.handle_ready(), 3);
 }
 
 } // namespace

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "skuba/ai/control/control_module.h"
+#include "host_ai/control/control_module.hpp"
 
 namespace skuba::ai {
 namespace {
@@ -15,7 +15,7 @@ struct SimResult {
     double min_clearance_m = 1e9; // over every frame-to-frame segment (robot radius added)
     double max_forward_m_s = 0.0;
     double max_sideways_m_s = 0.0;
-    PlannerUsed first_planner = PlannerUsed::kNone;
+    PlannerUsed first_planner = PlannerUsed::None;
 };
 
 // A point robot that follows the commanded robot-frame velocity exactly (rotated with the
@@ -104,23 +104,23 @@ TEST(ControlModule, AutoUsesSubGoalWhenItFindsAPathAndErrtOtherwise)
     goal.pos_m = {2.0, 0.0};
     const WorldView w = wall_of_robots();
     ControlModule autom;
-    EXPECT_EQ(autom.step(robot, goal, w).planner, PlannerUsed::kSubGoal);
+    EXPECT_EQ(autom.step(robot, goal, w).planner, PlannerUsed::SubGoal);
     ControlConfig cfg;
     cfg.subgoal.max_depth = 0; // straight lines only: blocked here
     ControlModule fallback(cfg);
     const RobotCommand c = fallback.step(robot, goal, w);
-    EXPECT_EQ(c.planner, PlannerUsed::kErrt);
+    EXPECT_EQ(c.planner, PlannerUsed::Errt);
     EXPECT_TRUE(c.path.found());
-    cfg.planner = PlannerChoice::kErrt;
+    cfg.planner = PlannerChoice::Errt;
     cfg.subgoal.max_depth = 4;
     ControlModule errt_only(cfg);
-    EXPECT_EQ(errt_only.step(robot, goal, w).planner, PlannerUsed::kErrt);
+    EXPECT_EQ(errt_only.step(robot, goal, w).planner, PlannerUsed::Errt);
 }
 
 TEST(ControlModule, NoPathBrakesToAStopAndSaysSo)
 {
     ControlConfig cfg;
-    cfg.planner = PlannerChoice::kSubGoal;
+    cfg.planner = PlannerChoice::SubGoal;
     ControlModule cm(cfg);
     State2D robot;
     robot.pos_m = {0.0, 0.0};
@@ -128,8 +128,8 @@ TEST(ControlModule, NoPathBrakesToAStopAndSaysSo)
     NavigationGoal goal;
     goal.pos_m = {4.2, 0.0}; // inside the opponent defence area
     const RobotCommand c = cm.step(robot, goal, WorldView{});
-    EXPECT_EQ(c.planner, PlannerUsed::kNone);
-    EXPECT_EQ(c.path.status, PlanStatus::kGoalBlocked);
+    EXPECT_EQ(c.planner, PlannerUsed::None);
+    EXPECT_EQ(c.path.status, PlanStatus::GoalBlocked);
     EXPECT_LT(c.vel_robot_m_s.x(), 1.0); // decelerating
 }
 

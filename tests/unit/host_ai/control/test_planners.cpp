@@ -3,16 +3,16 @@
 #include <cmath>
 #include <cstdio>
 
-#include "skuba/ai/control/geometry.h"
-#include "skuba/ai/control/planners.h"
-#include "skuba/ai/control/scenario.h"
+#include "host_ai/control/geometry.hpp"
+#include "host_ai/control/planners.hpp"
+#include "host_ai/control/scenario.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::ai {
 namespace {
 
 using Eigen::Vector2d;
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Independent collision check of a path against every obstacle with the robot radius:
 // circles/capsules by closed-form point-segment distance of the obstacle axis sampled
@@ -59,7 +59,7 @@ double seg_point_dist(const Vector2d &p, const Vector2d &a, const Vector2d &b)
 FieldGeometry field_for(int i)
 {
     FieldGeometry f;
-    f.defense_shape = i % 3 == 0 ? DefenseAreaShape::kStadium : DefenseAreaShape::kRectangle;
+    f.defense_shape = i % 3 == 0 ? DefenseAreaShape::Stadium : DefenseAreaShape::Rectangle;
     return f;
 }
 
@@ -186,9 +186,9 @@ TEST(Planners, GoalInsideObstacleIsReportedAsGoalBlocked)
     map.add_robot({1.0, 1.0});
     map.add_defense_areas(true, true);
     ErrtPlanner errt;
-    EXPECT_EQ(errt.plan(map, {0, 0}, {1.05, 1.0}).status, PlanStatus::kGoalBlocked);
-    EXPECT_EQ(SubGoalPlanner().plan(map, {0, 0}, {4.2, 0.0}).status, PlanStatus::kGoalBlocked);
-    EXPECT_EQ(VisibilityGraphPlanner().plan(map, {0, 0}, {-4.2, 0.0}).status, PlanStatus::kGoalBlocked);
+    EXPECT_EQ(errt.plan(map, {0, 0}, {1.05, 1.0}).status, PlanStatus::GoalBlocked);
+    EXPECT_EQ(SubGoalPlanner().plan(map, {0, 0}, {4.2, 0.0}).status, PlanStatus::GoalBlocked);
+    EXPECT_EQ(VisibilityGraphPlanner().plan(map, {0, 0}, {-4.2, 0.0}).status, PlanStatus::GoalBlocked);
 }
 
 TEST(Planners, StartTouchingARobotMayLeaveIt)
@@ -210,7 +210,7 @@ TEST(Planners, StartTouchingARobotMayLeaveIt)
 TEST(Planners, StadiumDefenceAreaIsAvoidedWithRobotRadius)
 {
     FieldGeometry f;
-    f.defense_shape = DefenseAreaShape::kStadium;
+    f.defense_shape = DefenseAreaShape::Stadium;
     ObstacleMap map(f, f.robot_radius_m);
     map.add_defense_areas(false, true);
     // From one side of the opponent defence area to the other, along the goal line.
@@ -246,7 +246,7 @@ TEST(Planners, SubGoalRespectsDepthBound)
     map.add_robot({0.0, 0.0});
     SubGoalConfig cfg;
     cfg.max_depth = 0;
-    EXPECT_EQ(SubGoalPlanner(cfg).plan(map, {-2, 0}, {2, 0}).status, PlanStatus::kNoPath);
+    EXPECT_EQ(SubGoalPlanner(cfg).plan(map, {-2, 0}, {2, 0}).status, PlanStatus::NoPath);
 }
 
 TEST(Planners, VisibilityGraphAroundOneCircleIsWithinOnePercentOfTangentArcLength)

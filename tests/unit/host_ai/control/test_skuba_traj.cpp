@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "skuba/ai/control/trajectory_1d.h"
+#include "host_ai/control/trajectory_1d.hpp"
 
 #ifndef SKUBA_TRAJ_EXE
 #error "SKUBA_TRAJ_EXE must name the skuba-traj executable"

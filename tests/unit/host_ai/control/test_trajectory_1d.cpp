@@ -5,8 +5,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "brute_force_1d.h"
-#include "skuba/ai/control/trajectory_1d.h"
+#include "brute_force_1d.hpp"
+#include "host_ai/control/trajectory_1d.hpp"
 
 namespace skuba::ai {
 namespace {

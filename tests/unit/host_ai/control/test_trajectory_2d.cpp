@@ -5,13 +5,13 @@
 #include <random>
 #include <stdexcept>
 
-#include "skuba/ai/control/trajectory_2d.h"
+#include "host_ai/control/trajectory_2d.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::ai {
 namespace {
 
 constexpr double kFrameS = 1.0 / 60.0;
-constexpr double kPi = 3.14159265358979323846;
 
 struct Case2D {
     State2D start, goal;
@@ -92,9 +92,9 @@ TEST(Trajectory2D, ZeroFinalVelocityAxesArriveTogetherWithin1msAndEndAtGoal)
         const Case2D c = random_case(rng, false);
         SCOPED_TRACE(::testing::Message() << "case " << i);
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
-        ASSERT_NE(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
-        ASSERT_NE(tr.sync, SyncStatus::kUnsynchronised);
-        if (tr.sync == SyncStatus::kSynchronised) {
+        ASSERT_NE(tr.sync, SyncStatus::FallbackReducedFinalVelocity);
+        ASSERT_NE(tr.sync, SyncStatus::Unsynchronised);
+        if (tr.sync == SyncStatus::Synchronised) {
             EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
         }
         EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), kFrameS)
@@ -118,7 +118,7 @@ TEST(Trajectory2D, NonzeroFinalVelocityGapIsDetectedAndFallbackReducesFinalVeloc
     const Trajectory2DOptions opt;
     ASSERT_FALSE(some_alpha_synchronises(s, g, lim, opt.sync_tolerance_s));
     const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
-    EXPECT_EQ(tr.sync, SyncStatus::kFallbackReducedFinalVelocity);
+    EXPECT_EQ(tr.sync, SyncStatus::FallbackReducedFinalVelocity);
     EXPECT_LT(tr.final_vel_scale, 1.0);
     EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
     expect_at_goal(tr, g, tr.final_vel_scale);
@@ -131,9 +131,9 @@ TEST(Trajectory2D, KeepAxesIndependentFallbackReachesEachEndStateAndReportsUnsyn
     g.pos_m = {0.3, 1.0};
     g.vel_m_s = {1.5, 0.5};
     Trajectory2DOptions opt;
-    opt.fallback = SyncFallback::kKeepAxesIndependent;
+    opt.fallback = SyncFallback::KeepAxesIndependent;
     const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0), opt);
-    EXPECT_EQ(tr.sync, SyncStatus::kUnsynchronised);
+    EXPECT_EQ(tr.sync, SyncStatus::Unsynchronised);
     EXPECT_GT(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
     const State1D ex = tr.x.state_at(tr.x.total_time_s);
     const State1D ey = tr.y.state_at(tr.y.total_time_s);
@@ -155,17 +155,17 @@ TEST(Trajectory2D, NonzeroFinalVelocitySyncStatusIsRightOnSeededCases)
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
         const double dt = std::abs(tr.x.total_time_s - tr.y.total_time_s);
         switch (tr.sync) {
-        case SyncStatus::kSynchronised:
+        case SyncStatus::Synchronised:
             EXPECT_LE(dt, opt.sync_tolerance_s);
             expect_at_goal(tr, c.goal, 1.0);
             break;
-        case SyncStatus::kSynchronisedAxisWaits: {
+        case SyncStatus::SynchronisedAxisWaits: {
             // The early axis ends at rest.
             const Profile1D &early = tr.x.total_time_s < tr.y.total_time_s ? tr.x : tr.y;
             EXPECT_EQ(early.final_vel_m_s, 0.0);
             break;
         }
-        case SyncStatus::kFallbackReducedFinalVelocity:
+        case SyncStatus::FallbackReducedFinalVelocity:
             ++gaps;
             // Independent check that no split synchronises (a dense alpha scan). With a start
             // above the split velocity cap the axis times are not monotone in alpha and the
@@ -177,7 +177,7 @@ TEST(Trajectory2D, NonzeroFinalVelocitySyncStatusIsRightOnSeededCases)
             EXPECT_LE(dt, opt.sync_tolerance_s);
             expect_at_goal(tr, c.goal, tr.final_vel_scale);
             break;
-        case SyncStatus::kUnsynchronised:
+        case SyncStatus::Unsynchronised:
             ADD_FAILURE() << "zero final velocity always synchronises";
             break;
         }

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "radio_link.hpp"
+#include "host_ai/radio/radio_link.hpp"
 
 extern "C" {
 #include "robot/radio.h"
@@ -18,7 +18,7 @@ TEST(RadioLink, ACommandDecodesOnTheRobotToTheSameValuesInMillimetresPerSecond)
     cmd.vy_m_s = -0.5;
     cmd.omega_rad_s = 3.0;
     cmd.dribbler_rpm = 8000;
-    cmd.kick = KickDevice::Chip;
+    cmd.kick = KickKind::Chip;
     cmd.kick_power = 0.5;
     const auto f = link.encode(cmd, 1234);
     EXPECT_EQ(f.length, static_cast<int16_t>(RADIO_COMMAND_BYTES));
@@ -81,7 +81,7 @@ TEST(RadioLink, FeedbackDecodesToVoltsAndMetresPerSecondAndOtherTeamsAreIgnored)
     f.payload.resize(RADIO_FEEDBACK_BYTES);
     ASSERT_EQ(radio_encode_feedback(&fb, f.payload.data()), RADIO_OK);
     f.length = static_cast<int16_t>(f.payload.size());
-    const auto m = RadioLink(RADIO_TEAM_BLUE).decodeFeedback(f);
+    const auto m = RadioLink(RADIO_TEAM_BLUE).decode_feedback(f);
     ASSERT_TRUE(m.has_value());
     EXPECT_EQ(m->robot_id, 3);
     EXPECT_EQ(m->ack_sequence, 200);
@@ -91,9 +91,9 @@ TEST(RadioLink, FeedbackDecodesToVoltsAndMetresPerSecondAndOtherTeamsAreIgnored)
     EXPECT_FLOAT_EQ(m->capacitor_v, 180.0f);
     EXPECT_TRUE(m->ball_in_beam);
     EXPECT_EQ(m->fault_flags, static_cast<int32_t>(RADIO_FAULT_HALL));
-    EXPECT_FALSE(RadioLink(RADIO_TEAM_YELLOW).decodeFeedback(f).has_value());
+    EXPECT_FALSE(RadioLink(RADIO_TEAM_YELLOW).decode_feedback(f).has_value());
     f.payload[5] ^= 0x40; // corrupted on air
-    EXPECT_FALSE(RadioLink(RADIO_TEAM_BLUE).decodeFeedback(f).has_value());
+    EXPECT_FALSE(RadioLink(RADIO_TEAM_BLUE).decode_feedback(f).has_value());
 }
 
 } // namespace

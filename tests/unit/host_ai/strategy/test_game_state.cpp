@@ -1,33 +1,33 @@
 #include <gtest/gtest.h>
 
-#include "game_state.hpp"
+#include "host_ai/strategy/game_state.hpp"
 
 namespace skuba::ai {
 namespace {
 
 void send(GameStateTracker &g, RefereeCommand c, int32_t counter)
 {
-    g.onReferee(static_cast<int8_t>(c), counter, Eigen::Vector2d(1.0, -0.5), 0);
+    g.on_referee(static_cast<int8_t>(c), counter, Eigen::Vector2d(1.0, -0.5), 0);
 }
 
 TEST(GameState, KickoffForUsBecomesRunningOnceTheBallMoves5cm)
 {
-    GameStateTracker g(Team::kYellow);
+    GameStateTracker g(Team::Yellow);
     send(g, RefereeCommand::PrepareKickoffYellow, 1);
     EXPECT_EQ(g.state().play, Play::KickoffPrepare);
     EXPECT_TRUE(g.state().ours);
     send(g, RefereeCommand::NormalStart, 2);
     EXPECT_EQ(g.state().play, Play::Kickoff);
-    g.onBall({0.0, 0.0});
-    g.onBall({0.04, 0.0});
+    g.on_ball({0.0, 0.0});
+    g.on_ball({0.04, 0.0});
     EXPECT_EQ(g.state().play, Play::Kickoff);
-    g.onBall({0.051, 0.0});
+    g.on_ball({0.051, 0.0});
     EXPECT_EQ(g.state().play, Play::Running);
 }
 
 TEST(GameState, CommandsNameTheirTeamFromOurColour)
 {
-    GameStateTracker blue(Team::kBlue);
+    GameStateTracker blue(Team::Blue);
     send(blue, RefereeCommand::PrepareKickoffYellow, 1);
     EXPECT_FALSE(blue.state().ours);
     send(blue, RefereeCommand::IndirectFreeBlue, 2);
@@ -42,7 +42,7 @@ TEST(GameState, CommandsNameTheirTeamFromOurColour)
 
 TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
 {
-    GameStateTracker g(Team::kBlue);
+    GameStateTracker g(Team::Blue);
     send(g, RefereeCommand::PreparePenaltyBlue, 7);
     send(g, RefereeCommand::NormalStart, 8);
     EXPECT_EQ(g.state().play, Play::Penalty);
@@ -56,8 +56,8 @@ TEST(GameState, ARepeatedCommandCounterIsNotANewCommand)
 
 TEST(GameState, AnUnknownCommandMeansStop)
 {
-    GameStateTracker g(Team::kBlue);
-    g.onReferee(99, 1, Eigen::Vector2d::Zero(), 0);
+    GameStateTracker g(Team::Blue);
+    g.on_referee(99, 1, Eigen::Vector2d::Zero(), 0);
     EXPECT_EQ(g.state().play, Play::Stop);
 }
 

@@ -3,14 +3,14 @@
 #include <cmath>
 #include <map>
 
-#include "strategy.hpp"
+#include "host_ai/strategy/strategy.hpp"
+#include "common/constants.hpp"
 
 namespace skuba::ai {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
-StrategyInput sixRobots(Play play, bool ours = true)
+StrategyInput six_robots(Play play, bool ours = true)
 {
     StrategyInput in;
     const Eigen::Vector2d spots[6] = {{-4.2, 0.0}, {-1.0, 0.5}, {-2.0, -1.0},
@@ -25,7 +25,7 @@ StrategyInput sixRobots(Play play, bool ours = true)
     return in;
 }
 
-std::map<Role, int> countRoles(const std::vector<RobotTask> &tasks)
+std::map<Role, int> count_roles(const std::vector<RobotTask> &tasks)
 {
     std::map<Role, int> n;
     for (const auto &t : tasks) {
@@ -37,9 +37,9 @@ std::map<Role, int> countRoles(const std::vector<RobotTask> &tasks)
 TEST(Strategy, SixRobotsGetOneGoalieOneAttackerAndDefendersAndSupporters)
 {
     StrategyModule s;
-    const auto tasks = s.step(sixRobots(Play::Running));
+    const auto tasks = s.step(six_robots(Play::Running));
     ASSERT_EQ(tasks.size(), 6u);
-    auto n = countRoles(tasks);
+    auto n = count_roles(tasks);
     EXPECT_EQ(n[Role::Goalie], 1);
     EXPECT_EQ(n[Role::Attacker], 1);
     EXPECT_EQ(n[Role::Defender], 2);
@@ -51,7 +51,7 @@ TEST(Strategy, SixRobotsGetOneGoalieOneAttackerAndDefendersAndSupporters)
 TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.own[1].pos_m = {-1.0, 0.0}; // 1.00 m from the ball
     in.own[3].pos_m = {1.05, 0.0}; // 1.05 m
     EXPECT_EQ(s.step(in)[1].role, Role::Attacker);
@@ -64,7 +64,7 @@ TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
 TEST(Strategy, HaltStopsEveryRobot)
 {
     StrategyModule s;
-    for (const auto &t : s.step(sixRobots(Play::Halt))) {
+    for (const auto &t : s.step(six_robots(Play::Halt))) {
         EXPECT_TRUE(t.stop);
     }
 }
@@ -72,12 +72,12 @@ TEST(Strategy, HaltStopsEveryRobot)
 TEST(Strategy, StopKeepsEveryTargetAtLeastHalfAMetreFromTheBallBelow1p5MetresPerSecond)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Stop);
+    StrategyInput in = six_robots(Play::Stop);
     in.ball_m = {-0.9, 0.4}; // next to robot 1
     for (const auto &t : s.step(in)) {
-        EXPECT_GE((t.target_m - in.ball_m).norm(), 0.5) << roleName(t.role);
+        EXPECT_GE((t.target_m - in.ball_m).norm(), 0.5) << role_name(t.role);
         EXPECT_LE(t.max_speed_m_s, 1.5);
-        EXPECT_EQ(t.kick, Kick::None);
+        EXPECT_EQ(t.kick, KickKind::None);
     }
 }
 
@@ -85,16 +85,16 @@ TEST(Strategy, KickoffPositionsAreInOwnHalfAndOutsideTheCentreCircleExceptOurKic
 {
     for (const bool ours : {true, false}) {
         StrategyModule s;
-        const auto tasks = s.step(sixRobots(Play::KickoffPrepare, ours));
+        const auto tasks = s.step(six_robots(Play::KickoffPrepare, ours));
         for (const auto &t : tasks) {
-            EXPECT_LT(t.target_m.x(), 0.0) << roleName(t.role);
+            EXPECT_LT(t.target_m.x(), 0.0) << role_name(t.role);
             const bool kicker = ours && t.role == Role::Attacker;
             if (!kicker) {
-                EXPECT_GE(t.target_m.norm(), 0.5 + 0.09) << roleName(t.role) << " ours=" << ours;
+                EXPECT_GE(t.target_m.norm(), 0.5 + 0.09) << role_name(t.role) << " ours=" << ours;
             } else {
                 EXPECT_LT(t.target_m.norm(), 0.5);
             }
-            EXPECT_EQ(t.kick, Kick::None);
+            EXPECT_EQ(t.kick, KickKind::None);
         }
     }
 }
@@ -102,22 +102,22 @@ TEST(Strategy, KickoffPositionsAreInOwnHalfAndOutsideTheCentreCircleExceptOurKic
 TEST(Strategy, OurKickoffKickerKicksAfterNormalStartOthersHoldPositions)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Kickoff, true);
+    StrategyInput in = six_robots(Play::Kickoff, true);
     in.own[1].pos_m = {-0.2, 0.0}; // lined up behind the ball, facing +x
     const auto tasks = s.step(in);
     EXPECT_EQ(tasks[1].role, Role::Attacker);
-    EXPECT_NE(tasks[1].kick, Kick::None);
+    EXPECT_NE(tasks[1].kick, KickKind::None);
     for (size_t i = 2; i < tasks.size(); ++i) {
-        EXPECT_EQ(tasks[i].kick, Kick::None);
+        EXPECT_EQ(tasks[i].kick, KickKind::None);
     }
 }
 
 TEST(Strategy, ShotAimsAtTheOpenSideOfTheGoal)
 {
-    GameField f;
+    FieldGeometry f;
     // Their goalie covers the upper half of the goal mouth (goal at x = 4.5, |y| <= 0.5).
     std::vector<RobotView> opp = {RobotView{0, {4.3, 0.2}, 0.0, {0.0, 0.0}, false}};
-    const auto shot = bestShot(f, Eigen::Vector2d(2.5, 0.0), opp);
+    const auto shot = best_shot(f, Eigen::Vector2d(2.5, 0.0), opp);
     ASSERT_TRUE(shot.has_value());
     EXPECT_LT(shot->point_m.y(), -0.1);
     EXPECT_DOUBLE_EQ(shot->point_m.x(), 4.5);
@@ -126,13 +126,13 @@ TEST(Strategy, ShotAimsAtTheOpenSideOfTheGoal)
     opp = {RobotView{0, {4.3, 0.0}, 0, {0, 0}, false}, RobotView{1, {4.3, 0.22}, 0, {0, 0}, false},
            RobotView{2, {4.3, -0.22}, 0, {0, 0}, false}, RobotView{3, {4.3, 0.42}, 0, {0, 0}, false},
            RobotView{4, {4.3, -0.42}, 0, {0, 0}, false}};
-    EXPECT_FALSE(bestShot(f, Eigen::Vector2d(2.5, 0.0), opp).has_value());
+    EXPECT_FALSE(best_shot(f, Eigen::Vector2d(2.5, 0.0), opp).has_value());
 }
 
 TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.ball_m = {2.5, 0.0};
     in.own[1].pos_m = {2.25, 0.0}; // behind the ball, facing +x: lined up
     for (int k = 0; k < 5; ++k) {
@@ -147,7 +147,7 @@ TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
     in.own[1].pos_m = in.ball_m - 0.14 * Eigen::Vector2d(std::cos(aim), std::sin(aim));
     tasks = s.step(in);
     EXPECT_EQ(tasks[1].note, "pass");
-    EXPECT_EQ(tasks[1].kick, Kick::Flat);
+    EXPECT_EQ(tasks[1].kick, KickKind::Flat);
     // Sized so that the ball still rolls at about 1.5 m/s at the receiver.
     EXPECT_GT(tasks[1].kick_speed_m_s, 1.5);
     EXPECT_LT(tasks[1].kick_speed_m_s, 4.0);
@@ -156,22 +156,22 @@ TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
 TEST(Strategy, AttackerGetsBehindTheBallBeforeDrivingOntoIt)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.ball_m = {1.0, 0.0};
     in.own[1].pos_m = {1.5, 0.0}; // on the wrong side of the ball
     auto t = s.step(in)[1];
-    EXPECT_EQ(t.kick, Kick::None);
+    EXPECT_EQ(t.kick, KickKind::None);
     EXPECT_LT(t.target_m.x(), in.ball_m.x()); // goes round to the near side
     in.own[1].pos_m = {0.8, 0.0};
     t = s.step(in)[1];
-    EXPECT_EQ(t.kick, Kick::Flat); // open goal: shoot
+    EXPECT_EQ(t.kick, KickKind::Flat); // open goal: shoot
     EXPECT_FALSE(t.avoid_ball);
 }
 
 TEST(Strategy, GoalieStaysBetweenBallAndGoalCentreInsideTheGoalMouth)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.ball_m = {-2.0, 2.0};
     const auto t = s.step(in)[0];
     EXPECT_EQ(t.role, Role::Goalie);
@@ -184,7 +184,7 @@ TEST(Strategy, GoalieStaysBetweenBallAndGoalCentreInsideTheGoalMouth)
 TEST(Strategy, GoalieInterceptsAShotWhereItCrossesTheGoalLine)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.ball_m = {-2.0, 0.0};
     in.ball_vel_m_s = {-4.0, -0.8}; // crosses x = -4.36 at y = -0.47
     const auto t = s.step(in)[0];
@@ -195,22 +195,22 @@ TEST(Strategy, GoalieInterceptsAShotWhereItCrossesTheGoalLine)
 TEST(Strategy, OnlyTheGoalieTargetsOurDefenceAreaAndNobodyTheirs)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::Running);
+    StrategyInput in = six_robots(Play::Running);
     in.ball_m = {-4.0, 0.3}; // deep in our defence area
-    const GameField &f = s.config().field;
+    const FieldGeometry &f = s.config().field;
     for (const auto &t : s.step(in)) {
         if (t.role != Role::Goalie) {
-            EXPECT_FALSE(f.inDefenseArea(t.target_m, true)) << roleName(t.role);
+            EXPECT_FALSE(f.in_defense_area(t.target_m, Side::Left)) << role_name(t.role);
         }
-        EXPECT_FALSE(f.inDefenseArea(t.target_m, false));
-        EXPECT_TRUE(f.inField(t.target_m));
+        EXPECT_FALSE(f.in_defense_area(t.target_m, Side::Right));
+        EXPECT_TRUE(f.in_field(t.target_m));
     }
 }
 
 TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoal)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::FreeKick, false);
+    StrategyInput in = six_robots(Play::FreeKick, false);
     in.ball_m = {-1.0, 0.5};
     for (const auto &t : s.step(in)) {
         if (t.role == Role::Attacker) {
@@ -218,14 +218,14 @@ TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoa
             EXPECT_LT(t.target_m.x(), in.ball_m.x());
         }
         EXPECT_GE(t.ball_clearance_m, 0.5);
-        EXPECT_EQ(t.kick, Kick::None);
+        EXPECT_EQ(t.kick, KickKind::None);
     }
 }
 
 TEST(Strategy, OurBallPlacementCarriesTheBallAndOthersKeepClear)
 {
     StrategyModule s;
-    StrategyInput in = sixRobots(Play::BallPlacement, true);
+    StrategyInput in = six_robots(Play::BallPlacement, true);
     in.game.placement_target_m = {1.0, -1.0};
     in.ball_m = {-0.9, 0.5};
     auto tasks = s.step(in);
@@ -246,7 +246,7 @@ TEST(Strategy, PenaltyPositionsPutTheOthersBehindTheBall)
 {
     for (const bool ours : {true, false}) {
         StrategyModule s;
-        StrategyInput in = sixRobots(Play::PenaltyPrepare, ours);
+        StrategyInput in = six_robots(Play::PenaltyPrepare, ours);
         const double mark_x = ours ? 4.5 - 6.0 : -4.5 + 6.0;
         in.ball_m = {mark_x, 0.0};
         for (const auto &t : s.step(in)) {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "synthetic.h"
+#include "synthetic.hpp"
 
 namespace skuba::ai::test {
 namespace {
@@ -30,32 +30,32 @@ struct CurveRun {
     Stats pos_err_m, raw_err_m, vel_err_m_s, angle_err_rad, raw_angle_err_rad, omega_err_rad_s;
 };
 
-CurveRun runOpponentCurve(unsigned seed)
+CurveRun run_opponent_curve(unsigned seed)
 {
     Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     VisionModule vm(cfg);
     FrameMaker fm(seed);
     CurveRun out;
     for (int k = 0; k < 600; ++k) {
         const double t = k * kFrameDtS;
-        const Eigen::Vector3d truth = lissajousPose(t);
+        const Eigen::Vector3d truth = lissajous_pose(t);
         const Eigen::Vector3d meas = fm.noisy(truth);
         auto f = FrameMaker::frame(t, 0, k);
-        FrameMaker::addRobot(f, Team::kYellow, 3, meas);
-        vm.addDetection(f);
+        FrameMaker::add_robot(f, Team::Yellow, 3, meas);
+        vm.add_detection(f);
         const WorldState ws = vm.estimate(t);
-        const RobotEstimate &r = ws.robot(Team::kYellow, 3);
+        const RobotEstimate &r = ws.robot(Team::Yellow, 3);
         if (t < 1.0)
             continue; // converged
         EXPECT_TRUE(r.present);
         EXPECT_FALSE(r.has_prediction); // not an own robot
-        const Eigen::Vector3d v_true = lissajousVel(t);
+        const Eigen::Vector3d v_true = lissajous_vel(t);
         out.pos_err_m.add((r.pose.head<2>() - truth.head<2>()).norm() / std::sqrt(2.0));
         out.raw_err_m.add((meas.head<2>() - truth.head<2>()).norm() / std::sqrt(2.0));
         out.vel_err_m_s.add((r.velocity.head<2>() - v_true.head<2>()).norm());
-        out.angle_err_rad.add(angleDiff(r.pose.z(), truth.z()));
-        out.raw_angle_err_rad.add(angleDiff(meas.z(), truth.z()));
+        out.angle_err_rad.add(angle_diff(r.pose.z(), truth.z()));
+        out.raw_angle_err_rad.add(angle_diff(meas.z(), truth.z()));
         out.omega_err_rad_s.add(r.velocity.z() - v_true.z());
     }
     return out;
@@ -63,7 +63,7 @@ CurveRun runOpponentCurve(unsigned seed)
 
 TEST(VisionRobotFilter, OpponentOnCurvePositionRmsBelow0p9xRawNoiseAndVelocityErrorBelow0p13mps)
 {
-    const CurveRun run = runOpponentCurve(11);
+    const CurveRun run = run_opponent_curve(11);
     const double ratio = run.pos_err_m.rms() / run.raw_err_m.rms();
     std::printf("opponent curve: pos rms %.2f mm (raw %.2f mm, ratio %.2f), vel rms %.3f m/s, "
                 "angle rms %.4f rad (raw %.4f), omega rms %.3f rad/s\n",
@@ -82,10 +82,10 @@ struct LatencyRun {
     Stats pred_pos_m, pred_angle_rad, pred_vel_m_s, last_meas_behind_m, speed_m_s;
 };
 
-LatencyRun runCommanded(double latency_s, double true_tau_s, unsigned seed, bool tell_commands = true)
+LatencyRun run_commanded(double latency_s, double true_tau_s, unsigned seed, bool tell_commands = true)
 {
     Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     cfg.latency_s = latency_s;
     VisionModule vm(cfg);
     FrameMaker fm(seed);
@@ -112,10 +112,10 @@ LatencyRun runCommanded(double latency_s, double true_tau_s, unsigned seed, bool
         if (n >= lat_steps && (n - lat_steps) % kSub == 0) { // delivery of frame k
             const int k = (n - lat_steps) / kSub;
             auto f = FrameMaker::frame(k * kFrameDtS, 0, k);
-            FrameMaker::addRobot(f, Team::kBlue, 5, meas_at_frame[static_cast<std::size_t>(k)]);
-            vm.addDetection(f);
+            FrameMaker::add_robot(f, Team::Blue, 5, meas_at_frame[static_cast<std::size_t>(k)]);
+            vm.add_detection(f);
             const WorldState ws = vm.estimate(t);
-            const RobotEstimate &r = ws.robot(Team::kBlue, 5);
+            const RobotEstimate &r = ws.robot(Team::Blue, 5);
             EXPECT_NEAR(ws.t_predicted_s, t, 1e-9);
             if (t > 2.0) {
                 EXPECT_TRUE(r.present);
@@ -127,21 +127,21 @@ LatencyRun runCommanded(double latency_s, double true_tau_s, unsigned seed, bool
                 out.raw_pos_m.add((m.head<2>() - tp.head<2>()).norm() / std::sqrt(2.0));
                 out.filt_vel_m_s.add((r.velocity.head<2>() - tv.head<2>()).norm());
                 out.pred_pos_m.add((r.predicted_pose.head<2>() - truth.pose.head<2>()).norm());
-                out.pred_angle_rad.add(angleDiff(r.predicted_pose.z(), truth.pose.z()));
+                out.pred_angle_rad.add(angle_diff(r.predicted_pose.z(), truth.pose.z()));
                 out.pred_vel_m_s.add((r.predicted_velocity.head<2>() - truth.vel.head<2>()).norm());
                 out.last_meas_behind_m.add((m.head<2>() - truth.pose.head<2>()).norm());
                 out.speed_m_s.add(truth.vel.head<2>().norm());
             }
-            cmd_now = commandProfile(t);
+            cmd_now = command_profile(t);
             if (tell_commands)
-                vm.noteCommand(5, t, cmd_now);
+                vm.note_command(5, t, cmd_now);
         }
         truth.step(cmd_now, h);
     }
     return out;
 }
 
-void printLatencyRun(const char *name, const LatencyRun &r)
+void print_latency_run(const char *name, const LatencyRun &r)
 {
     std::printf("%s: speed rms %.2f m/s (max %.2f); filtered pos rms %.2f mm (raw %.2f mm, ratio %.2f), "
                 "vel rms %.3f m/s; predicted pos rms %.1f mm max %.1f mm, angle rms %.4f rad, "
@@ -154,16 +154,16 @@ void printLatencyRun(const char *name, const LatencyRun &r)
 
 TEST(VisionRobotFilter, OwnRobotWithCommandsPositionRmsBelow0p6xRawNoiseAndVelocityErrorBelow0p03mps)
 {
-    const LatencyRun r = runCommanded(0.07, 0.1, 21);
-    printLatencyRun("own robot, 70 ms", r);
+    const LatencyRun r = run_commanded(0.07, 0.1, 21);
+    print_latency_run("own robot, 70 ms", r);
     EXPECT_LT(r.filt_pos_m.rms() / r.raw_pos_m.rms(), 0.6);
     EXPECT_LT(r.filt_vel_m_s.rms(), 0.03);
 }
 
 TEST(VisionLatency, PredictionAt70msIsWithin1cmOfTruthWhileLastMeasurementIs14cmBehind)
 {
-    const LatencyRun r = runCommanded(0.07, 0.1, 22);
-    printLatencyRun("latency 70 ms", r);
+    const LatencyRun r = run_commanded(0.07, 0.1, 22);
+    print_latency_run("latency 70 ms", r);
     EXPECT_GT(r.speed_m_s.rms(), 1.8); // the robot really drives at about 2 m/s
     EXPECT_LT(r.pred_pos_m.max, 0.01);
     EXPECT_LT(r.pred_pos_m.rms(), 0.004);
@@ -173,23 +173,23 @@ TEST(VisionLatency, PredictionAt70msIsWithin1cmOfTruthWhileLastMeasurementIs14cm
 
 TEST(VisionLatency, PredictionAt100msIsWithin1p5cmOfTruth)
 {
-    const LatencyRun r = runCommanded(0.10, 0.1, 23);
-    printLatencyRun("latency 100 ms", r);
+    const LatencyRun r = run_commanded(0.10, 0.1, 23);
+    print_latency_run("latency 100 ms", r);
     EXPECT_LT(r.pred_pos_m.max, 0.015);
 }
 
 TEST(VisionLatency, RobotSlowerThanModelTau130msStillPredictedWithin2cm)
 {
     // The robot responds with tau = 0.13 s while the module assumes 0.10 s.
-    const LatencyRun r = runCommanded(0.07, 0.13, 24);
-    printLatencyRun("tau mismatch", r);
+    const LatencyRun r = run_commanded(0.07, 0.13, 24);
+    print_latency_run("tau mismatch", r);
     EXPECT_LT(r.pred_pos_m.max, 0.02);
 }
 
 TEST(VisionLatency, WithoutCommandsPredictionFallsBackToConstantVelocity)
 {
-    const LatencyRun r = runCommanded(0.07, 0.1, 25, /*tell_commands=*/false);
-    printLatencyRun("no commands", r);
+    const LatencyRun r = run_commanded(0.07, 0.1, 25, /*tell_commands=*/false);
+    print_latency_run("no commands", r);
     // Constant-velocity extrapolation is worse than with commands but far better than
     // the raw measurement.
     EXPECT_LT(r.pred_pos_m.rms(), 0.5 * r.last_meas_behind_m.rms());
@@ -200,7 +200,7 @@ TEST(VisionLatency, OwnRobotBlockedWhileCommandedStaysTrackedWithin1cmAndCommand
     // Commanded 2 m/s forward from t = 1 s, but held in place until t = 2 s (blocked by
     // an opponent), then released. The module must not believe the commands meanwhile.
     Config cfg;
-    cfg.own_team = Team::kBlue;
+    cfg.own_team = Team::Blue;
     VisionModule vm(cfg);
     FrameMaker fm(26);
     CommandedRobot truth;
@@ -220,10 +220,10 @@ TEST(VisionLatency, OwnRobotBlockedWhileCommandedStaysTrackedWithin1cmAndCommand
         if (n >= lat_steps && (n - lat_steps) % kSub == 0) {
             const int k = (n - lat_steps) / kSub;
             auto f = FrameMaker::frame(k * kFrameDtS, 0, k);
-            FrameMaker::addRobot(f, Team::kBlue, 5, meas[static_cast<std::size_t>(k)]);
-            vm.addDetection(f);
+            FrameMaker::add_robot(f, Team::Blue, 5, meas[static_cast<std::size_t>(k)]);
+            vm.add_detection(f);
             const WorldState ws = vm.estimate(t);
-            const RobotEstimate &r = ws.robot(Team::kBlue, 5);
+            const RobotEstimate &r = ws.robot(Team::Blue, 5);
             if (k >= 2) {
                 ASSERT_TRUE(r.present) << "t = " << t;
             }
@@ -238,7 +238,7 @@ TEST(VisionLatency, OwnRobotBlockedWhileCommandedStaysTrackedWithin1cmAndCommand
                 after_pred_m.add(pred_err);
             outliers = ws.outliers_rejected;
             cmd_now = t >= 1.0 ? Eigen::Vector3d(2.0, 0.0, 0.0) : Eigen::Vector3d::Zero();
-            vm.noteCommand(5, t, cmd_now);
+            vm.note_command(5, t, cmd_now);
         }
         if (t < 2.0) {
             truth.vel.setZero(); // held

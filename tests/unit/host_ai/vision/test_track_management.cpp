@@ -5,21 +5,21 @@
 
 #include <gtest/gtest.h>
 
-#include "synthetic.h"
+#include "synthetic.hpp"
 
 namespace skuba::ai::test {
 namespace {
 
-Config opponentConfig()
+Config opponent_config()
 {
     Config cfg;
-    cfg.own_team = Team::kBlue; // the tracked robots below are yellow: no commands
+    cfg.own_team = Team::Blue; // the tracked robots below are yellow: no commands
     return cfg;
 }
 
 TEST(VisionTracks, TwentyPercentDropsAnd300msGapKeepTheTrackWithin2cm)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     FrameMaker fm(41);
     std::bernoulli_distribution drop(0.2);
     double max_err_m = 0.0, max_err_after_gap_m = 0.0;
@@ -28,17 +28,17 @@ TEST(VisionTracks, TwentyPercentDropsAnd300msGapKeepTheTrackWithin2cm)
         const double t = k * kFrameDtS;
         const bool in_gap = t >= 5.0 && t < 5.3;
         auto f = FrameMaker::frame(t, 0, k);
-        const Eigen::Vector3d truth = lissajousPose(t);
+        const Eigen::Vector3d truth = lissajous_pose(t);
         if (!in_gap && !drop(fm.rng())) {
-            FrameMaker::addRobot(f, Team::kYellow, 7, fm.noisy(truth));
+            FrameMaker::add_robot(f, Team::Yellow, 7, fm.noisy(truth));
         } else {
             ++dropped;
         }
-        vm.addDetection(f); // an empty frame still advances time
+        vm.add_detection(f); // an empty frame still advances time
         const WorldState ws = vm.estimate(t);
         if (t < 0.5)
             continue;
-        const RobotEstimate &r = ws.robot(Team::kYellow, 7);
+        const RobotEstimate &r = ws.robot(Team::Yellow, 7);
         ASSERT_TRUE(r.present) << "t = " << t;
         const double err = (r.pose.head<2>() - truth.head<2>()).norm();
         if (in_gap)
@@ -58,7 +58,7 @@ TEST(VisionTracks, TwentyPercentDropsAnd300msGapKeepTheTrackWithin2cm)
 
 TEST(VisionTracks, RobotLeavingIsRemovedAfter0p5sAndNewRobotConfirmedOnThirdFrame)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     FrameMaker fm(42);
     const Eigen::Vector3d a(1.0, 1.0, 0.0), b(-2.0, -1.0, 1.0);
     int first_present_b = -1;
@@ -66,12 +66,12 @@ TEST(VisionTracks, RobotLeavingIsRemovedAfter0p5sAndNewRobotConfirmedOnThirdFram
         const double t = k * kFrameDtS;
         auto f = FrameMaker::frame(t, 0, k);
         if (t < 2.0)
-            FrameMaker::addRobot(f, Team::kYellow, 1, fm.noisy(a)); // leaves at 2 s
+            FrameMaker::add_robot(f, Team::Yellow, 1, fm.noisy(a)); // leaves at 2 s
         if (k >= 240)
-            FrameMaker::addRobot(f, Team::kBlue, 9, fm.noisy(b)); // enters at 4 s
-        vm.addDetection(f);
+            FrameMaker::add_robot(f, Team::Blue, 9, fm.noisy(b)); // enters at 4 s
+        vm.add_detection(f);
         const WorldState ws = vm.estimate(t);
-        const bool a_present = ws.robot(Team::kYellow, 1).present;
+        const bool a_present = ws.robot(Team::Yellow, 1).present;
         const double a_last_seen_s = 119 * kFrameDtS;
         if (k >= 2 && t - a_last_seen_s < 0.5 - 1e-9) {
             EXPECT_TRUE(a_present) << "t = " << t;
@@ -79,7 +79,7 @@ TEST(VisionTracks, RobotLeavingIsRemovedAfter0p5sAndNewRobotConfirmedOnThirdFram
         if (t - a_last_seen_s > 0.5 + 1e-9) {
             EXPECT_FALSE(a_present) << "t = " << t;
         }
-        if (first_present_b < 0 && ws.robot(Team::kBlue, 9).present)
+        if (first_present_b < 0 && ws.robot(Team::Blue, 9).present)
             first_present_b = k;
     }
     EXPECT_EQ(first_present_b, 240 + 2); // the third consistent detection
@@ -87,46 +87,46 @@ TEST(VisionTracks, RobotLeavingIsRemovedAfter0p5sAndNewRobotConfirmedOnThirdFram
 
 TEST(VisionTracks, RobotPlacedElsewhereIsFollowedAfterThreeFrames)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     FrameMaker fm(43);
     for (int k = 0; k < 120; ++k) {
         const double t = k * kFrameDtS;
         auto f = FrameMaker::frame(t, 0, k);
-        FrameMaker::addRobot(f, Team::kYellow, 4, fm.noisy(Eigen::Vector3d(k < 60 ? 0.0 : 2.0, 0.0, 0.0)));
-        vm.addDetection(f);
+        FrameMaker::add_robot(f, Team::Yellow, 4, fm.noisy(Eigen::Vector3d(k < 60 ? 0.0 : 2.0, 0.0, 0.0)));
+        vm.add_detection(f);
         const WorldState ws = vm.estimate(t);
         if (k == 61) {
-            EXPECT_NEAR(ws.robot(Team::kYellow, 4).pose.x(), 0.0, 0.01); // 2 detections: not yet
+            EXPECT_NEAR(ws.robot(Team::Yellow, 4).pose.x(), 0.0, 0.01); // 2 detections: not yet
         }
         if (k == 62) {
-            EXPECT_NEAR(ws.robot(Team::kYellow, 4).pose.x(), 2.0, 0.01); // the 3rd: replaced
+            EXPECT_NEAR(ws.robot(Team::Yellow, 4).pose.x(), 2.0, 0.01); // the 3rd: replaced
         }
     }
 }
 
 TEST(VisionTracks, OneFrameOneMetreJumpAndFlippedOrientationAreRejected)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     FrameMaker fm(44);
     double max_err_m = 0.0, max_angle_err_rad = 0.0;
     for (int k = 0; k < 300; ++k) {
         const double t = k * kFrameDtS;
-        const Eigen::Vector3d truth = lissajousPose(t);
+        const Eigen::Vector3d truth = lissajous_pose(t);
         Eigen::Vector3d meas = fm.noisy(truth);
         if (k == 150)
             meas.x() += 1.0; // a 1 m jump for one frame
         if (k == 200)
             meas.z() += M_PI; // pattern read backwards for one frame
         auto f = FrameMaker::frame(t, 0, k);
-        FrameMaker::addRobot(f, Team::kYellow, 6, meas);
-        vm.addDetection(f);
+        FrameMaker::add_robot(f, Team::Yellow, 6, meas);
+        vm.add_detection(f);
         const WorldState ws = vm.estimate(t);
         if (t < 1.0)
             continue;
-        const RobotEstimate &r = ws.robot(Team::kYellow, 6);
+        const RobotEstimate &r = ws.robot(Team::Yellow, 6);
         ASSERT_TRUE(r.present);
         max_err_m = std::max(max_err_m, (r.pose.head<2>() - truth.head<2>()).norm());
-        max_angle_err_rad = std::max(max_angle_err_rad, std::abs(angleDiff(r.pose.z(), truth.z())));
+        max_angle_err_rad = std::max(max_angle_err_rad, std::abs(angle_diff(r.pose.z(), truth.z())));
     }
     const WorldState ws = vm.estimate(300 * kFrameDtS);
     EXPECT_EQ(ws.outliers_rejected, 2);
@@ -136,7 +136,7 @@ TEST(VisionTracks, OneFrameOneMetreJumpAndFlippedOrientationAreRejected)
 
 TEST(VisionTracks, SpinningRobotAt4radpsCrossesPlusMinusPiWithAngleErrorBelow0p03rad)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     FrameMaker fm(45);
     double max_angle_err_rad = 0.0, omega_err2 = 0.0;
     int n = 0;
@@ -144,15 +144,15 @@ TEST(VisionTracks, SpinningRobotAt4radpsCrossesPlusMinusPiWithAngleErrorBelow0p0
         const double t = k * kFrameDtS;
         const Eigen::Vector3d truth(0.5, -0.5, std::remainder(3.0 + 4.0 * t, 2 * M_PI));
         auto f = FrameMaker::frame(t, 0, k);
-        FrameMaker::addRobot(f, Team::kYellow, 0, fm.noisy(truth));
-        vm.addDetection(f);
+        FrameMaker::add_robot(f, Team::Yellow, 0, fm.noisy(truth));
+        vm.add_detection(f);
         const WorldState ws = vm.estimate(t);
         if (t < 1.0)
             continue;
-        const RobotEstimate &r = ws.robot(Team::kYellow, 0);
+        const RobotEstimate &r = ws.robot(Team::Yellow, 0);
         ASSERT_TRUE(r.present);
         EXPECT_LE(std::abs(r.pose.z()), M_PI);
-        max_angle_err_rad = std::max(max_angle_err_rad, std::abs(angleDiff(r.pose.z(), truth.z())));
+        max_angle_err_rad = std::max(max_angle_err_rad, std::abs(angle_diff(r.pose.z(), truth.z())));
         omega_err2 += (r.velocity.z() - 4.0) * (r.velocity.z() - 4.0);
         ++n;
     }
@@ -162,29 +162,29 @@ TEST(VisionTracks, SpinningRobotAt4radpsCrossesPlusMinusPiWithAngleErrorBelow0p0
 
 TEST(VisionTracks, MillimetreDetectionsBecomeMetresAndInvalidOnesAreIgnored)
 {
-    VisionModule vm{opponentConfig()};
+    VisionModule vm{opponent_config()};
     for (int k = 0; k < 5; ++k) {
         auto f = FrameMaker::frame(k * kFrameDtS, 0, k);
-        FrameMaker::addRobot(f, Team::kYellow, 3, Eigen::Vector3d(1.0, -0.5, 0.5)); // 1000 mm, -500 mm
-        FrameMaker::addRobot(f, Team::kYellow, 16, Eigen::Vector3d(0.0, 0.0, 0.0)); // id out of range
-        FrameMaker::addRobot(f, Team::kBlue, 2, Eigen::Vector3d(NAN, 0.0, 0.0));    // not finite
+        FrameMaker::add_robot(f, Team::Yellow, 3, Eigen::Vector3d(1.0, -0.5, 0.5)); // 1000 mm, -500 mm
+        FrameMaker::add_robot(f, Team::Yellow, 16, Eigen::Vector3d(0.0, 0.0, 0.0)); // id out of range
+        FrameMaker::add_robot(f, Team::Blue, 2, Eigen::Vector3d(NAN, 0.0, 0.0));    // not finite
         f.n_robots_yellow = 5; // claims more than the vector holds
-        vm.addDetection(f);
+        vm.add_detection(f);
     }
     const WorldState ws = vm.estimate(5 * kFrameDtS);
-    const RobotEstimate &r = ws.robot(Team::kYellow, 3);
+    const RobotEstimate &r = ws.robot(Team::Yellow, 3);
     ASSERT_TRUE(r.present);
     EXPECT_NEAR(r.pose.x(), 1.0, 1e-6);
     EXPECT_NEAR(r.pose.y(), -0.5, 1e-6);
     EXPECT_NEAR(r.pose.z(), 0.5, 1e-6);
-    EXPECT_FALSE(ws.robot(Team::kBlue, 2).present);
+    EXPECT_FALSE(ws.robot(Team::Blue, 2).present);
     int present = 0;
     for (const auto &team : ws.robots)
         for (const auto &rob : team)
             present += rob.present ? 1 : 0;
     EXPECT_EQ(present, 1);
     // Vision silent for longer than the timeout: nothing is reported present.
-    EXPECT_FALSE(vm.estimate(5 * kFrameDtS + 1.0).robot(Team::kYellow, 3).present);
+    EXPECT_FALSE(vm.estimate(5 * kFrameDtS + 1.0).robot(Team::Yellow, 3).present);
 }
 
 } // namespace
