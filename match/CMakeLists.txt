@@ -1,5 +1,10 @@
-# skuba-match: simulator, referee and AIs composed in one deterministic process.
+# The match: simulator, referee and AIs composed in one deterministic process.
+add_library(skuba_match STATIC match.cpp)
+target_include_directories(skuba_match PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(skuba_match PUBLIC skuba_sim_fil skuba_referee skuba_ai_team skuba_common)
+target_compile_options(skuba_match PRIVATE -Wall -Wextra -Werror)
+
 add_executable(skuba-match skuba_match_main.cpp)
-target_link_libraries(skuba-match PRIVATE skuba_sim_options skuba_ai_team)
+target_link_libraries(skuba-match PRIVATE skuba_match)
 target_compile_options(skuba-match PRIVATE -Wall -Wextra -Werror)
 set_target_properties(skuba-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

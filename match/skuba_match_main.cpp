@@ -1,158 +1,73 @@
-// skuba-match: skuba-sim with one or two skuba-ai teams in the same process.
-//
-// The simulator and the AIs are the same code as the two programs and talk LCM the same
-// way, over one bus (memq:// by default: one deterministic process, the same seed gives
-// the same log bit for bit). The AIs run their 60 Hz frames on the simulated clock.
-// Prints what happened: goals and the time to score, commands sent, frames lost.
-#include <chrono>
+// skuba-match: a whole match in one process: the simulator with every robot's firmware
+// in the loop, the referee, and one AI per team (match.hpp). Prints progress and the
+// final score, writes the summary JSON, the LCM log and the report when asked.
 #include <csignal>
 #include <cstdio>
-#include <cstring>
-#include <memory>
+#include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
-#include <vector>
 
-#include "lcm_types/bus/bus.hpp"
-#include "sim/fil/simulation.hpp"
-#include "sim/fil/skuba_sim_options.hpp"
-#include "host_ai/app/team_ai.hpp"
+#include "match/match.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-const char *kUsage = "usage: skuba-match [--ai blue|yellow]... [--goals N] [skuba-sim options]\n"
-                     "  --ai TEAM     run skuba-ai for TEAM in this process (default: blue)\n"
-                     "  --goals N     stop after N goals (default: run for --duration)\n"
-                     "The simulator's options (skuba-sim --help) apply; the default URL here is memq://\n"
-                     "and the default pacing is --fast.\n";
-
 } // namespace
 
 int main(int argc, char **argv)
 {
-    using namespace skuba;
-    std::vector<skuba::Team> ai_teams;
-    int stop_after_goals = 0;
-    std::vector<const char *> rest = {argv[0], "--url", "memq://", "--fast"};
-    bool realtime = false;
+    using namespace skuba::match;
+    MatchOptions opt;
     try {
-        for (int i = 1; i < argc; ++i) {
-            if (std::strcmp(argv[i], "--ai") == 0 && i + 1 < argc) {
-                const std::string t = argv[++i];
-                if (t != "blue" && t != "yellow") {
-                    throw std::invalid_argument("--ai: '" + t + "' is neither blue nor yellow");
-                }
-                ai_teams.push_back(t == "blue" ? skuba::Team::Blue : skuba::Team::Yellow);
-            } else if (std::strcmp(argv[i], "--goals") == 0 && i + 1 < argc) {
-                stop_after_goals = std::stoi(argv[++i]);
-            } else if (std::strcmp(argv[i], "--realtime") == 0) {
-                realtime = true;
-            } else if (std::strcmp(argv[i], "--help") == 0) {
-                std::fputs(kUsage, stdout);
-                std::fputs(sim::sim_usage(), stdout);
-                return 0;
-            } else {
-                rest.push_back(argv[i]);
-            }
-        }
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "skuba-match: %s\n", e.what());
-        return 2;
-    }
-    if (ai_teams.empty()) {
-        ai_teams.push_back(skuba::Team::Blue);
-    }
-    sim::SimOptions opt;
-    try {
-        opt = sim::parse_sim_options(static_cast<int>(rest.size()), rest.data());
+        opt = parse_match_options(argc, argv);
     } catch (const std::invalid_argument &e) {
-        std::fprintf(stderr, "skuba-match: %s\n", e.what());
+        std::fprintf(stderr, "skuba-match: %s\n(skuba-match --help lists the options)\n", e.what());
         return 2;
     }
-    if (realtime) {
-        opt.fast = false;
-    }
-    if (opt.duration_s <= 0.0) {
-        opt.duration_s = 60.0;
+    if (opt.help) {
+        std::fputs(match_usage(), stdout);
+        return 0;
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     try {
-        Bus bus(opt.url);
-        if (!opt.log.empty()) {
-            bus.open_log(opt.log);
-        }
-        sim::Simulation simulation(opt.config, bus);
-        std::vector<std::unique_ptr<ai::TeamAI>> teams;
-        for (const skuba::Team t : ai_teams) {
-            ai::TeamConfig tc;
-            tc.team = t == skuba::Team::Blue ? skuba::Team::Blue : skuba::Team::Yellow;
-            tc.side_from_referee = true;
-            tc.our_goal_at_positive_x = (t == skuba::Team::Blue) == opt.config.game.blue_on_positive_half;
-            tc.errt_seed = opt.config.world.seed;
-            tc.measure_frame_time = !opt.fast; // wall-clock figures would make the log irreproducible
-            teams.push_back(std::make_unique<ai::TeamAI>(tc, bus));
-            ai::TeamAI *team = teams.back().get();
-            simulation.add_task(t == skuba::Team::Blue ? "ai blue" : "ai yellow", sim::clocks_per_period(60),
-                               [team, &simulation](int64_t) { team->frame(simulation.now_s()); });
-        }
-        const auto wall0 = std::chrono::steady_clock::now();
-        while (!g_stop && simulation.now_s() < opt.duration_s) {
-            simulation.advance(0.01);
-            if (!opt.fast) {
-                std::this_thread::sleep_until(wall0 + std::chrono::microseconds(simulation.now_us()));
+        Match match(opt);
+        match.run([] { return g_stop != 0; });
+        std::fputs(match.report_text().c_str(), stdout);
+        if (!opt.summary_path.empty()) {
+            std::ofstream out(opt.summary_path);
+            out << match.summary_json() << "\n";
+            if (!out) {
+                throw std::runtime_error("cannot write the summary to " + opt.summary_path);
             }
-            if (stop_after_goals > 0 &&
-                static_cast<int>(simulation.stats().goals.size()) >= stop_after_goals) {
-                break;
-            }
+            std::printf("  summary: %s\n", opt.summary_path.c_str());
         }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        const sim::SimulationStats s = simulation.stats();
-        std::printf("skuba-match: %.2f s simulated in %.2f s (%.1fx real time), seed %llu, carpet %d\n",
-                    simulation.now_s(), wall, wall > 0 ? simulation.now_s() / wall : 0.0,
-                    static_cast<unsigned long long>(opt.config.world.seed), opt.config.world.carpet);
-        std::printf("  robots: %d blue, %d yellow; AI for:", opt.config.robots_blue,
-                    opt.config.robots_yellow);
-        for (const skuba::Team t : ai_teams) {
-            std::printf(" %s", t == skuba::Team::Blue ? "blue" : "yellow");
-        }
-        std::printf("\n");
-        const double kickoff_s = opt.config.game.ready_s;
-        if (s.goals.empty()) {
-            std::printf("  no goal\n");
-        }
-        for (const sim::Goal &g : s.goals) {
-            std::printf("  goal for %s at %.2f s simulated (%.2f s after the first NORMAL_START)\n",
-                        g.scored_by == skuba::Team::Blue ? "blue" : "yellow", g.time_s, g.time_s - kickoff_s);
-        }
-        for (const auto &t : teams) {
-            const ai::TeamCounters &c = t->counters();
-            std::printf(
-                "  %s AI: %llu frames, %llu commands sent, %llu acknowledged, about %llu frames lost, "
-                "%llu feedback frames, %llu vision frames\n",
-                t->config().team == skuba::Team::Blue ? "blue" : "yellow",
-                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.commands_sent),
-                static_cast<unsigned long long>(c.commands_acknowledged),
-                static_cast<unsigned long long>(c.frames_lost_estimate),
-                static_cast<unsigned long long>(c.feedback_frames),
-                static_cast<unsigned long long>(c.vision_frames));
-        }
-        std::printf("  radio channel: to robots %llu sent / %llu lost, to host %llu sent / %llu lost\n",
-                    static_cast<unsigned long long>(s.radio_to_robot_sent),
-                    static_cast<unsigned long long>(s.radio_to_robot_lost),
-                    static_cast<unsigned long long>(s.radio_to_host_sent),
-                    static_cast<unsigned long long>(s.radio_to_host_lost));
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events): lcm-logplayer %s, and tools/lcm-spy.sh to watch it\n",
-                        opt.log.c_str(), static_cast<unsigned long long>(bus.logged_events()),
+                        opt.log.c_str(), static_cast<unsigned long long>(match.bus().logged_events()),
                         opt.log.c_str());
         }
-        return s.goals.empty() && stop_after_goals > 0 ? 3 : 0;
+        if (!opt.report_dir.empty()) {
+            // skuba-report sits next to this program (build/native/bin).
+            std::string self = argv[0];
+            const auto slash = self.rfind('/');
+            const std::string dir = slash == std::string::npos ? "." : self.substr(0, slash);
+            const std::string cmd = "'" + dir + "/skuba-report' '" + opt.log + "' '" + opt.summary_path +
+                                    "' --out '" + opt.report_dir + "'";
+            if (opt.log.empty() || opt.summary_path.empty()) {
+                std::fprintf(stderr, "skuba-match: --report needs --log and --summary\n");
+                return 2;
+            }
+            if (std::system(cmd.c_str()) != 0) {
+                std::fprintf(stderr, "skuba-match: the report failed (%s)\n", cmd.c_str());
+                return 1;
+            }
+            std::printf("  report: %s/index.html\n", opt.report_dir.c_str());
+        }
+        return match.capped() ? 3 : 0;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-match: %s\n", e.what());
         return 1;

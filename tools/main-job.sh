@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The main job: builds the project and plays a headless match in simulation.
 #
-# skuba-match runs skuba-sim (six blue robots, every robot's main-board and kicker-board
-# firmware in the loop against the ODE plant, two cameras with noise, a lossy radio, a
-# game controller) and skuba-ai for the blue team in one process over LCM, as fast as
-# the machine allows. It stops after the first goal (or 60 s simulated), prints what
-# happened (time to score, commands sent, frames lost) and leaves an LCM event log:
+# skuba-match runs, in one deterministic process over LCM: skuba-sim (six robots a side,
+# every robot's main-board and kicker-board firmware in the loop against the ODE plant,
+# two cameras with noise, a lossy radio), skuba-referee (the game controller and the
+# auto-referee, SSL rules) and skuba-ai for each team. Two halves of 300 s of game time.
+# It prints progress and the final score, and leaves the summary JSON and an LCM log:
 #   lcm-logplayer build/native/main-job.lcmlog   with   tools/lcm-spy.sh
 # Extra arguments go to skuba-match (skuba-match --help), e.g. --seed 4 --carpet 0.
 set -euo pipefail
@@ -13,6 +13,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 cmake --preset native >/dev/null
 cmake --build --preset native
-log=build/native/main-job.lcmlog
+out=build/native
 echo
-build/native/bin/skuba-match --blue 6 --yellow 0 --ai blue --duration 60 --goals 1 --log "$log" "$@"
+exec "$out/bin/skuba-match" --blue 6 --yellow 6 --ai blue --ai yellow --half-s 300 --progress \
+    --summary "$out/main-job-summary.json" --log "$out/main-job.lcmlog" "$@"

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "common/channels.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "sim/fil/simulation.hpp"
@@ -21,7 +22,6 @@ int main(int argc, char **argv)
     SimulationConfig cfg; // default realism: vision noise, drops, latency; radio latency
     cfg.radio.loss_probability = 0.01;
     cfg.camera.drop_probability = 0.01;
-    cfg.game.enabled = false;
     if (argc > 2) {
         cfg.physics_steps_per_tick = std::atoi(argv[2]);
     }
@@ -41,7 +41,7 @@ int main(int argc, char **argv)
                 c.omega_rad_s = 1.5 * std::sin(0.3 * t + phase);
                 c.dribbler_rpm = id % 2 ? 6000.0 : 0.0;
                 bus.set_time(sim.now_us());
-                bus.publish(Simulation::radio_command_channel(team ? Team::Yellow : Team::Blue),
+                bus.publish(skuba::channel::radio_command(team ? Team::Yellow : Team::Blue),
                             (team ? yellow : blue).encode(c, sim.now_us()));
             }
         }

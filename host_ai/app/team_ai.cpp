@@ -1,5 +1,7 @@
 #include "host_ai/app/team_ai.hpp"
 
+#include "common/channels.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -30,8 +32,6 @@ namespace {
 constexpr double kJitterToleranceShare = 0.25;
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
-
-const char *team_suffix(Team t) { return t == Team::Blue ? "BLUE" : "YELLOW"; }
 
 // Field frame <-> team frame: the identity, or a rotation by 180 deg (its own inverse).
 struct Frame {
@@ -88,11 +88,10 @@ struct TeamAI::Impl {
             tracker.on_referee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,
                               Eigen::Vector2d::Zero(), 0);
         }
-        const std::string s = team_suffix(cfg.team);
-        cmd_channel = "SKUBA_RADIO_CMD_" + s;
-        fb_channel = "SKUBA_RADIO_FB_" + s;
-        feedback_channel = "SKUBA_FEEDBACK_" + s;
-        debug_channel = "SKUBA_AI_DEBUG_" + s;
+        cmd_channel = channel::radio_command(cfg.team);
+        fb_channel = channel::radio_feedback(cfg.team);
+        feedback_channel = channel::feedback(cfg.team);
+        debug_channel = channel::ai_debug(cfg.team);
     }
 
     static Config vision_config(const TeamConfig &c)
@@ -408,12 +407,12 @@ TeamAI::TeamAI(TeamConfig config, Bus &bus) : impl_(std::make_shared<Impl>(std::
     // The bus cannot unsubscribe: the handlers hold weak references and do nothing once
     // this TeamAI is gone.
     const std::weak_ptr<Impl> weak = impl_;
-    bus.subscribe<vision_detection_t>("SKUBA_VISION", [weak](const vision_detection_t &m) {
+    bus.subscribe<vision_detection_t>(channel::kVision, [weak](const vision_detection_t &m) {
         if (auto p = weak.lock()) {
             p->on_vision(m);
         }
     });
-    bus.subscribe<referee_t>("SKUBA_REFEREE", [weak](const referee_t &m) {
+    bus.subscribe<referee_t>(channel::kReferee, [weak](const referee_t &m) {
         if (auto p = weak.lock()) {
             p->on_referee(m);
         }

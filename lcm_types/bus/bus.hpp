@@ -49,13 +49,20 @@ public:
         publish_raw(channel, buffer_.data(), buffer_.size());
     }
 
-    // Calls handler for every message of type Msg on `channel`; undecodable messages are
-    // counted (undecodable()) and dropped.
+    // Calls handler for every message of type Msg on `channel`; undecodable messages
+    // (including those whose decoding throws) are counted (undecodable()) and dropped.
     template <class Msg> void subscribe(const std::string &channel, std::function<void(const Msg &)> handler)
     {
         subscribe_raw(channel, [this, handler = std::move(handler)](const void *data, size_t len) {
             Msg msg;
-            if (msg.decode(data, 0, static_cast<int>(len)) < 0) {
+            try {
+                // Generated decoders throw on hostile lengths (a negative array size
+                // becomes a huge resize): count and drop, never let it end the program.
+                if (msg.decode(data, 0, static_cast<int>(len)) < 0) {
+                    ++undecodable_;
+                    return;
+                }
+            } catch (const std::exception &) {
                 ++undecodable_;
                 return;
             }

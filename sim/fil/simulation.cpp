@@ -4,33 +4,22 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/channels.hpp"
+#include "common/constants.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/vision_detection_t.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::sim {
 
 namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
-constexpr double kDefenseDepthM = 1.0; // Division B defence area (the AI's field geometry)
-constexpr double kDefenseWidthM = 2.0;
+constexpr std::size_t kMaxRadioPayloadBytes = 64; // radio_frame_t.lcm: 0..64 bytes on air
 
 } // namespace
 
-std::string Simulation::radio_command_channel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_CMD_BLUE" : "SKUBA_RADIO_CMD_YELLOW";
-}
-
-std::string Simulation::radio_feedback_channel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_FB_BLUE" : "SKUBA_RADIO_FB_YELLOW";
-}
-
 Simulation::Simulation(const SimulationConfig &config, Bus &bus)
-    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world)),
-      next_kickoff_(config.game.first_kickoff)
+    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world))
 {
     if (cfg_.robots_blue < 0 || cfg_.robots_blue > 16 || cfg_.robots_yellow < 0 || cfg_.robots_yellow > 16) {
         throw std::invalid_argument("Simulation: 0..16 robots per team");
@@ -51,21 +40,17 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
                                         cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
                                         cfg_.world.pwm_mode == PwmMode::SwitchLevel});
 
-    referee_.stage = skuba::referee_t::STAGE_NORMAL_FIRST_HALF;
-    referee_.command = skuba::referee_t::COMMAND_HALT;
-    referee_.yellow.name = "yellow";
-    referee_.blue.name = "blue";
-    referee_.blue_team_on_positive_half = cfg_.game.blue_on_positive_half;
-    place_for_kickoff();
-    if (cfg_.game.enabled) {
-        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    }
+    place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
         bus_.subscribe<skuba::radio_frame_t>(
-            radio_command_channel(team), [this, team](const skuba::radio_frame_t &f) {
+            channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
                 ++stats_.commands_received;
+                if (f.length < 0 || static_cast<std::size_t>(f.length) != f.payload.size() ||
+                    f.payload.size() > kMaxRadioPayloadBytes) {
+                    ++stats_.commands_rejected; // no radio carries it
+                    return;
+                }
                 FirmwareRobot *r = robot(team, f.robot_id);
                 if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
                     return; // no such robot on the field: the frame goes nowhere
@@ -73,7 +58,7 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
                 links_[r->index()]->to_robot.send(now_us(), f.payload);
             });
     }
-    bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL",
+    bus_.subscribe<skuba::sim_control_t>(channel::kSimControl,
                                          [this](const skuba::sim_control_t &m) { control(m); });
 
     // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
@@ -164,11 +149,8 @@ void Simulation::physics_step(std::int64_t now_clocks)
     }
     bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
-        bus_.publish("SKUBA_VISION", frame);
+        bus_.publish(channel::kVision, frame);
         ++stats_.vision_frames;
-    }
-    if (cfg_.game.enabled) {
-        game_controller();
     }
 }
 
@@ -197,7 +179,7 @@ void Simulation::main_boards(std::int64_t now_clocks)
             f.sequence = static_cast<int32_t>(d.sequence);
             f.payload = d.payload;
             f.length = static_cast<int16_t>(f.payload.size());
-            bus_.publish(radio_feedback_channel(p.team()), f);
+            bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
 }
@@ -213,7 +195,7 @@ void Simulation::kicker_boards(std::int64_t now_clocks)
 void Simulation::publish_truth()
 {
     bus_.set_time(now_us());
-    bus_.publish("SKUBA_GROUND_TRUTH", world_->ground_truth());
+    bus_.publish(channel::kGroundTruth, world_->ground_truth());
 }
 
 SimulationStats Simulation::stats() const
@@ -248,9 +230,9 @@ void Simulation::control(const skuba::sim_control_t &m)
         break;
     }
     for (const auto &p : m.robots) {
-        const Team team = p.team == 0 ? Team::Blue : Team::Yellow;
-        FirmwareRobot *r = robot(team, p.robot_id);
-        if (r == nullptr) {
+        FirmwareRobot *r = (p.team == 0 || p.team == 1) ? robot(static_cast<Team>(p.team), p.robot_id) : nullptr;
+        if (r == nullptr || !placement_valid(p)) {
+            ++stats_.controls_rejected; // no such robot, or a pose no robot can take
             continue;
         }
         world_->set_robot_present(r->index(), p.present);
@@ -259,99 +241,88 @@ void Simulation::control(const skuba::sim_control_t &m)
         }
     }
     if (m.place_ball) {
-        world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        if (ball_placement_valid(m.ball)) {
+            world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
     if (m.carpet >= 0 && m.carpet <= 2) {
         world_->set_carpet(m.carpet);
+    } else if (m.carpet != skuba::sim_control_t::CARPET_KEEP) {
+        ++stats_.controls_rejected;
     }
     if (m.set_realism) {
-        rebuild_sensors(m.realism);
+        if (realism_valid(m.realism)) {
+            rebuild_sensors(m.realism);
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
 }
 
-// ---- A small game controller: kick-offs, goals, scores ------------------------------
+// ---- What SKUBA_SIM_CONTROL may ask for: finite values on the playing surface -------
 
-void Simulation::set_command(int8_t command)
+namespace {
+
+bool finite_in(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
+
+constexpr double kMaxPlacedSpeed_m_s = 20.0;    // beyond any robot or kick
+constexpr double kMaxPlacedOmega_rad_s = 100.0;
+constexpr double kMaxBallHeight_m = 5.0;
+
+} // namespace
+
+bool Simulation::on_surface(double x_m, double y_m) const
 {
-    referee_.command = command;
-    ++referee_.command_counter;
-    referee_.command_timestamp = now_us();
-    command_since_s_ = now_s();
-    publish_referee();
+    const FieldGeometry &f = world_->config().field;
+    return finite_in(x_m, f.half_length_m() + f.boundary_width_m) && finite_in(y_m, f.half_width_m() + f.boundary_width_m);
 }
 
-void Simulation::publish_referee()
+bool Simulation::placement_valid(const skuba::sim_robot_placement_t &p) const
 {
-    referee_.utime = now_us();
-    referee_.packet_timestamp = now_us();
-    last_referee_us_ = now_us();
-    bus_.set_time(now_us());
-    bus_.publish("SKUBA_REFEREE", referee_);
+    if (!p.present) {
+        return true; // taken off the field: the pose is not used
+    }
+    return on_surface(p.x, p.y) && finite_in(p.theta, 1e3) && finite_in(p.vx, kMaxPlacedSpeed_m_s) &&
+           finite_in(p.vy, kMaxPlacedSpeed_m_s) && finite_in(p.omega, kMaxPlacedOmega_rad_s);
 }
 
-void Simulation::place_for_kickoff()
+bool Simulation::ball_placement_valid(const skuba::sim_ball_placement_t &b) const
 {
-    // Ball on the centre mark; each team in its own half in a fixed formation.
+    return on_surface(b.x, b.y) && std::isfinite(b.z) && b.z >= 0.0 && b.z <= kMaxBallHeight_m &&
+           finite_in(b.vx, kMaxPlacedSpeed_m_s) && finite_in(b.vy, kMaxPlacedSpeed_m_s) &&
+           finite_in(b.vz, kMaxPlacedSpeed_m_s);
+}
+
+bool Simulation::realism_valid(const skuba::sim_realism_t &r)
+{
+    auto probability = [](double p) { return std::isfinite(p) && p >= 0.0 && p <= 1.0; };
+    auto nonneg = [](double v, double hi) { return std::isfinite(v) && v >= 0.0 && v <= hi; };
+    return nonneg(r.vision_position_sigma_m, 1.0) && nonneg(r.vision_angle_sigma_rad, kPi) &&
+           nonneg(r.vision_latency_s, 1.0) && probability(r.vision_drop_probability) &&
+           nonneg(r.radio_latency_s, 1.0) && probability(r.radio_loss_probability) &&
+           probability(r.radio_duplicate_probability) && probability(r.radio_reorder_probability);
+}
+
+// The robots enter the field once, before the match: each team in its own half in a
+// fixed formation, the ball on the centre mark. (During a match only SKUBA_SIM_CONTROL
+// moves anything; the referee never does.)
+void Simulation::place_initial_formation()
+{
     world_->place_ball({0.0, 0.0, world_->config().ball.radius_m});
-    const double half_len = world_->config().field.length_m / 2.0;
+    const double half_len = world_->config().field.half_length_m();
     const Pose2d spots[6] = {{-half_len + 0.3, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {-1.5, 1.2, 0.0},
                              {-1.5, -1.2, 0.0},           {-2.5, 0.8, 0.0}, {-2.5, -0.8, 0.0}};
     for (auto &r : robots_) {
         const RobotPlant &p = world_->robot(r.index());
-        const bool positive_half = (p.team() == Team::Blue) == cfg_.game.blue_on_positive_half;
+        const bool positive_half = (p.team() == Team::Blue) == cfg_.blue_on_positive_half;
         Pose2d pose = spots[p.id() % 6];
         pose.x_m -= 0.4 * (p.id() / 6);
         if (positive_half) {
             pose = Pose2d{-pose.x_m, -pose.y_m, kPi};
         }
         world_->place_robot(r.index(), pose);
-    }
-}
-
-void Simulation::game_controller()
-{
-    const double t = now_s();
-    const auto &fc = world_->config().field;
-    const BallState ball = world_->ball_state();
-    const int8_t c = referee_.command;
-    const bool kickoff_prep = c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE ||
-                              c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW;
-    if (kickoff_prep && t - command_since_s_ >= cfg_.game.ready_s) {
-        set_command(skuba::referee_t::COMMAND_NORMAL_START);
-    } else if (c == skuba::referee_t::COMMAND_STOP && t - command_since_s_ >= cfg_.game.after_goal_s) {
-        place_for_kickoff();
-        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    } else if (c == skuba::referee_t::COMMAND_NORMAL_START || c == skuba::referee_t::COMMAND_FORCE_START) {
-        const double bx = ball.position_m.x();
-        const bool in_mouth = std::abs(ball.position_m.y()) < fc.goal_width_m / 2.0;
-        const double line = fc.length_m / 2.0 + world_->config().ball.radius_m;
-        if (in_mouth && std::abs(bx) > line) {
-            // The team defending the other goal scored.
-            const bool positive_goal = bx > 0.0;
-            const Team scorer =
-                (positive_goal != cfg_.game.blue_on_positive_half) ? Team::Blue : Team::Yellow;
-            stats_.goals.push_back(Goal{t, scorer});
-            (scorer == Team::Blue ? referee_.blue : referee_.yellow).score += 1;
-            next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
-            set_command(skuba::referee_t::COMMAND_STOP);
-        } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 ||
-                   std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
-            // Out of play: the controller puts the ball back at the nearest point inside,
-            // 0.2 m from the lines and out of the defence areas (1 m x 2 m), where no
-            // attacker may go.
-            double x = std::clamp(bx, -fc.length_m / 2.0 + 0.2, fc.length_m / 2.0 - 0.2);
-            const double y = std::clamp(ball.position_m.y(), -fc.width_m / 2.0 + 0.2, fc.width_m / 2.0 - 0.2);
-            const double defense_front = fc.length_m / 2.0 - kDefenseDepthM - 0.2;
-            if (std::abs(y) < kDefenseWidthM / 2.0 + 0.2 && std::abs(x) > defense_front) {
-                x = std::copysign(defense_front, x);
-            }
-            world_->place_ball({x, y, world_->config().ball.radius_m});
-            set_command(skuba::referee_t::COMMAND_FORCE_START);
-        }
-    }
-    if (now_us() - last_referee_us_ >= 100'000) {
-        publish_referee(); // 10 Hz, like the SSL game controller
     }
 }
 

@@ -1,16 +1,20 @@
 // The firmware-in-the-loop simulation: an ODE world, every robot's two boards running
-// their firmware, the cameras, the radio channels and a small game controller, all
-// scheduled on one simulated clock (scheduler.hpp), talking LCM through a Bus.
+// their firmware, the cameras and the radio channels, all scheduled on one simulated clock (scheduler.hpp), talking LCM through a Bus.
 //
 // Order of events at one instant (a fixed order, so a run is deterministic):
 //   1. physics      one ODE step (one per firmware tick by default); then the FPGA
-//                   models, cameras, game controller
+//                   models and cameras
 //   2. main boards  every robot's 600 Hz tick: radio bytes in, robot_app_tick, power
 //                   stage out, radio bytes out
 //   3. kicker       every robot's kicker board at 1 kHz
 //   4. truth        ground truth at 60 Hz
 //   5. tasks added by the caller (add_task), e.g. an in-process AI at 60 Hz
 // LCM messages that arrive on the bus are handled at the start of every main-board tick.
+//
+// The simulator knows physics, not football: stages, commands, fouls and restarts belong
+// to the referee (referee/), which watches the ground truth like any other client. The
+// robots are put on the field once, at construction, each team in its own half; after
+// that only SKUBA_SIM_CONTROL moves anything.
 #pragma once
 
 #include <cstdint>
@@ -25,19 +29,10 @@
 #include "sim/fil/fil_robot.hpp"
 #include "sim/radio_channel.hpp"
 #include "sim/fil/scheduler.hpp"
-#include "skuba/referee_t.hpp"
 #include "skuba/sim_control_t.hpp"
 #include "sim/world.hpp"
 
 namespace skuba::sim {
-
-struct GameControllerConfig {
-    bool enabled = true;
-    Team first_kickoff = Team::Blue;
-    double ready_s = 2.0;      // PREPARE_KICKOFF -> NORMAL_START
-    double after_goal_s = 1.0; // STOP after a goal, then the next kick-off
-    bool blue_on_positive_half = false;
-};
 
 struct SimulationConfig {
     WorldConfig world;
@@ -45,18 +40,13 @@ struct SimulationConfig {
     RadioChannelConfig radio;
     int robots_blue = 6;
     int robots_yellow = 6;
-    GameControllerConfig game;
+    bool blue_on_positive_half = false; // where the teams are put on the field at start
     double ground_truth_hz = 60.0;
     int physics_steps_per_tick = 1; // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
     // Optional: edits each robot's firmware configuration (robot_config_default for its
     // team and id, in cfg.team / cfg.robot_id) before the robot boots, e.g. a test that
     // switches the dribbler's current limiter off.
     std::function<void(robot_config_t &)> configure_robot;
-};
-
-struct Goal {
-    double time_s;
-    Team scored_by;
 };
 
 struct SimulationStats {
@@ -66,7 +56,8 @@ struct SimulationStats {
     std::uint64_t radio_to_host_sent = 0;
     std::uint64_t radio_to_host_lost = 0;
     std::uint64_t commands_received = 0; // radio_frame_t messages taken from the bus
-    std::vector<Goal> goals;
+    std::uint64_t commands_rejected = 0; // of those: a length no radio carries
+    std::uint64_t controls_rejected = 0; // sim_control_t parts refused (unknown robot, non-finite or off-surface values)
 };
 
 class Simulation {
@@ -93,20 +84,17 @@ public:
     std::vector<FirmwareRobot> &robots() { return robots_; }
     FirmwareRobot *robot(Team team, int id);
     SimulationStats stats() const;
-    const skuba::referee_t &referee() const { return referee_; }
-
-    static std::string radio_command_channel(Team t);
-    static std::string radio_feedback_channel(Team t);
 
 private:
     void physics_step(std::int64_t now_clocks);
     void main_boards(std::int64_t now_clocks);
     void kicker_boards(std::int64_t now_clocks);
     void publish_truth();
-    void game_controller();
-    void set_command(int8_t command);
-    void publish_referee();
-    void place_for_kickoff();
+    void place_initial_formation();
+    bool on_surface(double x_m, double y_m) const;
+    bool placement_valid(const skuba::sim_robot_placement_t &p) const;
+    bool ball_placement_valid(const skuba::sim_ball_placement_t &b) const;
+    static bool realism_valid(const skuba::sim_realism_t &r);
     void rebuild_sensors(const skuba::sim_realism_t &realism);
 
     SimulationConfig cfg_;
@@ -121,11 +109,6 @@ private:
     SimulationStats stats_;
     std::uint64_t radio_seed_salt_ = 0;
 
-    // Game controller.
-    skuba::referee_t referee_{};
-    double command_since_s_ = 0.0;
-    std::int64_t last_referee_us_ = -1'000'000;
-    Team next_kickoff_ = Team::Blue;
 };
 
 } // namespace skuba::sim

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "common/channels.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "sim/fil/simulation.hpp"
 
@@ -17,7 +18,6 @@ inline SimulationConfig quiet_config(int blue, int yellow)
     SimulationConfig c;
     c.robots_blue = blue;
     c.robots_yellow = yellow;
-    c.game.enabled = false;
     c.camera.position_sigma_m = 0.0;
     c.camera.angle_sigma_rad = 0.0;
     c.world.current_noise_sigma_counts = 0.0;
@@ -58,7 +58,7 @@ private:
             ai::RadioCommand c = cmd;
             c.robot_id = key.second;
             bus_.set_time(sim_.now_us());
-            bus_.publish(Simulation::radio_command_channel(key.first == 0 ? Team::Blue : Team::Yellow),
+            bus_.publish(skuba::channel::radio_command(key.first == 0 ? Team::Blue : Team::Yellow),
                          link.encode(c, sim_.now_us()));
         }
     }

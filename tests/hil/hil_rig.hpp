@@ -14,6 +14,7 @@
 #include <vector>
 
 extern "C" {
+#include "common/channels.hpp"
 #include "robot/radio.h"
 }
 #include "hil_fixture.hpp"
@@ -54,7 +55,7 @@ public:
                              on_physics(sim_.now_s());
                          }
                      });
-        bus_.subscribe<skuba::radio_frame_t>(Simulation::radio_feedback_channel(team),
+        bus_.subscribe<skuba::radio_frame_t>(skuba::channel::radio_feedback(team),
                                              [this](const skuba::radio_frame_t &f) { receive(f); });
     }
 
@@ -104,7 +105,7 @@ private:
             ASSERT_EQ(radio_encode_command(&rc, f.payload.data()), RADIO_OK) << "edited command out of range";
         }
         bus_.set_time(sim_.now_us());
-        bus_.publish(Simulation::radio_command_channel(team_), f);
+        bus_.publish(skuba::channel::radio_command(team_), f);
         ++frames_sent_;
     }
 

@@ -24,7 +24,6 @@ Recording drive(std::uint64_t seed)
     SimulationConfig cfg; // default camera noise (2 mm, 0.01 rad) and ADC noise (1 count)
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
     cfg.world.seed = seed;
     cfg.radio.loss_probability = 0.1;
     cfg.radio.duplicate_probability = 0.05;

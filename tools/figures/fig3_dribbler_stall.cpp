@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "common/channels.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "sim/fil/simulation.hpp"
@@ -23,7 +24,6 @@ int main(int argc, char **argv)
     SimulationConfig cfg;
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
     if (!limiter) {
         cfg.configure_robot = [](robot_config_t &c) { c.dribbler.current_limit_enabled = false; };
     }
@@ -36,7 +36,7 @@ int main(int argc, char **argv)
         c.robot_id = 0;
         c.dribbler_rpm = kSetpointRpm;
         bus.set_time(sim.now_us());
-        bus.publish(Simulation::radio_command_channel(Team::Blue), link.encode(c, sim.now_us()));
+        bus.publish(skuba::channel::radio_command(Team::Blue), link.encode(c, sim.now_us()));
     });
     std::printf("t_s,duty,speed,current_a,fuse_blown\n");
     sim.add_task("sample", clocks_per_period(HAL_TICK_HZ), [&](int64_t) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "common/channels.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "sim/fil/simulation.hpp"
 #include "skuba/radio_frame_t.hpp"
@@ -367,7 +368,6 @@ int main(int argc, char **argv)
     SimulationConfig cfg;
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
     cfg.camera.position_sigma_m = 0.0;
     cfg.camera.angle_sigma_rad = 0.0;
     cfg.world.current_noise_sigma_counts = 0.0;
@@ -462,7 +462,7 @@ int main(int argc, char **argv)
         fr.length = static_cast<std::int16_t>(payload.size());
         fr.payload = payload;
         bus.set_time(sim.now_us());
-        bus.publish(Simulation::radio_command_channel(Team::Blue), fr);
+        bus.publish(skuba::channel::radio_command(Team::Blue), fr);
     });
     sim.advance(kDurationS);
 

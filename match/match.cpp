@@ -1,0 +1,288 @@
+#include "match/match.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "common/cli.hpp"
+#include "common/progress.hpp"
+#include "host_ai/app/team_ai.hpp"
+#include "sim/fil/run_loop.hpp"
+
+namespace skuba::match {
+
+namespace {
+
+const char *stage_name(int stage)
+{
+    switch (stage) {
+    case referee_t::STAGE_NORMAL_FIRST_HALF_PRE:
+        return "first half (pre)";
+    case referee_t::STAGE_NORMAL_FIRST_HALF:
+        return "first half";
+    case referee_t::STAGE_NORMAL_HALF_TIME:
+        return "half time";
+    case referee_t::STAGE_NORMAL_SECOND_HALF_PRE:
+        return "second half (pre)";
+    case referee_t::STAGE_NORMAL_SECOND_HALF:
+        return "second half";
+    case referee_t::STAGE_EXTRA_TIME_BREAK:
+    case referee_t::STAGE_EXTRA_FIRST_HALF_PRE:
+    case referee_t::STAGE_EXTRA_FIRST_HALF:
+    case referee_t::STAGE_EXTRA_HALF_TIME:
+    case referee_t::STAGE_EXTRA_SECOND_HALF_PRE:
+    case referee_t::STAGE_EXTRA_SECOND_HALF:
+        return "extra time";
+    case referee_t::STAGE_PENALTY_SHOOTOUT_BREAK:
+    case referee_t::STAGE_PENALTY_SHOOTOUT:
+        return "shoot-out";
+    case referee_t::STAGE_POST_GAME:
+        return "post game";
+    default:
+        return "?";
+    }
+}
+
+std::string json_uint(unsigned long long v) { return std::to_string(v); }
+
+std::string json_number(double v)
+{
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    return buf;
+}
+
+} // namespace
+
+const char *match_usage()
+{
+    return "usage: skuba-match [options]\n"
+           "  --blue N, --yellow N   robots per team, 0..16 (default 6 and 6)\n"
+           "  --ai TEAM              run skuba-ai for TEAM (blue or yellow; repeatable; default both).\n"
+           "                         The first --ai replaces the default; a team without AI stands still.\n"
+           "  --no-ai                no AI at all (both teams stand still)\n"
+           "  --half-s S             length of each half, 1..3600 s of game time (default 300)\n"
+           "  --half-time-s S        half-time break, 0..3600 s (default 300; 0 for none)\n"
+           "  --need-winner          a draw goes to extra time and a penalty shoot-out\n"
+           "  --until-goals N        stop after N goals, 1..1000 (default: play the match out)\n"
+           "  --seed S               run seed: the same seed gives the same match (default 1)\n"
+           "  --carpet K             0, 1 or 2: friction mu1 < mu2 < mu3 (default 1)\n"
+           "  --blue-side SIDE       left (blue defends -x in the first half, default) or right\n"
+           "  --kickoff TEAM         team of the first kick-off (default blue)\n"
+           "  --summary FILE         write the match summary as JSON (docs/match.md)\n"
+           "  --log FILE             write an LCM event log of the match (simulated time stamps)\n"
+           "  --report DIR           write an HTML match report with plots into DIR (skuba-report)\n"
+           "  --progress             show progress on stderr (one line per 10 % when not a terminal)\n"
+           "  --realtime             pace by the wall clock (default: as fast as possible)\n"
+           "  --url URL              LCM URL (default memq://: one deterministic process)\n"
+           "  --ideal                no vision noise, no radio loss\n"
+           "  --help\n";
+}
+
+MatchOptions parse_match_options(int argc, const char *const *argv)
+{
+    MatchOptions o;
+    o.sim.radio.loss_probability = 0.01;
+    o.sim.camera.drop_probability = 0.01;
+    o.sim.camera.latency_s = 0.02;
+    bool ai_given = false;
+    cli::Args args(argc, argv);
+    while (args.next()) {
+        const std::string &a = args.option();
+        if (a == "--help" || a == "-h") {
+            o.help = true;
+        } else if (a == "--blue") {
+            o.sim.robots_blue = static_cast<int>(cli::integer(a, args.value(), 0, 16));
+        } else if (a == "--yellow") {
+            o.sim.robots_yellow = static_cast<int>(cli::integer(a, args.value(), 0, 16));
+        } else if (a == "--ai") {
+            const Team t = cli::team(a, args.value());
+            if (!ai_given) {
+                o.ai_teams.clear();
+                ai_given = true;
+            }
+            if (std::find(o.ai_teams.begin(), o.ai_teams.end(), t) == o.ai_teams.end()) {
+                o.ai_teams.push_back(t);
+            }
+        } else if (a == "--no-ai") {
+            o.ai_teams.clear();
+            ai_given = true;
+        } else if (a == "--half-s") {
+            o.referee.rules.half_us = s_to_us(cli::number(a, args.value(), 1, 3600));
+        } else if (a == "--half-time-s") {
+            o.referee.rules.half_time_us = s_to_us(cli::number(a, args.value(), 0, 3600));
+        } else if (a == "--need-winner") {
+            o.referee.need_winner = true;
+        } else if (a == "--until-goals") {
+            o.until_goals = static_cast<int>(cli::integer(a, args.value(), 1, 1000));
+        } else if (a == "--seed") {
+            o.sim.world.seed = static_cast<std::uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
+        } else if (a == "--carpet") {
+            o.sim.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
+        } else if (a == "--blue-side") {
+            o.sim.blue_on_positive_half = cli::side(a, args.value()) == Side::Right;
+        } else if (a == "--kickoff") {
+            o.referee.first_kickoff = cli::team(a, args.value());
+        } else if (a == "--summary") {
+            o.summary_path = args.value();
+        } else if (a == "--log") {
+            o.log = args.value();
+        } else if (a == "--report") {
+            o.report_dir = args.value();
+        } else if (a == "--progress") {
+            o.progress = true;
+        } else if (a == "--realtime") {
+            o.fast = false;
+        } else if (a == "--url") {
+            o.url = args.value();
+        } else if (a == "--ideal") {
+            o.sim.camera.position_sigma_m = 0.0;
+            o.sim.camera.angle_sigma_rad = 0.0;
+            o.sim.camera.drop_probability = 0.0;
+            o.sim.radio.loss_probability = 0.0;
+        } else {
+            args.unknown();
+        }
+    }
+    o.referee.blue_on_positive_half = o.sim.blue_on_positive_half;
+    o.referee.field = o.sim.world.field;
+    if (const std::string bad = o.referee.validate(); !bad.empty()) {
+        throw std::invalid_argument(bad);
+    }
+    return o;
+}
+
+Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
+{
+    if (!opt_.log.empty()) {
+        bus_.open_log(opt_.log);
+    }
+    sim_ = std::make_unique<sim::Simulation>(opt_.sim, bus_);
+    referee_ = std::make_unique<referee::RefereeNode>(opt_.referee, bus_);
+    for (const Team t : opt_.ai_teams) {
+        ai::TeamConfig tc;
+        tc.team = t;
+        tc.side_from_referee = true;
+        tc.our_goal_at_positive_x = (t == Team::Blue) == opt_.sim.blue_on_positive_half;
+        tc.errt_seed = opt_.sim.world.seed + static_cast<std::uint64_t>(team_index(t)) * 1000;
+        tc.measure_frame_time = false; // wall-clock figures would make the log irreproducible
+        teams_.push_back(std::make_unique<ai::TeamAI>(tc, bus_));
+        ai::TeamAI *team = teams_.back().get();
+        sim_->add_task(std::string("ai ") + std::string(team_name(t)), sim::clocks_per_period(60),
+                       [team, this](std::int64_t) { team->frame(sim_->now_s()); });
+    }
+}
+
+Match::~Match() = default;
+
+int Match::goals() const
+{
+    const referee_t &m = referee_->last_message();
+    return m.blue.score + m.yellow.score;
+}
+
+std::string Match::status_line() const
+{
+    const referee_t &m = referee_->last_message();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s, blue %d : %d yellow", stage_name(m.stage), m.blue.score, m.yellow.score);
+    return buf;
+}
+
+void Match::run(const std::function<bool()> &stop)
+{
+    const referee::Rules &r = opt_.referee.rules;
+    const double nominal_s = us_to_s(2 * r.half_us + r.half_time_us);
+    const double cap_s = 3.0 * nominal_s + 60.0;
+    sim::RunLoop loop(*sim_, bus_, sim::RunOptions{0.0, opt_.fast, 0.05});
+    ProgressLine progress("skuba-match", nominal_s);
+    const auto wall0 = std::chrono::steady_clock::now();
+    loop.run(
+        [&] {
+            if (sim_->now_s() >= cap_s) {
+                capped_ = true;
+            }
+            return capped_ || referee_->finished() || (opt_.until_goals > 0 && goals() >= opt_.until_goals) ||
+                   stop();
+        },
+        [&] {
+            if (opt_.progress) {
+                const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
+                progress.update(sim_->now_s(), wall.count(), status_line());
+            }
+        });
+    progress.finish();
+    wall_s_ = loop.wall_s();
+}
+
+std::string Match::summary_json()
+{
+    const sim::SimulationStats s = sim_->stats();
+    std::string ai = "{";
+    for (const auto &t : teams_) {
+        const ai::TeamCounters &c = t->counters();
+        if (ai.size() > 1) {
+            ai += ", ";
+        }
+        ai += "\"" + std::string(team_name(t->config().team)) + "\": {\"frames\": " + json_uint(c.frames) +
+              ", \"commands_sent\": " + json_uint(c.commands_sent) +
+              ", \"commands_acknowledged\": " + json_uint(c.commands_acknowledged) +
+              ", \"frames_lost_estimate\": " + json_uint(c.frames_lost_estimate) + "}";
+    }
+    ai += "}";
+    const double sim_s = sim_->now_s();
+    return referee_->summary_json({
+        {"seed", json_uint(opt_.sim.world.seed)},
+        {"carpet", std::to_string(opt_.sim.world.carpet)},
+        {"wall_s", json_number(wall_s_)},
+        {"real_time_factor", json_number(wall_s_ > 0.0 ? sim_s / wall_s_ : 0.0)},
+        {"capped", capped_ ? "true" : "false"},
+        {"radio", "{\"to_robots_sent\": " + json_uint(s.radio_to_robot_sent) +
+                      ", \"to_robots_lost\": " + json_uint(s.radio_to_robot_lost) +
+                      ", \"to_host_sent\": " + json_uint(s.radio_to_host_sent) +
+                      ", \"to_host_lost\": " + json_uint(s.radio_to_host_lost) + "}"},
+        {"vision_frames", json_uint(s.vision_frames)},
+        {"lcm_undecodable", json_uint(bus_.undecodable())},
+        {"ai", ai},
+    });
+}
+
+std::string Match::report_text() const
+{
+    const referee::MatchStatistics &st = referee_->statistics();
+    const sim::SimulationStats s = sim_->stats();
+    std::string out;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "final score: blue %d : %d yellow  (%s%s)\n", st.score[0], st.score[1],
+                  stage_name(referee_->last_message().stage), capped_ ? ", capped" : "");
+    out += buf;
+    for (const referee::GoalRecord &g : st.goals) {
+        std::snprintf(buf, sizeof buf, "  goal %s robot %d at %.1f s\n", std::string(team_name(g.team)).c_str(),
+                      g.robot_id, g.t_s);
+        out += buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "  %.1f s simulated in %.1f s (%.1fx real time), %.1f s running play, %.1f s stalled\n",
+                  sim_->now_s(), wall_s_, wall_s_ > 0.0 ? sim_->now_s() / wall_s_ : 0.0, st.running_s,
+                  st.stalled_s);
+    out += buf;
+    int fouls[2] = {0, 0};
+    for (const auto &[type, n] : st.fouls) {
+        fouls[0] += n[0];
+        fouls[1] += n[1];
+    }
+    std::snprintf(buf, sizeof buf, "  fouls: blue %d, yellow %d; cards: %zu; placements: blue %d/%d, yellow %d/%d, by the controller %d\n",
+                  fouls[0], fouls[1], st.cards.size(), st.placements[0].succeeded, st.placements[0].attempted,
+                  st.placements[1].succeeded, st.placements[1].attempted, st.auto_placements());
+    out += buf;
+    std::snprintf(buf, sizeof buf, "  radio: to robots %llu sent / %llu lost, to host %llu sent / %llu lost; %llu vision frames\n",
+                  static_cast<unsigned long long>(s.radio_to_robot_sent),
+                  static_cast<unsigned long long>(s.radio_to_robot_lost),
+                  static_cast<unsigned long long>(s.radio_to_host_sent),
+                  static_cast<unsigned long long>(s.radio_to_host_lost),
+                  static_cast<unsigned long long>(s.vision_frames));
+    out += buf;
+    return out;
+}
+
+} // namespace skuba::match

@@ -1,0 +1,78 @@
+// A match: the simulator (every robot's firmware in the loop), the referee and up to two
+// AIs composed in one process over one LCM bus (memq:// by default: deterministic, the
+// same seed gives the same log bit for bit). The parts are the same code as skuba-sim,
+// skuba-referee and skuba-ai and talk LCM the same way; nothing here reaches into a part.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/team.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "referee/config.hpp"
+#include "referee/referee_node.hpp"
+#include "sim/fil/simulation.hpp"
+
+namespace skuba::ai {
+class TeamAI;
+}
+
+namespace skuba::match {
+
+struct MatchOptions {
+    sim::SimulationConfig sim;
+    referee::RefereeConfig referee;
+    std::vector<Team> ai_teams{Team::Blue, Team::Yellow}; // a team without AI stands still
+    std::string url = "memq://";
+    std::string log;          // LCM event log, empty: none
+    std::string summary_path; // summary JSON, empty: none
+    std::string report_dir;   // skuba-report output, empty: none
+    int until_goals = 0;      // stop after this many goals (0: play the match out)
+    bool progress = false;
+    bool fast = true; // false: paced by the wall clock
+    bool help = false;
+};
+
+// Throws std::invalid_argument naming the bad option and the allowed range.
+MatchOptions parse_match_options(int argc, const char *const *argv);
+const char *match_usage();
+
+class Match {
+public:
+    explicit Match(const MatchOptions &options);
+    ~Match();
+    Match(const Match &) = delete;
+    Match &operator=(const Match &) = delete;
+
+    // Plays until the referee's post-game stage (or until_goals goals, or `stop`).
+    // Simulated time is capped at three times the nominal match length, in case a
+    // stage never ends; the summary then says so (`capped`).
+    void run(const std::function<bool()> &stop = [] { return false; });
+
+    int goals() const;
+    bool capped() const { return capped_; }
+    double wall_s() const { return wall_s_; }
+    // The summary (schema: docs/match.md).
+    std::string summary_json();
+    // One line per figure, for people.
+    std::string report_text() const;
+
+    sim::Simulation &simulation() { return *sim_; }
+    referee::RefereeNode &referee() { return *referee_; }
+    Bus &bus() { return bus_; }
+
+private:
+    std::string status_line() const;
+
+    MatchOptions opt_;
+    Bus bus_;
+    std::unique_ptr<sim::Simulation> sim_;
+    std::unique_ptr<referee::RefereeNode> referee_;
+    std::vector<std::unique_ptr<ai::TeamAI>> teams_;
+    bool capped_ = false;
+    double wall_s_ = 0.0;
+};
+
+} // namespace skuba::match
