@@ -137,10 +137,17 @@ static int emit_all(const sink_t *sink)
                            .command = SKUBA_REFEREE_T_COMMAND_PREPARE_KICKOFF_BLUE,
                            .command_counter = 4,
                            .command_timestamp = 999999,
-                           .yellow = {.name = "Skuba", .score = 2, .goalie = 0},
-                           .blue = {.name = "Opponent", .score = 1, .yellow_cards = 1, .goalie = 1},
+                           .yellow = {.name = "Skuba", .score = 2, .goalie = 0, .max_allowed_bots = 6},
+                           .blue = {.name = "Opponent", .score = 1, .yellow_cards = 1, .goalie = 1, .foul_counter = 3,
+                                    .max_allowed_bots = 5},
                            .has_designated_position = 0,
-                           .blue_team_on_positive_half = 1};
+                           .blue_team_on_positive_half = 1,
+                           .has_next_command = 1,
+                           .next_command = SKUBA_REFEREE_T_COMMAND_NORMAL_START,
+                           .current_action_time_remaining_us = 10000000LL,
+                           .n_game_events = 0,
+                           .game_events = NULL,
+                           .status_message = ""};
     EMIT(skuba_referee_t, "SKUBA_REFEREE", ref);
     return 0;
 }

@@ -55,6 +55,9 @@ check("referee.yellow.name", f.yellow.name, "Skuba")
 check("referee.blue.name", f.blue.name, "Opponent")
 check("referee.blue.yellow_cards", f.blue.yellow_cards, 1)
 check("referee.blue_on_positive", f.blue_team_on_positive_half, True)
+check("referee.next_command", f.next_command, skuba.referee_t.COMMAND_NORMAL_START)
+check("referee.blue.foul_counter", f.blue.foul_counter, 3)
+check("referee.blue.max_allowed_bots", f.blue.max_allowed_bots, 5)
 
 for line in failures:
     print("MISMATCH", line)
