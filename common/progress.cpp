@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace skuba {
@@ -11,14 +12,15 @@ ProgressLine::ProgressLine(std::string program, double total_s, std::FILE *out)
 {
 }
 
-std::string ProgressLine::format(double sim_s, double wall_s, const std::string &status) const
+std::string ProgressLine::format(double done_s, double sim_s, double wall_s, const std::string &status) const
 {
     const double rtf = wall_s > 0.0 ? sim_s / wall_s : 0.0;
-    char buf[160];
+    char buf[200];
     if (total_s_ > 0.0) {
-        const double left_s = rtf > 0.0 ? std::max(0.0, total_s_ - sim_s) / rtf : 0.0;
-        std::snprintf(buf, sizeof buf, "%s: %6.1f / %.0f s simulated (%3.0f %%), %5.1fx real time, %4.0f s left",
-                      program_.c_str(), sim_s, total_s_, 100.0 * sim_s / total_s_, rtf, left_s);
+        // Time left at the pace so far (wall seconds per second of progress).
+        const double left_s = done_s > 0.0 ? std::max(0.0, total_s_ - done_s) * wall_s / done_s : 0.0;
+        std::snprintf(buf, sizeof buf, "%s: %3.0f %% (%6.1f s simulated), %5.1fx real time, about %4.0f s left",
+                      program_.c_str(), 100.0 * std::min(1.0, done_s / total_s_), sim_s, rtf, left_s);
     } else {
         std::snprintf(buf, sizeof buf, "%s: %7.1f s simulated, %5.1fx real time", program_.c_str(), sim_s, rtf);
     }
@@ -29,7 +31,7 @@ std::string ProgressLine::format(double sim_s, double wall_s, const std::string 
     return line;
 }
 
-void ProgressLine::update(double sim_s, double wall_s, const std::string &status)
+void ProgressLine::update(double done_s, double sim_s, double wall_s, const std::string &status)
 {
     if (terminal_) {
         const auto now = std::chrono::steady_clock::now();
@@ -38,16 +40,16 @@ void ProgressLine::update(double sim_s, double wall_s, const std::string &status
         }
         last_draw_ = now;
         drawn_ = true;
-        std::fprintf(out_, "\r%s\033[K", format(sim_s, wall_s, status).c_str());
+        std::fprintf(out_, "\r%s\033[K", format(done_s, sim_s, wall_s, status).c_str());
         std::fflush(out_);
         return;
     }
     const double step_s = total_s_ > 0.0 ? total_s_ / 10.0 : 30.0;
-    if (sim_s + 1e-9 >= next_decile_ * step_s) {
-        while (sim_s + 1e-9 >= next_decile_ * step_s) {
+    if (done_s + 1e-9 >= next_decile_ * step_s) {
+        while (done_s + 1e-9 >= next_decile_ * step_s) {
             ++next_decile_;
         }
-        std::fprintf(out_, "%s\n", format(sim_s, wall_s, status).c_str());
+        std::fprintf(out_, "%s\n", format(done_s, sim_s, wall_s, status).c_str());
         std::fflush(out_);
     }
 }

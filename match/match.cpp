@@ -1,5 +1,6 @@
 #include "match/match.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -189,13 +190,35 @@ std::string Match::status_line() const
     return buf;
 }
 
+double Match::game_played_s() const
+{
+    // Game time played in the two regular halves, from the stage and its time left.
+    const referee_t &m = referee_->last_message();
+    const double half_s = us_to_s(opt_.referee.rules.half_us);
+    const double in_half_s = std::clamp(half_s - us_to_s(m.stage_time_left_us), 0.0, half_s);
+    switch (m.stage) {
+    case referee_t::STAGE_NORMAL_FIRST_HALF_PRE:
+        return 0.0;
+    case referee_t::STAGE_NORMAL_FIRST_HALF:
+        return in_half_s;
+    case referee_t::STAGE_NORMAL_HALF_TIME:
+    case referee_t::STAGE_NORMAL_SECOND_HALF_PRE:
+        return half_s;
+    case referee_t::STAGE_NORMAL_SECOND_HALF:
+        return half_s + in_half_s;
+    default:
+        return 2.0 * half_s;
+    }
+}
+
 void Match::run(const std::function<bool()> &stop)
 {
     const referee::Rules &r = opt_.referee.rules;
     const double nominal_s = us_to_s(2 * r.half_us + r.half_time_us);
     const double cap_s = 3.0 * nominal_s + 60.0;
+    const double game_total_s = us_to_s(2 * r.half_us);
     sim::RunLoop loop(*sim_, bus_, sim::RunOptions{0.0, opt_.fast, 0.05});
-    ProgressLine progress("skuba-match", nominal_s);
+    ProgressLine progress("skuba-match", game_total_s);
     const auto wall0 = std::chrono::steady_clock::now();
     loop.run(
         [&] {
@@ -208,7 +231,7 @@ void Match::run(const std::function<bool()> &stop)
         [&] {
             if (opt_.progress) {
                 const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
-                progress.update(sim_->now_s(), wall.count(), status_line());
+                progress.update(game_played_s(), sim_->now_s(), wall.count(), status_line());
             }
         });
     progress.finish();

@@ -65,6 +65,7 @@ public:
 
 private:
     std::string status_line() const;
+    double game_played_s() const;
 
     MatchOptions opt_;
     Bus bus_;

@@ -57,7 +57,7 @@ int main(int argc, char **argv)
                  [&] {
                      if (opt.progress) {
                          const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
-                         progress.update(sim.now_s(), wall.count(), "");
+                         progress.update(sim.now_s(), sim.now_s(), wall.count(), "");
                      }
                  });
         progress.finish();

@@ -13,8 +13,9 @@
 #include <optional>
 #include <vector>
 
-extern "C" {
 #include "common/channels.hpp"
+
+extern "C" {
 #include "robot/radio.h"
 }
 #include "hil_fixture.hpp"

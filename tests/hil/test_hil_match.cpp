@@ -1,90 +1,175 @@
-// skuba-sim with skuba-ai for one team, in one process over memq (the code of
-// skuba-match): the firmware of six robots in the loop, the game controller's kick-off,
-// the AI's whole chain from vision to radio frames.
+// Whole matches in one process (the code of skuba-match): the simulator with twelve
+// firmware instances in the loop, the referee, and skuba-ai for both teams, with the
+// halves shortened. What a match must be: both halves played, every ball-out followed by
+// a placement or a free kick, the summary's score the referee's, and nothing teleported.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
-#include "lcm_types/bus/bus.hpp"
-#include "sim/fil/simulation.hpp"
-#include "host_ai/app/team_ai.hpp"
+#include <lcm/lcm-cpp.hpp>
 
-namespace skuba::sim {
+#include "common/channels.hpp"
+#include "match/match.hpp"
+#include "skuba/game_event_t.hpp"
+#include "skuba/ground_truth_t.hpp"
+#include "skuba/referee_t.hpp"
+
+namespace skuba::match {
 namespace {
 
-struct Match {
-    explicit Match(std::uint64_t seed, double ready_s = 2.0) : bus("memq://")
-    {
-        SimulationConfig cfg;
-        cfg.game.ready_s = ready_s;
-        cfg.robots_blue = 6;
-        cfg.robots_yellow = 0;
-        cfg.world.seed = seed;
-        cfg.radio.loss_probability = 0.01;
-        cfg.camera.drop_probability = 0.01;
-        cfg.camera.latency_s = 0.02;
-        sim = std::make_unique<Simulation>(cfg, bus);
-        ai::TeamConfig tc;
-        tc.team = skuba::Team::Blue;
-        tc.side_from_referee = true;
-        tc.errt_seed = seed;
-        team = std::make_unique<ai::TeamAI>(tc, bus);
-        sim->add_task("ai", clocks_per_period(60), [this](int64_t) { team->frame(sim->now_s()); });
-    }
-    Bus bus;
-    std::unique_ptr<Simulation> sim;
-    std::unique_ptr<ai::TeamAI> team;
-};
-
-TEST(HilMatch, WithinA4sKickoffPreparationEveryRobotSettlesInItsOwnHalfOutsideTheCentreCircle)
+MatchOptions short_match(std::uint64_t seed, const std::string &log)
 {
-    Match m(1, 4.0);
-    // The formation the game controller starts from is deliberately not the kick-off
-    // formation: every robot has to move.
-    m.sim->advance(0.05);
-    for (auto &r : m.sim->robots()) {
-        m.sim->world().place_robot(r.index(), Pose2d{-3.0 + 0.4 * r.index(), 2.0, 0.0});
-    }
-    m.sim->advance(3.4);
-    std::vector<RobotState> before;
-    for (auto &r : m.sim->robots()) {
-        before.push_back(m.sim->world().robot_state(r.index()));
-    }
-    m.sim->advance(0.5); // NORMAL_START comes at 4.0 s
-    ASSERT_EQ(m.sim->referee().command, static_cast<int>(skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE));
-    int inside_circle = 0;
-    for (auto &r : m.sim->robots()) {
-        const RobotState s = m.sim->world().robot_state(r.index());
-        EXPECT_LT(s.pose.x_m, 0.0) << "robot " << s.id; // blue's own half is x < 0
-        if (std::hypot(s.pose.x_m, s.pose.y_m) < 0.5 + 0.09) {
-            ++inside_circle; // only our kicker may be inside the circle
-        }
-        // Arrived: over the last half second it moved less than 8 cm (it holds its spot
-        // against vision noise and latency).
-        const RobotState &b = before[r.index()];
-        EXPECT_LT(std::hypot(s.pose.x_m - b.pose.x_m, s.pose.y_m - b.pose.y_m), 0.08) << "robot " << s.id;
-    }
-    EXPECT_LE(inside_circle, 1);
-    EXPECT_GT(m.team->counters().commands_sent, 6u * 200u);
+    MatchOptions o;
+    o.sim.world.seed = seed;
+    o.sim.radio.loss_probability = 0.01;
+    o.sim.camera.drop_probability = 0.01;
+    o.sim.camera.latency_s = 0.02;
+    o.referee.rules.half_us = 30'000'000;      // 30 s halves
+    o.referee.rules.half_time_us = 2'000'000; // 2 s break
+    o.log = log;
+    return o;
 }
 
-TEST(HilMatch, WithNoOpponentsTheAttackerScoresWithin10sOfTheKickoffOnEachOfFiveSeeds)
+// Speed bound between two ground-truth samples: no robot of the league's mass and motors
+// covers more than 6 m/s (the fastest SSL robots reach about 4 m/s), plus a collision's
+// worth of push (0.05 m) per sample.
+constexpr double kMaxRobotSpeed_m_s = 6.0;
+constexpr double kPushSlack_m = 0.05;
+
+struct LogFacts {
+    std::vector<skuba::referee_t> referee;
+    double max_robot_jump_m = 0.0; // beyond the speed bound
+    int ground_truth = 0;
+};
+
+LogFacts read_log(const std::string &path)
 {
-    for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) { // seed 4 misses first and scores on the retry
-        Match m(seed);
-        while (m.sim->now_s() < 12.0 && m.sim->stats().goals.empty()) {
-            m.sim->advance(0.1);
+    LogFacts facts;
+    lcm::LogFile log(path, "r");
+    EXPECT_TRUE(log.good());
+    std::map<int, std::array<double, 3>> last; // key team*100+id -> x, y, t
+    for (const lcm::LogEvent *e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
+        if (e->channel == channel::kReferee) {
+            skuba::referee_t m;
+            if (m.decode(e->data, 0, e->datalen) >= 0) {
+                facts.referee.push_back(m);
+            }
+        } else if (e->channel == channel::kGroundTruth) {
+            skuba::ground_truth_t g;
+            if (g.decode(e->data, 0, e->datalen) < 0) {
+                continue;
+            }
+            ++facts.ground_truth;
+            const double t = static_cast<double>(g.utime) * 1e-6;
+            for (const auto &r : g.robots) {
+                const int key = r.team * 100 + r.robot_id;
+                const auto it = last.find(key);
+                if (it != last.end()) {
+                    const double dt = t - it->second[2];
+                    const double moved = std::hypot(r.x - it->second[0], r.y - it->second[1]);
+                    facts.max_robot_jump_m =
+                        std::max(facts.max_robot_jump_m, moved - (kMaxRobotSpeed_m_s * dt + kPushSlack_m));
+                }
+                last[key] = {r.x, r.y, t};
+            }
         }
-        const SimulationStats s = m.sim->stats();
-        ASSERT_FALSE(s.goals.empty()) << "seed " << seed;
-        EXPECT_EQ(s.goals.front().scored_by, Team::Blue);
-        EXPECT_LT(s.goals.front().time_s - 2.0, 10.0) << "seed " << seed; // NORMAL_START at 2 s
-        // The robots answered: feedback frames came back for most commands.
-        const ai::TeamCounters &c = m.team->counters();
-        EXPECT_GT(c.feedback_frames, c.commands_sent * 9 / 10) << "seed " << seed;
+    }
+    return facts;
+}
+
+bool is_placement(int c)
+{
+    return c == referee_t::COMMAND_BALL_PLACEMENT_BLUE || c == referee_t::COMMAND_BALL_PLACEMENT_YELLOW;
+}
+
+bool is_free_kick(int c)
+{
+    return c == referee_t::COMMAND_DIRECT_FREE_BLUE || c == referee_t::COMMAND_DIRECT_FREE_YELLOW ||
+           c == referee_t::COMMAND_INDIRECT_FREE_BLUE || c == referee_t::COMMAND_INDIRECT_FREE_YELLOW;
+}
+
+TEST(HilMatch, TwoShortHalvesArePlayedAndEveryBallOutIsFollowedByAPlacementOrAFreeKickWithoutTeleports)
+{
+    for (std::uint64_t seed : {1u, 2u}) {
+        const std::string log = ::testing::TempDir() + "hil_match_" + std::to_string(seed) + ".lcmlog";
+        int score_blue = 0;
+        int score_yellow = 0;
+        int halves = 0;
+        {
+            Match m(short_match(seed, log));
+            m.run();
+            EXPECT_FALSE(m.capped()) << "seed " << seed;
+            const referee::MatchStatistics &st = m.referee().statistics();
+            score_blue = st.score[0];
+            score_yellow = st.score[1];
+            halves = st.halves_played;
+            EXPECT_EQ(static_cast<int>(m.referee().last_message().stage), static_cast<int>(referee_t::STAGE_POST_GAME)) << "seed " << seed;
+        } // closes the log
+        EXPECT_EQ(halves, 2) << "seed " << seed;
+        const LogFacts f = read_log(log);
+        ASSERT_FALSE(f.referee.empty());
+        ASSERT_GT(f.ground_truth, 100);
+        // The summary's score is the referee's, as published.
+        EXPECT_EQ(f.referee.back().blue.score, score_blue) << "seed " << seed;
+        EXPECT_EQ(f.referee.back().yellow.score, score_yellow) << "seed " << seed;
+        // Both halves were played: the stages went through the second half to post game.
+        bool second_half = false;
+        for (const auto &m : f.referee) {
+            second_half = second_half || m.stage == referee_t::STAGE_NORMAL_SECOND_HALF;
+        }
+        EXPECT_TRUE(second_half) << "seed " << seed;
+        // Every ball-out: the next restart the controller issues is a placement or a free kick.
+        int ball_outs = 0;
+        for (std::size_t i = 0; i + 1 < f.referee.size(); ++i) {
+            for (const auto &e : f.referee[i].game_events) {
+                if (e.type != game_event_t::TYPE_BALL_LEFT_FIELD_TOUCH_LINE &&
+                    e.type != game_event_t::TYPE_BALL_LEFT_FIELD_GOAL_LINE) {
+                    continue;
+                }
+                ++ball_outs;
+                bool restarted = false;
+                for (std::size_t j = i + 1; j < f.referee.size() && !restarted; ++j) {
+                    restarted = is_placement(f.referee[j].command) || is_free_kick(f.referee[j].command);
+                }
+                EXPECT_TRUE(restarted) << "seed " << seed << ": ball out at " << e.utime << " us";
+                break; // one check per message
+            }
+        }
+        std::printf("seed %llu: %d ball-outs, score %d:%d\n", static_cast<unsigned long long>(seed), ball_outs,
+                    score_blue, score_yellow);
+        // Nothing teleported: no robot moved faster than a robot can between two samples.
+        EXPECT_LE(f.max_robot_jump_m, 0.0) << "seed " << seed;
+        std::remove(log.c_str());
+    }
+}
+
+TEST(HilMatch, TheSameSeedGivesTheSameSummary)
+{
+    MatchOptions o = short_match(3, "");
+    o.referee.rules.half_us = 5'000'000;
+    std::string first;
+    for (int run = 0; run < 2; ++run) {
+        Match m(o);
+        m.run();
+        std::string s = m.summary_json();
+        // wall time and the real-time factor are the only figures that may differ
+        for (const char *key : {"\"wall_s\"", "\"real_time_factor\""}) {
+            const auto at = s.find(key);
+            ASSERT_NE(at, std::string::npos) << key;
+            const auto end = s.find_first_of(",}", at);
+            s.erase(at, end - at);
+        }
+        if (run == 0) {
+            first = s;
+        } else {
+            EXPECT_EQ(s, first);
+        }
     }
 }
 
 } // namespace
-} // namespace skuba::sim
+} // namespace skuba::match

@@ -1,7 +1,11 @@
 // SKUBA_SIM_CONTROL: pause, step, teleport, carpet, realism, as a tool would send them.
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "hil_fixture.hpp"
+#include "common/channels.hpp"
+#include "skuba/radio_frame_t.hpp"
 #include "skuba/sim_control_t.hpp"
 
 namespace skuba::sim {
@@ -107,6 +111,64 @@ TEST(HilSimControl, ACarpetChangeSwitchesTheFrictionAndRealismTurnsVisionNoiseOn
     const double sigma_mm = std::sqrt(sum2 / xs.size() - mean * mean);
     EXPECT_GT(sigma_mm, 1.0); // about 2 mm
     EXPECT_LT(sigma_mm, 3.5);
+}
+
+// Hostile messages on the simulator's inputs: each is counted and dropped, the run goes on.
+TEST(HilSimControl, AHostileRadioFrameWithLengthMinusOneIsCountedAsUndecodableAndTheRunGoesOn)
+{
+    HilFixture f(quiet_config(1, 0));
+    // radio_frame_t: fingerprint, utime, team, robot_id, direction, sequence, length = -1.
+    skuba::radio_frame_t frame{};
+    frame.length = 0;
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(frame.getEncodedSize()));
+    frame.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    bytes[bytes.size() - 2] = 0xFF; // the int16 length, big-endian
+    bytes[bytes.size() - 1] = 0xFF;
+    f.bus().publish_raw(channel::radio_command(Team::Blue), bytes.data(), bytes.size());
+    // A consistent frame that is longer than any radio carries.
+    skuba::radio_frame_t big{};
+    big.direction = skuba::radio_frame_t::DIR_HOST_TO_ROBOT;
+    big.payload.assign(4096, 0xA5);
+    big.length = static_cast<std::int16_t>(big.payload.size());
+    f.bus().publish(channel::radio_command(Team::Blue), big);
+    f.sim().advance(0.1);
+    EXPECT_EQ(f.bus().undecodable(), 1u);
+    EXPECT_EQ(f.sim().stats().commands_rejected, 1u);
+    EXPECT_NEAR(f.sim().now_s(), 0.1, 0.002);
+}
+
+TEST(HilSimControl, ASimControlWithMinusOneRobotsIsDroppedAndNonFinitePlacementsAreRefused)
+{
+    HilFixture f(quiet_config(1, 0));
+    f.sim().advance(0.05);
+    skuba::sim_control_t m = no_change();
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+    m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    // n_robots follows the 8-byte fingerprint, utime (8), run (1) and step_us (4).
+    bytes[8 + 8 + 1 + 4] = 0xFF;
+    bytes[8 + 8 + 1 + 4 + 1] = 0xFF;
+    f.bus().publish_raw(channel::kSimControl, bytes.data(), bytes.size());
+    const RobotState before = f.state(Team::Blue, 0);
+    m.place_ball = true;
+    m.ball = skuba::sim_ball_placement_t{std::nan(""), 0.0, 0.0215, 0.0, 0.0, 0.0};
+    skuba::sim_robot_placement_t p{};
+    p.team = 0;
+    p.robot_id = 0;
+    p.present = true;
+    p.x = std::numeric_limits<double>::infinity();
+    m.robots.push_back(p);
+    p.team = 7; // no such team
+    p.x = 0.0;
+    m.robots.push_back(p);
+    m.n_robots = 2;
+    m.carpet = 9;
+    f.sim().control(m);
+    f.sim().advance(0.05);
+    EXPECT_EQ(f.bus().undecodable(), 1u);
+    EXPECT_EQ(f.sim().stats().controls_rejected, 4u); // ball, two robots, carpet
+    const RobotState after = f.state(Team::Blue, 0);
+    EXPECT_LT(std::hypot(after.pose.x_m - before.pose.x_m, after.pose.y_m - before.pose.y_m), 0.01);
+    EXPECT_TRUE(std::isfinite(f.sim().world().ball_state().position_m.x()));
 }
 
 } // namespace
