@@ -12,6 +12,8 @@ inline constexpr const char *kGroundTruth = "SKUBA_GROUND_TRUTH";  // ground_tru
 inline constexpr const char *kSimControl = "SKUBA_SIM_CONTROL";    // sim_control_t
 inline constexpr const char *kReferee = "SKUBA_REFEREE";           // referee_t
 inline constexpr const char *kGameEvents = "SKUBA_GAME_EVENT";     // game_event_t (auto-referee)
+inline constexpr const char *kSimInput = "SKUBA_SIM_INPUT";       // sim_input_t: what the simulator consumed
+inline constexpr const char *kSimConfig = "SKUBA_SIM_CONFIG";     // sim_config_t: the run's configuration
 
 inline std::string team_suffix(Team t) { return t == Team::Blue ? "BLUE" : "YELLOW"; }
 // radio_frame_t, host to robot (exact on-air bytes)

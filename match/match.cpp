@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/channels.hpp"
 #include "common/cli.hpp"
 #include "common/progress.hpp"
 #include "host_ai/app/team_ai.hpp"
@@ -71,7 +72,10 @@ const char *match_usage()
            "  --blue-side SIDE       left (blue defends -x in the first half, default) or right\n"
            "  --kickoff TEAM         team of the first kick-off (default blue)\n"
            "  --summary FILE         write the match summary as JSON (docs/match.md)\n"
-           "  --log FILE             write an LCM event log of the match (simulated time stamps)\n"
+           "  --log FILE             write an LCM event log of the match (simulated time stamps): compact,\n"
+           "                         with ground truth and AI debug at 10 Hz, radio commands only as\n"
+           "                         the simulator's input records, no decoded feedback\n"
+           "  --log-full             log every message of every channel\n"
            "  --report DIR           write an HTML match report with plots into DIR (skuba-report)\n"
            "  --progress             show progress on stderr (one line per 10 % when not a terminal)\n"
            "  --realtime             pace by the wall clock (default: as fast as possible)\n"
@@ -128,6 +132,8 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.summary_path = args.value();
         } else if (a == "--log") {
             o.log = args.value();
+        } else if (a == "--log-full") {
+            o.log_full = true;
         } else if (a == "--report") {
             o.report_dir = args.value();
         } else if (a == "--progress") {
@@ -157,6 +163,18 @@ Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
 {
     if (!opt_.log.empty()) {
         bus_.open_log(opt_.log);
+        if (!opt_.log_full) {
+            // What a replay needs (the simulator's configuration and inputs) stays whole;
+            // derived and high-rate views are thinned (docs/match.md, "Logs").
+            const unsigned truth_every = static_cast<unsigned>(std::max(1.0, opt_.sim.ground_truth_hz / 10.0));
+            bus_.set_log_every(channel::kGroundTruth, truth_every);
+            for (const Team t : {Team::Blue, Team::Yellow}) {
+                bus_.set_log_every(channel::ai_debug(t), 6); // 60 Hz frames -> 10 Hz
+                bus_.set_log_every(channel::feedback(t), 0); // decoded copies of SKUBA_RADIO_FB_*
+                // The simulator records every command it consumes on SKUBA_SIM_INPUT.
+                bus_.set_log_every(channel::radio_command(t), 0);
+            }
+        }
     }
     sim_ = std::make_unique<sim::Simulation>(opt_.sim, bus_);
     referee_ = std::make_unique<referee::RefereeNode>(opt_.referee, bus_);

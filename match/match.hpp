@@ -27,6 +27,7 @@ struct MatchOptions {
     std::vector<Team> ai_teams{Team::Blue, Team::Yellow}; // a team without AI stands still
     std::string url = "memq://";
     std::string log;          // LCM event log, empty: none
+    bool log_full = false;    // false: the compact log (docs/match.md, "Logs")
     std::string summary_path; // summary JSON, empty: none
     std::string report_dir;   // skuba-report output, empty: none
     int until_goals = 0;      // stop after this many goals (0: play the match out)

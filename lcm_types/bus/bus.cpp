@@ -26,7 +26,7 @@ void Bus::publish_raw(const std::string &channel, const void *data, size_t len)
     if (lcm_.publish(channel, data, static_cast<unsigned>(len)) != 0) {
         throw std::runtime_error("Bus: publishing on " + channel + " failed");
     }
-    if (log_) {
+    if (log_ && log_this(channel)) {
         lcm::LogEvent ev;
         ev.eventnum = static_cast<int64_t>(logged_);
         ev.timestamp = utime_;
@@ -38,6 +38,26 @@ void Bus::publish_raw(const std::string &channel, const void *data, size_t len)
         }
         ++logged_;
     }
+}
+
+void Bus::set_log_every(const std::string &channel, unsigned every)
+{
+    log_every_[channel] = LogRate{every, 0};
+}
+
+bool Bus::log_this(const std::string &channel)
+{
+    const auto it = log_every_.find(channel);
+    if (it == log_every_.end()) {
+        return true;
+    }
+    LogRate &r = it->second;
+    if (r.every == 0) {
+        return false;
+    }
+    const bool take = r.seen % r.every == 0;
+    ++r.seen;
+    return take;
 }
 
 void Bus::subscribe_raw(const std::string &channel, std::function<void(const void *, size_t)> handler)

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,9 @@ public:
     // Starts writing every published message to an LCM event log at `path`.
     void open_log(const std::string &path);
     uint64_t logged_events() const { return logged_; }
+    // Logs only every `every`-th message published on `channel` (the first, then every
+    // n-th); 0 logs none of them. Every other channel is logged in full.
+    void set_log_every(const std::string &channel, unsigned every);
 
     void publish_raw(const std::string &channel, const void *data, size_t len);
 
@@ -83,10 +87,16 @@ private:
     struct Handler {
         std::function<void(const void *, size_t)> fn;
     };
+    struct LogRate {
+        unsigned every;
+        std::uint64_t seen;
+    };
+    bool log_this(const std::string &channel);
     static void dispatch(const lcm::ReceiveBuffer *rbuf, const std::string &channel, Handler *h);
 
     lcm::LCM lcm_;
     std::unique_ptr<lcm::LogFile> log_;
+    std::map<std::string, LogRate> log_every_;
     std::vector<std::unique_ptr<Handler>> handlers_;
     std::vector<uint8_t> buffer_;
     int64_t utime_ = 0;

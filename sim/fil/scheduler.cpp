@@ -39,6 +39,10 @@ void Scheduler::run_until(int64_t until_clocks)
         due->next += due->period;
         ++due->runs;
         due->task(now_);
+        if (stop_) {
+            stop_ = false;
+            return;
+        }
     }
     now_ = until_clocks;
 }

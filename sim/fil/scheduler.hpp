@@ -33,8 +33,11 @@ public:
     void set_period(size_t id, int64_t period_clocks);
 
     // Runs every task due at or before until_clocks, in time order, then sets now() to
-    // until_clocks. Tasks may call now() and add nothing while running.
+    // until_clocks. Tasks may call now() and stop(), and add nothing while running.
     void run_until(int64_t until_clocks);
+    // Called by a task: run_until returns after it, with now() at the task's time; the
+    // tasks still due then run at the next run_until, in the same order.
+    void stop() { stop_ = true; }
 
     int64_t now() const { return now_; }
     const std::string &name(size_t id) const { return tasks_.at(id).name; }
@@ -50,6 +53,7 @@ private:
     };
     std::vector<Entry> tasks_;
     int64_t now_ = 0;
+    bool stop_ = false;
 };
 
 } // namespace skuba::sim

@@ -34,32 +34,28 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
-    rebuild_sensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
-                                        cfg_.camera.latency_s, cfg_.camera.drop_probability,
-                                        cfg_.radio.latency_s, cfg_.radio.loss_probability,
-                                        cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
-                                        cfg_.world.pwm_mode == PwmMode::SwitchLevel});
+    rebuild_sensors(describe().realism);
 
     place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
-        bus_.subscribe<skuba::radio_frame_t>(
-            channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
-                ++stats_.commands_received;
-                if (f.length < 0 || static_cast<std::size_t>(f.length) != f.payload.size() ||
-                    f.payload.size() > kMaxRadioPayloadBytes) {
-                    ++stats_.commands_rejected; // no radio carries it
-                    return;
-                }
-                FirmwareRobot *r = robot(team, f.robot_id);
-                if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
-                    return; // no such robot on the field: the frame goes nowhere
-                }
-                links_[r->index()]->to_robot.send(now_us(), f.payload);
-            });
+        bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
+            if (!replaying_) {
+                record(channel::radio_command(team), f);
+                consume_radio(team, f);
+            }
+        });
     }
-    bus_.subscribe<skuba::sim_control_t>(channel::kSimControl,
-                                         [this](const skuba::sim_control_t &m) { control(m); });
+    bus_.subscribe<skuba::sim_control_t>(channel::kSimControl, [this](const skuba::sim_control_t &m) {
+        if (!replaying_) {
+            record(channel::kSimControl, m);
+            control(m);
+        }
+    });
+    if (cfg_.record_inputs) {
+        bus_.set_time(0);
+        bus_.publish(channel::kSimConfig, describe());
+    }
 
     // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
     // own instant (a 1 ms step against the 1.667 ms tick left them up to 0.67 ms stale).
@@ -125,6 +121,7 @@ void Simulation::run_until(std::int64_t until_clocks)
 {
     if (paused_) {
         bus_.handle_ready();
+        apply_replay_inputs();
         return;
     }
     if (step_end_clocks_ >= 0 && until_clocks > step_end_clocks_) {
@@ -159,6 +156,7 @@ void Simulation::main_boards(std::int64_t now_clocks)
     const int64_t now_us = now_clocks / kClocksPerUs;
     bus_.set_time(now_us);
     bus_.handle_ready();
+    apply_replay_inputs();
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         for (const RadioDelivery &d : link.to_robot.receive(now_us)) {
@@ -182,6 +180,124 @@ void Simulation::main_boards(std::int64_t now_clocks)
             bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
+}
+
+void Simulation::consume_radio(Team team, const skuba::radio_frame_t &f)
+{
+    ++stats_.commands_received;
+    if (f.length < 0 || static_cast<std::size_t>(f.length) != f.payload.size() ||
+        f.payload.size() > kMaxRadioPayloadBytes) {
+        ++stats_.commands_rejected; // no radio carries it
+        return;
+    }
+    FirmwareRobot *r = robot(team, f.robot_id);
+    if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
+        return; // no such robot on the field: the frame goes nowhere
+    }
+    links_[r->index()]->to_robot.send(now_us(), f.payload);
+}
+
+template <class Msg> void Simulation::record(const std::string &channel, const Msg &msg)
+{
+    if (!cfg_.record_inputs) {
+        return;
+    }
+    skuba::sim_input_t in;
+    in.utime = bus_.time();
+    in.channel = channel;
+    in.length = msg.getEncodedSize();
+    in.data.resize(static_cast<std::size_t>(in.length));
+    msg.encode(in.data.data(), 0, in.length);
+    bus_.publish(channel::kSimInput, in);
+}
+
+void Simulation::replay(std::vector<skuba::sim_input_t> inputs)
+{
+    replay_ = std::move(inputs);
+    replay_next_ = 0;
+    replaying_ = true;
+}
+
+void Simulation::apply_replay_inputs()
+{
+    // The inputs consumed at this instant in the recorded run, in their order there.
+    const std::int64_t t = bus_.time();
+    while (replaying_ && replay_next_ < replay_.size() && replay_[replay_next_].utime <= t) {
+        const skuba::sim_input_t &in = replay_[replay_next_++];
+        record_replayed(in);
+    }
+}
+
+void Simulation::record_replayed(const skuba::sim_input_t &in)
+{
+    const int len = static_cast<int>(in.data.size());
+    if (in.channel == channel::kSimControl) {
+        skuba::sim_control_t m;
+        if (m.decode(in.data.data(), 0, len) == len) {
+            record(channel::kSimControl, m);
+            control(m);
+            return;
+        }
+    }
+    for (const Team team : {Team::Blue, Team::Yellow}) {
+        skuba::radio_frame_t f;
+        if (in.channel == channel::radio_command(team) && f.decode(in.data.data(), 0, len) == len) {
+            record(in.channel, f);
+            consume_radio(team, f);
+            return;
+        }
+    }
+    ++stats_.controls_rejected; // a record of no input the simulator knows
+}
+
+skuba::sim_config_t Simulation::describe() const
+{
+    skuba::sim_config_t c{};
+    c.utime = 0;
+    c.schema_version = 1;
+    c.seed = static_cast<std::int64_t>(cfg_.world.seed);
+    c.robots_blue = static_cast<std::int16_t>(cfg_.robots_blue);
+    c.robots_yellow = static_cast<std::int16_t>(cfg_.robots_yellow);
+    c.carpet = static_cast<std::int8_t>(cfg_.world.carpet);
+    c.blue_on_positive_half = cfg_.blue_on_positive_half;
+    c.physics_steps_per_tick = static_cast<std::int16_t>(cfg_.physics_steps_per_tick);
+    c.ground_truth_hz = cfg_.ground_truth_hz;
+    c.realism = skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
+                                     cfg_.camera.latency_s,       cfg_.camera.drop_probability,
+                                     cfg_.radio.latency_s,        cfg_.radio.loss_probability,
+                                     cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
+                                     cfg_.world.pwm_mode == PwmMode::SwitchLevel};
+    return c;
+}
+
+SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
+{
+    if (c.schema_version != 1) {
+        throw std::invalid_argument("sim_config_t: schema version " + std::to_string(c.schema_version) +
+                                    " is not 1");
+    }
+    SimulationConfig cfg;
+    cfg.world.seed = static_cast<std::uint64_t>(c.seed);
+    cfg.robots_blue = c.robots_blue;
+    cfg.robots_yellow = c.robots_yellow;
+    cfg.world.carpet = c.carpet;
+    cfg.blue_on_positive_half = c.blue_on_positive_half;
+    cfg.physics_steps_per_tick = c.physics_steps_per_tick;
+    cfg.ground_truth_hz = c.ground_truth_hz;
+    const skuba::sim_realism_t &r = c.realism;
+    cfg.camera.position_sigma_m = r.vision_position_sigma_m;
+    cfg.camera.angle_sigma_rad = r.vision_angle_sigma_rad;
+    cfg.camera.latency_s = r.vision_latency_s;
+    cfg.camera.drop_probability = r.vision_drop_probability;
+    cfg.radio.latency_s = r.radio_latency_s;
+    cfg.radio.loss_probability = r.radio_loss_probability;
+    cfg.radio.duplicate_probability = r.radio_duplicate_probability;
+    cfg.radio.reorder_probability = r.radio_reorder_probability;
+    cfg.world.pwm_mode = r.switch_level_pwm ? PwmMode::SwitchLevel : PwmMode::Averaged;
+    if (!realism_valid(r) || cfg.world.carpet < 0 || cfg.world.carpet > 2) {
+        throw std::invalid_argument("sim_config_t: a value out of range");
+    }
+    return cfg;
 }
 
 void Simulation::kicker_boards(std::int64_t now_clocks)
@@ -215,6 +331,7 @@ void Simulation::control(const skuba::sim_control_t &m)
     switch (m.run) {
     case skuba::sim_control_t::RUN_PAUSE:
         paused_ = true;
+        scheduler_.stop(); // at this instant, whatever the caller's time slice
         break;
     case skuba::sim_control_t::RUN_RESUME:
         paused_ = false;

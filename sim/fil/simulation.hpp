@@ -29,7 +29,10 @@
 #include "sim/fil/fil_robot.hpp"
 #include "sim/radio_channel.hpp"
 #include "sim/fil/scheduler.hpp"
+#include "skuba/radio_frame_t.hpp"
+#include "skuba/sim_config_t.hpp"
 #include "skuba/sim_control_t.hpp"
+#include "skuba/sim_input_t.hpp"
 #include "sim/world.hpp"
 
 namespace skuba::sim {
@@ -41,6 +44,9 @@ struct SimulationConfig {
     int robots_blue = 6;
     int robots_yellow = 6;
     bool blue_on_positive_half = false; // where the teams are put on the field at start
+    // Publish every consumed input on SKUBA_SIM_INPUT and the configuration on
+    // SKUBA_SIM_CONFIG, so that a log rebuilds the run (replay()).
+    bool record_inputs = true;
     double ground_truth_hz = 60.0;
     int physics_steps_per_tick = 1; // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
     // Optional: edits each robot's firmware configuration (robot_config_default for its
@@ -78,6 +84,17 @@ public:
 
     // Applies a sim_control_t (also reachable on SKUBA_SIM_CONTROL).
     void control(const skuba::sim_control_t &msg);
+
+    // The run's configuration as published on SKUBA_SIM_CONFIG, and back. (A configure_robot
+    // hook is not part of it: runs that use one cannot be replayed from a log.)
+    skuba::sim_config_t describe() const;
+    static SimulationConfig config_from(const skuba::sim_config_t &c);
+    // Replay: from now on the simulator takes its inputs from `inputs` (SKUBA_SIM_INPUT
+    // records of a log, in log order) instead of the bus, each at the simulated time it
+    // was first consumed; with the same configuration the run repeats bit for bit.
+    void replay(std::vector<skuba::sim_input_t> inputs);
+    // Inputs of the replay not yet applied.
+    std::size_t replay_pending() const { return replay_.size() - replay_next_; }
     bool paused() const { return paused_; }
 
     World &world() { return *world_; }
@@ -91,6 +108,10 @@ private:
     void kicker_boards(std::int64_t now_clocks);
     void publish_truth();
     void place_initial_formation();
+    void consume_radio(Team team, const skuba::radio_frame_t &f);
+    template <class Msg> void record(const std::string &channel, const Msg &msg);
+    void apply_replay_inputs();
+    void record_replayed(const skuba::sim_input_t &in);
     bool on_surface(double x_m, double y_m) const;
     bool placement_valid(const skuba::sim_robot_placement_t &p) const;
     bool ball_placement_valid(const skuba::sim_ball_placement_t &b) const;
@@ -108,6 +129,9 @@ private:
     std::int64_t step_end_clocks_ = -1; // RUN_STEP: pause again at this time
     SimulationStats stats_;
     std::uint64_t radio_seed_salt_ = 0;
+    std::vector<skuba::sim_input_t> replay_;
+    std::size_t replay_next_ = 0;
+    bool replaying_ = false;
 
 };
 

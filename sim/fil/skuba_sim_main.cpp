@@ -16,6 +16,8 @@
 
 #include "lcm_types/bus/bus.hpp"
 #include "common/progress.hpp"
+#include "common/constants.hpp"
+#include "sim/fil/replay.hpp"
 #include "sim/fil/run_loop.hpp"
 #include "sim/fil/simulation.hpp"
 #include "sim/fil/skuba_sim_options.hpp"
@@ -45,11 +47,23 @@ int main(int argc, char **argv)
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     try {
+        ReplayLog recorded;
+        if (!opt.replay.empty()) {
+            // The recorded run's configuration and inputs; nothing from outside.
+            recorded = read_replay_log(opt.replay);
+            opt.config = Simulation::config_from(recorded.config);
+            opt.url = "memq://";
+            opt.fast = true;
+            opt.duration_s = skuba::us_to_s(recorded.end_us);
+        }
         skuba::Bus bus(opt.url);
         if (!opt.log.empty()) {
             bus.open_log(opt.log);
         }
         Simulation sim(opt.config, bus);
+        if (!opt.replay.empty()) {
+            sim.replay(std::move(recorded.inputs));
+        }
         RunLoop loop(sim, bus, RunOptions{opt.duration_s, opt.fast});
         skuba::ProgressLine progress("skuba-sim", opt.duration_s);
         const auto wall0 = std::chrono::steady_clock::now();
@@ -73,6 +87,9 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_robot_lost),
                     static_cast<unsigned long long>(s.radio_to_host_sent),
                     static_cast<unsigned long long>(s.radio_to_host_lost));
+        if (!opt.replay.empty()) {
+            std::printf("  replayed %s: %zu inputs not reached\n", opt.replay.c_str(), sim.replay_pending());
+        }
         if (s.controls_rejected > 0) {
             std::printf("  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
                         static_cast<unsigned long long>(s.controls_rejected));

@@ -18,6 +18,9 @@ const char *sim_usage()
            "  --url URL              LCM URL (default udpm://239.255.76.67:7667?ttl=0: nothing leaves the "
            "host)\n"
            "  --log FILE             write an LCM event log of everything published (simulated time stamps)\n"
+           "  --replay LOG           repeat the run recorded in LOG (its configuration and every input it\n"
+           "                         consumed, from skuba-sim or skuba-match) bit for bit, as fast as possible;\n"
+           "                         with --log the outputs can be compared (tools/compare-logs.py)\n"
            "  --blue-side SIDE       left (blue starts in the -x half, default) or right\n"
            "  --ideal                no vision noise, no radio loss (deterministic sensors)\n"
            "  --physics-per-tick N   ODE steps per 600 Hz firmware tick, 1..8 (default 1: 1667 us)\n"
@@ -53,6 +56,8 @@ SimOptions parse_sim_options(int argc, const char *const *argv)
             o.url = args.value();
         } else if (a == "--log") {
             o.log = args.value();
+        } else if (a == "--replay") {
+            o.replay = args.value();
         } else if (a == "--blue-side") {
             o.config.blue_on_positive_half = cli::side(a, args.value()) == Side::Right;
         } else if (a == "--ideal") {

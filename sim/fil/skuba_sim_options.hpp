@@ -11,6 +11,7 @@ struct SimOptions {
     SimulationConfig config;
     std::string url = "udpm://239.255.76.67:7667?ttl=0";
     std::string log;         // LCM event log to write, empty: none
+    std::string replay;      // LCM log of a run to repeat (its configuration and inputs)
     double duration_s = 0.0; // 0: until interrupted
     bool fast = false;       // as fast as possible instead of wall-clock paced
     bool progress = false;

@@ -77,4 +77,23 @@ TEST(Scheduler, RejectsANonPositivePeriod)
 }
 
 } // namespace
+TEST(Scheduler, AStopFromATaskEndsTheRunAtThatInstantAndTheRestOfTheInstantRunsNext)
+{
+    Scheduler s;
+    std::vector<std::string> order;
+    s.add("a", 10, 0, [&](int64_t t) {
+        order.push_back("a" + std::to_string(t));
+        if (t == 20) {
+            s.stop();
+        }
+    });
+    s.add("b", 10, 0, [&](int64_t t) { order.push_back("b" + std::to_string(t)); });
+    s.run_until(100);
+    EXPECT_EQ(s.now(), 20);
+    s.run_until(30);
+    EXPECT_EQ(s.now(), 30);
+    const std::vector<std::string> expected = {"a0", "b0", "a10", "b10", "a20", "b20", "a30", "b30"};
+    EXPECT_EQ(order, expected);
+}
+
 } // namespace skuba::sim
