@@ -18,9 +18,14 @@ void hal_sim_set_time(skuba_hal_t *hal, uint32_t time_us)
 {
     hal->time_us = time_us;
     if (hal->watchdog_timeout_us != 0u &&
-        time_elapsed_us(time_us, hal->watchdog_last_kick_us) > hal->watchdog_timeout_us) {
+        time_elapsed_us(time_us, hal->watchdog_last_kick_us) >= hal->watchdog_timeout_us) {
         hal->watchdog_expired = true;
     }
+}
+
+uint32_t hal_sim_watchdog_deadline_us(const skuba_hal_t *hal)
+{
+    return hal->watchdog_last_kick_us + hal->watchdog_timeout_us;
 }
 
 void hal_sim_tick(skuba_hal_t *hal)

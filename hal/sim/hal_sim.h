@@ -70,8 +70,14 @@ struct skuba_hal {
  * `watchdog_timeout_us` from `time_us`, identity as set by the DIP switches. */
 void hal_sim_init(skuba_hal_t *hal, hal_identity_t identity, uint32_t time_us, uint32_t watchdog_timeout_us);
 
-/* Advances the FPGA's clock to `time_us` and evaluates the watchdog. */
+/* Advances the FPGA's clock to `time_us` and evaluates the watchdog: it has expired once
+ * `watchdog_timeout_us` have passed since the last kick (at the deadline itself). */
 void hal_sim_set_time(skuba_hal_t *hal, uint32_t time_us);
+
+/* When the watchdog cuts the gates unless it is kicked before: last kick + timeout (us,
+ * the FPGA's clock, wraps). The simulator ends a physics step there so that the cut
+ * lands at the FPGA's own resolution, not at the next step. */
+uint32_t hal_sim_watchdog_deadline_us(const skuba_hal_t *hal);
 
 /* Starts a control period (the 600 Hz timer fired). */
 void hal_sim_tick(skuba_hal_t *hal);

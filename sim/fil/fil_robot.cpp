@@ -84,6 +84,30 @@ void FirmwareRobot::after_physics_step(std::int64_t start_us, std::int64_t end_u
     hal_sim_set_time(&hal_, firmware_time(end_us));
 }
 
+std::optional<std::int64_t> FirmwareRobot::watchdog_deadline_in(std::int64_t start_us, std::int64_t end_us) const
+{
+    if (hal_.watchdog_expired || hal_.watchdog_timeout_us == 0u) {
+        return std::nullopt;
+    }
+    // The deadline in simulated time: the FPGA's clock is the simulated clock mod 2^32.
+    const std::uint32_t left = hal_sim_watchdog_deadline_us(&hal_) - firmware_time(start_us);
+    const std::int64_t deadline = start_us + static_cast<std::int64_t>(left);
+    if (deadline > start_us && deadline <= end_us) {
+        return deadline;
+    }
+    return std::nullopt;
+}
+
+void FirmwareRobot::watchdog_cut(std::int64_t now_us)
+{
+    hal_sim_set_time(&hal_, firmware_time(now_us));
+    const RobotCommands power = read_commands_from_hal(&hal_);
+    RobotPlant &plant = world_.robot(index_);
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        plant.set_motor_command(m, power.motor[m].drive, power.motor[m].duty_clocks);
+    }
+}
+
 void FirmwareRobot::main_board_tick(std::int64_t now_us)
 {
     hal_sim_set_time(&hal_, firmware_time(now_us));

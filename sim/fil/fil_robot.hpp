@@ -14,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -39,6 +40,12 @@ public:
     // After each physics step [start_us, end_us]: the FPGA models see the step's hall
     // edges, encoder counts and ADC results.
     void after_physics_step(std::int64_t start_us, std::int64_t end_us);
+
+    // The watchdog's cut, when it falls in (start_us, end_us] and has not happened yet:
+    // the simulation ends a physics step there and calls watchdog_cut().
+    std::optional<std::int64_t> watchdog_deadline_in(std::int64_t start_us, std::int64_t end_us) const;
+    // The FPGA's watchdog expired at now_us: every gate off at once.
+    void watchdog_cut(std::int64_t now_us);
 
     // The main board's 600 Hz timer fired at now_us: run one robot tick and apply its
     // power stage outputs to the plant.

@@ -139,7 +139,29 @@ void Simulation::advance(double seconds) { run_until(scheduler_.now() + clocks_f
 void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
-    const int64_t start_us = world_->time_us();
+    int64_t start_us = world_->time_us();
+    // A watchdog that runs out inside the step cuts its robot's gates at its own instant:
+    // the step ends there first (only ever with a halted or stalled soft core).
+    for (;;) {
+        std::optional<int64_t> cut;
+        for (const auto &r : robots_) {
+            const auto d = r.watchdog_deadline_in(start_us, end_us);
+            if (d && *d < end_us && (!cut || *d < *cut)) {
+                cut = d;
+            }
+        }
+        if (!cut) {
+            break;
+        }
+        world_->step_to(*cut);
+        for (auto &r : robots_) {
+            r.after_physics_step(start_us, *cut);
+            if (r.watchdog_deadline_in(start_us, *cut) == cut) {
+                r.watchdog_cut(*cut);
+            }
+        }
+        start_us = *cut;
+    }
     world_->step_to(end_us);
     for (auto &r : robots_) {
         r.after_physics_step(start_us, end_us);

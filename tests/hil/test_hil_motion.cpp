@@ -89,11 +89,14 @@ TEST(HilWatchdog, WhenTheSoftCoreHaltsTheFpgaWatchdogTurnsEveryMotorOffWithin5ms
     ASSERT_NE(r.hal().out.drive[0], HAL_DRIVE_OFF); // the firmware drives, commands keep coming
     const double halted_at_s = f.sim().now_s();
     r.set_soft_core_halted(true); // its last outputs stay in the FPGA's registers
-    // The last kick came at most one tick (1.67 ms) before the halt: 3 ms later the
-    // 5 ms timeout has not run out, 7 ms later it has.
-    f.sim().advance(0.003);
+    // The cut comes exactly 5 ms after the last kick (the last tick before the halt),
+    // whatever the physics step: just before it every motor is still driven, at it none.
+    const double last_kick_s = static_cast<double>(r.hal().watchdog_last_kick_us) * 1e-6;
+    const double cut_s = last_kick_s + 0.005;
+    f.sim().run_until(clocks_from_seconds(cut_s - 0.0001));
     EXPECT_FALSE(hal_sim_gates_forced_off(&r.hal()));
-    f.sim().advance(0.004);
+    EXPECT_NE(f.sim().world().robot(0).motor(0).command().drive, HAL_DRIVE_OFF);
+    f.sim().run_until(clocks_from_seconds(cut_s) + 1);
     EXPECT_TRUE(hal_sim_gates_forced_off(&r.hal()));
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         EXPECT_EQ(hal_sim_drive(&r.hal(), m), HAL_DRIVE_OFF) << "motor " << m;
