@@ -25,6 +25,46 @@ bool hall_encoder_check_init(hall_encoder_check_t *c, const hall_encoder_check_c
     return ok;
 }
 
+static int32_t mod6(int32_t v)
+{
+    const int32_t m = v % 6;
+    return m < 0 ? m + 6 : m;
+}
+
+/* Largest s <= x with s = r (mod 6). */
+static int32_t floor_to(int32_t x, int32_t r) { return x - mod6(x - r); }
+
+/* The net hall steps of a tick with `edges` valid edges that took the sector from
+ * `before` to `now`. Each edge moves one step either way, so the net s satisfies
+ * s = now - before (mod 6) and |s| <= edges (which also fixes its parity). Of the values
+ * that do, the one closest to the encoder's count is taken: with at most two edges (a
+ * wheel dithering across a hall edge, any speed below 2 steps per tick) only one value
+ * fits, so a back-and-forth across an edge is net zero, not two steps one way. False
+ * when no value fits (a transition skipped a sector). */
+static bool net_steps(uint8_t before, uint8_t now, uint16_t edges, int32_t encoder_delta,
+                      uint16_t counts_per_step, int32_t *out)
+{
+    const int32_t e = edges;
+    const int32_t diff = mod6((int32_t)now - (int32_t)before);
+    if (((e - diff) & 1) != 0) {
+        return false;
+    }
+    const int32_t hi = floor_to(e, diff);         /* largest candidate <= edges */
+    const int32_t lo = -floor_to(e, mod6(-diff)); /* smallest candidate >= -edges */
+    if (lo > hi) {
+        return false;
+    }
+    const int32_t cps = counts_per_step;
+    int32_t s0 = floor_to(encoder_delta / cps, diff); /* candidates around the encoder */
+    int32_t s1 = s0 + 6;
+    s0 = clamp_i32(s0, lo, hi);
+    s1 = clamp_i32(s1, lo, hi);
+    const int32_t d0 = abs_i32(encoder_delta - s0 * cps);
+    const int32_t d1 = abs_i32(encoder_delta - s1 * cps);
+    *out = d1 < d0 ? s1 : s0;
+    return true;
+}
+
 bool hall_encoder_check_step(hall_encoder_check_t *c, uint8_t hall, uint16_t edges, int32_t encoder_delta)
 {
     const uint8_t sector = commutation_sector(hall);
@@ -42,14 +82,9 @@ bool hall_encoder_check_step(hall_encoder_check_t *c, uint8_t hall, uint16_t edg
         if (before == HALL_SECTOR_INVALID || sector == HALL_SECTOR_INVALID) {
             return c->fault; /* no information this tick */
         }
-        int32_t dir = commutation_direction(before, sector, d_edges);
-        if (dir == 0) {
-            /* 0 or 3 mod 6 edges: the hall pattern cannot tell the direction; take the
-             * encoder's (skipping these ticks would bias e, they are the ticks where
-             * the encoder moved most). The magnitude is still checked. */
-            dir = encoder_delta >= 0 ? 1 : -1;
+        if (!net_steps(before, sector, d_edges, encoder_delta, c->cfg.counts_per_step, &steps)) {
+            return c->fault; /* a skipped step (the hall fault's business): no information */
         }
-        steps = dir * (int32_t)d_edges;
     }
     const int32_t diff = encoder_delta - steps * (int32_t)c->cfg.counts_per_step;
     int32_t e = add_sat_i32(c->error_q8, sat_i32((int64_t)diff * 256));

@@ -10,9 +10,14 @@
  * toward zero with a time constant of `leak_shift` ticks (2^8 = 256 ticks = 0.43 s),
  * so an offset never grows into a fault, while a sensor that stops, counts backwards or
  * counts at a wrong rate keeps e above the tolerance. |e| above `tolerance_counts` for
- * `persist_ticks` consecutive ticks raises the fault (latched until cleared). When the
- * hall direction is ambiguous (0 or 3 mod 6 edges in a tick) the encoder's sign is
- * taken and only the magnitude is compared; ticks with an invalid hall are skipped.
+ * `persist_ticks` consecutive ticks raises the fault (latched until cleared).
+ * The signed steps of a tick are the net travel of its edges, not edges times one
+ * direction: a wheel dithering across a hall edge (edges back and forth within a tick)
+ * moves no step. The net travel is the value congruent to the sector change (mod 6) and
+ * no larger than the edge count; where several fit (three or more edges in a tick) the
+ * one closest to the encoder is taken. Ticks with an invalid hall, or whose sector change
+ * no edge count explains (a skipped step, which the hall-sequence check counts), are
+ * skipped.
  */
 #ifndef SKUBA_FW_MOTOR_HALL_ENCODER_CHECK_H
 #define SKUBA_FW_MOTOR_HALL_ENCODER_CHECK_H

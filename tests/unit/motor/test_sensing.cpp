@@ -151,3 +151,75 @@ TEST(HallEncoderCheck, FaultLatchesUntilCleared)
     hall_encoder_check_clear(&c);
     EXPECT_FALSE(c.fault);
 }
+
+namespace {
+// A wheel dithering around a position (in encoder counts) with a sine of `amp_counts` at
+// `hz`: the hall sector and edge count follow the true position sampled at 1 MHz
+// (the FPGA's capture), the encoder counts its floor. Returns the tick of the fault or -1.
+int run_dither(hall_encoder_check_t &c, double centre_counts, double amp_counts, double hz, int ticks)
+{
+    long steps_prev = 0;
+    uint16_t edges = 0;
+    long enc_prev = 0;
+    bool first = true;
+    for (int k = 0; k < ticks; ++k) {
+        for (int us = 0; us < 1667; ++us) {
+            const double t = (k * 1667 + us) * 1e-6;
+            const double pos = centre_counts + amp_counts * std::sin(2.0 * kPi * hz * t);
+            const long steps = static_cast<long>(std::floor(pos / 30.0));
+            if (!first && steps != steps_prev) {
+                edges = static_cast<uint16_t>(edges + std::labs(steps - steps_prev));
+            }
+            steps_prev = steps;
+            first = false;
+        }
+        const double t_end = (k + 1) * 1667 * 1e-6;
+        const double pos = centre_counts + amp_counts * std::sin(2.0 * kPi * hz * t_end);
+        const long enc = static_cast<long>(std::floor(pos));
+        const uint8_t hall = commutation_hall_of_sector(static_cast<uint8_t>(((steps_prev % 6) + 6) % 6));
+        if (hall_encoder_check_step(&c, hall, edges, static_cast<int32_t>(enc - enc_prev)))
+            return k;
+        enc_prev = enc;
+    }
+    return -1;
+}
+} // namespace
+
+TEST(HallEncoderCheck, AWheelDitheringOneCountAcrossAHallEdgeAt300HzNeverFaultsIn10s)
+{
+    // The edge sits at 30 counts; centres on it and half a count either side, and a
+    // range of dither frequencies and amplitudes around the +-1 count at 300 Hz.
+    for (double centre : {29.5, 30.0, 30.5}) {
+        for (double hz : {100.0, 299.0, 300.0, 301.0, 450.0}) {
+            for (double amp : {0.6, 1.0, 1.5}) {
+                hall_encoder_check_t c = make_check();
+                EXPECT_EQ(run_dither(c, centre, amp, hz, 600 * 10), -1) << centre << " " << hz << " " << amp;
+            }
+        }
+    }
+}
+
+TEST(HallEncoderCheck, AnEncoderSlippingOneCountInTenAgainstTheHallsFaultsWithin100msAt100RadPerSecond)
+{
+    // A real slip: the encoder disc slips on its shaft and loses 10 % of the counts.
+    hall_encoder_check_t c = make_check();
+    const int k = run_check(c, 38.2, 0.9, 600);
+    EXPECT_GE(k, 0);
+    EXPECT_LT(k, 120);
+}
+
+TEST(HallEncoderCheck, TwoLostHallEdgesWhileDitheringStillFaultOnceTheWheelMoves)
+{
+    // The halls lose edges (a broken line, stuck at one sector) while the encoder counts
+    // a steady 5 rad/s: 1.9 counts per tick.
+    hall_encoder_check_t c = make_check();
+    int fault = -1;
+    uint16_t enc_total = 0;
+    for (int k = 0; k < 600 && fault < 0; ++k) {
+        enc_total = static_cast<uint16_t>(enc_total + 2);
+        if (hall_encoder_check_step(&c, commutation_hall_of_sector(2), 0, 2))
+            fault = k;
+    }
+    EXPECT_GE(fault, 0);
+    EXPECT_LT(fault, 100);
+}
