@@ -5,7 +5,9 @@
 #define FULL_Q15 32767
 #define BATTERY_PLAUSIBLE_MIN_MV 6000
 #define BATTERY_PLAUSIBLE_MAX_MV 20000
-#define BUCKET_LEAK_Q4 1u /* a leaky bucket loses one event per 16 ticks */
+#define BUCKET_LEAK_Q4 1u       /* a leaky bucket loses one event per 16 ticks */
+#define I2T_Q10_PER_A2S 585938u /* 1 A^2*s = 1e6 mA^2 * 600 ticks / 1024 */
+#define I2T_LIMIT_MAX_A2S 7000u /* its limit in that unit fits 32 bits */
 
 /* PI gains, Q12 (docs/motor_control.md, "Gains"). Velocity loop: duty_q15 per rad/s
  * (kp) and per rad/s per tick (ki); torque loop: uN*m per rad/s and per rad/s per tick. */
@@ -49,8 +51,17 @@ void motor_channel_default_wheel(motor_channel_config_t *cfg)
     cfg->current_limit.ki_q16 = 32768;
     cfg->overcurrent_fault_ma = 9000;
     cfg->overcurrent_fault_ticks = 600u; /* 1 s continuously: a blocked wheel */
-    cfg->battery_min_mv = 10000u;        /* 4 cells at 2.5 V */
-    cfg->battery_max_mv = 17600u;        /* 4 cells at 4.4 V */
+    /* i2t: heating above 3 A; 150 A^2*s is the current sensor's full scale (10.24 A) for
+     * 1.6 s, 6 A for 6 s, 4 A for 21 s (docs/motor_control.md). */
+    cfg->i2t_continuous_ma = 3000;
+    cfg->i2t_limit_a2s = 150u;
+    /* Stall: asked for at least 20 rad/s, duty saturated, turning at less than an
+     * eighth of it for 0.5 s. */
+    cfg->stall_min_speed_rad_s_q16 = 20 * 65536;
+    cfg->stall_ticks = 300u;
+    cfg->battery_min_mv = 10000u;   /* 4 cells at 2.5 V */
+    cfg->battery_max_mv = 17600u;   /* 4 cells at 4.4 V */
+    cfg->battery_fault_ticks = 30u; /* 50 ms: a dip under a load step does not count */
     cfg->battery_nominal_mv = 14800u;
     cfg->duty_max_q15 = FULL_Q15;
     cfg->speed_max_rad_s_q16 = 600 * 65536; /* above no-load speed (580 rad/s) */
@@ -84,6 +95,9 @@ void motor_channel_default_dribbler(motor_channel_config_t *cfg)
     cfg->overcurrent_fault_ticks = 60u;      /* 100 ms */
     cfg->speed_max_rad_s_q16 = 1500 * 65536; /* 14300 rpm */
     cfg->hall_encoder_check_enabled = false;
+    cfg->i2t_continuous_ma = 0;         /* the limiter above holds the dribbler's current */
+    cfg->stall_min_speed_rad_s_q16 = 0; /* a stalled dribbler is the limiter's case (Fig. 3) */
+    cfg->stall_ticks = 0u;
 }
 
 bool motor_channel_init(motor_channel_t *ch, const motor_channel_config_t *cfg)
@@ -100,6 +114,9 @@ bool motor_channel_init(motor_channel_t *ch, const motor_channel_config_t *cfg)
     ok = ok && (c->torque_form == TORQUE_TO_DUTY_EQ11 || c->torque_form == TORQUE_TO_DUTY_EXACT);
     ok = ok && (c->kind != MOTOR_KIND_WHEEL || c->encoder_counts_per_rev > 0u);
     ok = ok && c->duty_max_q15 > 0 && c->speed_max_rad_s_q16 > 0 && c->overcurrent_fault_ma > 0;
+    ok = ok && c->i2t_continuous_ma >= 0 && c->i2t_continuous_ma <= 10240 &&
+         c->i2t_limit_a2s <= I2T_LIMIT_MAX_A2S && (c->i2t_continuous_ma == 0 || c->i2t_limit_a2s > 0u);
+    ok = ok && c->stall_min_speed_rad_s_q16 >= 0;
     ok = ok && c->battery_nominal_mv >= BATTERY_PLAUSIBLE_MIN_MV &&
          c->battery_nominal_mv <= BATTERY_PLAUSIBLE_MAX_MV;
     ok = torque_model_init(&ch->model, &c->motor) && ok;
@@ -123,6 +140,10 @@ bool motor_channel_init(motor_channel_t *ch, const motor_channel_config_t *cfg)
     ch->hall_bad_bucket_q4 = 0u;
     ch->encoder_err_bucket_q4 = 0u;
     ch->overcurrent_ticks = 0u;
+    ch->battery_bad_ticks = 0u;
+    ch->stall_ticks = 0u;
+    ch->i2t_q10 = 0u;
+    ch->i2t_limit_q10 = ok ? c->i2t_limit_a2s * I2T_Q10_PER_A2S : 0u;
     ch->last_drive = MOTOR_DRIVE_FORWARD;
     ch->primed = false;
     ch->was_enabled = false;
@@ -175,6 +196,9 @@ motor_channel_output_t motor_channel_step(motor_channel_t *ch, const motor_chann
         ch->hall_bad_bucket_q4 = 0u;
         ch->encoder_err_bucket_q4 = 0u;
         ch->overcurrent_ticks = 0u;
+        ch->battery_bad_ticks = 0u;
+        ch->stall_ticks = 0u;
+        ch->i2t_q10 = 0u;
     }
 
     /* ---- inputs: validate ---- */
@@ -188,6 +212,13 @@ motor_channel_output_t motor_channel_step(motor_channel_t *ch, const motor_chann
     int32_t battery_mv = in->battery_mv;
     if (c->battery_min_mv > 0u &&
         (in->battery_mv < c->battery_min_mv || in->battery_mv > c->battery_max_mv)) {
+        if (ch->battery_bad_ticks < UINT16_MAX) {
+            ++ch->battery_bad_ticks;
+        }
+    } else {
+        ch->battery_bad_ticks = 0u;
+    }
+    if (ch->battery_bad_ticks > 0u && ch->battery_bad_ticks >= c->battery_fault_ticks) {
         faults |= MOTOR_FAULT_BATTERY;
     }
     if (battery_mv < BATTERY_PLAUSIBLE_MIN_MV || battery_mv > BATTERY_PLAUSIBLE_MAX_MV) {
@@ -240,6 +271,40 @@ motor_channel_output_t motor_channel_step(motor_channel_t *ch, const motor_chann
     }
     if (ch->overcurrent_ticks >= c->overcurrent_fault_ticks) {
         faults |= MOTOR_FAULT_OVERCURRENT;
+    }
+    if (c->i2t_continuous_ma > 0) {
+        /* |I| <= 10240 mA after the ADC's range: I^2 < 2^27 */
+        const int32_t i = current_ma < 0 ? -current_ma : current_ma;
+        const int32_t heat_q10 = (i * i - c->i2t_continuous_ma * c->i2t_continuous_ma) / 1024;
+        if (heat_q10 >= 0) {
+            const uint32_t room = UINT32_MAX - ch->i2t_q10;
+            ch->i2t_q10 += (uint32_t)heat_q10 < room ? (uint32_t)heat_q10 : room;
+        } else {
+            ch->i2t_q10 = ch->i2t_q10 > (uint32_t)-heat_q10 ? ch->i2t_q10 - (uint32_t)-heat_q10 : 0u;
+        }
+        if (ch->i2t_q10 >= ch->i2t_limit_q10) {
+            faults |= MOTOR_FAULT_I2T;
+        }
+    }
+    /* Stall: with the previous tick's duty at the cap, the speed far below its setpoint. */
+    if (c->stall_ticks > 0u && cmd->enable && cmd->mode == MOTOR_MODE_SPEED) {
+        const int32_t sp = clamp_i32(cmd->speed_rad_s_q16, -c->speed_max_rad_s_q16, c->speed_max_rad_s_q16);
+        const int32_t sp_abs = abs_i32(sp);
+        const bool saturated = abs_i32(ch->duty_applied_q15) >= c->duty_max_q15 - c->duty_max_q15 / 8;
+        const bool behind =
+            sp_abs >= c->stall_min_speed_rad_s_q16 && ((int64_t)speed * (sp < 0 ? -1 : 1)) < sp_abs / 8;
+        if (saturated && behind) {
+            if (ch->stall_ticks < UINT16_MAX) {
+                ++ch->stall_ticks;
+            }
+        } else {
+            ch->stall_ticks = 0u;
+        }
+    } else {
+        ch->stall_ticks = 0u;
+    }
+    if (ch->stall_ticks > 0u && ch->stall_ticks >= c->stall_ticks) {
+        faults |= MOTOR_FAULT_STALL;
     }
     ch->last_encoder_count = in->encoder_count;
     ch->primed = true;

@@ -19,6 +19,11 @@
  *   hal_motor_write(hal, m, (hal_drive_t)out.drive, out.duty_clocks) and, if
  *   out.clear_hall_fault, hal_hall_clear_fault(hal, m).
  * Faults: out.faults holds the latched MOTOR_FAULT_* bits; any fault forces safe-off.
+ * Each cause must persist before it faults: battery out of range for
+ * battery_fault_ticks (a single low sample under load does not count), over-current
+ * for overcurrent_fault_ticks, i2t above its limit, a stall (speed loop saturated, the
+ * wheel below 1/8 of its setpoint) for stall_ticks, sensor errors beyond their leaky
+ * buckets.
  * Clearing: hold cmd.clear_faults for two ticks (the first one also clears the HAL's
  * latched invalid-hall flag through out.clear_hall_fault), then enable again.
  */
@@ -65,10 +70,15 @@ typedef struct {
     uint8_t fir_taps;
     bool current_limit_enabled;
     current_limit_config_t current_limit;
-    int32_t overcurrent_fault_ma;     /* |I| above this ... */
-    uint16_t overcurrent_fault_ticks; /* ... for this many ticks: fault */
-    uint16_t battery_min_mv;          /* outside [min, max]: fault (min 0 disables) */
+    int32_t overcurrent_fault_ma;      /* |I| above this ... */
+    uint16_t overcurrent_fault_ticks;  /* ... for this many ticks: fault */
+    int32_t i2t_continuous_ma;         /* i2t: heating above this current (0 disables) ... */
+    uint32_t i2t_limit_a2s;            /* ... fault when the integral of I^2 - Ic^2 exceeds this (A^2*s) */
+    int32_t stall_min_speed_rad_s_q16; /* stall: |setpoint| at least this (0 disables) ... */
+    uint16_t stall_ticks;              /* ... duty saturated, speed below 1/8 of it this long: fault */
+    uint16_t battery_min_mv;           /* outside [min, max] ... (min 0 disables) */
     uint16_t battery_max_mv;
+    uint16_t battery_fault_ticks;   /* ... for this many consecutive ticks: fault */
     uint16_t battery_nominal_mv;    /* used when the reading is implausible */
     int16_t duty_max_q15;           /* |duty| limit, 1..32767 */
     int32_t speed_max_rad_s_q16;    /* setpoint clamp */
@@ -135,6 +145,10 @@ typedef struct {
     uint16_t hall_bad_bucket_q4;
     uint16_t encoder_err_bucket_q4;
     uint16_t overcurrent_ticks;
+    uint16_t battery_bad_ticks;
+    uint16_t stall_ticks;
+    uint32_t i2t_q10;       /* integral of I^2 - Ic^2 in 1024 mA^2 * ticks, >= 0 */
+    uint32_t i2t_limit_q10; /* i2t_limit_a2s in the same unit */
     uint8_t last_drive;
     bool primed;
     bool was_enabled;

@@ -31,6 +31,9 @@ extern "C" {
 #define MOTOR_FAULT_BATTERY (1u << 5)       /* supply outside its range */
 #define MOTOR_FAULT_INPUT (1u << 6)         /* a sensor value out of its range */
 #define MOTOR_FAULT_CONFIG (1u << 7)        /* the channel configuration was rejected */
+#define MOTOR_FAULT_STALL (1u << 8)         /* speed loop saturated, the wheel does not turn */
+#define MOTOR_FAULT_I2T (1u << 9)           /* the winding's i2t (thermal) limit was exceeded */
+#define MOTOR_FAULT_ALL 0x03FFu
 
 typedef enum {
     MOTOR_SUP_DISABLED = 0,

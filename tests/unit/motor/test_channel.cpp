@@ -113,12 +113,14 @@ TEST(MotorChannel, DirectDutyModeDrivesHalfDutyAs750ClocksForwardAndNegativeDuty
     EXPECT_EQ(c.step(in).drive, MOTOR_DRIVE_OFF);
 }
 
-TEST(MotorChannel, EveryFaultSourceForcesSafeOffWithinOneTickAndLatches)
+// Each cause faults once it persists: one tick, except the battery range (30 ticks, 50 ms).
+TEST(MotorChannel, EveryFaultSourceForcesSafeOffOnceItPersistsAndLatches)
 {
     struct Case {
         const char *name;
         uint16_t bit;
         void (*spoil)(motor_channel_input_t &);
+        int ticks = 1;
     };
     const Case cases[] = {
         {"hall 000", MOTOR_FAULT_HALL_INVALID, [](motor_channel_input_t &in) { in.hall = 0; }},
@@ -126,8 +128,8 @@ TEST(MotorChannel, EveryFaultSourceForcesSafeOffWithinOneTickAndLatches)
         {"hall flag", MOTOR_FAULT_HALL_INVALID, [](motor_channel_input_t &in) { in.invalid_hall = true; }},
         {"hall out of range", MOTOR_FAULT_INPUT, [](motor_channel_input_t &in) { in.hall = 9; }},
         {"adc out of range", MOTOR_FAULT_INPUT, [](motor_channel_input_t &in) { in.current_adc = 5000; }},
-        {"battery low", MOTOR_FAULT_BATTERY, [](motor_channel_input_t &in) { in.battery_mv = 9000; }},
-        {"battery high", MOTOR_FAULT_BATTERY, [](motor_channel_input_t &in) { in.battery_mv = 19000; }},
+        {"battery low", MOTOR_FAULT_BATTERY, [](motor_channel_input_t &in) { in.battery_mv = 9000; }, 30},
+        {"battery high", MOTOR_FAULT_BATTERY, [](motor_channel_input_t &in) { in.battery_mv = 19000; }, 30},
         {"skipped hall steps", MOTOR_FAULT_HALL_SEQUENCE,
          [](motor_channel_input_t &in) { in.hall_bad_transitions = 5; }},
         {"encoder errors", MOTOR_FAULT_ENCODER, [](motor_channel_input_t &in) { in.encoder_errors = 5; }},
@@ -137,6 +139,10 @@ TEST(MotorChannel, EveryFaultSourceForcesSafeOffWithinOneTickAndLatches)
         motor_channel_input_t in = Channel::good();
         ASSERT_EQ(c.step(in).drive, MOTOR_DRIVE_FORWARD) << k.name;
         k.spoil(in);
+        for (int t = 1; t < k.ticks; ++t) {
+            in.time_us += 1667;
+            ASSERT_EQ(c.step(in).drive, MOTOR_DRIVE_FORWARD) << k.name << " tick " << t;
+        }
         in.time_us += 1667;
         motor_channel_output_t o = c.step(in);
         EXPECT_EQ(o.drive, MOTOR_DRIVE_OFF) << k.name;
@@ -276,4 +282,117 @@ TEST(MotorChannel, WheelSpeedFrom10CountsPerTickIs26_18RadPerSecondAfterTheFilte
     }
     EXPECT_NEAR(q16_to_d(o.speed_rad_s_q16), 26.18, 0.01);
     EXPECT_NEAR(q16_to_d(o.raw_speed_rad_s_q16), 26.18, 0.01);
+}
+
+TEST(MotorChannel, OneBatterySampleAt9_9VDoesNotFaultButA50msSagBelow10VDoes)
+{
+    Channel c;
+    motor_channel_input_t in = Channel::good();
+    ASSERT_EQ(c.step(in).drive, MOTOR_DRIVE_FORWARD);
+    // One 1.67 ms sample at 9.9 V (a load step), then back to 14.8 V: no fault, ever.
+    in.battery_mv = 9900;
+    EXPECT_EQ(c.step(in).faults, 0u);
+    in.battery_mv = 14800;
+    for (int k = 0; k < 600; ++k) {
+        const motor_channel_output_t o = c.step(in);
+        ASSERT_EQ(o.faults, 0u) << k;
+        ASSERT_EQ(o.drive, MOTOR_DRIVE_FORWARD) << k;
+    }
+    // 29 ticks (48 ms) below 10 V are tolerated, the 30th (50 ms) faults.
+    in.battery_mv = 9900;
+    for (int k = 1; k < 30; ++k) {
+        ASSERT_EQ(c.step(in).faults, 0u) << k;
+    }
+    EXPECT_TRUE(c.step(in).faults & MOTOR_FAULT_BATTERY);
+}
+
+namespace {
+// Current sensor reading for a current in mA (5 mA per count around 2048).
+uint16_t adc_for_ma(int ma) { return static_cast<uint16_t>(2048 + ma / 5); }
+} // namespace
+
+TEST(MotorChannel, I2tTripsAfter1_6sAt10_24AButNeverAt3AOr2A)
+{
+    // 150 A^2*s over 3 A continuous: (10.24^2 - 9) A^2 for 1.57 s.
+    Channel c;
+    motor_channel_input_t in = Channel::good();
+    in.current_adc = 4095; // full scale, 10.235 A
+    int fault_tick = -1;
+    for (int k = 0; k < 1200 && fault_tick < 0; ++k) {
+        if (c.step(in).faults & MOTOR_FAULT_I2T) {
+            fault_tick = k;
+        }
+    }
+    EXPECT_GE(fault_tick, 900);  // not before 1.5 s
+    EXPECT_LE(fault_tick, 1000); // by 1.67 s
+    for (int ma : {3000, 2000}) {
+        Channel d;
+        in.current_adc = adc_for_ma(ma);
+        for (int k = 0; k < 60 * 600; ++k) {
+            ASSERT_EQ(d.step(in).faults, 0u) << ma << " mA, tick " << k;
+        }
+    }
+}
+
+TEST(MotorChannel, I2tCoolsDown7APulsesOf1sEvery6sNeverTrip)
+{
+    Channel c;
+    motor_channel_input_t in = Channel::good();
+    for (int cycle = 0; cycle < 30; ++cycle) {
+        in.current_adc = adc_for_ma(7000);
+        for (int k = 0; k < 600; ++k) {
+            ASSERT_EQ(c.step(in).faults, 0u) << cycle;
+        }
+        in.current_adc = adc_for_ma(0);
+        for (int k = 0; k < 3000; ++k) {
+            ASSERT_EQ(c.step(in).faults, 0u) << cycle;
+        }
+    }
+}
+
+TEST(MotorChannel, ABlockedWheelAskedFor100RadPerSecondFaultsAsStalledAfter0_5s)
+{
+    motor_channel_config_t cfg;
+    motor_channel_default_wheel(&cfg);
+    motor_channel_t ch;
+    ASSERT_TRUE(motor_channel_init(&ch, &cfg));
+    MotorPlant plant(wheel_data());
+    plant.load_nm = 1.0; // far above the 0.31 N*m stall torque: the shaft cannot turn
+    motor_channel_command_t cmd{};
+    cmd.mode = MOTOR_MODE_SPEED;
+    cmd.enable = true;
+    cmd.speed_rad_s_q16 = 100 * 65536;
+    int fault_tick = -1;
+    for (int k = 0; k < 600 && fault_tick < 0; ++k) {
+        motor_channel_input_t in = plant.sensors();
+        const motor_channel_output_t o = motor_channel_step(&ch, &in, &cmd);
+        plant.tick(o.drive, o.duty_clocks);
+        if (o.faults != 0u) {
+            EXPECT_EQ(o.faults, MOTOR_FAULT_STALL);
+            fault_tick = k;
+        }
+    }
+    EXPECT_GE(fault_tick, 295); // 0.5 s of saturated duty, not sooner
+    EXPECT_LE(fault_tick, 320);
+}
+
+TEST(MotorChannel, AFreeWheelAcceleratingFromRestTo300RadPerSecondNeverStalls)
+{
+    motor_channel_config_t cfg;
+    motor_channel_default_wheel(&cfg);
+    motor_channel_t ch;
+    ASSERT_TRUE(motor_channel_init(&ch, &cfg));
+    MotorPlant plant(wheel_data());
+    motor_channel_command_t cmd{};
+    cmd.mode = MOTOR_MODE_SPEED;
+    cmd.enable = true;
+    for (int sp : {300, -300, 0, 50, -50}) {
+        cmd.speed_rad_s_q16 = sp * 65536;
+        for (int k = 0; k < 1200; ++k) {
+            motor_channel_input_t in = plant.sensors();
+            const motor_channel_output_t o = motor_channel_step(&ch, &in, &cmd);
+            plant.tick(o.drive, o.duty_clocks);
+            ASSERT_EQ(o.faults, 0u) << sp << " rad/s, tick " << k;
+        }
+    }
 }
