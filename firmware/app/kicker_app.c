@@ -36,10 +36,12 @@ bool kicker_app_tick(skuba_kicker_hal_t *hal, kicker_app_t *app)
     kicker_step(k, &in, &out);
     kicker_hal_charger_enable(hal, out.charger_enable);
     if (out.pulse_start) {
-        (void)kicker_hal_pulse_start(
+        const bool started = kicker_hal_pulse_start(
             hal, out.pulse_coil == KICKER_COIL_CHIP ? KICKER_HAL_COIL_CHIP : KICKER_HAL_COIL_KICK,
             out.pulse_us);
+        kicker_pulse_result(k, &out, started);
     }
+    app->link_rx_dropped = kicker_hal_link_rx_dropped(hal); /* bytes the UART lost (wrapping) */
 
     if (k->link.parser.accepted != accepted_before ||
         time_elapsed_us(now, app->last_status_us) >= KICKER_APP_STATUS_PERIOD_US) {

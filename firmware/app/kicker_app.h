@@ -23,7 +23,8 @@ extern "C" {
 typedef struct {
     kicker_t kicker;
     uint32_t last_status_us;
-    bool watchdog_reset; /* the board restarted after a watchdog expiry */
+    bool watchdog_reset;      /* the board restarted after a watchdog expiry */
+    uint32_t link_rx_dropped; /* link bytes the UART dropped (receive overrun), wrapping */
 } kicker_app_t;
 
 /* Initialises the kicker state machine with `config` at the HAL's current time. */

@@ -39,9 +39,8 @@ const kicker_transition_t kicker_transitions[] = {
     {DISCHARGING, CHARGING, KC_LINK_OK | KC_CHARGE_EN, KC_DISCHARGE_REQ | KC_FAULT},
 
     {FAULT, SAFE, KC_CLEAR_REQ, KC_FAULT},
-    {FAULT, DISCHARGING, 0u, KC_LINK_OK | KC_SAFE_V | KC_DISCHARGE_FAILED},
-    {FAULT, DISCHARGING, KC_DISCHARGE_REQ, KC_SAFE_V | KC_DISCHARGE_FAILED},
-    {FAULT, DISCHARGING, KC_OVERVOLT, KC_DISCHARGE_FAILED},
+    /* A fault empties the capacitor, link or not, unless discharging is what failed. */
+    {FAULT, DISCHARGING, 0u, KC_SAFE_V | KC_DISCHARGE_FAILED},
 };
 
 _Static_assert(KC_COUNT_BITS <= 16, "the condition bits fit a uint16_t");
@@ -85,6 +84,7 @@ void kicker_config_default(kicker_config_t *c)
     c->discharge_timeout_us = 10000000u;
     c->debounce_us = 1000u;
     c->link_timeout_us = KLINK_TIMEOUT_DEFAULT_US;
+    c->min_kick_dv = 1000u;
 }
 
 static bool config_valid(const kicker_config_t *c)
@@ -92,8 +92,9 @@ static bool config_valid(const kicker_config_t *c)
     return c->cap_mv_per_count > 0u && c->max_pulse_us <= KICKER_PULSE_HARD_MAX_US &&
            c->discharge_pulse_us <= c->max_pulse_us && c->max_target_dv < c->overvoltage_dv &&
            c->overvoltage_dv <= KLINK_CAP_MAX_DV && c->hysteresis_dv < c->max_target_dv &&
-           c->safe_dv < c->max_target_dv && c->stale_us > 0u && c->progress_window_us > 0u &&
-           c->discharge_period_us > 0u && c->discharge_timeout_us > 0u && c->link_timeout_us > 0u;
+           c->safe_dv < c->max_target_dv && c->min_kick_dv <= c->max_target_dv && c->stale_us > 0u &&
+           c->progress_window_us > 0u && c->discharge_period_us > 0u && c->discharge_timeout_us > 0u &&
+           c->link_timeout_us > 0u;
 }
 
 bool kicker_init(kicker_t *k, const kicker_config_t *config, time_us_t now_us)
@@ -155,6 +156,7 @@ void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out)
     memset(out, 0, sizeof(*out));
 
     /* The command in force: the latest one while the link is up, else "nothing". */
+    klink_rx_expire(&k->link, now); /* no counter wrap revives an old command */
     const bool link_ok = klink_rx_ok(&k->link, now);
     kicker_command_t cmd;
     memset(&cmd, 0, sizeof cmd);
@@ -180,8 +182,11 @@ void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out)
     if (in->cap_seq != k->cap_seq) {
         k->cap_seq = in->cap_seq;
         k->cap_seen_us = now;
+        k->cap_stale = false;
+    } else if (time_elapsed_us(now, k->cap_seen_us) > cfg->stale_us) {
+        k->cap_stale = true; /* stays stale until a new conversion, whatever the counter does */
     }
-    const bool stale = time_elapsed_us(now, k->cap_seen_us) > cfg->stale_us;
+    const bool stale = k->cap_stale;
     uint32_t cap_dv = ((uint32_t)in->cap_counts * cfg->cap_mv_per_count + 50u) / 100u;
     if (cap_dv > KLINK_CAP_MAX_DV) {
         cap_dv = KLINK_CAP_MAX_DV;
@@ -221,10 +226,13 @@ void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out)
     const bool pending = link_ok && cmd.action != KLINK_ACTION_NONE && cmd.kick_id != k->last_kick_id;
     const bool can_fire_state = k->state == CHARGING || k->state == READY;
     const bool ball_ok = k->ball || cmd.force;
+    /* Minimum-voltage interlock: no kick from a capacitor below min_kick_dv or from an
+     * unknown voltage; no pulse of zero width. */
+    const bool volt_ok = !stale && cap_dv >= cfg->min_kick_dv;
     bool fire = false;
     bool armed = false;
     if (pending) {
-        if (ball_ok && can_fire_state && !fault && cfg->max_pulse_us > 0u) {
+        if (ball_ok && volt_ok && can_fire_state && !fault && pulse_width(k, cmd.pulse_us) > 0u) {
             fire = true;
         } else if (cmd.on_breakbeam) {
             armed = true; /* waits for the ball (or for the state to allow it) */
@@ -271,12 +279,17 @@ void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out)
             k->last_kick_id = cmd.kick_id;
             k->pulse_us = pulse_width(k, cmd.pulse_us);
             k->pulse_start_us = now;
-            ++k->kicks;
             armed = false;
             if (k->pulse_us > 0u && !in->pulse_busy) {
+                ++k->kicks;
                 out->pulse_start = true;
+                out->pulse_is_kick = true;
                 out->pulse_coil = cmd.action == KLINK_ACTION_CHIP ? KICKER_COIL_CHIP : KICKER_COIL_KICK;
                 out->pulse_us = k->pulse_us;
+            } else {
+                /* the pulse timer is still busy: no kick happened, a pulse fault */
+                ++k->pulse_refused;
+                k->faults |= KICKER_FAULT_PULSE;
             }
         }
         k->state = next;
@@ -294,6 +307,18 @@ void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out)
         k->faults &= (uint16_t) ~(uint16_t)KICKER_FAULT_KICK_REFUSED;
     }
     k->armed = armed;
+}
+
+void kicker_pulse_result(kicker_t *k, const kicker_outputs_t *out, bool started)
+{
+    if (!out->pulse_start || started) {
+        return;
+    }
+    ++k->pulse_refused;
+    if (out->pulse_is_kick) {
+        --k->kicks; /* counted when requested: it never happened */
+        k->faults |= KICKER_FAULT_PULSE;
+    }
 }
 
 void kicker_status(const kicker_t *k, kicker_status_t *out)

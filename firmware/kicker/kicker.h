@@ -13,8 +13,12 @@
  *     capacitor is discharged;
  *   - a pulse is at most min(command, max_pulse_us, KICKER_PULSE_HARD_MAX_US) long, and
  *     the hardware pulse timer ends it on its own;
- *   - a kick fires only with the ball in the (debounced) breakbeam unless forced; an
- *     immediate kick without the ball is refused; one pulse per new kick id;
+ *   - a kick fires only with the ball in the (debounced) breakbeam unless forced, and
+ *     only from a fresh capacitor reading of at least min_kick_dv; an immediate kick
+ *     that cannot fire is refused; one pulse per new kick id; a pulse the pulse timer
+ *     refuses is a PULSE fault, not a kick;
+ *   - any latched fault empties the capacitor (link up or not), unless the discharge
+ *     itself failed; a rising CLEAR flag in the command clears the latched faults;
  *   - no new conversion from the capacitor ADC within stale_us: fault, charger off;
  *   - charge-progress watchdog: while charging, the voltage must rise by
  *     progress_min_dv every progress_window_us, or a fault latches;
@@ -88,6 +92,7 @@ typedef struct {
     uint32_t discharge_timeout_us; /* discharge must reach safe_dv within this */
     uint32_t debounce_us;          /* breakbeam must be stable this long */
     uint32_t link_timeout_us;      /* no valid command for this long: link lost */
+    uint16_t min_kick_dv;          /* no kick below this capacitor voltage (0.1 V) */
 } kicker_config_t;
 
 /* Defaults for the board (docs/kicker.md): 250 V max target, 265 V overvoltage, 10 V
@@ -112,6 +117,7 @@ typedef struct {
     bool pulse_start;   /* start one pulse now */
     uint8_t pulse_coil; /* kicker_coil_t */
     uint16_t pulse_us;
+    bool pulse_is_kick; /* the pulse is a kick (not a discharge pulse) */
 } kicker_outputs_t;
 
 typedef struct {
@@ -123,6 +129,7 @@ typedef struct {
     uint16_t cap_dv;     /* latest reading, 0.1 V */
     uint16_t cap_seq;
     time_us_t cap_seen_us; /* when cap_seq last changed */
+    bool cap_stale;        /* no conversion within stale_us since then */
     bool ball;             /* debounced breakbeam */
     bool beam_changing;
     time_us_t beam_since_us;
@@ -136,8 +143,9 @@ typedef struct {
     time_us_t progress_us; /* charge-progress checkpoint */
     uint16_t progress_dv;
     time_us_t discharge_pulse_us; /* time of the latest discharge pulse */
-    uint32_t kicks;               /* pulses fired for kicks (wraps) */
+    uint32_t kicks;               /* kick pulses started (wraps) */
     uint32_t refused;             /* kicks refused by the interlock */
+    uint32_t pulse_refused;       /* pulses the pulse timer did not start (kick: a PULSE fault) */
 } kicker_t;
 
 /* Returns false (and keeps the board safe: it never charges or fires) when the
@@ -149,6 +157,11 @@ void kicker_feed_link(kicker_t *k, const uint8_t *bytes, size_t n, time_us_t now
 
 /* One tick. */
 void kicker_step(kicker_t *k, const kicker_inputs_t *in, kicker_outputs_t *out);
+
+/* Tells the state machine whether the pulse timer started the pulse `out` asked for
+ * (kicker_hal_pulse_start's result). A refused kick pulse is not a kick: it is taken
+ * back from `kicks`, counted in `pulse_refused` and latches KICKER_FAULT_PULSE. */
+void kicker_pulse_result(kicker_t *k, const kicker_outputs_t *out, bool started);
 
 /* The status frame to send after this tick; returns KLINK_STATUS_BYTES. */
 size_t kicker_status_frame(const kicker_t *k, uint8_t out[KLINK_STATUS_BYTES]);

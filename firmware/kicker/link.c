@@ -222,11 +222,16 @@ bool klink_rx_ok(const klink_rx_t *rx, time_us_t now_us)
     return rx->have_command && time_elapsed_us(now_us, rx->last_rx_us) <= rx->timeout_us;
 }
 
-unsigned klink_rx_feed(klink_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us)
+void klink_rx_expire(klink_rx_t *rx, time_us_t now_us)
 {
     if (rx->have_command && !klink_rx_ok(rx, now_us)) {
         rx->have_command = false; /* expire now, so a counter wrap cannot revive it */
     }
+}
+
+unsigned klink_rx_feed(klink_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us)
+{
+    klink_rx_expire(rx, now_us);
     unsigned accepted = 0;
     for (size_t i = 0; i < n; ++i) {
         kicker_command_t c;

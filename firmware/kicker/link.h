@@ -155,6 +155,9 @@ typedef struct {
 void klink_rx_init(klink_rx_t *rx, uint32_t timeout_us); /* 0: default */
 unsigned klink_rx_feed(klink_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us);
 bool klink_rx_ok(const klink_rx_t *rx, time_us_t now_us);
+/* Drops the command once the timeout has passed (klink_rx_feed does it too); call once
+ * per tick so that no counter wrap makes an old command valid again. */
+void klink_rx_expire(klink_rx_t *rx, time_us_t now_us);
 
 /* ---- Main-board driver, stepped once per robot tick -------------------------------- */
 

@@ -108,6 +108,8 @@ size_t kicker_hal_link_read(skuba_kicker_hal_t *hal, uint8_t *buf, size_t cap)
     return hal_sim_queue_pop(&hal->link_rx, buf, cap);
 }
 
+uint32_t kicker_hal_link_rx_dropped(const skuba_kicker_hal_t *hal) { return hal->link_rx.overruns; }
+
 size_t kicker_hal_link_write(skuba_kicker_hal_t *hal, const uint8_t *buf, size_t len)
 {
     return hal_sim_queue_push(&hal->link_tx, buf, len);

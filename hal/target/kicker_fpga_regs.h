@@ -57,7 +57,9 @@
 #define KUART_DATA 0x00u
 #define KUART_STATUS 0x04u
 #define KUART_DIVISOR 0x08u
+#define KUART_RX_DROPPED 0x0Cu /* RO  bits 15..0 received bytes dropped (FIFO full), wrapping */
 #define KUART_RX_AVAIL 0x1u
 #define KUART_TX_FULL 0x2u
+#define KUART_RX_OVERRUN 0x4u
 
 #endif

@@ -93,6 +93,11 @@ size_t kicker_hal_link_read(skuba_kicker_hal_t *hal, uint8_t *buf, size_t cap)
     return n;
 }
 
+uint32_t kicker_hal_link_rx_dropped(const skuba_kicker_hal_t *hal)
+{
+    return rd(hal, KUART + KUART_RX_DROPPED) & 0xFFFFu;
+}
+
 size_t kicker_hal_link_write(skuba_kicker_hal_t *hal, const uint8_t *buf, size_t len)
 {
     size_t n = 0;

@@ -86,6 +86,8 @@ bool kicker_hal_pulse_busy(const skuba_kicker_hal_t *hal);
 
 /* Moves up to `cap` received bytes into `buf`; returns how many. Never blocks. */
 size_t kicker_hal_link_read(skuba_kicker_hal_t *hal, uint8_t *buf, size_t cap);
+/* Wrapping count of received bytes the UART dropped because its FIFO was full. */
+uint32_t kicker_hal_link_rx_dropped(const skuba_kicker_hal_t *hal);
 /* Queues up to `len` bytes for sending; returns how many were accepted. */
 size_t kicker_hal_link_write(skuba_kicker_hal_t *hal, const uint8_t *buf, size_t len);
 

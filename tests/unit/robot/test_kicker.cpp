@@ -459,3 +459,94 @@ TEST(Kicker, StatusFrameReportsStateVoltageBallAndFaults)
 }
 
 } // namespace
+
+TEST(Kicker, AChargeTimeoutFaultAt200VoltsWithTheLinkUpDischargesBelow30VoltsAndAClearRecharges)
+{
+    Board b;
+    b.tick_until(KICKER_STATE_READY);
+    b.charger_effective = false; // the flyback dies while topping up to a higher target
+    b.cmd.target_v = 250;
+    b.tick_until(KICKER_STATE_FAULT, 600);
+    EXPECT_TRUE(b.k.faults & KICKER_FAULT_CHARGE_TIMEOUT);
+    EXPECT_GE(b.volts(), 195.0);
+    ASSERT_TRUE(b.link_alive);
+    b.tick_until(KICKER_STATE_DISCHARGING, 3); // link up, no discharge request: still empties
+    b.tick_until(KICKER_STATE_SAFE, 20000);
+    EXPECT_LE(b.volts(), 30.0);
+    b.tick();
+    EXPECT_EQ(b.state(), KICKER_STATE_FAULT); // latched until cleared
+    EXPECT_FALSE(b.out.charger_enable);
+    b.charger_effective = true;
+    b.cmd.target_v = 200;
+    b.cmd.clear_faults = true; // the main board's clear (a rising edge)
+    b.tick();
+    EXPECT_EQ(b.state(), KICKER_STATE_SAFE);
+    b.tick_until(KICKER_STATE_READY);
+}
+
+TEST(Kicker, AKickFromACapacitorBelow100VoltsIsRefusedAndFiresAt120Volts)
+{
+    Board b;
+    b.cmd.target_v = 80;
+    b.tick_until(KICKER_STATE_READY);
+    b.beam = true;
+    b.tick(3);
+    b.kick(KLINK_ACTION_KICK, 4000);
+    b.tick();
+    EXPECT_TRUE(b.pulses.empty());
+    EXPECT_EQ(b.k.refused, 1u);
+    EXPECT_EQ(b.k.kicks, 0u);
+    b.cmd.target_v = 120;
+    b.tick_until(KICKER_STATE_CHARGING, 3);
+    b.tick_until(KICKER_STATE_READY);
+    b.kick(KLINK_ACTION_KICK, 4000);
+    b.tick();
+    ASSERT_EQ(b.pulses.size(), 1u);
+    EXPECT_EQ(b.k.kicks, 1u);
+}
+
+TEST(Kicker, APulseTheTimerRefusesIsAPulseFaultAndNotAKick)
+{
+    Board b;
+    b.tick_until(KICKER_STATE_READY);
+    b.beam = true;
+    b.tick(3);
+    // The pulse timer still runs (a stuck timer): the kick cannot start.
+    b.pulse_running = true;
+    b.pulse_end = b.t + 1000000u;
+    b.kick(KLINK_ACTION_KICK, 4000);
+    b.tick();
+    EXPECT_TRUE(b.pulses.empty());
+    EXPECT_EQ(b.k.kicks, 0u);
+    EXPECT_EQ(b.k.pulse_refused, 1u);
+    EXPECT_TRUE(b.k.faults & KICKER_FAULT_PULSE);
+    // The HAL refusing a pulse the state machine asked for is the same.
+    Board c;
+    c.tick_until(KICKER_STATE_READY);
+    c.beam = true;
+    c.tick(3);
+    c.kick(KLINK_ACTION_KICK, 4000);
+    c.tick();
+    ASSERT_EQ(c.pulses.size(), 1u);
+    ASSERT_EQ(c.k.kicks, 1u);
+    kicker_pulse_result(&c.k, &c.out, false);
+    EXPECT_EQ(c.k.kicks, 0u);
+    EXPECT_EQ(c.k.pulse_refused, 1u);
+    EXPECT_TRUE(c.k.faults & KICKER_FAULT_PULSE);
+}
+
+TEST(Kicker, ALinkSilentFor2To32MicrosecondsStaysLostAndTheChargerOffAcrossTheClockWrap)
+{
+    Board b;
+    b.tick_until(KICKER_STATE_READY);
+    b.link_alive = false;
+    b.adc_alive = false;
+    // Silence across the 2^32 us wrap, 0.1 s per step: the old command never returns.
+    for (uint64_t dt = 0; dt < (1ull << 32) + 1000000ull; dt += 100000u) {
+        b.t += 100000u;
+        kicker_inputs_t in{b.t, 0, b.seq, false, false, false};
+        kicker_step(&b.k, &in, &b.out);
+        ASSERT_FALSE(b.out.charger_enable) << dt;
+        ASSERT_FALSE(b.k.conditions & KC_LINK_OK) << dt;
+    }
+}
