@@ -25,6 +25,10 @@ void hal_sim_set_time(skuba_hal_t *hal, uint32_t time_us)
 
 void hal_sim_tick(skuba_hal_t *hal)
 {
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        hal->out.drive[m] = hal->shadow_drive[m];
+        hal->out.duty_clocks[m] = hal->shadow_duty_clocks[m];
+    }
     if (hal->tick_pending) {
         ++hal->tick_overruns;
     }
@@ -137,8 +141,8 @@ void hal_motor_write(skuba_hal_t *hal, unsigned motor, hal_drive_t drive, uint16
         drive = HAL_DRIVE_OFF;
         duty_clocks = 0u;
     }
-    hal->out.drive[motor] = drive;
-    hal->out.duty_clocks[motor] =
+    hal->shadow_drive[motor] = drive;
+    hal->shadow_duty_clocks[motor] =
         duty_clocks > HAL_PWM_PERIOD_CLOCKS ? (uint16_t)HAL_PWM_PERIOD_CLOCKS : duty_clocks;
 }
 
@@ -163,3 +167,7 @@ size_t hal_kicker_write(skuba_hal_t *hal, const uint8_t *buf, size_t len)
 {
     return hal_sim_queue_push(&hal->kicker_tx, buf, len);
 }
+
+uint32_t hal_radio_rx_dropped(const skuba_hal_t *hal) { return hal->radio_rx.overruns; }
+
+uint32_t hal_kicker_rx_dropped(const skuba_hal_t *hal) { return hal->kicker_rx.overruns; }

@@ -37,7 +37,8 @@ typedef struct {
     uint16_t adc[HAL_ADC_CHANNELS];
 } hal_sim_inputs_t;
 
-/* What the firmware commands (read by the plant). */
+/* What the power stage applies (read by the plant): the motor outputs the firmware wrote
+ * in the previous control period, committed by hal_sim_tick. */
 typedef struct {
     hal_drive_t drive[HAL_MOTOR_COUNT];
     uint16_t duty_clocks[HAL_MOTOR_COUNT];
@@ -55,10 +56,12 @@ struct skuba_hal {
     bool watchdog_expired; /* latched: gates stay off until hal_sim_init */
 
     hal_identity_t identity;
-    bool estop;               /* the e-stop switch */
-    hal_sim_inputs_t live;    /* plant -> sensors */
-    hal_sim_inputs_t latched; /* sensors -> firmware at hal_inputs_latch */
-    hal_sim_outputs_t out;    /* firmware -> power stage */
+    bool estop;                                   /* the e-stop switch */
+    hal_sim_inputs_t live;                        /* plant -> sensors */
+    hal_sim_inputs_t latched;                     /* sensors -> firmware at hal_inputs_latch */
+    hal_sim_outputs_t out;                        /* power stage: committed at each tick */
+    hal_drive_t shadow_drive[HAL_MOTOR_COUNT];    /* written by hal_motor_write ... */
+    uint16_t shadow_duty_clocks[HAL_MOTOR_COUNT]; /* ... applied at the next hal_sim_tick */
 
     hal_sim_queue_t radio_rx;  /* plant -> firmware */
     hal_sim_queue_t radio_tx;  /* firmware -> plant */
@@ -73,7 +76,8 @@ void hal_sim_init(skuba_hal_t *hal, hal_identity_t identity, uint32_t time_us, u
 /* Advances the FPGA's clock to `time_us` and evaluates the watchdog. */
 void hal_sim_set_time(skuba_hal_t *hal, uint32_t time_us);
 
-/* Starts a control period (the 600 Hz timer fired). */
+/* Starts a control period (the 600 Hz timer fired): commits the motor outputs written
+ * since the previous period (shadow registers) to `out`, then sets the pending flag. */
 void hal_sim_tick(skuba_hal_t *hal);
 
 /* True when the watchdog has forced every gate off. The plant must then treat every

@@ -52,7 +52,7 @@
 #define KPULSE_BUSY 0x1u
 #define KPULSE_REFUSED 0x2u
 
-/* KUART: the main board's UART core (fpga_regs.h: UART_DATA, UART_STATUS, UART_DIVISOR) */
+/* KUART: the main board's UART core (fpga_regs.h: FPGA_UART_*) */
 #define KUART 0x400u
 #define KUART_DATA 0x00u
 #define KUART_STATUS 0x04u

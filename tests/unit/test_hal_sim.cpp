@@ -35,6 +35,7 @@ TEST(HalSim, WatchdogForcesGatesOffFiveMillisecondsAfterTheLastKick)
 {
     skuba_hal_t hal = powered(0xFFFFF000u); // the counter wraps during the test
     hal_motor_write(&hal, 0, HAL_DRIVE_FORWARD, 750u);
+    hal_sim_tick(&hal);                              // committed at the period's start
     for (uint32_t t = 0; t <= 100000u; t += 1667u) { // kicked every tick: stays on
         hal_sim_set_time(&hal, 0xFFFFF000u + t);
         hal_watchdog_kick(&hal);
@@ -82,10 +83,43 @@ TEST(HalSim, MotorWriteClampsAndRejectsUnknownModes)
 {
     skuba_hal_t hal = powered();
     hal_motor_write(&hal, HAL_MOTOR_DRIBBLER, HAL_DRIVE_REVERSE, 9999u);
-    EXPECT_EQ(hal.out.duty_clocks[HAL_MOTOR_DRIBBLER], HAL_PWM_PERIOD_CLOCKS);
     hal_motor_write(&hal, 1, static_cast<hal_drive_t>(7), 10u);
+    hal_sim_tick(&hal);
+    EXPECT_EQ(hal.out.duty_clocks[HAL_MOTOR_DRIBBLER], HAL_PWM_PERIOD_CLOCKS);
     EXPECT_EQ(hal_sim_drive(&hal, 1), HAL_DRIVE_OFF);
     EXPECT_EQ(hal.out.duty_clocks[1], 0u);
+}
+
+TEST(HalSim, MotorOutputsWrittenInTickNActAtTheStartOfTickNPlusOneOnly)
+{
+    skuba_hal_t hal = powered();
+    hal_sim_tick(&hal); // period n begins
+    ASSERT_TRUE(hal_tick_take(&hal));
+    hal_motor_write(&hal, 0, HAL_DRIVE_FORWARD, 750u);
+    // Late in period n, whenever the firmware finished: the power stage still applies
+    // what was committed at the start of n.
+    hal_sim_set_time(&hal, hal.time_us + 1500u);
+    EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_OFF);
+    EXPECT_EQ(hal.out.duty_clocks[0], 0u);
+    hal_sim_tick(&hal); // period n + 1: committed
+    EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_FORWARD);
+    EXPECT_EQ(hal.out.duty_clocks[0], 750u);
+    // A write in n + 1 leaves n + 1's output alone until n + 2.
+    hal_motor_write(&hal, 0, HAL_DRIVE_REVERSE, 100u);
+    EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_FORWARD);
+    hal_sim_tick(&hal);
+    EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_REVERSE);
+    EXPECT_EQ(hal.out.duty_clocks[0], 100u);
+}
+
+TEST(HalSim, RadioAndKickerBytesDroppedByAFullQueueAreCounted)
+{
+    skuba_hal_t hal = powered();
+    std::vector<uint8_t> bytes(HAL_SIM_QUEUE_BYTES + 7);
+    hal_sim_queue_push(&hal.radio_rx, bytes.data(), bytes.size());
+    hal_sim_queue_push(&hal.kicker_rx, bytes.data(), HAL_SIM_QUEUE_BYTES + 3);
+    EXPECT_EQ(hal_radio_rx_dropped(&hal), 7u);
+    EXPECT_EQ(hal_kicker_rx_dropped(&hal), 3u);
 }
 
 } // namespace

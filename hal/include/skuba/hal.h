@@ -124,7 +124,10 @@ typedef enum {
 
 /* Sets the commutation direction and PWM duty (0..HAL_PWM_PERIOD_CLOCKS clocks of high
  * time per period) of one motor. Values above the period are clamped to it. The core
- * inserts dead-time at every edge, direction reversal included. */
+ * inserts dead-time at every edge, direction reversal included. The values take effect
+ * at the start of the next control period (shadow registers committed by the tick
+ * timer), so the delay from a tick's inputs to its outputs is one period whatever the
+ * firmware's compute time. */
 void hal_motor_write(skuba_hal_t *hal, unsigned motor, hal_drive_t drive, uint16_t duty_clocks);
 
 /* Sets the dead-time of every phase in FPGA clocks. */
@@ -139,6 +142,10 @@ size_t hal_radio_write(skuba_hal_t *hal, const uint8_t *buf, size_t len);
 /* Same for the serial link to the kicker board. */
 size_t hal_kicker_read(skuba_hal_t *hal, uint8_t *buf, size_t cap);
 size_t hal_kicker_write(skuba_hal_t *hal, const uint8_t *buf, size_t len);
+/* Wrapping counts of received bytes each UART dropped because its FIFO was full (the
+ * FPGA counts 16 bits). The firmware reports the increase. */
+uint32_t hal_radio_rx_dropped(const skuba_hal_t *hal);
+uint32_t hal_kicker_rx_dropped(const skuba_hal_t *hal);
 
 #ifdef __cplusplus
 }

@@ -74,3 +74,13 @@ TEST(KickerHalTarget, CapacitorReadSplitsCountsAndConversionCounter)
 }
 
 } // namespace
+
+TEST(KickerHalTarget, LinkBytesTheUartDroppedAreRead16BitsWide)
+{
+    RegisterFile r;
+    r.at(KSYS_ID) = KFPGA_ID_VALUE;
+    skuba_kicker_hal_t hal{};
+    ASSERT_EQ(kicker_hal_target_init(&hal, r.base(), 65, 5000), KICKER_HAL_TARGET_OK);
+    r.at(KUART + KUART_RX_DROPPED) = 0x00050003u;
+    EXPECT_EQ(kicker_hal_link_rx_dropped(&hal), 3u);
+}
