@@ -7,7 +7,7 @@ enum {
     OFS_ADDR = FRAME_OFS_BODY, /* 5: bits 3..0 robot id, bit 4 team, bits 7..5 zero */
     OFS_SEQ = 6,
     /* command */
-    OFS_MODE = 7,  /* bits 1..0 mode, bits 7..2 zero */
+    OFS_MODE = 7,  /* bits 1..0 mode, bit 2 clear faults, bits 7..3 zero */
     OFS_VALUE = 8, /* 4 x int16 */
     OFS_DRIBBLER = 16,
     OFS_KICK = 18, /* bits 1..0 device, bit 2 trigger, bit 3 force, bit 4 charge, bit 5 discharge */
@@ -20,12 +20,25 @@ enum {
     OFS_BATTERY = 21,
     OFS_CAPACITOR = 23,
     OFS_STATUS = 24,
-    OFS_FAULTS = 25
+    OFS_FAULTS = 25,
+    /* telemetry */
+    OFS_TM_MOTOR_FAULTS = 6, /* 5 x uint16 */
+    OFS_TM_KICKER_FAULTS = 16,
+    OFS_TM_RADIO_REJECTED = 17,
+    OFS_TM_RADIO_LOST = 19,
+    OFS_TM_RADIO_TIMEOUTS = 21,
+    OFS_TM_KICKER_REJECTED = 23,
+    OFS_TM_KICKER_LOST = 25,
+    OFS_TM_KICKER_LINK_LOSSES = 27,
+    OFS_TM_TICK_OVERRUNS = 28,
+    OFS_TM_RADIO_REPEATED = 29
 };
 
 #define ADDR_ID_MASK 0x0Fu
 #define ADDR_TEAM_BIT 0x10u
 #define MODE_MASK 0x03u
+#define MODE_CLEAR_FAULTS_BIT 0x04u
+#define MODE_KNOWN_BITS 0x07u
 #define KICK_DEVICE_MASK 0x03u
 #define KICK_TRIGGER_BIT 0x04u
 #define KICK_FORCE_BIT 0x08u
@@ -50,6 +63,24 @@ const frame_format_t radio_feedback_format = {
     .type_count = 1u,
     .types = {RADIO_TYPE_FEEDBACK, 0u},
     .lengths = {RADIO_FEEDBACK_BYTES, 0u},
+};
+
+const frame_format_t radio_telemetry_format = {
+    .sync0 = RADIO_SYNC0,
+    .sync1 = RADIO_SYNC1,
+    .version = RADIO_VERSION,
+    .type_count = 1u,
+    .types = {RADIO_TYPE_TELEMETRY, 0u},
+    .lengths = {RADIO_TELEMETRY_BYTES, 0u},
+};
+
+const frame_format_t radio_uplink_format = {
+    .sync0 = RADIO_SYNC0,
+    .sync1 = RADIO_SYNC1,
+    .version = RADIO_VERSION,
+    .type_count = 2u,
+    .types = {RADIO_TYPE_FEEDBACK, RADIO_TYPE_TELEMETRY},
+    .lengths = {RADIO_FEEDBACK_BYTES, RADIO_TELEMETRY_BYTES},
 };
 
 static bool in_range(int32_t v, int32_t max) { return v >= -max && v <= max; }
@@ -132,7 +163,7 @@ radio_result_t radio_encode_command(const radio_command_t *c, uint8_t out[RADIO_
     }
     out[OFS_ADDR] = address_byte(c->team, c->robot_id);
     out[OFS_SEQ] = c->sequence;
-    out[OFS_MODE] = c->mode;
+    out[OFS_MODE] = (uint8_t)(c->mode | (c->clear_faults ? MODE_CLEAR_FAULTS_BIT : 0u));
     for (unsigned i = 0; i < RADIO_WHEELS; ++i) {
         frame_put_i16(&out[OFS_VALUE + 2u * i], v[i]);
     }
@@ -154,19 +185,20 @@ static radio_result_t decode_command_body(const uint8_t *f, radio_command_t *out
     const uint8_t addr = f[OFS_ADDR];
     const uint8_t mode = f[OFS_MODE];
     const uint8_t kick = f[OFS_KICK];
-    if ((addr & (uint8_t) ~(ADDR_ID_MASK | ADDR_TEAM_BIT)) != 0u || (mode & (uint8_t)~MODE_MASK) != 0u ||
-        (kick & (uint8_t)~KICK_KNOWN_BITS) != 0u) {
+    if ((addr & (uint8_t) ~(ADDR_ID_MASK | ADDR_TEAM_BIT)) != 0u ||
+        (mode & (uint8_t)~MODE_KNOWN_BITS) != 0u || (kick & (uint8_t)~KICK_KNOWN_BITS) != 0u) {
         return RADIO_BAD_FIELD;
     }
     c.team = (addr & ADDR_TEAM_BIT) ? RADIO_TEAM_YELLOW : RADIO_TEAM_BLUE;
     c.robot_id = addr & ADDR_ID_MASK;
     c.sequence = f[OFS_SEQ];
-    c.mode = mode;
+    c.mode = mode & MODE_MASK;
+    c.clear_faults = (mode & MODE_CLEAR_FAULTS_BIT) != 0u;
     int16_t v[RADIO_WHEELS];
     for (unsigned i = 0; i < RADIO_WHEELS; ++i) {
         v[i] = frame_get_i16(&f[OFS_VALUE + 2u * i]);
     }
-    switch ((radio_mode_t)mode) {
+    switch ((radio_mode_t)c.mode) {
     case RADIO_MODE_STOP:
         if (v[0] != 0 || v[1] != 0 || v[2] != 0 || v[3] != 0) {
             return RADIO_BAD_FIELD;
@@ -283,6 +315,69 @@ radio_result_t radio_decode_feedback(const uint8_t *frame, size_t len, radio_fee
     return decode_feedback_body(frame, out);
 }
 
+static bool telemetry_valid(const radio_telemetry_t *t)
+{
+    bool ok = address_valid(t->team, t->robot_id);
+    for (unsigned m = 0; m < RADIO_TELEMETRY_MOTORS; ++m) {
+        ok = ok && (t->motor_faults[m] & (uint16_t) ~(uint16_t)RADIO_MOTOR_FAULT_ALL) == 0u;
+    }
+    return ok;
+}
+
+radio_result_t radio_encode_telemetry(const radio_telemetry_t *t, uint8_t out[RADIO_TELEMETRY_BYTES])
+{
+    if (!telemetry_valid(t)) {
+        return RADIO_BAD_FIELD;
+    }
+    out[OFS_ADDR] = address_byte(t->team, t->robot_id);
+    for (unsigned m = 0; m < RADIO_TELEMETRY_MOTORS; ++m) {
+        frame_put_u16(&out[OFS_TM_MOTOR_FAULTS + 2u * m], t->motor_faults[m]);
+    }
+    out[OFS_TM_KICKER_FAULTS] = t->kicker_faults;
+    frame_put_u16(&out[OFS_TM_RADIO_REJECTED], t->radio_rejected);
+    frame_put_u16(&out[OFS_TM_RADIO_LOST], t->radio_bytes_lost);
+    frame_put_u16(&out[OFS_TM_RADIO_TIMEOUTS], t->radio_timeouts);
+    frame_put_u16(&out[OFS_TM_KICKER_REJECTED], t->kicker_rejected);
+    frame_put_u16(&out[OFS_TM_KICKER_LOST], t->kicker_bytes_lost);
+    out[OFS_TM_KICKER_LINK_LOSSES] = t->kicker_link_losses;
+    out[OFS_TM_TICK_OVERRUNS] = t->tick_overruns;
+    out[OFS_TM_RADIO_REPEATED] = t->radio_repeated;
+    frame_seal(&radio_telemetry_format, RADIO_TYPE_TELEMETRY, out, RADIO_TELEMETRY_BYTES);
+    return RADIO_OK;
+}
+
+radio_result_t radio_decode_telemetry(const uint8_t *frame, size_t len, radio_telemetry_t *out)
+{
+    if (!frame_check(&radio_telemetry_format, frame, len)) {
+        return RADIO_BAD_FRAME;
+    }
+    radio_telemetry_t t;
+    memset(&t, 0, sizeof t);
+    const uint8_t addr = frame[OFS_ADDR];
+    if ((addr & (uint8_t) ~(ADDR_ID_MASK | ADDR_TEAM_BIT)) != 0u) {
+        return RADIO_BAD_FIELD;
+    }
+    t.team = (addr & ADDR_TEAM_BIT) ? RADIO_TEAM_YELLOW : RADIO_TEAM_BLUE;
+    t.robot_id = addr & ADDR_ID_MASK;
+    for (unsigned m = 0; m < RADIO_TELEMETRY_MOTORS; ++m) {
+        t.motor_faults[m] = frame_get_u16(&frame[OFS_TM_MOTOR_FAULTS + 2u * m]);
+    }
+    t.kicker_faults = frame[OFS_TM_KICKER_FAULTS];
+    t.radio_rejected = frame_get_u16(&frame[OFS_TM_RADIO_REJECTED]);
+    t.radio_bytes_lost = frame_get_u16(&frame[OFS_TM_RADIO_LOST]);
+    t.radio_timeouts = frame_get_u16(&frame[OFS_TM_RADIO_TIMEOUTS]);
+    t.kicker_rejected = frame_get_u16(&frame[OFS_TM_KICKER_REJECTED]);
+    t.kicker_bytes_lost = frame_get_u16(&frame[OFS_TM_KICKER_LOST]);
+    t.kicker_link_losses = frame[OFS_TM_KICKER_LINK_LOSSES];
+    t.tick_overruns = frame[OFS_TM_TICK_OVERRUNS];
+    t.radio_repeated = frame[OFS_TM_RADIO_REPEATED];
+    if (!telemetry_valid(&t)) {
+        return RADIO_BAD_FIELD;
+    }
+    *out = t;
+    return RADIO_OK;
+}
+
 static int16_t clamp16(int16_t v, int32_t max) { return (int16_t)clamp_i32(v, -max, max); }
 
 void radio_feedback_clamp(radio_feedback_t *fb)
@@ -318,7 +413,7 @@ void radio_command_stop(radio_command_t *out, uint8_t team, uint8_t robot_id)
 bool radio_parser_init(radio_parser_t *p, radio_role_t role, uint8_t team, uint8_t robot_id)
 {
     memset(p, 0, sizeof(*p));
-    const frame_format_t *format = role == RADIO_ROLE_HOST ? &radio_feedback_format : &radio_command_format;
+    const frame_format_t *format = role == RADIO_ROLE_HOST ? &radio_uplink_format : &radio_command_format;
     if (!frame_parser_init(&p->framer, format)) {
         return false;
     }
@@ -358,6 +453,10 @@ bool radio_parser_feed_feedback(radio_parser_t *p, uint8_t byte, radio_feedback_
         !frame_parser_feed(&p->framer, byte)) {
         return false;
     }
+    if (p->framer.buf[FRAME_OFS_TYPE] == RADIO_TYPE_TELEMETRY) {
+        ++p->telemetry; /* the frame stays in p->framer.buf for radio_decode_telemetry */
+        return false;
+    }
     radio_feedback_t fb;
     if (decode_feedback_body(p->framer.buf, &fb) != RADIO_OK) {
         ++p->bad_field;
@@ -378,6 +477,7 @@ void radio_parser_counters(const radio_parser_t *p, radio_counters_t *out)
     out->bad_field = p->bad_field;
     out->other_robot = p->other_robot;
     out->accepted = p->accepted;
+    out->telemetry = p->telemetry;
 }
 
 /* ---- robot-side receiver ---- */
@@ -391,22 +491,34 @@ bool radio_rx_init(radio_rx_t *rx, const radio_rx_config_t *config)
     return ok;
 }
 
-unsigned radio_rx_feed(radio_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us)
+void radio_rx_expire(radio_rx_t *rx, time_us_t now_us)
 {
-    unsigned accepted = 0;
-    if (rx->have_command && !radio_rx_active(rx, now_us)) {
+    if (rx->have_command && time_elapsed_us(now_us, rx->last_rx_us) > rx->timeout_us) {
         rx->have_command = false; /* expire now, so a counter wrap cannot revive it */
     }
+}
+
+unsigned radio_rx_feed(radio_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us)
+{
+    unsigned fresh = 0;
+    radio_rx_expire(rx, now_us);
     for (size_t i = 0; i < n; ++i) {
         radio_command_t c;
         if (radio_parser_feed_command(&rx->parser, bytes[i], &c)) {
+            /* Only a new sequence number is a new command: a repeated frame (a stuck
+             * base station, a duplicate on air) must not keep the robot driving. */
+            if (rx->have_sequence && c.sequence == rx->last.sequence) {
+                ++rx->repeated;
+                continue;
+            }
             rx->last = c;
+            rx->have_sequence = true;
             rx->have_command = true;
             rx->last_rx_us = now_us;
-            ++accepted;
+            ++fresh;
         }
     }
-    return accepted;
+    return fresh;
 }
 
 bool radio_rx_active(const radio_rx_t *rx, time_us_t now_us)

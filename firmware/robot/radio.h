@@ -3,10 +3,11 @@
  * and bit maps). One codec for both ends: the firmware and the C++ host call the same
  * encode and decode functions (extern "C"), so there is no second encoder to drift.
  *
- * Frames (little-endian, envelope of robot/frame.h, sync 0xA5 0x5A, version 1):
- *   command   host -> robot, 22 bytes, one frame per robot, addressed by team and id
- *   feedback  robot -> host, 29 bytes
- * Both fit one 32-byte payload of a 2011-class 2.4 GHz radio (nRF24L01 class).
+ * Frames (little-endian, envelope of robot/frame.h, sync 0xA5 0x5A, version 2):
+ *   command    host -> robot, 22 bytes, one frame per robot, addressed by team and id
+ *   feedback   robot -> host, 29 bytes
+ *   telemetry  robot -> host, 32 bytes: latched faults and link counters
+ * Each fits one 32-byte payload of a 2011-class 2.4 GHz radio (nRF24L01 class).
  *
  * Robot frame: x forward, y to the left, omega counter-clockwise positive (seen from
  * above). Units are in the field names: mm/s, mrad/s, crad/s (0.01 rad/s), rpm, mV, V.
@@ -31,12 +32,16 @@ extern "C" {
 
 #define RADIO_SYNC0 0xA5u
 #define RADIO_SYNC1 0x5Au
-#define RADIO_VERSION 1u
+#define RADIO_VERSION 2u /* 2: clear-faults bit, telemetry frame */
 #define RADIO_TYPE_COMMAND 0x01u
 #define RADIO_TYPE_FEEDBACK 0x02u
+#define RADIO_TYPE_TELEMETRY 0x03u
 #define RADIO_COMMAND_BYTES 22u
 #define RADIO_FEEDBACK_BYTES 29u
-#define RADIO_PAYLOAD_BYTES 32u /* one radio payload; both frames fit */
+#define RADIO_TELEMETRY_BYTES 32u
+#define RADIO_PAYLOAD_BYTES 32u /* one radio payload; every frame fits */
+#define RADIO_TELEMETRY_MOTORS 5u
+#define RADIO_MOTOR_FAULT_ALL 0x03FFu /* MOTOR_FAULT_* bits a telemetry frame may carry */
 
 #define RADIO_TEAM_BLUE 0u
 #define RADIO_TEAM_YELLOW 1u
@@ -109,6 +114,7 @@ typedef struct {
     uint8_t kick_power;                 /* 0..255 = 0..100 % of the maximum pulse; 0 without a kick */
     bool charge_enable;                 /* keep the kicker capacitor charged */
     bool discharge;                     /* empty the capacitor */
+    bool clear_faults;                  /* clear latched faults whose cause is gone */
 } radio_command_t;
 
 /* A feedback frame, decoded. */
@@ -126,15 +132,34 @@ typedef struct {
     uint16_t fault_flags; /* RADIO_FAULT_* */
 } radio_feedback_t;
 
+/* A telemetry frame, decoded. Counters are the low bits of the robot's wrapping counts:
+ * the host takes differences between frames. */
+typedef struct {
+    uint8_t team;
+    uint8_t robot_id;
+    uint16_t motor_faults[RADIO_TELEMETRY_MOTORS]; /* latched MOTOR_FAULT_* per motor (4 = dribbler) */
+    uint8_t kicker_faults;                         /* KICKER_FAULT_* of the latest kicker status */
+    uint16_t radio_rejected;                       /* radio frames rejected: envelope, CRC or field */
+    uint16_t radio_bytes_lost;                     /* radio bytes the UART dropped (receive FIFO overrun) */
+    uint16_t radio_timeouts;                       /* command timeouts: RUNNING -> BRAKING */
+    uint16_t kicker_rejected;                      /* kicker-link frames rejected */
+    uint16_t kicker_bytes_lost;
+    uint8_t kicker_link_losses; /* kicker link ok -> lost */
+    uint8_t tick_overruns;
+    uint8_t radio_repeated; /* valid commands repeating the previous sequence */
+} radio_telemetry_t;
+
 typedef enum {
     RADIO_OK = 0,
     RADIO_BAD_FRAME = 1, /* envelope: length, sync, version, type or CRC */
     RADIO_BAD_FIELD = 2  /* a field out of range, a reserved bit set */
 } radio_result_t;
 
-/* The two envelopes (constant tables). */
+/* The envelopes (constant tables); the uplink format accepts feedback and telemetry. */
 extern const frame_format_t radio_command_format;
 extern const frame_format_t radio_feedback_format;
+extern const frame_format_t radio_telemetry_format;
+extern const frame_format_t radio_uplink_format;
 
 /* Encoders: write exactly RADIO_COMMAND_BYTES / RADIO_FEEDBACK_BYTES into `out` and return
  * RADIO_OK, or write nothing and return RADIO_BAD_FIELD for an invalid struct. */
@@ -145,6 +170,9 @@ radio_result_t radio_encode_feedback(const radio_feedback_t *fb, uint8_t out[RAD
  * written only on RADIO_OK. No address filter: the caller compares team and id. */
 radio_result_t radio_decode_command(const uint8_t *frame, size_t len, radio_command_t *out);
 radio_result_t radio_decode_feedback(const uint8_t *frame, size_t len, radio_feedback_t *out);
+
+radio_result_t radio_encode_telemetry(const radio_telemetry_t *t, uint8_t out[RADIO_TELEMETRY_BYTES]);
+radio_result_t radio_decode_telemetry(const uint8_t *frame, size_t len, radio_telemetry_t *out);
 
 /* Clamps measured values into the feedback ranges (so the robot never sends a frame
  * that its host would reject). */
@@ -166,6 +194,7 @@ typedef struct {
     uint32_t bad_field;     /* envelope fine, a field out of range */
     uint32_t other_robot;   /* valid frame for another robot or team: ignored */
     uint32_t accepted;
+    uint32_t telemetry; /* host role: telemetry frames seen (not decoded by the parser) */
 } radio_counters_t;
 
 typedef struct {
@@ -176,6 +205,7 @@ typedef struct {
     uint32_t bad_field;
     uint32_t other_robot;
     uint32_t accepted;
+    uint32_t telemetry;
 } radio_parser_t;
 
 /* Returns false for an invalid team or robot id (the parser then accepts nothing). */
@@ -185,7 +215,9 @@ bool radio_parser_init(radio_parser_t *p, radio_role_t role, uint8_t team, uint8
  * then in *out. `out` is not touched otherwise. */
 bool radio_parser_feed_command(radio_parser_t *p, uint8_t byte, radio_command_t *out);
 
-/* Host role: the same for feedback frames of the parser's team. */
+/* Host role: the same for feedback frames of the parser's team. A telemetry frame is
+ * counted in `telemetry` and returns false; its bytes are then p->framer.buf[0 ..
+ * p->framer.frame_len-1] until the next call (radio_decode_telemetry decodes them). */
 bool radio_parser_feed_feedback(radio_parser_t *p, uint8_t byte, radio_feedback_t *out);
 
 void radio_parser_counters(const radio_parser_t *p, radio_counters_t *out);
@@ -202,17 +234,26 @@ typedef struct {
 
 typedef struct {
     radio_parser_t parser;
-    radio_command_t last; /* latest accepted command */
-    bool have_command;    /* `last` is valid */
+    radio_command_t last; /* latest new command */
+    bool have_command;    /* `last` is valid and has not timed out */
+    bool have_sequence;   /* `last.sequence` holds the sequence of a command once received */
     time_us_t last_rx_us; /* when `last` was accepted */
     uint32_t timeout_us;
+    uint32_t repeated; /* valid frames for this robot with the previous command's sequence */
 } radio_rx_t;
 
 bool radio_rx_init(radio_rx_t *rx, const radio_rx_config_t *config);
 
-/* Feeds the bytes the radio delivered this tick; returns how many commands for this
- * robot they completed (the newest wins). */
+/* Feeds the bytes the radio delivered this tick; returns how many new commands for this
+ * robot they completed (the newest wins). A valid frame whose sequence equals the latest
+ * command's is a repeat: it is counted in `repeated` and neither replaces the command nor
+ * restarts the timeout, so a base station stuck on one frame stops the robot after the
+ * timeout like silence does. Also expires the command (radio_rx_expire). */
 unsigned radio_rx_feed(radio_rx_t *rx, const uint8_t *bytes, size_t n, time_us_t now_us);
+
+/* Drops the command once the timeout has passed. Call at least once per timeout
+ * (radio_rx_feed does): afterwards no counter wrap can make the old command active. */
+void radio_rx_expire(radio_rx_t *rx, time_us_t now_us);
 
 /* True when a command arrived within the timeout before `now_us`. */
 bool radio_rx_active(const radio_rx_t *rx, time_us_t now_us);

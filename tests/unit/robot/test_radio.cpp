@@ -292,7 +292,7 @@ TEST(RadioParser, RejectsOutOfRangeFieldsWithAValidCrcAndCountsEach)
         uint8_t value;
     };
     // vx = 0x1771 = 6001 mm/s; omega = 0x7531 = 30001 mrad/s; value[3] != 0 in body mode;
-    // dribbler 0x3A99 = 15001 rpm; kick device 3; reserved kick bit 7; reserved mode bit;
+    // dribbler 0x3A99 = 15001 rpm; kick device 3; reserved kick bit 7; reserved mode bit 3;
     // reserved address bit; duty -32768 in duty mode.
     const std::vector<std::vector<Edit>> edits = {
         {{8, 0x71}, {9, 0x17}},
@@ -301,7 +301,7 @@ TEST(RadioParser, RejectsOutOfRangeFieldsWithAValidCrcAndCountsEach)
         {{16, 0x99}, {17, 0x3A}},
         {{18, 0x13}},
         {{18, 0x90}},
-        {{7, 0x05}},
+        {{7, 0x09}},
         {{5, 0x37}},
         {{7, 0x03}, {8, 0x00}, {9, 0x80}},
     };
@@ -426,6 +426,61 @@ TEST(RadioRx, AFrameForAnotherRobotDoesNotRefreshTheTimeout)
     radio_rx_command(&rx, 40000u, &now);
     EXPECT_EQ(now.vx_mm_s, 1000);
     EXPECT_FALSE(radio_rx_active(&rx, 50001u));
+}
+
+TEST(RadioRx, AFrameRepeatedEvery10msWithTheSameSequenceStopsTheRobotAfter100ms)
+{
+    radio_rx_t rx;
+    const radio_rx_config_t cfg{kTeam, kId, 0};
+    ASSERT_TRUE(radio_rx_init(&rx, &cfg));
+    const auto f = encode(body_command(1000, 0, 0, 42));
+    EXPECT_EQ(radio_rx_feed(&rx, f.data(), f.size(), 0u), 1u);
+    for (uint32_t t = 10000u; t <= 10000000u; t += 10000u) {
+        EXPECT_EQ(radio_rx_feed(&rx, f.data(), f.size(), t), 0u) << t; // a repeat is not new
+        EXPECT_EQ(radio_rx_active(&rx, t), t <= 100000u) << t;
+    }
+    EXPECT_EQ(rx.repeated, 1000u);
+    // The next sequence number is a new command again.
+    const auto g = encode(body_command(1000, 0, 0, 43));
+    EXPECT_EQ(radio_rx_feed(&rx, g.data(), g.size(), 10010000u), 1u);
+    EXPECT_TRUE(radio_rx_active(&rx, 10010000u));
+}
+
+TEST(RadioTelemetry, EncodeDecodeRoundTripsAndTheHostParserCountsItWithoutTakingItForFeedback)
+{
+    radio_telemetry_t t{};
+    t.team = RADIO_TEAM_YELLOW;
+    t.robot_id = 15;
+    t.motor_faults[0] = 0x03FFu;
+    t.kicker_faults = 0xFFu;
+    t.radio_rejected = 0xFFFFu;
+    t.radio_bytes_lost = 1u;
+    t.radio_timeouts = 2u;
+    t.kicker_rejected = 3u;
+    t.kicker_bytes_lost = 4u;
+    t.kicker_link_losses = 5u;
+    t.tick_overruns = 6u;
+    t.radio_repeated = 7u;
+    std::vector<uint8_t> f(RADIO_TELEMETRY_BYTES);
+    ASSERT_EQ(radio_encode_telemetry(&t, f.data()), RADIO_OK);
+    EXPECT_LE(RADIO_TELEMETRY_BYTES, RADIO_PAYLOAD_BYTES);
+    radio_telemetry_t u{};
+    ASSERT_EQ(radio_decode_telemetry(f.data(), f.size(), &u), RADIO_OK);
+    EXPECT_EQ(std::memcmp(&t, &u, sizeof t), 0);
+    radio_feedback_t fb;
+    EXPECT_EQ(radio_decode_feedback(f.data(), f.size(), &fb), RADIO_BAD_FRAME);
+    radio_parser_t host;
+    ASSERT_TRUE(radio_parser_init(&host, RADIO_ROLE_HOST, RADIO_TEAM_YELLOW, 0));
+    for (uint8_t b : f) {
+        EXPECT_FALSE(radio_parser_feed_feedback(&host, b, &fb));
+    }
+    radio_counters_t rc;
+    radio_parser_counters(&host, &rc);
+    EXPECT_EQ(rc.telemetry, 1u);
+    EXPECT_EQ(rc.accepted, 0u);
+    EXPECT_EQ(radio_decode_telemetry(host.framer.buf, host.framer.frame_len, &u), RADIO_OK);
+    t.motor_faults[2] = 0x0400u; // an undefined motor fault bit
+    EXPECT_EQ(radio_encode_telemetry(&t, f.data()), RADIO_BAD_FIELD);
 }
 
 TEST(RadioFeedback, ClampKeepsMeasuredValuesInsideTheDecodableRange)
