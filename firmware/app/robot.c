@@ -27,6 +27,8 @@ void robot_config_default(robot_config_t *cfg, uint8_t team, uint8_t robot_id)
     cfg->wheel.velocity_pi.kp_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
     cfg->wheel.velocity_pi.ki_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
     motor_channel_default_dribbler(&cfg->dribbler);
+    cfg->feedback_period_us = 100000u;
+    cfg->telemetry_period_us = 500000u;
 }
 
 bool robot_init(robot_t *r, const robot_config_t *cfg, time_us_t now_us)
@@ -42,7 +44,11 @@ bool robot_init(robot_t *r, const robot_config_t *cfg, time_us_t now_us)
         ok = motor_channel_init(&r->motor[m], m == HAL_MOTOR_DRIBBLER ? &cfg->dribbler : &cfg->wheel) && ok;
     }
     ok = ok && cfg->wheel_limit_rad_s_q16 > 0 && cfg->discharge_timeout_us >= cfg->command_timeout_us;
+    ok = ok && cfg->feedback_period_us > 0u && cfg->feedback_period_us < (1u << 31) &&
+         cfg->telemetry_period_us > 0u && cfg->telemetry_period_us < (1u << 31);
     r->battery_low_since_us = now_us;
+    r->last_feedback_us = now_us;
+    r->last_telemetry_us = now_us;
     r->ticks_since_rearm = 2u;
     if (!ok) {
         r->state = ROBOT_ESTOP; /* never arms: every motor off, kicker discharged */
@@ -66,8 +72,11 @@ static uint16_t motor_fault_bits(unsigned m, uint16_t faults)
     if (faults & (MOTOR_FAULT_ENCODER | MOTOR_FAULT_HALL_ENCODER)) {
         bits |= RADIO_FAULT_ENCODER;
     }
-    if (faults & MOTOR_FAULT_OVERCURRENT) {
+    if (faults & (MOTOR_FAULT_OVERCURRENT | MOTOR_FAULT_I2T)) {
         bits |= RADIO_FAULT_OVERCURRENT;
+    }
+    if (faults & MOTOR_FAULT_STALL) {
+        bits |= RADIO_FAULT_WHEEL_STALL;
     }
     if (faults & MOTOR_FAULT_BATTERY) {
         bits |= RADIO_FAULT_BATTERY_LOW;
@@ -93,6 +102,33 @@ uint16_t robot_faults(const robot_t *r, time_us_t now_us)
         f |= RADIO_FAULT_KICKER;
     }
     return (uint16_t)(f & RADIO_FAULT_ALL);
+}
+
+static uint16_t low16(uint32_t v) { return (uint16_t)(v & 0xFFFFu); }
+
+void robot_telemetry(const robot_t *r, time_us_t now_us, radio_telemetry_t *t)
+{
+    memset(t, 0, sizeof(*t));
+    t->team = r->cfg.team;
+    t->robot_id = r->cfg.robot_id;
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT && m < RADIO_TELEMETRY_MOTORS; ++m) {
+        t->motor_faults[m] = (uint16_t)(r->motor_out[m].faults & RADIO_MOTOR_FAULT_ALL);
+    }
+    if (kicker_driver_link_ok(&r->kicker, now_us)) {
+        t->kicker_faults = (uint8_t)(r->kicker.status.faults & 0xFFu);
+    }
+    const frame_counters_t *rf = &r->radio.parser.framer.counters;
+    t->radio_rejected =
+        low16(rf->bad_length + rf->bad_version + rf->bad_type + rf->bad_crc + r->radio.parser.bad_field);
+    t->radio_bytes_lost = low16(r->radio_rx_dropped);
+    t->radio_timeouts = low16(r->radio_timeouts);
+    const frame_counters_t *kf = &r->kicker.parser.framer.counters;
+    t->kicker_rejected =
+        low16(kf->bad_length + kf->bad_version + kf->bad_type + kf->bad_crc + r->kicker.parser.bad_field);
+    t->kicker_bytes_lost = low16(r->kicker_rx_dropped);
+    t->kicker_link_losses = (uint8_t)(r->kicker.link_losses & 0xFFu);
+    t->tick_overruns = (uint8_t)(r->tick_overruns & 0xFFu);
+    t->radio_repeated = (uint8_t)(r->radio.repeated & 0xFFu);
 }
 
 /* 3. The supervisor's state for this tick. */
@@ -134,9 +170,14 @@ static void supervise(robot_t *r, const robot_inputs_t *in, bool new_cmd, const 
     case ROBOT_IDLE:
         if (radio_rx_active(&r->radio, now)) {
             r->state = ROBOT_RUNNING;
-        } else if (time_elapsed_us(now, r->radio.last_rx_us) >= r->cfg.discharge_timeout_us) {
+        } else if (r->state == ROBOT_IDLE ||
+                   time_elapsed_us(now, r->radio.last_rx_us) >= r->cfg.discharge_timeout_us) {
+            /* IDLE holds until a new command: the elapsed time aliases after 2^32 us */
             r->state = ROBOT_IDLE;
         } else {
+            if (r->state == ROBOT_RUNNING) {
+                ++r->radio_timeouts;
+            }
             r->state = ROBOT_BRAKING;
         }
         break;
@@ -215,9 +256,10 @@ static void kicker_request(const robot_t *r, bool new_cmd, const radio_command_t
         kr->pulse_us = klink_pulse_from_power(cmd->kick_power, r->cfg.kick_max_pulse_us);
         kr->new_kick = new_cmd; /* one kick request per new command frame */
     }
+    kr->clear_faults = r->clear_ticks > 0u; /* the kicker clears on the rising edge */
 }
 
-/* 6. The feedback frame, answering a new command. */
+/* 6. The feedback frame: answering a new command, or on schedule. */
 static size_t feedback(const robot_t *r, time_us_t now, uint8_t sequence, uint16_t battery_mv,
                        uint8_t out[RADIO_FEEDBACK_BYTES])
 {
@@ -260,6 +302,9 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
     ++r->ticks;
 
     /* 1. inputs */
+    r->tick_overruns = in->tick_overruns;
+    r->radio_rx_dropped = in->radio_rx_dropped;
+    r->kicker_rx_dropped = in->kicker_rx_dropped;
     const uint16_t battery_mv = (uint16_t)clamp_i32(
         (int32_t)in->adc[HAL_ADC_BATTERY] * HAL_ADC_BATTERY_MV_PER_COUNT, 0, RADIO_BATTERY_MAX_MV);
     if (in->tick_overruns != r->last_overruns) {
@@ -272,13 +317,16 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
 
     /* 2. radio */
     const size_t rx_len = in->radio_rx_len < ROBOT_RADIO_RX_MAX ? in->radio_rx_len : ROBOT_RADIO_RX_MAX;
-    const unsigned accepted = in->radio_rx ? radio_rx_feed(&r->radio, in->radio_rx, rx_len, now) : 0u;
+    /* Fed every tick, bytes or not: the command expires on time (radio_rx_expire). */
+    const bool new_cmd = radio_rx_feed(&r->radio, in->radio_rx, in->radio_rx ? rx_len : 0u, now) > 0u;
     radio_command_t cmd;
     radio_rx_command(&r->radio, now, &cmd);
-    const bool new_cmd = accepted > 0u && (!r->have_sequence || r->radio.last.sequence != r->last_sequence);
-    if (accepted > 0u) {
-        r->last_sequence = r->radio.last.sequence;
-        r->have_sequence = true;
+    if (r->clear_ticks > 0u) {
+        --r->clear_ticks;
+    }
+    if (new_cmd && cmd.clear_faults) {
+        r->clear_ticks = 2u; /* motors: two ticks (motor_channel.h); kicker: a rising edge */
+        r->sticky_faults = 0u;
     }
 
     /* 3. supervisor */
@@ -306,7 +354,8 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
         mi.battery_mv = battery_mv;
         mi.time_us = now;
         /* Re-arming after an e-stop clears the motors' latched faults (held two ticks). */
-        mc[m].clear_faults = rearmed || (r->state == ROBOT_RUNNING && r->ticks_since_rearm < 2u);
+        mc[m].clear_faults =
+            rearmed || (r->state == ROBOT_RUNNING && r->ticks_since_rearm < 2u) || r->clear_ticks > 0u;
         r->motor_out[m] = motor_channel_step(&r->motor[m], &mi, &mc[m]);
         out->drive[m] = r->motor_out[m].drive;
         out->duty_clocks[m] = r->motor_out[m].duty_clocks;
@@ -315,14 +364,22 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out)
     r->ticks_since_rearm =
         rearmed ? 1u : (r->ticks_since_rearm < 2u ? (uint8_t)(r->ticks_since_rearm + 1u) : 2u);
 
-    /* 6. outputs: the kicker command every tick, feedback for each new command */
+    /* 6. outputs: the kicker command every tick; feedback for each new command and on
+     * schedule; telemetry on schedule; one radio frame per tick at most */
     kicker_request_t kr;
     kicker_request(r, new_cmd, &cmd, &kr);
     const size_t k_len = in->kicker_rx_len < ROBOT_KICKER_RX_MAX ? in->kicker_rx_len : ROBOT_KICKER_RX_MAX;
     out->kicker_tx_len =
         kicker_driver_step(&r->kicker, now, in->kicker_rx, in->kicker_rx ? k_len : 0u, &kr, out->kicker_tx);
-    if (new_cmd) {
-        out->radio_tx_len = feedback(r, now, r->last_sequence, battery_mv, out->radio_tx);
+    if (new_cmd || time_elapsed_us(now, r->last_feedback_us) >= r->cfg.feedback_period_us) {
+        out->radio_tx_len = feedback(r, now, r->radio.last.sequence, battery_mv, out->radio_tx);
+        r->last_feedback_us = now;
         r->sticky_faults = 0u; /* reported */
+    } else if (time_elapsed_us(now, r->last_telemetry_us) >= r->cfg.telemetry_period_us) {
+        radio_telemetry_t t;
+        robot_telemetry(r, now, &t);
+        out->radio_tx_len =
+            radio_encode_telemetry(&t, out->radio_tx) == RADIO_OK ? RADIO_TELEMETRY_BYTES : 0u;
+        r->last_telemetry_us = now;
     }
 }

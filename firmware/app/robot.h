@@ -15,12 +15,20 @@
  *
  * Safety rules (docs/robot.md):
  *   - boots disarmed: every motor off until the first valid command arrives;
- *   - no valid command for 100 ms: brake the wheels to a standstill (speed loop at 0),
- *     dribbler and kicks off; after 1 s: motors off and the kicker discharges;
+ *   - no new command for 100 ms (a repeated sequence number is not new): brake the
+ *     wheels to a standstill (speed loop at 0), dribbler and kicks off; after 1 s:
+ *     motors off and the kicker discharges, until a new command (wrap-safe: IDLE does
+ *     not end by itself);
  *   - battery below 13.2 V for 0.5 s: latched cut-off, motors off, kicker discharges;
  *   - e-stop switch: latched stop of everything; cleared only when the switch is released
  *     and a STOP command arrives;
- *   - a motor's fault stops that motor only; the others keep working; all are reported.
+ *   - a motor's fault stops that motor only; the others keep working; all are reported;
+ *   - a command with CLEAR_FAULTS clears the motors' and the kicker's latched faults
+ *     whose cause is gone (a cause still present faults again after its persistence);
+ *     it never ends an e-stop or the battery cut-off.
+ * Radio out: a feedback frame for each new command; without one for feedback_period_us,
+ * a feedback frame anyway; a telemetry frame every telemetry_period_us in a tick that
+ * sends no feedback. At most one frame per tick.
  */
 #ifndef SKUBA_FW_APP_ROBOT_H
 #define SKUBA_FW_APP_ROBOT_H
@@ -55,6 +63,8 @@ typedef struct {
     uint16_t kick_max_pulse_us;    /* pulse width at kick power 255 */
     motor_channel_config_t wheel;  /* configuration of each wheel channel */
     motor_channel_config_t dribbler;
+    uint32_t feedback_period_us;  /* feedback at least this often (100 ms) */
+    uint32_t telemetry_period_us; /* telemetry this often (500 ms) */
 } robot_config_t;
 
 /* One tick's inputs, as latched from the HAL. */
@@ -66,8 +76,10 @@ typedef struct {
     bool estop;
     bool watchdog_expired;
     uint32_t tick_overruns;
-    const uint8_t *radio_rx; /* bytes received since the last tick */
-    size_t radio_rx_len;     /* at most ROBOT_RADIO_RX_MAX are handled */
+    uint32_t radio_rx_dropped;  /* hal_radio_rx_dropped: wrapping count */
+    uint32_t kicker_rx_dropped; /* hal_kicker_rx_dropped */
+    const uint8_t *radio_rx;    /* bytes received since the last tick */
+    size_t radio_rx_len;        /* at most ROBOT_RADIO_RX_MAX are handled */
     const uint8_t *kicker_rx;
     size_t kicker_rx_len;
 } robot_inputs_t;
@@ -76,8 +88,8 @@ typedef struct {
     uint8_t drive[HAL_MOTOR_COUNT]; /* hal_drive_t */
     uint16_t duty_clocks[HAL_MOTOR_COUNT];
     bool clear_hall_fault[HAL_MOTOR_COUNT];
-    uint8_t radio_tx[RADIO_FEEDBACK_BYTES];
-    size_t radio_tx_len; /* 0: nothing to send this tick */
+    uint8_t radio_tx[RADIO_PAYLOAD_BYTES]; /* one feedback or telemetry frame */
+    size_t radio_tx_len;                   /* 0: nothing to send this tick */
     uint8_t kicker_tx[KLINK_COMMAND_BYTES];
     size_t kicker_tx_len;
 } robot_outputs_t;
@@ -97,14 +109,19 @@ typedef struct {
     kicker_driver_t kicker;
     motor_channel_t motor[HAL_MOTOR_COUNT];
     motor_channel_output_t motor_out[HAL_MOTOR_COUNT];
-    uint8_t state;         /* robot_state_t */
-    uint8_t last_sequence; /* of the newest command run */
-    bool have_sequence;
+    uint8_t state;    /* robot_state_t */
     bool battery_low; /* below the cut-off now */
     time_us_t battery_low_since_us;
     uint32_t last_overruns;
     uint16_t sticky_faults;    /* RADIO_FAULT_* events kept until the next feedback frame */
     uint8_t ticks_since_rearm; /* 0..2: motors' faults are cleared on the first two */
+    uint8_t clear_ticks;       /* ticks left of a radio fault clear (motors and kicker) */
+    time_us_t last_feedback_us;
+    time_us_t last_telemetry_us;
+    uint32_t radio_timeouts; /* RUNNING -> BRAKING */
+    uint32_t radio_rx_dropped;
+    uint32_t kicker_rx_dropped;
+    uint32_t tick_overruns;
     uint32_t ticks;
 } robot_t;
 
@@ -118,6 +135,9 @@ void robot_step(robot_t *r, const robot_inputs_t *in, robot_outputs_t *out);
 
 /* The RADIO_FAULT_* bits the robot reports now. */
 uint16_t robot_faults(const robot_t *r, time_us_t now_us);
+
+/* The telemetry frame's contents now (latched faults, link counters). */
+void robot_telemetry(const robot_t *r, time_us_t now_us, radio_telemetry_t *out);
 
 #ifdef __cplusplus
 }

@@ -20,6 +20,8 @@ bool robot_app_read_inputs(skuba_hal_t *hal, robot_inputs_t *in, uint8_t radio_r
     in->estop = hal_estop_active(hal);
     in->watchdog_expired = hal_watchdog_expired(hal);
     in->tick_overruns = hal_tick_overruns(hal);
+    in->radio_rx_dropped = hal_radio_rx_dropped(hal);
+    in->kicker_rx_dropped = hal_kicker_rx_dropped(hal);
     in->radio_rx = radio_rx;
     in->radio_rx_len = hal_radio_read(hal, radio_rx, ROBOT_RADIO_RX_MAX);
     in->kicker_rx = kicker_rx;

@@ -28,6 +28,7 @@ skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
     radio_command_t c;
     radio_command_stop(&c, static_cast<uint8_t>(team_), static_cast<uint8_t>(cmd.robot_id));
     c.sequence = sequence_[cmd.robot_id]++;
+    c.clear_faults = cmd.clear_faults;
     if (!cmd.stop) {
         c.mode = RADIO_MODE_BODY;
         c.vx_mm_s = clampRound(cmd.vx_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
@@ -78,6 +79,31 @@ std::optional<skuba::robot_feedback_t> RadioLink::decodeFeedback(const skuba::ra
     m.capacitor_v = static_cast<float>(fb.capacitor_v);
     m.ball_in_beam = (fb.status & RADIO_STATUS_BALL) != 0;
     m.fault_flags = fb.fault_flags;
+    return m;
+}
+
+std::optional<RobotTelemetry> RadioLink::decodeTelemetry(const skuba::radio_frame_t &frame) const
+{
+    radio_telemetry_t t;
+    if (frame.payload.empty() ||
+        radio_decode_telemetry(frame.payload.data(), frame.payload.size(), &t) != RADIO_OK ||
+        t.team != team_) {
+        return std::nullopt;
+    }
+    RobotTelemetry m;
+    m.robot_id = t.robot_id;
+    for (std::size_t i = 0; i < m.motor_faults.size(); ++i) {
+        m.motor_faults[i] = t.motor_faults[i];
+    }
+    m.kicker_faults = t.kicker_faults;
+    m.radio_rejected = t.radio_rejected;
+    m.radio_bytes_lost = t.radio_bytes_lost;
+    m.radio_timeouts = t.radio_timeouts;
+    m.kicker_rejected = t.kicker_rejected;
+    m.kicker_bytes_lost = t.kicker_bytes_lost;
+    m.kicker_link_losses = t.kicker_link_losses;
+    m.tick_overruns = t.tick_overruns;
+    m.radio_repeated = t.radio_repeated;
     return m;
 }
 

@@ -4,6 +4,7 @@
 // bytes published on SKUBA_RADIO_CMD_<TEAM> are exactly what the robot's parser reads.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -24,8 +25,25 @@ struct RadioCommand {
     KickDevice kick = KickDevice::None;
     double kick_power = 0.0; // 0..1 of the kicker's maximum pulse
     bool kick_on_breakbeam = true;
-    bool charge = true; // keep the capacitor charged
-    bool stop = false;  // every motor off (halt)
+    bool charge = true;        // keep the capacitor charged
+    bool stop = false;         // every motor off (halt)
+    bool clear_faults = false; // clear the robot's latched faults whose cause is gone
+};
+
+// A robot's telemetry frame (docs/radio_protocol.md): latched faults and the low bits of
+// its wrapping link counters.
+struct RobotTelemetry {
+    int robot_id = 0;
+    std::array<std::uint16_t, 5> motor_faults{}; // MOTOR_FAULT_* per motor, 4 = dribbler
+    std::uint8_t kicker_faults = 0;
+    std::uint16_t radio_rejected = 0;
+    std::uint16_t radio_bytes_lost = 0;
+    std::uint16_t radio_timeouts = 0;
+    std::uint16_t kicker_rejected = 0;
+    std::uint16_t kicker_bytes_lost = 0;
+    std::uint8_t kicker_link_losses = 0;
+    std::uint8_t tick_overruns = 0;
+    std::uint8_t radio_repeated = 0;
 };
 
 class RadioLink {
@@ -39,6 +57,9 @@ public:
     // A feedback frame of this team, decoded into SI units; nullopt for a frame that
     // the firmware's decoder rejects or that belongs to the other team.
     std::optional<skuba::robot_feedback_t> decodeFeedback(const skuba::radio_frame_t &frame) const;
+
+    // A telemetry frame of this team; nullopt otherwise (a feedback frame included).
+    std::optional<RobotTelemetry> decodeTelemetry(const skuba::radio_frame_t &frame) const;
 
     uint64_t sent() const { return sent_; }
 

@@ -111,11 +111,31 @@ protected:
 
 TEST_F(RobotLoop, BootsDisarmedWithEveryMotorOffUntilTheFirstValidCommand)
 {
+    int feedbacks = 0;
+    int telemetry = 0;
+    int since_feedback = 0;
     for (int k = 0; k < 600; ++k) {
         const auto out = tick();
         ASSERT_TRUE(allOff(out));
-        EXPECT_EQ(out.radio_tx_len, 0u);
+        ++since_feedback;
+        // Disarmed, the robot still reports on schedule: feedback every 100 ms,
+        // telemetry every 0.5 s.
+        radio_feedback_t fb;
+        radio_telemetry_t tm;
+        if (out.radio_tx_len == RADIO_FEEDBACK_BYTES) {
+            ASSERT_EQ(radio_decode_feedback(out.radio_tx, out.radio_tx_len, &fb), RADIO_OK);
+            ++feedbacks;
+            since_feedback = 0;
+        } else if (out.radio_tx_len == RADIO_TELEMETRY_BYTES) {
+            ASSERT_EQ(radio_decode_telemetry(out.radio_tx, out.radio_tx_len, &tm), RADIO_OK);
+            ++telemetry;
+        } else {
+            ASSERT_EQ(out.radio_tx_len, 0u);
+        }
+        ASSERT_LE(since_feedback, 61) << k; // 100 ms = 60 ticks
     }
+    EXPECT_EQ(feedbacks, 9);
+    EXPECT_EQ(telemetry, 1);
     EXPECT_EQ(robot_.state, ROBOT_DISARMED);
     const auto out = run(100, 1000);
     EXPECT_EQ(robot_.state, ROBOT_RUNNING);
@@ -277,6 +297,126 @@ TEST_F(RobotLoop, ATickOverrunIsReportedInTheNextFeedbackFrame)
     const auto out2 = tick(&c2);
     ASSERT_EQ(radio_decode_feedback(out2.radio_tx, out2.radio_tx_len, &fb), RADIO_OK);
     EXPECT_FALSE(fb.fault_flags & RADIO_FAULT_TICK_OVERRUN);
+}
+
+TEST_F(RobotLoop, TheSameFrameRepeatedEvery10msStopsTheWheelsAfter100msAndTurnsThemOffAfter1s)
+{
+    // A stuck base station: one frame, sent again and again.
+    const radio_command_t c = body(1000, seq_++);
+    const time_us_t t0 = now_;
+    robot_outputs_t out{};
+    for (int k = 0; k < 6000; ++k) { // 10 s
+        out = tick(k % 6 == 0 ? &c : nullptr);
+        const uint32_t t = time_elapsed_us(now_ - kTickUs, t0);
+        if (t <= 100000u) {
+            ASSERT_EQ(robot_.state, ROBOT_RUNNING) << t;
+        } else if (t > 100000u + kTickUs && t < 1000000u) {
+            ASSERT_EQ(robot_.state, ROBOT_BRAKING) << t;
+        } else if (t > 1000000u + kTickUs) {
+            ASSERT_EQ(robot_.state, ROBOT_IDLE) << t;
+            ASSERT_TRUE(allOff(out)) << t;
+        }
+    }
+    EXPECT_GE(robot_.radio.repeated, 900u);
+    EXPECT_EQ(robot_.radio_timeouts, 1u);
+}
+
+TEST_F(RobotLoop, RadioSilenceOf2To32MicrosecondsNeverReenablesAWheel)
+{
+    run(200, 1000);
+    ASSERT_EQ(robot_.state, ROBOT_RUNNING);
+    // 0.1 s per step past the counter's wrap (2^32 us = 71.6 min) and 2 s beyond.
+    for (uint64_t t = 0; t < (1ull << 32) + 2000000ull; t += 100000u) {
+        const auto out = tick();
+        now_ += 100000u - kTickUs;
+        if (t > 1100000u) {
+            ASSERT_EQ(robot_.state, ROBOT_IDLE) << t;
+            ASSERT_TRUE(allOff(out)) << t;
+            ASSERT_TRUE(kickerFrame(out).discharge) << t;
+        }
+    }
+    run(50, 1000); // a new command brings it back
+    EXPECT_EQ(robot_.state, ROBOT_RUNNING);
+}
+
+TEST_F(RobotLoop, AClearFaultsCommandRestartsAWheelWhoseHallFaultIsGoneAndNotOneWhoseCauseStays)
+{
+    run(100, 1000);
+    in_.hall[2].hall = 0x0; // an invalid hall state for one tick latches the fault
+    in_.hall[2].invalid_hall = true;
+    run(50, 1000);
+    in_.hall[2].hall = 0x1;
+    in_.hall[2].invalid_hall = false;
+    auto out = run(100, 1000);
+    ASSERT_EQ(out.drive[2], HAL_DRIVE_OFF); // latched after the cause went away
+    radio_command_t c = body(1000, seq_++);
+    c.clear_faults = true;
+    tick(&c);
+    out = run(50, 1000);
+    EXPECT_NE(out.drive[2], HAL_DRIVE_OFF);
+    EXPECT_FALSE(robot_faults(&robot_, now_) & RADIO_FAULT_HALL);
+    // With the cause still there the fault comes back at once.
+    in_.hall[1].hall = 0x7;
+    run(50, 1000);
+    c.sequence = seq_++;
+    tick(&c);
+    out = run(50, 1000);
+    EXPECT_EQ(out.drive[1], HAL_DRIVE_OFF);
+    EXPECT_TRUE(robot_faults(&robot_, now_) & RADIO_FAULT_HALL);
+}
+
+TEST_F(RobotLoop, AClearFaultsCommandRaisesTheKickerLinksClearFlagForTwoTicks)
+{
+    run(50, 0);
+    EXPECT_FALSE(kickerFrame(tick()).clear_faults);
+    radio_command_t c = body(0, seq_++);
+    c.clear_faults = true;
+    EXPECT_TRUE(kickerFrame(tick(&c)).clear_faults);
+    EXPECT_TRUE(kickerFrame(tick()).clear_faults);
+    EXPECT_FALSE(kickerFrame(tick()).clear_faults); // falls again: the next clear is an edge
+}
+
+TEST_F(RobotLoop, TelemetryEvery500msCarriesLatchedFaultsRejectedFramesAndLostBytes)
+{
+    run(100, 1000);
+    in_.hall[3].hall = 0x0;
+    in_.radio_rx_dropped = 17;
+    in_.kicker_rx_dropped = 3;
+    auto bad = body(1000, seq_++);
+    std::array<uint8_t, RADIO_COMMAND_BYTES> f{};
+    ASSERT_EQ(radio_encode_command(&bad, f.data()), RADIO_OK);
+    f[10] ^= 0x01u; // a flipped bit: CRC
+    in_.radio_rx = f.data();
+    in_.radio_rx_len = f.size();
+    in_.now_us = now_;
+    robot_outputs_t out;
+    robot_step(&robot_, &in_, &out);
+    now_ += kTickUs;
+    radio_telemetry_t tm{};
+    bool got = false;
+    for (int k = 0; k < 400 && !got; ++k) {
+        out = run(0, 0);
+        out = tick();
+        got = out.radio_tx_len == RADIO_TELEMETRY_BYTES &&
+              radio_decode_telemetry(out.radio_tx, out.radio_tx_len, &tm) == RADIO_OK;
+    }
+    ASSERT_TRUE(got);
+    EXPECT_EQ(tm.team, kTeam);
+    EXPECT_EQ(tm.robot_id, kId);
+    EXPECT_TRUE(tm.motor_faults[3] & MOTOR_FAULT_HALL_INVALID);
+    EXPECT_EQ(tm.motor_faults[0], 0u);
+    EXPECT_EQ(tm.radio_rejected, 1u);
+    EXPECT_EQ(tm.radio_bytes_lost, 17u);
+    EXPECT_EQ(tm.kicker_bytes_lost, 3u);
+    EXPECT_EQ(tm.radio_timeouts, 1u); // the commands stopped
+}
+
+TEST_F(RobotLoop, AWheelHeldAtSaturatedDutyWithoutTurningReportsAWheelStall)
+{
+    // The sensors stand still (a blocked robot): 1 m/s asks for 21-28 rad/s per wheel.
+    run(1000, 1000);
+    EXPECT_TRUE(robot_faults(&robot_, now_) & RADIO_FAULT_WHEEL_STALL);
+    EXPECT_TRUE(robot_.motor_out[0].faults & MOTOR_FAULT_STALL);
 }
 
 } // namespace

@@ -96,5 +96,48 @@ TEST(RadioLink, FeedbackDecodesToVoltsAndMetresPerSecondAndOtherTeamsAreIgnored)
     EXPECT_FALSE(RadioLink(RADIO_TEAM_BLUE).decodeFeedback(f).has_value());
 }
 
+TEST(RadioLink, AClearFaultsRequestReachesTheRobotAsTheCommandsClearFlag)
+{
+    RadioLink link(RADIO_TEAM_YELLOW);
+    RadioCommand cmd;
+    cmd.robot_id = 2;
+    cmd.stop = true;
+    cmd.clear_faults = true;
+    const auto f = link.encode(cmd, 0);
+    radio_command_t c;
+    ASSERT_EQ(radio_decode_command(f.payload.data(), f.payload.size(), &c), RADIO_OK);
+    EXPECT_TRUE(c.clear_faults);
+    EXPECT_EQ(c.mode, RADIO_MODE_STOP);
+    cmd.clear_faults = false;
+    const auto g = link.encode(cmd, 0);
+    ASSERT_EQ(radio_decode_command(g.payload.data(), g.payload.size(), &c), RADIO_OK);
+    EXPECT_FALSE(c.clear_faults);
+}
+
+TEST(RadioLink, ATelemetryFrameDecodesToItsCountersAndIsNoFeedback)
+{
+    radio_telemetry_t t{};
+    t.team = RADIO_TEAM_BLUE;
+    t.robot_id = 9;
+    t.motor_faults[4] = 0x0100u;
+    t.radio_rejected = 1234;
+    t.radio_bytes_lost = 7;
+    t.kicker_link_losses = 2;
+    skuba::radio_frame_t f;
+    f.payload.resize(RADIO_TELEMETRY_BYTES);
+    ASSERT_EQ(radio_encode_telemetry(&t, f.payload.data()), RADIO_OK);
+    f.length = static_cast<int16_t>(f.payload.size());
+    const RadioLink link(RADIO_TEAM_BLUE);
+    const auto m = link.decodeTelemetry(f);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(m->robot_id, 9);
+    EXPECT_EQ(m->motor_faults[4], 0x0100u);
+    EXPECT_EQ(m->radio_rejected, 1234u);
+    EXPECT_EQ(m->radio_bytes_lost, 7u);
+    EXPECT_EQ(m->kicker_link_losses, 2u);
+    EXPECT_FALSE(link.decodeFeedback(f).has_value());
+    EXPECT_FALSE(RadioLink(RADIO_TEAM_YELLOW).decodeTelemetry(f).has_value());
+}
+
 } // namespace
 } // namespace skuba::ai
