@@ -48,8 +48,13 @@
 extern "C" {
 #endif
 
-#define ROBOT_RADIO_RX_MAX 64u /* radio bytes handled per tick (a 32-byte payload every 1.7 ms) */
-#define ROBOT_KICKER_RX_MAX 64u
+/* Per-tick byte budgets: the most bytes one tick parses (the rest waits in the UART's
+ * FIFO for the next tick). They bound the tick's worst case (docs/firmware.md) and
+ * still drain each link faster than it can legitimately fill: the radio UART at 115200
+ * baud delivers at most 19.2 bytes per tick; the kicker board sends one 15-byte status
+ * per 1 kHz tick, at most 30 bytes per main-board tick. */
+#define ROBOT_RADIO_RX_MAX 32u
+#define ROBOT_KICKER_RX_MAX 32u
 
 typedef struct {
     uint8_t team; /* from the DIP switches */

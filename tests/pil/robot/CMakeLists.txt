@@ -16,3 +16,15 @@ if(NOT SKUBA_SOFTCORE)
     COMMAND record_robot_trace ${CMAKE_CURRENT_BINARY_DIR}/robot_trace_data.c)
   set_tests_properties(record_robot_trace.roundtrip PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+# The worst tick under crafted adversarial input on both links (docs/firmware.md).
+skuba_pil_test(robot_worst SOURCES pil_robot_worst.c
+  LIBS skuba_fw_app skuba_fw_robot skuba_fw_kicker skuba_fw_motor skuba_fw_control skuba_fw_common)
+if(NOT SKUBA_SOFTCORE AND SKUBA_ENABLE_PIL)
+  # The worst tick in clocks: multiply and divide take more than one (docs/firmware.md).
+  find_program(SKUBA_RV32_OBJDUMP riscv64-unknown-elf-objdump)
+  find_program(SKUBA_RV32_NM riscv64-unknown-elf-nm)
+  add_test(NAME pil.robot_worst.cycles
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pil_cycles.py ${SKUBA_RV32_OBJDUMP} ${SKUBA_RV32_NM}
+            ${SKUBA_SOFTCORE_BINARY_DIR}/tests/pil/robot/pil_robot_worst.elf ${SKUBA_QEMU_COMMAND})
+  set_tests_properties(pil.robot_worst.cycles PROPERTIES LABELS pil TIMEOUT 600)
+endif()

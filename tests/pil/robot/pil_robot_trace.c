@@ -12,7 +12,8 @@
  * Checks: nothing moves before the first command; the first radio silence (0.5 s)
  * brakes the wheels with the dribbler off; after 1 s of the second silence every motor
  * is off and the kicker is told to discharge; one feedback frame per new command and
- * none for a duplicate; one kick request per frame with a kick; the kicker link stays up.
+ * none for a duplicate, otherwise feedback only on schedule (none for 100 ms) and
+ * telemetry; one kick request per frame with a kick; the kicker link stays up.
  */
 #include <string.h>
 
@@ -59,6 +60,8 @@ int main(void)
     uint32_t worst_by_rx[3] = {0u, 0u, 0u}; /* no radio bytes, at most one frame, more */
     uint64_t sum = 0u;
     uint32_t ticks = 0u, feedback_frames = 0u, kicker_frames = 0u, kick_requests = 0u;
+    uint32_t scheduled_frames = 0u, telemetry_frames = 0u;
+    uint32_t last_feedback_us = info->init_us;
     uint32_t state_ticks[6] = {0u, 0u, 0u, 0u, 0u, 0u};
     uint32_t braking_checked = 0u, idle_checked = 0u, link_down_ticks = 0u;
     bool armed = false;
@@ -66,6 +69,7 @@ int main(void)
     uint32_t t_end = 0u;
 
     robot_inputs_t in;
+    memset(&in, 0, sizeof in); /* fields the trace does not hold stay 0 */
     while (robot_trace_next(&reader, &in)) {
         robot_outputs_t out;
         const uint32_t t0 = pil_instret();
@@ -110,10 +114,21 @@ int main(void)
                       kc.discharge && !kc.charge_enable);
             ++idle_checked;
         }
-        if (out.radio_tx_len > 0u) {
+        if (out.radio_tx_len == RADIO_FEEDBACK_BYTES) {
             radio_feedback_t fb;
             PIL_CHECK(radio_decode_feedback(out.radio_tx, out.radio_tx_len, &fb) == RADIO_OK);
-            ++feedback_frames;
+            const bool answer = robot.radio.have_command && robot.radio.last_rx_us == in.now_us;
+            if (answer) {
+                ++feedback_frames; /* answers a new command */
+            } else {
+                PIL_CHECK(in.now_us - last_feedback_us >= cfg.feedback_period_us);
+                ++scheduled_frames;
+            }
+            last_feedback_us = in.now_us;
+        } else if (out.radio_tx_len > 0u) {
+            radio_telemetry_t tm;
+            PIL_CHECK(radio_decode_telemetry(out.radio_tx, out.radio_tx_len, &tm) == RADIO_OK);
+            ++telemetry_frames;
         }
         if (out.kicker_tx_len > 0u) {
             kicker_command_t kc;
@@ -155,6 +170,8 @@ int main(void)
     pil_result_u32hex("outputs_total", total.h);
     pil_result_i32("ticks", (int32_t)ticks);
     pil_result_i32("feedback_frames", (int32_t)feedback_frames);
+    pil_result_i32("scheduled_feedback_frames", (int32_t)scheduled_frames);
+    pil_result_i32("telemetry_frames", (int32_t)telemetry_frames);
     pil_result_i32("kicker_frames", (int32_t)kicker_frames);
     pil_result_i32("kick_requests", (int32_t)kick_requests);
     for (unsigned s = 0; s < 6u; ++s) {

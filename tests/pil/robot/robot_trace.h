@@ -122,7 +122,7 @@ static inline void robot_trace_fold_outputs(pil_digest_t *d, const robot_outputs
         pil_digest_u8(d, out->clear_hall_fault[m] ? 1u : 0u);
     }
     pil_digest_u8(d, (uint8_t)out->radio_tx_len);
-    for (size_t i = 0; i < out->radio_tx_len && i < RADIO_FEEDBACK_BYTES; ++i) {
+    for (size_t i = 0; i < out->radio_tx_len && i < RADIO_PAYLOAD_BYTES; ++i) {
         pil_digest_u8(d, out->radio_tx[i]);
     }
     pil_digest_u8(d, (uint8_t)out->kicker_tx_len);
