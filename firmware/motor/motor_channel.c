@@ -81,8 +81,10 @@ void motor_channel_default_dribbler(motor_channel_config_t *cfg)
     cfg->kind = MOTOR_KIND_DRIBBLER;
     cfg->pole_pairs = 1u;
     cfg->encoder_counts_per_rev = 0u;
-    cfg->motor.km_unm_per_a = 10600u;   /* EC16 15 W (see docs): 10.6 mN*m/A */
-    cfg->motor.resistance_mohm = 2000u; /* 2.0 ohm */
+    /* EC16 15 W: one value set for firmware and simulator (sim/motor.cpp ec16_15w(),
+     * docs/motor_control.md): kn 950 rpm/V, so km = 1/kn = 10.05 mN*m/A; R 3.4 ohm. */
+    cfg->motor.km_unm_per_a = 10050u;
+    cfg->motor.resistance_mohm = 3400u;
     cfg->velocity_pi.kp_q12 = DRIB_VEL_KP_Q12;
     cfg->velocity_pi.ki_q12 = DRIB_VEL_KI_Q12;
     cfg->torque_pi.kp_q12 = DRIB_TRQ_KP_Q12;

@@ -32,9 +32,9 @@ struct MotorData {
 // J adds the wheel and a quarter of the robot's mass at the wheel radius
 // (1.5 kg * 0.0254^2 / 4 = 2.4e-4 kg*m^2).
 inline MotorData wheel_data() { return {0.0255, 1.2, 0.56e-3, 2.5e-4, 1.0e-5, 0.004, 8, 1440}; }
-// EC16 15 W as configured (docs/motor_control.md): km 10.6 mN*m/A, R 2.0 ohm, L 0.1 mH;
-// rotor plus dribbler bar 1e-6 kg*m^2.
-inline MotorData dribbler_data() { return {0.0106, 2.0, 0.1e-3, 1.0e-6, 2.0e-7, 0.0005, 1, 0}; }
+// EC16 15 W as configured (docs/motor_control.md, the simulator's values): km 10.05 mN*m/A,
+// R 3.4 ohm, L 0.2 mH; rotor plus dribbler bar 1e-6 kg*m^2.
+inline MotorData dribbler_data() { return {0.01005, 3.4, 0.2e-3, 1.0e-6, 2.0e-7, 0.0005, 1, 0}; }
 
 class MotorPlant {
 public:
