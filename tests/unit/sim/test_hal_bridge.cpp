@@ -35,6 +35,9 @@ TEST(SimHalBridge, PowerStageFollowsTheFirmwareUntilTheWatchdogForcesEveryGateOf
     hal_motor_write(&hal, 1, HAL_DRIVE_REVERSE, 700);
     hal_deadtime_write(&hal, 30);
     RobotCommands c = read_commands_from_hal(&hal);
+    EXPECT_EQ(c.motor[1].drive, HAL_DRIVE_OFF); // shadow register: not before the next period
+    hal_sim_tick(&hal);                         // the tick timer commits it
+    c = read_commands_from_hal(&hal);
     EXPECT_EQ(c.motor[1].drive, HAL_DRIVE_REVERSE);
     EXPECT_EQ(c.motor[1].duty_clocks, 700);
     EXPECT_EQ(c.motor[1].deadtime_clocks, 30);
