@@ -82,6 +82,8 @@ public:
     // Feedback frames of this robot that the firmware's decoder accepted, in arrival order.
     const std::vector<radio_feedback_t> &feedback() const { return feedback_; }
     std::uint64_t feedbackRejected() const { return feedback_rejected_; }
+    // Telemetry frames of this robot (radio protocol version 2), in arrival order.
+    const std::vector<radio_telemetry_t> &telemetry() const { return telemetry_; }
     std::uint64_t framesSent() const { return frames_sent_; }
 
 private:
@@ -111,6 +113,14 @@ private:
     void receive(const skuba::radio_frame_t &f)
     {
         radio_feedback_t fb;
+        radio_telemetry_t tm;
+        if (!f.payload.empty() &&
+            radio_decode_telemetry(f.payload.data(), f.payload.size(), &tm) == RADIO_OK) {
+            if (tm.robot_id == id_ && tm.team == static_cast<std::uint8_t>(team_)) {
+                telemetry_.push_back(tm);
+            }
+            return;
+        }
         if (f.payload.empty() || radio_decode_feedback(f.payload.data(), f.payload.size(), &fb) != RADIO_OK) {
             ++feedback_rejected_;
             return;
@@ -127,6 +137,7 @@ private:
     ai::RadioLink link_;
     FirmwareRobot *robot_ = nullptr;
     std::vector<radio_feedback_t> feedback_;
+    std::vector<radio_telemetry_t> telemetry_;
     std::uint64_t feedback_rejected_ = 0;
     std::uint64_t frames_sent_ = 0;
 };
