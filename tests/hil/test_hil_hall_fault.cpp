@@ -107,5 +107,70 @@ TEST(HilHallFault, StuckHallLineTurnsThatWheelOffWithin100msReportsItAndTheRobot
     EXPECT_GT(after.pose.x_m - before.pose.x_m, 0.5 * (kEndS - kFaultS));
 }
 
+// The same fault, transient: the line recovers, and one command with CLEAR_FAULTS from
+// the host puts the wheel back (radio protocol version 2); before the clear it stays off.
+TEST(HilHallFault, AfterTheHallLineRecoversOneClearFaultsCommandRestartsTheWheelWithin100ms)
+{
+    constexpr double kFaultS = 1.0;
+    constexpr double kRecoverS = 1.3;
+    constexpr double kClearS = 1.6;
+    constexpr double kEndS = 2.2;
+    constexpr unsigned kWheel = 1;
+    HilRig rig(quietConfig(1, 0));
+    rig.place(Pose2d{-2.5, 0.0, 0.0});
+    bool clear_sent = false;
+    double clear_at_s = -1.0;
+    rig.command = [&](double t) {
+        ai::RadioCommand c;
+        c.vx_m_s = 1.0;
+        c.charge = false;
+        if (t >= kClearS && !clear_sent) {
+            c.clear_faults = true; // one frame
+            clear_sent = true;
+            clear_at_s = t;
+        }
+        return std::optional<ai::RadioCommand>(c);
+    };
+    double on_again_s = -1.0;
+    int on_between = 0;
+    rig.on_tick = [&](double t) {
+        const bool off = hal_sim_drive(&rig.fw().hal(), kWheel) == HAL_DRIVE_OFF;
+        if (t > kFaultS + 0.1 && t < kClearS && !off) {
+            ++on_between;
+        }
+        if (clear_at_s > 0.0 && !off && on_again_s < 0.0) {
+            on_again_s = t;
+        }
+    };
+    rig.advanceTo(kFaultS);
+    rig.plant().motor(kWheel).set_hall_fault(0x01, 0x00);
+    rig.advanceTo(kRecoverS);
+    rig.plant().motor(kWheel).set_hall_fault(0x00, 0x00);
+    rig.advanceTo(kEndS);
+    const robot_t &fw = rig.fw().firmware();
+    const std::vector<radio_feedback_t> &fb = rig.feedback();
+    const std::vector<radio_telemetry_t> &tm = rig.telemetry();
+    std::printf("wheel %u back %.4f s after the clear frame was sent; %zu telemetry frames\n", kWheel,
+                on_again_s - clear_at_s, tm.size());
+    EXPECT_EQ(on_between, 0); // latched: the recovered line alone does not restart it
+    ASSERT_GT(clear_at_s, 0.0);
+    ASSERT_GT(on_again_s, 0.0);
+    EXPECT_LT(on_again_s - clear_at_s, 0.1);
+    EXPECT_EQ(fw.motor_out[kWheel].faults, 0u);
+    ASSERT_FALSE(fb.empty());
+    EXPECT_EQ(fb.back().fault_flags & RADIO_FAULT_HALL, 0u);
+    EXPECT_EQ(rig.feedbackRejected(), 0u);
+    // The telemetry showed the wheel's latched hall fault, and no longer after the clear.
+    bool seen = false;
+    for (const radio_telemetry_t &t : tm) {
+        seen =
+            seen || (t.motor_faults[kWheel] & (MOTOR_FAULT_HALL_INVALID | MOTOR_FAULT_HALL_SEQUENCE)) != 0u;
+    }
+    EXPECT_TRUE(seen);
+    ASSERT_FALSE(tm.empty());
+    EXPECT_EQ(tm.back().motor_faults[kWheel], 0u);
+    EXPECT_EQ(fw.state, ROBOT_RUNNING);
+}
+
 } // namespace
 } // namespace skuba::sim
