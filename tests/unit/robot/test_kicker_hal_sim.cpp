@@ -31,6 +31,15 @@ TEST(KickerHalSim, PulseEndsByItselfAndGatesTheChargerOffMeanwhile)
     EXPECT_FALSE(kicker_hal_pulse_start(&hal, KICKER_HAL_COIL_KICK, 10001)); // above the hardware cap
 }
 
+TEST(KickerHalSim, LinkBytesDroppedByAFullReceiveQueueAreCounted)
+{
+    skuba_kicker_hal_t hal;
+    kicker_hal_sim_init(&hal, 0, 0);
+    std::vector<uint8_t> bytes(HAL_SIM_QUEUE_BYTES + 9);
+    hal_sim_queue_push(&hal.link_rx, bytes.data(), bytes.size());
+    EXPECT_EQ(kicker_hal_link_rx_dropped(&hal), 9u);
+}
+
 TEST(KickerHalSim, WatchdogForcesChargerAndCoilsOff5MillisecondsAfterTheLastKick)
 {
     skuba_kicker_hal_t hal;
