@@ -52,12 +52,14 @@
 #define KPULSE_BUSY 0x1u
 #define KPULSE_REFUSED 0x2u
 
-/* KUART: the main board's UART core (fpga_regs.h: UART_DATA, UART_STATUS, UART_DIVISOR) */
+/* KUART: the main board's UART core (fpga_regs.h: FPGA_UART_*) */
 #define KUART 0x400u
 #define KUART_DATA 0x00u
 #define KUART_STATUS 0x04u
 #define KUART_DIVISOR 0x08u
+#define KUART_RX_DROPPED 0x0Cu /* RO  bits 15..0 received bytes dropped (FIFO full), wrapping */
 #define KUART_RX_AVAIL 0x1u
 #define KUART_TX_FULL 0x2u
+#define KUART_RX_OVERRUN 0x4u
 
 #endif
