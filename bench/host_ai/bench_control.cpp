@@ -81,12 +81,12 @@ void BM_Trajectory2D(benchmark::State &st)
     for (auto _ : st) {
         const Case2D &c = v[i++ & 1023];
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, kLimits);
-        fallbacks += tr.sync == SyncStatus::FallbackReducedFinalVelocity;
+        fallbacks += tr.sync != SyncStatus::Synchronised;
         iterations += tr.iterations;
         benchmark::DoNotOptimize(tr);
     }
     st.counters["bisection_steps"] = benchmark::Counter(iterations / static_cast<double>(st.iterations()));
-    st.counters["fallback_share"] =
+    st.counters["not_equal_min_times_share"] =
         benchmark::Counter(static_cast<double>(fallbacks) / static_cast<double>(st.iterations()));
 }
 BENCHMARK(BM_Trajectory2D)->Arg(0)->Arg(1)->ArgName("nonzero_final_vel");

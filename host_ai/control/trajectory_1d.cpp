@@ -6,45 +6,96 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace skuba::ai {
 
 using detail::Shape;
 using detail::solve_shape;
 
-Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
-                        double max_vel_m_s)
+namespace {
+
+void check_inputs(const char *who, double distance_m, double start_vel_m_s, double final_vel_m_s,
+                  double max_acc_m_s2, double max_vel_m_s)
 {
     if (!std::isfinite(distance_m) || !std::isfinite(start_vel_m_s) || !std::isfinite(final_vel_m_s)) {
-        throw std::invalid_argument("trajectory_1d: distance and velocities must be finite");
+        throw std::invalid_argument(std::string(who) + ": distance and velocities must be finite");
     }
     if (!(max_acc_m_s2 > 0.0) || !std::isfinite(max_acc_m_s2)) {
-        throw std::invalid_argument("trajectory_1d: max_acc_m_s2 must be > 0");
+        throw std::invalid_argument(std::string(who) + ": max_acc_m_s2 must be > 0");
     }
     if (!(max_vel_m_s > 0.0) || !std::isfinite(max_vel_m_s)) {
-        throw std::invalid_argument("trajectory_1d: max_vel_m_s must be > 0");
+        throw std::invalid_argument(std::string(who) + ": max_vel_m_s must be > 0");
     }
-    const Shape s = solve_shape(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+}
+
+} // namespace
+
+namespace detail {
+
+Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s, double max_vel_m_s)
+{
     Profile1D p;
     p.start_pos_m = 0.0;
     p.start_vel_m_s = start_vel_m_s;
     p.final_vel_m_s = s.v1;
     p.final_velocity_clamped = s.v1 != final_vel_m_s;
     p.braked_to_cap = s.brake_s > 0.0;
-    auto add = [&p](double duration, double acc) {
+    std::size_t n = 0;
+    auto add = [&p, &n](double duration, double acc) {
         if (duration > 0.0)
-            p.phases[p.phase_count++] = Phase1D{duration, acc};
+            p.phases[n++] = Phase1D{duration, acc};
     };
     add(s.brake_s, s.brake_acc);
-    add(s.ramp1_s, s.dir * max_acc_m_s2);
+    add(s.ramp1_s, s.ramp1_acc);
     add(s.cruise_s, 0.0);
-    add(s.ramp2_s, -s.dir * max_acc_m_s2);
-    p.total_time_s = s.brake_s + s.ramp1_s + s.cruise_s + s.ramp2_s;
+    add(s.ramp2_s, s.ramp2_acc);
+    p.phase_count = n;
+    p.total_time_s = s.total();
     // Direction of travel changes somewhere: the velocity at the phase boundaries spans 0.
     const double eps = 1e-12 * (1.0 + max_vel_m_s);
-    const double vmin = std::min({start_vel_m_s, s.peak_vel, s.v1});
-    const double vmax = std::max({start_vel_m_s, s.peak_vel, s.v1});
+    const double vmin = std::min({start_vel_m_s, s.cruise_vel, s.v1});
+    const double vmax = std::max({start_vel_m_s, s.cruise_vel, s.v1});
     p.reverses = vmin < -eps && vmax > eps;
+    return p;
+}
+
+} // namespace detail
+
+Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
+                        double max_vel_m_s)
+{
+    check_inputs("trajectory_1d", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+    const Shape s = solve_shape(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+    return detail::profile_from_shape(s, start_vel_m_s, final_vel_m_s, max_vel_m_s);
+}
+
+ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
+                                double max_vel_m_s)
+{
+    check_inputs("arrival_times_1d", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+    const detail::Arrival a =
+        detail::arrival_times(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+    return ArrivalTimes1D{a.first_begin, a.first_end, a.second_begin};
+}
+
+double ArrivalTimes1D::earliest_from(double t_s) const
+{
+    return detail::Arrival{first_begin_s, first_end_s, second_begin_s}.earliest_from(t_s);
+}
+
+Profile1D trajectory_1d_fixed_time(double distance_m, double start_vel_m_s, double final_vel_m_s,
+                                   double max_acc_m_s2, double max_vel_m_s, double duration_s)
+{
+    check_inputs("trajectory_1d_fixed_time", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
+    const double t_min = detail::time_1d(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s, false);
+    if (!std::isfinite(duration_s) || duration_s < t_min - 1e-9 * (1.0 + t_min)) {
+        throw std::invalid_argument("trajectory_1d_fixed_time: duration below the shortest time");
+    }
+    const Shape s = detail::solve_fixed_time(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s,
+                                             std::max(duration_s, t_min));
+    Profile1D p = detail::profile_from_shape(s, start_vel_m_s, final_vel_m_s, max_vel_m_s);
+    p.fixed_time_miss_m = p.state_at(p.total_time_s).pos_m - distance_m;
     return p;
 }
 

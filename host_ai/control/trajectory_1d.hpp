@@ -44,6 +44,7 @@ struct Profile1D {
     bool braked_to_cap = false;          // |v0| > V: first phase brakes to the cap
     bool final_velocity_clamped = false; // |v1| > V was clamped to V
     bool reverses = false;               // the velocity changes sign (passes and turns round)
+    double fixed_time_miss_m = 0.0;      // trajectory_1d_fixed_time only: end position - D
 
     // State at time t (t < 0 gives the start, t > total_time_s continues at final_vel_m_s).
     State1D state_at(double t_s) const;
@@ -67,5 +68,35 @@ Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_ve
 // when |v1| > V instead of clamping.
 double trajectory_1d_time(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
                           double max_vel_m_s, bool infeasible_final_vel_is_inf = false) noexcept;
+
+// The durations in which the end state can be reached exactly (not only the shortest): for
+// a fixed duration the reachable distances are an interval whose ends are the integrals of
+// the velocity envelopes, and in closed form the achievable durations are
+// [first_begin_s, first_end_s] and [second_begin_s, inf) (first_end_s = second_begin_s =
+// inf when there is no gap). first_begin_s is the time-optimal total time up to rounding.
+// A gap appears with a nonzero final velocity: e.g. from 1 m/s to 1.5 m/s over 0.3 m there
+// is a shortest and a somewhat slower way, but a still slower one would cover too much
+// distance until the robot is slow enough to back up first.
+struct ArrivalTimes1D {
+    double first_begin_s = 0.0;
+    double first_end_s = 0.0;
+    double second_begin_s = 0.0;
+    bool contains(double t_s) const { return (t_s >= first_begin_s && t_s <= first_end_s) || t_s >= second_begin_s; }
+    // The earliest achievable duration at or after t_s.
+    double earliest_from(double t_s) const;
+};
+
+// Same preconditions as trajectory_1d (throws std::invalid_argument otherwise).
+ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
+                                double max_vel_m_s);
+
+// A profile of exactly `duration_s` ending at (D, v1): full acceleration to a cruise
+// velocity, cruise, full acceleration to v1 (after the brake-to-cap phase if |v0| > V).
+// Requires an achievable duration (arrival_times_1d(...).contains(duration_s), up to
+// rounding); throws std::invalid_argument for bad limits or a duration below the shortest.
+// For a duration inside a gap the returned profile ends at v1 but misses D; `fixed_time_miss_m`
+// says by how much.
+Profile1D trajectory_1d_fixed_time(double distance_m, double start_vel_m_s, double final_vel_m_s,
+                                   double max_acc_m_s2, double max_vel_m_s, double duration_s);
 
 } // namespace skuba::ai

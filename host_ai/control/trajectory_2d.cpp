@@ -12,181 +12,253 @@
 namespace skuba::ai {
 namespace {
 
-constexpr int kMaxBisection = 40;
+using detail::kInf;
+
+constexpr int kMaxSearch = 40;
+constexpr double kUBound = 25.0; // |log tan alpha| bound: shares down to 1e-11
 
 struct AxisProblem {
     double d, v0, v1;
 };
 
 struct SyncResult {
-    double alpha = kPi / 4.0;
     double sin_a = std::sqrt(0.5);
     double cos_a = std::sqrt(0.5);
-    double tx = 0.0;
+    double tx = 0.0; // minimum times at the split
     double ty = 0.0;
+    double t_common = 0.0; // common arrival time when slowed
     int iterations = 0;
     bool synchronised = false;
-    bool waits = false; // synchronised because the early axis ends at rest and waits
+    bool x_slowed = false, y_slowed = false;
 };
 
-// Time of one axis at a split limit (+inf when its final velocity exceeds the split cap).
-inline double axis_time(const AxisProblem &p, double a, double v)
+// Minimum time of one axis at a split limit (+inf when its final velocity exceeds the cap).
+SKUBA_BB_INLINE double axis_time(const AxisProblem &p, double a, double v)
 {
-    if (!(a > 0.0) || !(v > 0.0)) {
-        return (p.d == 0.0 && p.v0 == p.v1) ? 0.0 : std::numeric_limits<double>::infinity();
-    }
     if (std::abs(p.v1) > v)
-        return std::numeric_limits<double>::infinity();
-    const detail::Shape sh = detail::solve_shape(p.d, p.v0, p.v1, a, v);
-    return sh.brake_s + sh.ramp1_s + sh.cruise_s + sh.ramp2_s;
+        return kInf;
+    return detail::solve_shape(p.d, p.v0, p.v1, a, v).total();
 }
 
-// Finds alpha in (0, pi/2) with t_x(alpha) == t_y(alpha). t_x is non-increasing and t_y
-// non-decreasing in alpha when the start is within the split caps (larger limits never
-// make an axis slower), so the sign change of t_x - t_y is found; when an axis time jumps there (erratum 7)
-// the times never get within the tolerance. An evaluation where the early axis ends at rest is valid too
-// (that axis waits at its goal) and is kept as the best such alternative.
+struct Eval {
+    double u, g, s, c, tx, ty;
+};
+
+// The earliest duration both axes can reach their end states in, at the split (s, c).
+double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim, double s, double c,
+                       double tx, double ty)
+{
+    if (!std::isfinite(tx) || !std::isfinite(ty))
+        return kInf;
+    const detail::Arrival fx =
+        detail::arrival_times(px.d, px.v0, px.v1, lim.max_acc_x_m_s2 * s, lim.max_vel_x_m_s * s);
+    const detail::Arrival fy =
+        detail::arrival_times(py.d, py.v0, py.v1, lim.max_acc_y_m_s2 * c, lim.max_vel_y_m_s * c);
+    double t = std::max(tx, ty);
+    for (int k = 0; k < 6; ++k) { // each set has at most two pieces: a few rounds settle it
+        const double t1 = fy.earliest_from(fx.earliest_from(t));
+        if (t1 == t)
+            break;
+        t = t1;
+    }
+    return t;
+}
+
+// Finds the split s = sin(alpha), c = cos(alpha) with t_x = t_y. t_x is non-increasing and
+// t_y non-decreasing in alpha when the start is within the split caps (larger limits never
+// make an axis slower). The search variable is u = log tan(alpha) and the function
+// g(u) = log(t_x / t_y): for an axis limited by its acceleration (triangle, from rest)
+// log t is exactly linear in u's parts, -1/2 log s, for one limited by its cruise -log s;
+// so g is nearly linear and a safeguarded secant / Illinois regula falsi on it needs few
+// steps from the rest-to-rest first guess. The search stays inside the splits whose caps
+// admit both final velocities. When the minimum times jump (erratum 7) the bracket closes
+// on the jump without |t_x - t_y| getting within the tolerance; then the faster axis is
+// slowed to the earliest common arrival time at the better bracket end.
 SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim,
-                       const Trajectory2DOptions &opt)
+                       const Trajectory2DOptions &opt, bool slow_faster_axis)
 {
     const bool x_idle = px.d == 0.0 && px.v0 == 0.0 && px.v1 == 0.0;
     const bool y_idle = py.d == 0.0 && py.v0 == 0.0 && py.v1 == 0.0;
     if (x_idle || y_idle) {
-        // One axis has nothing to do: the other gets the whole limit.
+        // One axis has nothing to do: the other gets the whole limit; the idle one stays.
         SyncResult r;
-        r.alpha = x_idle ? 0.0 : kPi / 2.0;
         r.sin_a = x_idle ? 0.0 : 1.0;
         r.cos_a = x_idle ? 1.0 : 0.0;
         r.synchronised = true;
-        r.waits = !(x_idle && y_idle);
         return r;
     }
-    SyncResult best_wait;
-    double best_wait_time = std::numeric_limits<double>::infinity();
-    SyncResult best_any;
-    double best_any_time = std::numeric_limits<double>::infinity();
-    // Search variable s = sin(alpha) in (0, 1), c = sqrt(1 - s^2) (no sin/cos in the loop).
-    // h = t_x - t_y is non-increasing in s; it is solved by
-    // regula falsi with the Illinois modification inside the bracket [0, 1], falling back
-    // to bisection when a step would not shrink the bracket enough.
     const double ax = lim.max_acc_x_m_s2, ay = lim.max_acc_y_m_s2;
     const double vx = lim.max_vel_x_m_s, vy = lim.max_vel_y_m_s;
+    // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy.
+    const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-12);
+    const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-12);
+    const double u_min = s_min > 0.0 ? std::log(s_min / std::sqrt(std::max(1e-300, 1.0 - s_min * s_min))) : -kUBound;
+    double u_max = c_min > 0.0 ? std::log(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / c_min) : kUBound;
+    if (u_max < u_min)
+        u_max = u_min; // final velocity on the ellipse: a single split
+    SyncResult r;
+    auto eval = [&](double u) {
+        const double w = std::exp(u);
+        const double c = 1.0 / std::sqrt(1.0 + w * w);
+        const double s = w * c;
+        const double tx = axis_time(px, ax * s, vx * s);
+        const double ty = axis_time(py, ay * c, vy * c);
+        return Eval{u, std::log(tx / ty), s, c, tx, ty};
+    };
     // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
     // distance counted from where the start velocity would stop.
     const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
     const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
-    double s = std::clamp(ex / std::sqrt(ex * ex + ey * ey), 0.02, 0.98);
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    double s_lo = 0.0, h_lo = kInf, s_hi = 1.0, h_hi = -kInf;
+    double u = std::clamp(std::log(ex / ey), u_min, u_max);
+    Eval lo{u_min, kInf, 0, 0, kInf, 0}, hi{u_max, -kInf, 0, 0, 0, kInf}; // g(lo) > 0 > g(hi)
+    bool have_lo = false, have_hi = false;
+    Eval prev{}, cur{};
+    bool have_prev = false;
     int last = 0; // -1: the low end was replaced last, +1: the high end
-    const int iters = std::clamp(opt.max_iterations, 1, kMaxBisection);
+    const int iters = std::clamp(opt.max_iterations, 1, kMaxSearch);
     int i = 0;
     for (; i < iters; ++i) {
-        const double c = std::sqrt(std::max(0.0, 1.0 - s * s));
-        const double tx = axis_time(px, ax * s, vx * s);
-        const double ty = axis_time(py, ay * c, vy * c);
-        const SyncResult cur{0.0, s, c, tx, ty, i + 1, false, false};
-        if (std::abs(tx - ty) <= opt.sync_tolerance_s) {
-            SyncResult r = cur;
+        cur = eval(u);
+        if (std::abs(cur.tx - cur.ty) <= opt.sync_tolerance_s) {
+            r.sin_a = cur.s;
+            r.cos_a = cur.c;
+            r.tx = cur.tx;
+            r.ty = cur.ty;
+            r.t_common = std::max(cur.tx, cur.ty);
+            r.iterations = i + 1;
             r.synchronised = true;
             return r;
         }
-        const double m = std::max(tx, ty);
-        if (m < best_any_time) {
-            best_any_time = m;
-            best_any = cur;
-        }
-        const bool wait_ok = tx < ty ? px.v1 == 0.0 : py.v1 == 0.0;
-        if (wait_ok && m < best_wait_time) {
-            best_wait_time = m;
-            best_wait = cur;
-        }
-        const double h = tx - ty; // +-inf when a split cap is below a final velocity
-        if (h > 0.0) {            // x slower: it needs a larger share
+        double g_lo = lo.g, g_hi = hi.g;
+        if (cur.g > 0.0) { // x slower: it needs a larger share
             if (last == -1)
-                h_hi *= 0.5;
-            s_lo = s;
-            h_lo = h;
+                g_hi *= 0.5;
+            lo = cur;
+            g_lo = cur.g;
+            have_lo = true;
             last = -1;
         } else {
             if (last == 1)
-                h_lo *= 0.5;
-            s_hi = s;
-            h_hi = h;
+                g_lo *= 0.5;
+            hi = cur;
+            g_hi = cur.g;
+            have_hi = true;
             last = 1;
         }
-        const double w = s_hi - s_lo;
-        if (w < 1e-12)
+        // A bracket this narrow moves the times by well under the tolerance (|dg/du| is
+        // about 1/2 to 1): the minimum times jump here.
+        const double w = hi.u - lo.u;
+        if (w * std::max(cur.tx, cur.ty) < 0.5 * opt.sync_tolerance_s)
             break;
-        double next = s_lo + 0.5 * w;
-        if (std::isfinite(h_lo) && std::isfinite(h_hi)) {
-            const double rf = s_lo + w * h_lo / (h_lo - h_hi);
-            if (rf > s_lo + 0.02 * w && rf < s_hi - 0.02 * w)
-                next = rf;
-        }
-        s = next;
-    }
-    // Rescue for non-monotone axis times (a start above the split velocity cap brakes at the
-    // split acceleration, so a larger share can make an axis slower): scan alpha coarsely
-    // for other sign changes of t_x - t_y and bisect each; keep the fastest synchronised one.
-    {
-        auto eval = [&](double a, SyncResult &r) {
-            r.alpha = a;
-            r.sin_a = std::sin(a);
-            r.cos_a = std::cos(a);
-            r.tx = detail::time_1d(px.d, px.v0, px.v1, lim.max_acc_x_m_s2 * r.sin_a,
-                                   lim.max_vel_x_m_s * r.sin_a, true);
-            r.ty = detail::time_1d(py.d, py.v0, py.v1, lim.max_acc_y_m_s2 * r.cos_a,
-                                   lim.max_vel_y_m_s * r.cos_a, true);
-            return r.tx - r.ty;
-        };
-        constexpr int kScan = 32;
-        SyncResult found;
-        double found_time = std::numeric_limits<double>::infinity();
-        SyncResult prev;
-        double g_prev = eval(0.5 * kPi / (kScan + 1), prev);
-        for (int k = 2; k <= kScan; ++k) {
-            SyncResult cur;
-            const double g = eval(0.5 * kPi * k / (kScan + 1), cur);
-            i += 1;
-            if ((g_prev > 0.0) != (g > 0.0)) {
-                SyncResult lo = prev, hi = cur; // g(lo) and g(hi) have opposite signs
-                const bool lo_pos = g_prev > 0.0;
-                for (int j = 0; j < 30; ++j) {
-                    SyncResult mid;
-                    const double gm = eval(0.5 * (lo.alpha + hi.alpha), mid);
-                    i += 1;
-                    if (std::abs(gm) <= opt.sync_tolerance_s) {
-                        const double m = std::max(mid.tx, mid.ty);
-                        if (m < found_time) {
-                            found_time = m;
-                            found = mid;
-                        }
-                        break;
-                    }
-                    if ((gm > 0.0) == lo_pos)
-                        lo = mid;
-                    else
-                        hi = mid;
-                }
+        double next;
+        if (have_lo && have_hi && std::isfinite(g_lo) && std::isfinite(g_hi)) {
+            // Secant through the last two points when it stays inside the bracket, else
+            // Illinois regula falsi, else bisection.
+            next = kInf;
+            if (have_prev && std::isfinite(prev.g) && cur.g != prev.g)
+                next = cur.u - cur.g * (cur.u - prev.u) / (cur.g - prev.g);
+            if (!(next > lo.u && next < hi.u))
+                next = lo.u + w * g_lo / (g_lo - g_hi);
+            if (!(next > lo.u && next < hi.u))
+                next = lo.u + 0.5 * w;
+            lo.g = g_lo;
+            hi.g = g_hi;
+        } else {
+            // Not bracketed yet: secant through the last two points, or slope -3/4 (between the
+            // acceleration-limited -1/2 and the cruise-limited -1), then kept inside the bounds.
+            double slope = -0.75;
+            if (have_prev && std::isfinite(prev.g) && std::isfinite(cur.g) && cur.u != prev.u) {
+                const double sl = (cur.g - prev.g) / (cur.u - prev.u);
+                if (sl < -0.05 && sl > -20.0)
+                    slope = sl;
             }
-            prev = cur;
-            g_prev = g;
+            next = std::isfinite(cur.g) ? cur.u - 1.05 * cur.g / slope : lo.u + 0.5 * w;
+            next = std::clamp(next, lo.u + 0.01 * w, hi.u - 0.01 * w);
         }
-        if (found_time < std::numeric_limits<double>::infinity()) {
-            found.synchronised = true;
-            found.iterations = i;
-            return found;
+        prev = cur;
+        have_prev = true;
+        u = next;
+    }
+    // The minimum times did not meet: a jump (or a bound). Candidates: the bracket ends, where
+    // the faster axis is slowed to the earliest common arrival time, and, when the slower
+    // axis' minimum time T_s falls into the faster axis' gap (b_f, c_f) there, the first split
+    // towards the fast axis where it no longer does: moving share to the fast axis widens
+    // its gap's edges outwards (b_f grows, c_f falls) while T_s grows, so
+    // phi = min(T_s - b_f, c_f - T_s) falls through zero once, and there both arrive at T_s.
+    int evals = i + (i < iters ? 1 : 0);
+    struct Cand {
+        double s, c, tx, ty, t;
+    };
+    Cand best{cur.s, cur.c, cur.tx, cur.ty, kInf};
+    auto consider = [&](double s_, double c_, double tx_, double ty_) {
+        const double t = slow_faster_axis ? earliest_common(px, py, lim, s_, c_, tx_, ty_) : std::max(tx_, ty_);
+        if (t < best.t)
+            best = Cand{s_, c_, tx_, ty_, t};
+        return t;
+    };
+    if (!have_lo && !have_hi)
+        consider(cur.s, cur.c, cur.tx, cur.ty);
+    for (int side = 0; side < 2; ++side) {
+        const bool x_slow = side == 0; // the low end: x slower
+        if (!(x_slow ? have_lo : have_hi))
+            continue;
+        const Eval &e = x_slow ? lo : hi;
+        const double t_end = consider(e.s, e.c, e.tx, e.ty);
+        if (!slow_faster_axis || !(t_end > std::max(e.tx, e.ty) + opt.sync_tolerance_s))
+            continue;
+        // phi(u) = T_slow(u) - first_end_fast(u): > 0 at the bracket end.
+        auto phi = [&](double uu, Eval &out) {
+            out = eval(uu);
+            const detail::Arrival f =
+                x_slow ? detail::arrival_times(py.d, py.v0, py.v1, ay * out.c, vy * out.c)
+                       : detail::arrival_times(px.d, px.v0, px.v1, ax * out.s, vx * out.s);
+            ++evals;
+            const double t_slow = x_slow ? out.tx : out.ty;
+            return std::min(t_slow - f.first_end, f.second_begin - t_slow);
+        };
+        Eval ea = e, eb{};
+        double pa = kInf;
+        double pb = phi(x_slow ? u_min : u_max, eb);
+        if (!(pb <= 0.0))
+            continue; // the window never opens wide enough on this side
+        int last_end = 0;
+        for (int k = 0; k < 16 && std::abs(eb.u - ea.u) * std::max(eb.tx, eb.ty) > 0.5 * opt.sync_tolerance_s;
+             ++k) {
+            double next = std::isfinite(pa) && std::isfinite(pb) ? ea.u + (eb.u - ea.u) * pa / (pa - pb)
+                                                                 : 0.5 * (ea.u + eb.u);
+            const double lo_u = std::min(ea.u, eb.u), hi_u = std::max(ea.u, eb.u);
+            if (!(next > lo_u && next < hi_u))
+                next = 0.5 * (ea.u + eb.u);
+            Eval em{};
+            const double pm = phi(next, em);
+            if (pm > 0.0) {
+                ea = em;
+                pa = pm;
+                if (last_end == -1)
+                    pb *= 0.5;
+                last_end = -1;
+            } else {
+                eb = em;
+                pb = pm;
+                if (last_end == 1)
+                    pa *= 0.5;
+                last_end = 1;
+            }
         }
+        consider(eb.s, eb.c, eb.tx, eb.ty);
     }
-    if (best_wait_time < std::numeric_limits<double>::infinity()) {
-        best_wait.synchronised = true;
-        best_wait.waits = true;
-        best_wait.iterations = i;
-        return best_wait;
+    r.iterations = evals;
+    r.sin_a = best.s;
+    r.cos_a = best.c;
+    r.tx = best.tx;
+    r.ty = best.ty;
+    r.t_common = best.t;
+    if (slow_faster_axis && std::isfinite(best.t)) {
+        r.synchronised = true;
+        r.x_slowed = best.t > best.tx;
+        r.y_slowed = best.t > best.ty;
     }
-    best_any.iterations = i;
-    return best_any;
+    return r;
 }
 
 void check_limits(const Limits2D &l)
@@ -207,8 +279,8 @@ const char *to_string(SyncStatus s)
     switch (s) {
     case SyncStatus::Synchronised:
         return "synchronised";
-    case SyncStatus::SynchronisedAxisWaits:
-        return "synchronised_axis_waits";
+    case SyncStatus::SynchronisedSlowedAxis:
+        return "synchronised_slowed_axis";
     case SyncStatus::FallbackReducedFinalVelocity:
         return "fallback_reduced_final_velocity";
     case SyncStatus::Unsynchronised:
@@ -237,19 +309,20 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
 
     AxisProblem px{d.x(), start.vel_m_s.x(), v1.x()};
     AxisProblem py{d.y(), start.vel_m_s.y(), v1.y()};
-    SyncResult sr = synchronise(px, py, lim, opt);
+    const bool slow = opt.fallback == SyncFallback::SlowFasterAxis;
+    SyncResult sr = synchronise(px, py, lim, opt, slow);
     int total_iterations = sr.iterations;
-    tr.sync = sr.waits ? SyncStatus::SynchronisedAxisWaits : SyncStatus::Synchronised;
+    tr.sync = sr.x_slowed || sr.y_slowed ? SyncStatus::SynchronisedSlowedAxis : SyncStatus::Synchronised;
     if (!sr.synchronised) {
         tr.sync = SyncStatus::Unsynchronised;
         if (opt.fallback == SyncFallback::ReduceFinalVelocity) {
             for (double scale : {0.5, 0.0}) {
                 AxisProblem qx{px.d, px.v0, px.v1 * scale};
                 AxisProblem qy{py.d, py.v0, py.v1 * scale};
-                SyncResult r = synchronise(qx, qy, lim, opt);
-                total_iterations += r.iterations;
-                if (r.synchronised) {
-                    sr = r;
+                SyncResult q = synchronise(qx, qy, lim, opt, false);
+                total_iterations += q.iterations;
+                if (q.synchronised) {
+                    sr = q;
                     px = qx;
                     py = qy;
                     tr.final_vel_scale = scale;
@@ -260,14 +333,22 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         }
     }
     tr.iterations = total_iterations;
+    tr.x_slowed = sr.x_slowed;
+    tr.y_slowed = sr.y_slowed;
     tr.alpha_rad = std::atan2(sr.sin_a, sr.cos_a);
     // Profiles at the chosen split. An axis with (almost) no share only happens when it has
     // nothing to do; keep its limit positive.
     constexpr double kMinShare = 1e-9;
     const double sa = std::max(sr.sin_a, kMinShare);
     const double ca = std::max(sr.cos_a, kMinShare);
-    tr.x = trajectory_1d(px.d, px.v0, px.v1, lim.max_acc_x_m_s2 * sa, lim.max_vel_x_m_s * sa);
-    tr.y = trajectory_1d(py.d, py.v0, py.v1, lim.max_acc_y_m_s2 * ca, lim.max_vel_y_m_s * ca);
+    const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
+    const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
+    tr.x = detail::profile_from_shape(sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                                  : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
+                                      px.v0, px.v1, vxs);
+    tr.y = detail::profile_from_shape(sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                                  : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
+                                      py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
@@ -297,7 +378,7 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         factor = f_hi;
     }
     tr.rot_acc_factor = factor;
-    tr.rot = trajectory_1d(dth, w0, w1, amax * factor, wmax);
+    tr.rot = detail::profile_from_shape(detail::solve_shape(dth, w0, w1, amax * factor, wmax), w0, w1, wmax);
     tr.total_time_s = std::max(T, tr.rot.total_time_s);
     return tr;
 }

@@ -10,10 +10,14 @@
 // the forward and sideways limits.
 //
 // Each axis time is non-increasing in alpha (y: non-decreasing), but with nonzero final
-// velocities it can jump (erratum 7: the feasible arrival times have gaps, e.g. when the
-// direct ramp to v1 no longer fits and the profile has to turn round). Then no alpha gives
-// equal times; this is detected (|t_x - t_y| > tolerance after the bisection) and the
-// configured fallback is applied and reported in `sync`.
+// velocities it can jump (erratum 7: e.g. when the direct ramp to v1 no longer fits and the
+// profile has to turn round), so no alpha may give equal *minimum* times. A slower profile on
+// the faster axis still synchronises: for a fixed split, the durations in which an axis can
+// reach its end state exactly are one or two intervals in closed form
+// (arrival_times_1d), and the earliest duration both axes can hit is taken, the faster axis
+// running the fixed-duration profile (trajectory_1d_fixed_time). That always exists while
+// the final velocity is inside the velocity ellipse (both sets are unbounded above), so
+// the fallbacks below are for the degenerate rest; `sync` says which case applied.
 //
 // Rotation: the angle error is wrapped to (-pi, pi]; the angular profile starts at the
 // start's angular *velocity* and ends at the goal's (erratum 7), and its acceleration
@@ -52,21 +56,24 @@ struct Limits2D {
 };
 
 enum class SyncFallback {
-    // Scale both final velocities down (factors 1/2, then 0) until the axes synchronise.
-    // With zero final velocities the axis times are continuous, so this always succeeds.
+    // Default: when the minimum times cannot be equalised, the faster axis runs a slower
+    // profile that arrives with the slower one (earliest common arrival time).
+    SlowFasterAxis,
+    // Scale both final velocities down (factors 1/2, then 0) until the minimum times
+    // synchronise (the behaviour before the arrival-time sets; for comparison).
     ReduceFinalVelocity,
-    // Keep each axis time-optimal at the alpha the bisection ended with: both axes reach
+    // Keep each axis time-optimal at the split the search ended with: both axes reach
     // their end states exactly, but at different times.
     KeepAxesIndependent,
 };
 
 enum class SyncStatus {
-    Synchronised,                 // |t_x - t_y| <= tolerance with the requested end state
-    SynchronisedAxisWaits,        // the early axis ends at rest (v1 = 0) and waits at its
-                                   // goal: the whole state is at the goal at total time
+    Synchronised,                 // minimum times equal within the tolerance
+    SynchronisedSlowedAxis,       // the faster axis runs a slower profile: both arrive
+                                  // exactly together (x_slowed / y_slowed say which)
     FallbackReducedFinalVelocity, // synchronised after scaling the final velocity down
     Unsynchronised,               // axes arrive at different times (KeepAxesIndependent,
-                                   // or a reduced-velocity retry failed too)
+                                  // or nothing synchronised)
 };
 
 const char *to_string(SyncStatus s);
@@ -74,7 +81,7 @@ const char *to_string(SyncStatus s);
 struct Trajectory2DOptions {
     int max_iterations = 24;        // search bound (each step costs two 1D time solves)
     double sync_tolerance_s = 1e-3; // |t_x - t_y| accepted as synchronised
-    SyncFallback fallback = SyncFallback::ReduceFinalVelocity;
+    SyncFallback fallback = SyncFallback::SlowFasterAxis;
     double min_rot_acc_factor = 0.1; // paper: factor from 0.1 to 1.0
     int rot_iterations = 5;          // bisection steps of the rotation factor
 };
@@ -93,7 +100,8 @@ struct Trajectory2D {
     double translation_time_s = 0.0; // max(t_x, t_y)
     double total_time_s = 0.0;       // max(translation, rotation)
     SyncStatus sync = SyncStatus::Synchronised;
-    int iterations = 0;                  // search steps used (all attempts, rescue scan included)
+    int iterations = 0;                  // search steps used (all attempts)
+    bool x_slowed = false, y_slowed = false; // axis runs a fixed-duration (slower) profile
     double final_vel_scale = 1.0;        // < 1 when the fallback reduced the final velocity
     bool final_velocity_clamped = false; // |v1| exceeded the limits and was scaled down
     double rot_acc_factor = 1.0;

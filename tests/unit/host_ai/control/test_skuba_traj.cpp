@@ -141,7 +141,7 @@ TEST(SkubaTraj, TwoDimensionalProfileReportsSyncStatus)
 {
     const ToolRun r = run_tool("2d --start 0,0,0,1,0,0 --goal 0.3,1,0,1.5,0.5,0 --acc 3 --vel 2", "");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find("# sync fallback_reduced_final_velocity"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("# sync synchronised_slowed_axis"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("t_s,x_m,y_m,angle_rad,vx_m_s,vy_m_s,w_rad_s"), std::string::npos);
 }
 

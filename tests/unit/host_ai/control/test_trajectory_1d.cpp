@@ -206,6 +206,139 @@ TEST(Trajectory1D, PerFrameMeanAccelerationsIntegrateToEndStateWithinADt2)
     }
 }
 
+// Issue 10: exact ties between the direct ramp and the distance, with backward velocities.
+TEST(Trajectory1D, TieWithBackwardVelocitiesIsTheDirectRampOf1S)
+{
+    // From -2 m/s to -1 m/s at 1 m/s^2 covers exactly -1.5 m in 1 s.
+    EXPECT_DOUBLE_EQ(trajectory_1d_time(-1.5, -2.0, -1.0, 1.0, 3.0), 1.0);
+    EXPECT_DOUBLE_EQ(trajectory_1d_time(1.5, 2.0, 1.0, 1.0, 3.0), 1.0);
+    const Profile1D p = trajectory_1d(-1.5, -2.0, -1.0, 1.0, 3.0);
+    ASSERT_EQ(p.phase_count, 1u);
+    EXPECT_DOUBLE_EQ(p.phases[0].acc_m_s2, 1.0);
+    EXPECT_FALSE(p.reverses);
+    EXPECT_NEAR(p.state_at(1.0).pos_m, -1.5, 1e-12);
+}
+
+TEST(Trajectory1D, AlreadyThereMovingBackwardAtTheFinalVelocityTakes0S)
+{
+    EXPECT_EQ(trajectory_1d_time(0.0, -0.7, -0.7, 1.0, 1.0), 0.0);
+    EXPECT_EQ(trajectory_1d(0.0, -0.7, -0.7, 1.0, 1.0).phase_count, 0u);
+}
+
+TEST(Trajectory1D, StartAboveCapBackwardBrakesToCapAndArrivesIn2S)
+{
+    // -4 m/s braked at 1 m/s^2 to the -2 m/s cap takes 2 s and covers exactly -6 m.
+    EXPECT_DOUBLE_EQ(trajectory_1d_time(-6.0, -4.0, -2.0, 1.0, 2.0), 2.0);
+    EXPECT_DOUBLE_EQ(trajectory_1d_time(6.0, 4.0, 2.0, 1.0, 2.0), 2.0);
+    const Profile1D p = trajectory_1d(-6.0, -4.0, -2.0, 1.0, 2.0);
+    ASSERT_EQ(p.phase_count, 1u);
+    EXPECT_TRUE(p.braked_to_cap);
+}
+
+// Random cases, a share of them constructed on exact ties (D equal to the direct ramp
+// distance, computed the way a caller would).
+Case random_case_with_ties(std::mt19937_64 &rng)
+{
+    Case c = random_case(rng);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (u(rng) < 0.3) {
+        // Dyadic values make the ramp distance exact in floating point.
+        c.a = std::ldexp(1.0, static_cast<int>(u(rng) * 4) - 1);
+        c.v = 4.0;
+        c.v0 = std::ldexp(std::floor((u(rng) - 0.5) * 32.0), -3);
+        c.v1 = std::ldexp(std::floor((u(rng) - 0.5) * 32.0), -3);
+        c.d = (c.v0 + c.v1) * 0.5 * std::abs(c.v1 - c.v0) / c.a;
+    }
+    return c;
+}
+
+TEST(Trajectory1D, MirroredProblemTakesBitIdenticalTimeOn20000Cases)
+{
+    std::mt19937_64 rng(1010);
+    for (int i = 0; i < 20000; ++i) {
+        const Case c = random_case_with_ties(rng);
+        const double t = trajectory_1d_time(c.d, c.v0, c.v1, c.a, c.v);
+        const double m = trajectory_1d_time(-c.d, -c.v0, -c.v1, c.a, c.v);
+        ASSERT_EQ(t, m) << "case " << i << ": D=" << c.d << " v0=" << c.v0 << " v1=" << c.v1 << " A=" << c.a
+                        << " V=" << c.v;
+        ASSERT_EQ(trajectory_1d(c.d, c.v0, c.v1, c.a, c.v).total_time_s, t);
+    }
+}
+
+TEST(Trajectory1D, TieCasesAgreeWithBruteForceWithin1us)
+{
+    std::mt19937_64 rng(1011);
+    int ties = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Case c = random_case_with_ties(rng);
+        SCOPED_TRACE(::testing::Message() << "case " << i << ": D=" << c.d << " v0=" << c.v0 << " v1=" << c.v1
+                                          << " A=" << c.a << " V=" << c.v);
+        const Profile1D p = trajectory_1d(c.d, c.v0, c.v1, c.a, c.v);
+        expect_feasible(p, c);
+        const double brute = test::BruteForce1D(c.d, c.v0, c.v1, c.a, c.v).min_time();
+        ASSERT_NEAR(brute, p.total_time_s, 1e-6);
+        ties += c.v == 4.0;
+    }
+    EXPECT_GT(ties, 500);
+}
+
+// The achievable durations: the shortest is the time-optimal one; durations in the set
+// give a profile that ends exactly at (D, v1) within the limits, durations in a gap are
+// confirmed unreachable by the brute-force envelopes.
+TEST(Trajectory1D, ArrivalTimeSetStartsAtOptimumAndEveryDurationInItIsReachedExactly)
+{
+    std::mt19937_64 rng(1012);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int gaps = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Case c = random_case(rng);
+        SCOPED_TRACE(::testing::Message() << "case " << i << ": D=" << c.d << " v0=" << c.v0 << " v1=" << c.v1
+                                          << " A=" << c.a << " V=" << c.v);
+        const ArrivalTimes1D set = arrival_times_1d(c.d, c.v0, c.v1, c.a, c.v);
+        const double t_opt = trajectory_1d_time(c.d, c.v0, c.v1, c.a, c.v);
+        ASSERT_NEAR(set.first_begin_s, t_opt, 1e-9 * (1.0 + t_opt));
+        ASSERT_LE(set.first_begin_s, set.first_end_s);
+        ASSERT_LE(set.first_end_s, set.second_begin_s);
+        const test::BruteForce1D brute(c.d, c.v0, c.v1, c.a, c.v);
+        const double pre = std::abs(c.v0) > c.v ? (std::abs(c.v0) - c.v) / c.a : 0.0;
+        if (std::isfinite(set.first_end_s)) {
+            ++gaps;
+            const double mid = 0.5 * (set.first_end_s + set.second_begin_s);
+            if (set.second_begin_s - set.first_end_s > 1e-6) {
+                EXPECT_FALSE(brute.feasible(mid - pre, 1e-9)) << "gap midpoint " << mid;
+            }
+        }
+        // Durations drawn from the set.
+        for (int k = 0; k < 4; ++k) {
+            double t;
+            if (std::isfinite(set.first_end_s) && k < 2)
+                t = set.first_begin_s + u(rng) * (set.first_end_s - set.first_begin_s);
+            else
+                t = (std::isfinite(set.first_end_s) ? set.second_begin_s : set.first_begin_s) + 3.0 * u(rng);
+            const Profile1D p = trajectory_1d_fixed_time(c.d, c.v0, c.v1, c.a, c.v, t);
+            EXPECT_NEAR(p.total_time_s, t, 1e-9 * (1.0 + t));
+            expect_feasible(p, c);
+            EXPECT_NEAR(p.fixed_time_miss_m, 0.0, 1e-9 * (1 + std::abs(c.d)));
+            EXPECT_TRUE(brute.feasible(t - pre, 1e-8 * (1 + std::abs(c.d))));
+        }
+    }
+    EXPECT_GT(gaps, 20);
+    std::printf("%d of 3000 cases have a gap in their arrival times\n", gaps);
+}
+
+TEST(Trajectory1D, FinalVelocityGapExampleHasTwoArrivalIntervals)
+{
+    // 1 m/s to 1.5 m/s over 0.3 m at 3 m/s^2 (the docs' example): 0.1925 s at the
+    // earliest; later the robot would cover more than 0.3 m unless it backs up first.
+    const ArrivalTimes1D set = arrival_times_1d(0.3, 1.0, 1.5, 3.0, 2.0);
+    EXPECT_NEAR(set.first_begin_s, trajectory_1d_time(0.3, 1.0, 1.5, 3.0, 2.0), 1e-12);
+    EXPECT_TRUE(std::isfinite(set.first_end_s));
+    EXPECT_GT(set.second_begin_s, set.first_end_s);
+    EXPECT_FALSE(set.contains(0.5 * (set.first_end_s + set.second_begin_s)));
+    EXPECT_EQ(set.earliest_from(set.first_end_s + 1e-6), set.second_begin_s);
+    EXPECT_THROW(trajectory_1d_fixed_time(0.3, 1.0, 1.5, 3.0, 2.0, 0.1), std::invalid_argument);
+}
+
 TEST(Trajectory1D, NextFrameCommandIsMeanAccelerationOverFirstFrame)
 {
     // 8.2 ms of +3 then -3 m/s^2 inside one 1/60 s frame: the mean is (v(dt) - v0)/dt.

@@ -97,19 +97,55 @@ TEST(Trajectory2D, ZeroFinalVelocityAxesArriveTogetherWithin1msAndEndAtGoal)
         if (tr.sync == SyncStatus::Synchronised) {
             EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
         }
-        EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), kFrameS)
-            << "waiting axes are idle ones only when the start is at rest";
+        EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
         EXPECT_LE(tr.iterations, opt.max_iterations);
         expect_at_goal(tr, c.goal, 1.0);
         expect_inside_limit_ellipse(tr, c.lim);
     }
 }
 
-TEST(Trajectory2D, NonzeroFinalVelocityGapIsDetectedAndFallbackReducesFinalVelocity)
+// The earliest time both axes can reach their end states, over a dense grid of splits
+// (independent of the planner's search: the public arrival-time sets only).
+double dense_earliest_common(const State2D &s, const State2D &g, const Limits2D &lim)
+{
+    const Eigen::Vector2d d = g.pos_m - s.pos_m;
+    double best = INFINITY;
+    for (int i = 1; i < 4000; ++i) {
+        const double a = 0.5 * kPi * i / 4000.0;
+        const double sa = std::sin(a), ca = std::cos(a);
+        if (std::abs(g.vel_m_s.x()) > lim.max_vel_x_m_s * sa || std::abs(g.vel_m_s.y()) > lim.max_vel_y_m_s * ca)
+            continue;
+        const ArrivalTimes1D fx = arrival_times_1d(d.x(), s.vel_m_s.x(), g.vel_m_s.x(), lim.max_acc_x_m_s2 * sa,
+                                                   lim.max_vel_x_m_s * sa);
+        const ArrivalTimes1D fy = arrival_times_1d(d.y(), s.vel_m_s.y(), g.vel_m_s.y(), lim.max_acc_y_m_s2 * ca,
+                                                   lim.max_vel_y_m_s * ca);
+        double t = std::max(fx.first_begin_s, fy.first_begin_s);
+        for (int k = 0; k < 6; ++k)
+            t = fy.earliest_from(fx.earliest_from(t));
+        best = std::min(best, t);
+    }
+    return best;
+}
+
+// Both axes end exactly at their end states at the same time.
+void expect_exactly_together(const Trajectory2D &tr, const State2D &goal)
+{
+    EXPECT_NEAR(tr.x.total_time_s, tr.y.total_time_s, 1e-9);
+    const State1D ex = tr.x.state_at(tr.x.total_time_s);
+    const State1D ey = tr.y.state_at(tr.y.total_time_s);
+    const Eigen::Vector2d d = goal.pos_m - tr.start.pos_m;
+    EXPECT_NEAR(ex.pos_m, d.x(), 1e-8);
+    EXPECT_NEAR(ey.pos_m, d.y(), 1e-8);
+    EXPECT_NEAR(ex.vel_m_s, goal.vel_m_s.x(), 1e-9);
+    EXPECT_NEAR(ey.vel_m_s, goal.vel_m_s.y(), 1e-9);
+}
+
+TEST(Trajectory2D, GapInMinimumTimesIsSynchronisedBySlowingTheFasterAxisWithFinalVelocityKept)
 {
     // x must reach 1.5 m/s from 1 m/s within 0.3 m (direct ramp needs A_x >= 2.08 m/s^2);
     // y needs most of the limits for 1 m: when x can make it directly it arrives far too
-    // early, otherwise it must go round and arrives far too late. No split synchronises.
+    // early, otherwise it must go round and arrives far too late. No split equalises the
+    // minimum times, but a slower profile on the faster axis arrives with the slower one.
     State2D s, g;
     s.vel_m_s = {1.0, 0.0};
     g.pos_m = {0.3, 1.0};
@@ -118,10 +154,46 @@ TEST(Trajectory2D, NonzeroFinalVelocityGapIsDetectedAndFallbackReducesFinalVeloc
     const Trajectory2DOptions opt;
     ASSERT_FALSE(some_alpha_synchronises(s, g, lim, opt.sync_tolerance_s));
     const Trajectory2D tr = trajectory_2d(s, g, lim, opt);
+    EXPECT_EQ(tr.sync, SyncStatus::SynchronisedSlowedAxis);
+    EXPECT_TRUE(tr.x_slowed || tr.y_slowed);
+    EXPECT_EQ(tr.final_vel_scale, 1.0);
+    expect_exactly_together(tr, g);
+    expect_inside_limit_ellipse(tr, lim);
+    // Not much later than the best over a dense grid of splits.
+    EXPECT_LE(tr.translation_time_s, dense_earliest_common(s, g, lim) + 0.02);
+}
+
+TEST(Trajectory2D, ReduceFinalVelocityFallbackStillAvailableAndReported)
+{
+    State2D s, g;
+    s.vel_m_s = {1.0, 0.0};
+    g.pos_m = {0.3, 1.0};
+    g.vel_m_s = {1.5, 0.5};
+    Trajectory2DOptions opt;
+    opt.fallback = SyncFallback::ReduceFinalVelocity;
+    const Trajectory2D tr = trajectory_2d(s, g, Limits2D::isotropic(3.0, 2.0, 20.0, 6.0), opt);
     EXPECT_EQ(tr.sync, SyncStatus::FallbackReducedFinalVelocity);
     EXPECT_LT(tr.final_vel_scale, 1.0);
     EXPECT_LE(std::abs(tr.x.total_time_s - tr.y.total_time_s), opt.sync_tolerance_s);
     expect_at_goal(tr, g, tr.final_vel_scale);
+}
+
+TEST(Trajectory2D, SidewaysFinalVelocityWithForwardAxisSlowedArrivesTogether)
+{
+    // Forward 0.2 m ending at 0.6 m/s from rest, sideways 2 m ending at 0.4 m/s: the
+    // forward axis alone would be done long before; it takes a slower profile instead.
+    State2D s, g;
+    g.pos_m = {0.2, 2.0};
+    g.vel_m_s = {0.6, 0.4};
+    const Limits2D lim{3.0, 2.0, 2.5, 1.6, 20.0, 6.0};
+    const Trajectory2D tr = trajectory_2d(s, g, lim);
+    ASSERT_NE(tr.sync, SyncStatus::Unsynchronised);
+    ASSERT_NE(tr.sync, SyncStatus::FallbackReducedFinalVelocity);
+    if (tr.sync == SyncStatus::SynchronisedSlowedAxis)
+        expect_exactly_together(tr, g);
+    else
+        expect_at_goal(tr, g, 1.0);
+    EXPECT_LE(tr.translation_time_s, dense_earliest_common(s, g, lim) + 0.02);
 }
 
 TEST(Trajectory2D, KeepAxesIndependentFallbackReachesEachEndStateAndReportsUnsynchronised)
@@ -143,49 +215,40 @@ TEST(Trajectory2D, KeepAxesIndependentFallbackReachesEachEndStateAndReportsUnsyn
     EXPECT_NEAR(ey.vel_m_s, 0.5, 1e-9);
 }
 
-TEST(Trajectory2D, NonzeroFinalVelocitySyncStatusIsRightOnSeededCases)
+TEST(Trajectory2D, NonzeroFinalVelocityAlwaysSynchronisesNearTheDenseGridOptimumOnSeededCases)
 {
     std::mt19937_64 rng(4242);
     const Trajectory2DOptions opt;
-    int gaps = 0;
-    int missed = 0;
-    for (int i = 0; i < 1500; ++i) {
+    int slowed = 0, late = 0;
+    double worst_late_s = 0.0;
+    constexpr int kCases = 1500;
+    for (int i = 0; i < kCases; ++i) {
         const Case2D c = random_case(rng, true);
         SCOPED_TRACE(::testing::Message() << "case " << i);
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
         const double dt = std::abs(tr.x.total_time_s - tr.y.total_time_s);
-        switch (tr.sync) {
-        case SyncStatus::Synchronised:
+        ASSERT_TRUE(tr.sync == SyncStatus::Synchronised || tr.sync == SyncStatus::SynchronisedSlowedAxis)
+            << to_string(tr.sync);
+        if (tr.sync == SyncStatus::Synchronised) {
             EXPECT_LE(dt, opt.sync_tolerance_s);
             expect_at_goal(tr, c.goal, 1.0);
-            break;
-        case SyncStatus::SynchronisedAxisWaits: {
-            // The early axis ends at rest.
-            const Profile1D &early = tr.x.total_time_s < tr.y.total_time_s ? tr.x : tr.y;
-            EXPECT_EQ(early.final_vel_m_s, 0.0);
-            break;
-        }
-        case SyncStatus::FallbackReducedFinalVelocity:
-            ++gaps;
-            // Independent check that no split synchronises (a dense alpha scan). With a start
-            // above the split velocity cap the axis times are not monotone in alpha and the
-            // planner's coarse rescue scan can miss a very narrow window: counted, not failed.
-            if (!tr.final_velocity_clamped &&
-                some_alpha_synchronises(c.start, c.goal, c.lim, opt.sync_tolerance_s)) {
-                ++missed;
-            }
-            EXPECT_LE(dt, opt.sync_tolerance_s);
-            expect_at_goal(tr, c.goal, tr.final_vel_scale);
-            break;
-        case SyncStatus::Unsynchronised:
-            ADD_FAILURE() << "zero final velocity always synchronises";
-            break;
+        } else {
+            ++slowed;
+            expect_exactly_together(tr, c.goal);
         }
         expect_inside_limit_ellipse(tr, c.lim);
+        if (i % 5 == 0) { // the dense grid costs 8000 set evaluations per case
+            const double best = dense_earliest_common(c.start, c.goal, c.lim);
+            const double excess = tr.translation_time_s - best;
+            worst_late_s = std::max(worst_late_s, excess);
+            late += excess > 0.05;
+        }
     }
-    EXPECT_GT(gaps, 0) << "the seeded cases should contain non-synchronisable ones";
-    EXPECT_LE(missed, gaps / 20 + 1) << missed << " of " << gaps << " fallbacks had a window";
-    std::printf("%d fallbacks in 1500 cases, %d with a narrow synchronising window\n", gaps, missed);
+    EXPECT_GT(slowed, 0) << "the seeded cases should contain gaps in the minimum times";
+    EXPECT_LE(late, kCases / 5 / 20) << "more than 5 % of the checked cases are 50 ms or more late";
+    std::printf("%d of %d synchronised by slowing an axis; %d of %d checked 50 ms or more behind the dense "
+                "grid, worst %.3f s\n",
+                slowed, kCases, late, kCases / 5, worst_late_s);
 }
 
 TEST(Trajectory2D, RotationStartsAtAngularVelocityNotAngleAndFitsInsideTranslationTime)
