@@ -2,6 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -189,6 +192,36 @@ void BM_ErrtPathLengthRatio(benchmark::State &st)
 }
 BENCHMARK(BM_ErrtPathLengthRatio)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// Deterministic driver for instruction counts (valgrind --tool=callgrind): every case of
+// the benchmark set `reps` times through one non-inlined function, so that
+//   valgrind --tool=callgrind --toggle-collect='*run_2d_cases*' bench_ai_control --count-2d 1 20
+// gives the instructions of 1024 * reps calls.
+[[gnu::noinline]] double run_2d_cases(const std::vector<Case2D> &cases, int reps)
+{
+    double sum = 0.0;
+    for (int r = 0; r < reps; ++r) {
+        for (const Case2D &c : cases)
+            sum += trajectory_2d(c.start, c.goal, kLimits).total_time_s;
+    }
+    return sum;
+}
+
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv)
+{
+    if (argc >= 3 && std::string(argv[1]) == "--count-2d") {
+        const bool nonzero = std::atoi(argv[2]) != 0;
+        const int reps = argc >= 4 ? std::max(1, std::atoi(argv[3])) : 10;
+        const auto cases = cases_2d(nonzero);
+        const double sum = run_2d_cases(cases, reps);
+        std::printf("calls %d checksum %.9g\n", reps * static_cast<int>(cases.size()), sum);
+        return 0;
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv))
+        return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -268,7 +268,7 @@ int run_2d(const Options &o)
     std::printf("# translation_time_s %.9g\n", tr.translation_time_s);
     std::printf("# time_x_s %.9g time_y_s %.9g time_rot_s %.9g\n", tr.x.total_time_s, tr.y.total_time_s,
                 tr.rot.total_time_s);
-    std::printf("# alpha_rad %.9g iterations %d\n", tr.alpha_rad, tr.iterations);
+    std::printf("# alpha_rad %.9g iterations %d\n", tr.alpha_rad(), tr.iterations);
     std::printf("# sync %s final_vel_scale %.9g final_velocity_clamped %d\n", skuba::ai::to_string(tr.sync),
                 tr.final_vel_scale, tr.final_velocity_clamped);
     std::printf("# rot_acc_factor %.9g rotation_fits %d\n", tr.rot_acc_factor, tr.rotation_fits);

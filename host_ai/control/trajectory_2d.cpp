@@ -97,19 +97,35 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
     SyncResult r;
+    // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
+    // terms of its series near q = 1 (only the search's guidance depends on it, the result
+    // is checked on t_x - t_y itself).
+    double w_cur = 0.0, u_cur = 0.0;
     auto eval = [&](double u) {
-        const double w = std::exp(u);
-        const double c = 1.0 / std::sqrt(1.0 + w * w);
-        const double s = w * c;
+        if (u != u_cur)
+            w_cur = std::exp(u);
+        u_cur = u;
+        const double c = 1.0 / std::sqrt(1.0 + w_cur * w_cur);
+        const double s = w_cur * c;
         const double tx = axis_time(px, ax * s, vx * s);
         const double ty = axis_time(py, ay * c, vy * c);
-        return Eval{u, std::log(tx / ty), s, c, tx, ty};
+        const double q = tx / ty;
+        double g;
+        if (q > 0.6 && q < 1.6) {
+            const double z = (q - 1.0) / (q + 1.0), z2 = z * z;
+            g = 2.0 * z * (1.0 + z2 * (1.0 / 3.0 + z2 * (0.2 + z2 * (1.0 / 7.0))));
+        } else {
+            g = std::log(q);
+        }
+        return Eval{u, g, s, c, tx, ty};
     };
     // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
     // distance counted from where the start velocity would stop.
     const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
     const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
-    double u = std::clamp(std::log(ex / ey), u_min, u_max);
+    w_cur = ex / ey;
+    u_cur = std::log(w_cur);
+    double u = std::clamp(u_cur, u_min, u_max);
     Eval lo{u_min, kInf, 0, 0, kInf, 0}, hi{u_max, -kInf, 0, 0, 0, kInf}; // g(lo) > 0 > g(hi)
     bool have_lo = false, have_hi = false;
     Eval prev{}, cur{};
@@ -335,7 +351,8 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     tr.iterations = total_iterations;
     tr.x_slowed = sr.x_slowed;
     tr.y_slowed = sr.y_slowed;
-    tr.alpha_rad = std::atan2(sr.sin_a, sr.cos_a);
+    tr.split_sin = sr.sin_a;
+    tr.split_cos = sr.cos_a;
     // Profiles at the chosen split. An axis with (almost) no share only happens when it has
     // nothing to do; keep its limit positive.
     constexpr double kMinShare = 1e-9;
@@ -352,7 +369,9 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
-    const double dth = wrap_angle(goal.angle_rad - start.angle_rad);
+    double dth = goal.angle_rad - start.angle_rad;
+    if (!(dth <= kPi && dth > -kPi))
+        dth = wrap_angle(dth);
     const double w0 = start.ang_vel_rad_s;
     const double w1 = std::clamp(goal.ang_vel_rad_s, -lim.max_ang_vel_rad_s, lim.max_ang_vel_rad_s);
     const double amax = lim.max_ang_acc_rad_s2;
@@ -360,27 +379,38 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double T = tr.translation_time_s;
     double f_lo = std::clamp(opt.min_rot_acc_factor, 1e-3, 1.0);
     double factor = f_lo;
-    if (detail::time_1d(dth, w0, w1, amax * f_lo, wmax, false) <= T) {
+    detail::Shape rot = detail::solve_shape(dth, w0, w1, amax * f_lo, wmax);
+    if (rot.total() <= T) {
         factor = f_lo; // the gentlest rotation fits (the common case)
-    } else if (detail::time_1d(dth, w0, w1, amax, wmax, false) > T) {
-        factor = 1.0;
-        tr.rotation_fits = false;
     } else {
-        double f_hi = 1.0; // invariant: f_hi fits, f_lo does not
-        for (int i = 0; i < opt.rot_iterations; ++i) {
-            const double f = 0.5 * (f_lo + f_hi);
-            if (detail::time_1d(dth, w0, w1, amax * f, wmax, false) <= T) {
-                f_hi = f;
-            } else {
-                f_lo = f;
+        rot = detail::solve_shape(dth, w0, w1, amax, wmax);
+        factor = 1.0;
+        if (rot.total() > T) {
+            tr.rotation_fits = false;
+        } else {
+            double f_hi = 1.0; // invariant: f_hi fits, f_lo does not
+            for (int i = 0; i < opt.rot_iterations; ++i) {
+                const double f = 0.5 * (f_lo + f_hi);
+                const detail::Shape sh = detail::solve_shape(dth, w0, w1, amax * f, wmax);
+                if (sh.total() <= T) {
+                    f_hi = f;
+                    rot = sh;
+                } else {
+                    f_lo = f;
+                }
             }
+            factor = f_hi;
         }
-        factor = f_hi;
     }
     tr.rot_acc_factor = factor;
-    tr.rot = detail::profile_from_shape(detail::solve_shape(dth, w0, w1, amax * factor, wmax), w0, w1, wmax);
+    tr.rot = detail::profile_from_shape(rot, w0, w1, wmax);
     tr.total_time_s = std::max(T, tr.rot.total_time_s);
     return tr;
+}
+
+double Trajectory2D::alpha_rad() const
+{
+    return std::atan2(split_sin, split_cos);
 }
 
 State2D Trajectory2D::state_at(double t_s) const

@@ -96,7 +96,8 @@ struct Command2D {
 struct Trajectory2D {
     State2D start;
     Profile1D x, y, rot; // rot: from angle 0 to the wrapped angle error
-    double alpha_rad = 0.0;
+    double split_sin = 0.0, split_cos = 1.0; // the split: sin(alpha), cos(alpha)
+    double alpha_rad() const;                 // atan2(split_sin, split_cos)
     double translation_time_s = 0.0; // max(t_x, t_y)
     double total_time_s = 0.0;       // max(translation, rotation)
     SyncStatus sync = SyncStatus::Synchronised;
