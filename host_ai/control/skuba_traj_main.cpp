@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "host_ai/control/control_module.hpp"
+#include "host_ai/control/scenario.hpp"
 #include "host_ai/control/trajectory_1d.hpp"
 #include "host_ai/control/trajectory_2d.hpp"
 
@@ -26,6 +28,8 @@ constexpr const char *kHelp =
     "  skuba-traj 1d --batch            (cases from standard input)\n"
     "  skuba-traj 2d --start X,Y,TH,VX,VY,W --goal X,Y,TH,VX,VY,W --acc AX[,AY] --vel VX[,VY]\n"
     "                [--ang-acc AW] [--ang-vel VW] [--frame-rate HZ] [--dt S]\n"
+    "  skuba-traj 2d --batch [--fallback slow|reduce|independent]   (cases from standard input)\n"
+    "  skuba-traj plan --seed S [--robots N] [--max-time S]\n"
     "  skuba-traj --help\n"
     "\n"
     "Units: m, m/s, m/s^2, rad, rad/s, rad/s^2, s. --frame-rate (default 60 Hz) sets the\n"
@@ -40,6 +44,18 @@ constexpr const char *kHelp =
     "2d works in the frame of the given states (x = robot forward when --acc/--vel give\n"
     "forward,sideways limits); prints '# key value' lines (total time, alpha, sync status,\n"
     "the next-frame command) then CSV 't_s,x_m,y_m,angle_rad,vx_m_s,vy_m_s,w_rad_s'.\n"
+    "2d --batch reads one case per line, 16 fields 'sx,sy,sth,svx,svy,sw,gx,gy,gth,gvx,gvy,gw,\n"
+    "ax,ay,vx,vy' (start, goal, forward/sideways limits; angular limits 20 rad/s^2, 6 rad/s)\n"
+    "and prints 'sync,translation_time_s,time_x_s,time_y_s,final_vel_scale' per line, then a\n"
+    "'# share <status> <fraction>' line per status. --fallback picks what happens when the\n"
+    "minimum times cannot be equalised: slow the faster axis (default), reduce the final\n"
+    "velocity (the earlier behaviour) or keep the axes independent.\n"
+    "plan builds a seeded random field (N other robots, default 8, and maybe the ball, both\n"
+    "defence areas; make_random_field), plans from its start to its goal with ERRT and with\n"
+    "Sub-Goal, and drives a point robot that follows the ControlModule's commands at 60 Hz\n"
+    "(at most --max-time, default 10 s) for each; prints one JSON object: field, obstacles\n"
+    "(capsules and boxes, centre lines and radii; the robot radius plus the margin is kept\n"
+    "from them), start, goal, and per planner the first path and the driven trajectory.\n"
     "\n"
     "Exit status: 0 ok, 2 bad input (the message names the line in batch mode).\n";
 
@@ -288,6 +304,158 @@ int run_2d(const Options &o)
     return 0;
 }
 
+int run_batch_2d(skuba::ai::SyncFallback fallback)
+{
+    using skuba::ai::SyncStatus;
+    std::string line;
+    long line_no = 0;
+    long counts[4] = {0, 0, 0, 0};
+    skuba::ai::Trajectory2DOptions opt;
+    opt.fallback = fallback;
+    while (std::getline(std::cin, line)) {
+        ++line_no;
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        const std::string where = "line " + std::to_string(line_no) + ": ";
+        const auto parts = split(line, ',');
+        if (parts.size() != 16)
+            fail(where + "expected 16 comma-separated fields, got " + std::to_string(parts.size()));
+        double f[16];
+        for (std::size_t i = 0; i < 16; ++i) {
+            if (!parse_number(parts[i], f[i]))
+                fail(where + "field " + std::to_string(i + 1) + " '" + parts[i] + "' is not a finite number");
+        }
+        for (int i = 12; i < 16; ++i) {
+            if (!(f[i] > 0.0))
+                fail(where + "limits must be > 0");
+        }
+        State2D s, g;
+        s.pos_m = {f[0], f[1]};
+        s.angle_rad = f[2];
+        s.vel_m_s = {f[3], f[4]};
+        s.ang_vel_rad_s = f[5];
+        g.pos_m = {f[6], f[7]};
+        g.angle_rad = f[8];
+        g.vel_m_s = {f[9], f[10]};
+        g.ang_vel_rad_s = f[11];
+        const Limits2D lim{f[12], f[13], f[14], f[15], 20.0, 6.0};
+        const Trajectory2D tr = skuba::ai::trajectory_2d(s, g, lim, opt);
+        counts[static_cast<int>(tr.sync)] += 1;
+        std::printf("%s,%.9g,%.9g,%.9g,%.9g\n", skuba::ai::to_string(tr.sync), tr.translation_time_s,
+                    tr.x.total_time_s, tr.y.total_time_s, tr.final_vel_scale);
+    }
+    for (int i = 0; i < 4; ++i) {
+        std::printf("# share %s %.6f\n", skuba::ai::to_string(static_cast<SyncStatus>(i)),
+                    line_no > 0 ? static_cast<double>(counts[i]) / static_cast<double>(line_no) : 0.0);
+    }
+    return 0;
+}
+
+void print_point(const Eigen::Vector2d &p)
+{
+    std::printf("[%.6f, %.6f]", p.x(), p.y());
+}
+
+int run_plan(const Options &o)
+{
+    using namespace skuba::ai;
+    const double seed_d = number_opt(o, "seed", true, 0.0);
+    const double robots_d = number_opt(o, "robots", false, 8.0);
+    const double max_time = number_opt(o, "max-time", false, 10.0);
+    if (!(seed_d >= 0.0) || seed_d != std::floor(seed_d) || seed_d > 1e15)
+        fail("--seed must be a whole number >= 0");
+    if (!(robots_d >= 0.0) || robots_d != std::floor(robots_d) || robots_d > 40.0)
+        fail("--robots must be a whole number from 0 to 40");
+    if (!(max_time > 0.0) || max_time > 600.0)
+        fail("--max-time must be in (0, 600] s");
+    ControlConfig base;
+    const skuba::FieldGeometry &field = base.field;
+    const RandomField rf = make_random_field(static_cast<std::uint64_t>(seed_d), static_cast<int>(robots_d), field,
+                                             field.robot_radius_m + base.clearance_margin_m);
+    WorldView world;
+    world.robots_m = rf.robots_m;
+    world.ball_m = rf.ball_m;
+    NavigationGoal goal;
+    goal.pos_m = rf.goal_m;
+    goal.avoid_ball = rf.ball_m.has_value();
+    std::printf("{\n  \"seed\": %.0f,\n  \"field\": {\"length_m\": %.6f, \"width_m\": %.6f, "
+                "\"boundary_width_m\": %.6f, \"robot_radius_m\": %.6f},\n",
+                seed_d, field.length_m, field.width_m, field.boundary_width_m, field.robot_radius_m);
+    {
+        ControlModule cm(base);
+        const ObstacleMap map = cm.obstacle_map(goal, world);
+        std::printf("  \"clearance_m\": %.6f,\n  \"capsules\": [", map.clearance_m());
+        for (std::size_t i = 0; i < map.capsules().size(); ++i) {
+            const Capsule &c = map.capsules()[i];
+            std::printf("%s[%.6f, %.6f, %.6f, %.6f, %.6f]", i ? ", " : "", c.a_m.x(), c.a_m.y(), c.b_m.x(), c.b_m.y(),
+                        c.radius_m);
+        }
+        std::printf("],\n  \"boxes\": [");
+        for (std::size_t i = 0; i < map.boxes().size(); ++i) {
+            const Box &b = map.boxes()[i];
+            std::printf("%s[%.6f, %.6f, %.6f, %.6f]", i ? ", " : "", b.min_m.x(), b.min_m.y(), b.max_m.x(),
+                        b.max_m.y());
+        }
+        std::printf("],\n  \"start\": ");
+        print_point(rf.start_m);
+        std::printf(",\n  \"goal\": ");
+        print_point(rf.goal_m);
+        std::printf(",\n  \"planners\": [\n");
+    }
+    const PlannerChoice choices[2] = {PlannerChoice::Errt, PlannerChoice::SubGoal};
+    const char *names[2] = {"errt", "subgoal"};
+    for (int pi = 0; pi < 2; ++pi) {
+        ControlConfig cfg = base;
+        cfg.planner = choices[pi];
+        ControlModule cm(cfg);
+        State2D robot;
+        robot.pos_m = rf.start_m;
+        const double dt = cfg.frame_s;
+        const int max_frames = static_cast<int>(std::ceil(max_time / dt));
+        std::string frames;
+        PlanResult first;
+        bool reached = false;
+        double t = 0.0;
+        char buf[160];
+        for (int k = 0; k <= max_frames; ++k) {
+            std::snprintf(buf, sizeof buf, "%s[%.4f, %.6f, %.6f, %.6f, %.6f]", k ? ", " : "", t, robot.pos_m.x(),
+                          robot.pos_m.y(), robot.vel_m_s.x(), robot.vel_m_s.y());
+            frames += buf;
+            if (k == max_frames)
+                break;
+            const RobotCommand c = cm.step(robot, goal, world);
+            if (k == 0)
+                first = c.path;
+            // A point robot that follows the commanded velocity (linear within the frame).
+            const double ca = std::cos(robot.angle_rad), sa = std::sin(robot.angle_rad);
+            const Eigen::Vector2d v_new(ca * c.vel_robot_m_s.x() - sa * c.vel_robot_m_s.y(),
+                                        sa * c.vel_robot_m_s.x() + ca * c.vel_robot_m_s.y());
+            robot.pos_m += 0.5 * (robot.vel_m_s + v_new) * dt;
+            robot.angle_rad += 0.5 * (robot.ang_vel_rad_s + c.ang_vel_rad_s) * dt;
+            robot.vel_m_s = v_new;
+            robot.ang_vel_rad_s = c.ang_vel_rad_s;
+            t += dt;
+            if ((robot.pos_m - goal.pos_m).norm() < 0.01 && robot.vel_m_s.norm() < 0.05) {
+                reached = true;
+                std::snprintf(buf, sizeof buf, ", [%.4f, %.6f, %.6f, %.6f, %.6f]", t, robot.pos_m.x(),
+                              robot.pos_m.y(), robot.vel_m_s.x(), robot.vel_m_s.y());
+                frames += buf;
+                break;
+            }
+        }
+        std::printf("    {\"name\": \"%s\", \"found\": %s, \"path_length_m\": %.6f, \"path\": [", names[pi],
+                    first.found() ? "true" : "false", first.found() ? first.length_m() : 0.0);
+        for (std::size_t i = 0; i < first.waypoints_m.size(); ++i) {
+            std::printf("%s", i ? ", " : "");
+            print_point(first.waypoints_m[i]);
+        }
+        std::printf("],\n     \"reached\": %s, \"time_s\": %.4f,\n     \"frames\": [%s]}%s\n",
+                    reached ? "true" : "false", t, frames.c_str(), pi == 0 ? "," : "");
+    }
+    std::printf("  ]\n}\n");
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -319,12 +487,35 @@ int main(int argc, char **argv)
             return run_1d(o);
         }
         if (mode == "2d") {
-            const Options o = parse_options(
-                argc, argv, 2, {"start", "goal", "acc", "vel", "ang-acc", "ang-vel", "frame-rate", "dt"}, {});
+            const Options o = parse_options(argc, argv, 2,
+                                            {"start", "goal", "acc", "vel", "ang-acc", "ang-vel", "frame-rate", "dt",
+                                             "fallback"},
+                                            {"batch"});
+            if (o.count("batch")) {
+                skuba::ai::SyncFallback fb = skuba::ai::SyncFallback::SlowFasterAxis;
+                const auto it = o.find("fallback");
+                if (it != o.end()) {
+                    if (it->second == "reduce")
+                        fb = skuba::ai::SyncFallback::ReduceFinalVelocity;
+                    else if (it->second == "independent")
+                        fb = skuba::ai::SyncFallback::KeepAxesIndependent;
+                    else if (it->second != "slow")
+                        fail("--fallback: expected slow, reduce or independent");
+                }
+                if (o.size() != 1 + (it != o.end() ? 1u : 0u))
+                    fail("2d --batch takes only --fallback");
+                return run_batch_2d(fb);
+            }
+            if (o.count("fallback"))
+                fail("--fallback is for 2d --batch");
             return run_2d(o);
+        }
+        if (mode == "plan") {
+            const Options o = parse_options(argc, argv, 2, {"seed", "robots", "max-time"}, {});
+            return run_plan(o);
         }
     } catch (const std::exception &e) {
         fail(e.what());
     }
-    fail("unknown mode '" + mode + "' (expected 1d or 2d, see --help)");
+    fail("unknown mode '" + mode + "' (expected 1d, 2d or plan, see --help)");
 }

@@ -145,6 +145,40 @@ TEST(SkubaTraj, TwoDimensionalProfileReportsSyncStatus)
     EXPECT_NE(r.out.find("t_s,x_m,y_m,angle_rad,vx_m_s,vy_m_s,w_rad_s"), std::string::npos);
 }
 
+TEST(SkubaTraj, TwoDimensionalBatchReportsStatusPerLineAndShares)
+{
+    // The documented gap case (slowed axis) and a rest-to-rest move (synchronised).
+    const std::string input = "0,0,0,1,0,0,0.3,1,0,1.5,0.5,0,3,3,2,2\n"
+                              "0,0,0,0,0,0,1,1,0,0,0,0,3,2,2.5,1.6\n";
+    ToolRun r = run_tool("2d --batch", input);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto out = lines(r.out);
+    ASSERT_EQ(out.size(), 2u + 4u);
+    EXPECT_EQ(out[0].rfind("synchronised_slowed_axis,", 0), 0u) << out[0];
+    EXPECT_EQ(out[1].rfind("synchronised,", 0), 0u) << out[1];
+    EXPECT_EQ(out[2], "# share synchronised 0.500000");
+    r = run_tool("2d --batch --fallback reduce", input);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(lines(r.out)[0].rfind("fallback_reduced_final_velocity,", 0), 0u) << r.out;
+    r = run_tool("2d --batch", "1,2,3\n");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("line 1: expected 16"), std::string::npos) << r.err;
+    r = run_tool("2d --batch --fallback sometimes", input);
+    EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(SkubaTraj, PlanPrintsOneJsonObjectWithBothPlannersThatReachTheGoal)
+{
+    const ToolRun r = run_tool("plan --seed 28 --robots 16", "");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.front(), '{');
+    EXPECT_NE(r.out.find("\"name\": \"errt\", \"found\": true"), std::string::npos);
+    EXPECT_NE(r.out.find("\"name\": \"subgoal\", \"found\": true"), std::string::npos);
+    EXPECT_NE(r.out.find("\"reached\": true"), std::string::npos);
+    EXPECT_EQ(run_tool("plan --seed -1", "").exit_code, 2);
+    EXPECT_EQ(run_tool("plan", "").exit_code, 2);
+}
+
 TEST(SkubaTraj, HelpExitsZeroAndUnknownOptionExitsTwo)
 {
     ToolRun r = run_tool("--help", "");
