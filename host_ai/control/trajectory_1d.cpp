@@ -31,36 +31,6 @@ void check_inputs(const char *who, double distance_m, double start_vel_m_s, doub
 
 } // namespace
 
-namespace detail {
-
-Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s, double max_vel_m_s)
-{
-    Profile1D p;
-    p.start_pos_m = 0.0;
-    p.start_vel_m_s = start_vel_m_s;
-    p.final_vel_m_s = s.v1;
-    p.final_velocity_clamped = s.v1 != final_vel_m_s;
-    p.braked_to_cap = s.brake_s > 0.0;
-    std::size_t n = 0;
-    auto add = [&p, &n](double duration, double acc) {
-        if (duration > 0.0)
-            p.phases[n++] = Phase1D{duration, acc};
-    };
-    add(s.brake_s, s.brake_acc);
-    add(s.ramp1_s, s.ramp1_acc);
-    add(s.cruise_s, 0.0);
-    add(s.ramp2_s, s.ramp2_acc);
-    p.phase_count = n;
-    p.total_time_s = s.total();
-    // Direction of travel changes somewhere: the velocity at the phase boundaries spans 0.
-    const double eps = 1e-12 * (1.0 + max_vel_m_s);
-    const double vmin = std::min({start_vel_m_s, s.cruise_vel, s.v1});
-    const double vmax = std::max({start_vel_m_s, s.cruise_vel, s.v1});
-    p.reverses = vmin < -eps && vmax > eps;
-    return p;
-}
-
-} // namespace detail
 
 Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
                         double max_vel_m_s)

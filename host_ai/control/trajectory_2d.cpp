@@ -15,7 +15,9 @@ namespace {
 using detail::kInf;
 
 constexpr int kMaxSearch = 40;
-constexpr double kUBound = 25.0; // |log tan alpha| bound: shares down to 1e-11
+// Bound on |u| (u = log tan alpha relative to the first guess, which lies within e^+-30):
+// shares down to about 1e-13.
+constexpr double kUBound = 60.0;
 
 struct AxisProblem {
     double d, v0, v1;
@@ -89,11 +91,19 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
     }
     const double ax = lim.max_acc_x_m_s2, ay = lim.max_acc_y_m_s2;
     const double vx = lim.max_vel_x_m_s, vy = lim.max_vel_y_m_s;
+    // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
+    // distance counted from where the start velocity would stop. u is log tan(alpha)
+    // relative to it: u = 0 at w0 = tan(alpha_0).
+    const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
+    const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
+    const double w0 = ex / ey;
     // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy.
     const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-12);
     const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-12);
-    const double u_min = s_min > 0.0 ? std::log(s_min / std::sqrt(std::max(1e-300, 1.0 - s_min * s_min))) : -kUBound;
-    double u_max = c_min > 0.0 ? std::log(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / c_min) : kUBound;
+    const double u_min =
+        s_min > 0.0 ? std::log(s_min / (w0 * std::sqrt(std::max(1e-300, 1.0 - s_min * s_min)))) : -kUBound;
+    double u_max =
+        c_min > 0.0 ? std::log(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
     SyncResult r;
@@ -103,7 +113,7 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
     double w_cur = 0.0, u_cur = 0.0;
     auto eval = [&](double u) {
         if (u != u_cur)
-            w_cur = std::exp(u);
+            w_cur = w0 * std::exp(u);
         u_cur = u;
         const double c = 1.0 / std::sqrt(1.0 + w_cur * w_cur);
         const double s = w_cur * c;
@@ -119,13 +129,9 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
         }
         return Eval{u, g, s, c, tx, ty};
     };
-    // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
-    // distance counted from where the start velocity would stop.
-    const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
-    const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
-    w_cur = ex / ey;
-    u_cur = std::log(w_cur);
-    double u = std::clamp(u_cur, u_min, u_max);
+    w_cur = w0;
+    u_cur = 0.0;
+    double u = std::clamp(0.0, u_min, u_max);
     Eval lo{u_min, kInf, 0, 0, kInf, 0}, hi{u_max, -kInf, 0, 0, 0, kInf}; // g(lo) > 0 > g(hi)
     bool have_lo = false, have_hi = false;
     Eval prev{}, cur{};
@@ -360,12 +366,12 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-    tr.x = detail::profile_from_shape(sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                                                  : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
-                                      px.v0, px.v1, vxs);
-    tr.y = detail::profile_from_shape(sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                                                  : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
-                                      py.v0, py.v1, vys);
+        tr.x = detail::profile_from_shape(sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                                      : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
+                                          px.v0, px.v1, vxs);
+        tr.y = detail::profile_from_shape(sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                                      : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
+                                          py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
