@@ -74,7 +74,7 @@ void BM_Trajectory1DProfile(benchmark::State &st)
 }
 BENCHMARK(BM_Trajectory1DProfile);
 
-// One full Trajectory_2D: alpha bisection, both axis profiles, rotation fit.
+// One full Trajectory_2D: split search, both axis profiles, rotation fit.
 void BM_Trajectory2D(benchmark::State &st)
 {
     const auto v = cases_2d(st.range(0) != 0);
@@ -88,7 +88,7 @@ void BM_Trajectory2D(benchmark::State &st)
         iterations += tr.iterations;
         benchmark::DoNotOptimize(tr);
     }
-    st.counters["bisection_steps"] = benchmark::Counter(iterations / static_cast<double>(st.iterations()));
+    st.counters["search_steps"] = benchmark::Counter(iterations / static_cast<double>(st.iterations()));
     st.counters["not_equal_min_times_share"] =
         benchmark::Counter(static_cast<double>(fallbacks) / static_cast<double>(st.iterations()));
 }
