@@ -68,14 +68,14 @@ double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limit
 
 // Finds the split s = sin(alpha), c = cos(alpha) with t_x = t_y. t_x is non-increasing and
 // t_y non-decreasing in alpha when the start is within the split caps (larger limits never
-// make an axis slower). The search variable is u = log tan(alpha) and the function
-// g(u) = log(t_x / t_y): for an axis limited by its acceleration (triangle, from rest)
-// log t is exactly linear in u's parts, -1/2 log s, for one limited by its cruise -log s;
-// so g is nearly linear and a safeguarded secant / Illinois regula falsi on it needs few
+// make an axis slower). The search variable is u = log tan(alpha) (relative to the first
+// guess) and the function g(u) = log(t_x / t_y): an axis limited by its acceleration from
+// rest has log t = const - 1/2 log(share), one limited by its cruise const - log(share), so
+// g is nearly linear and a safeguarded secant / Illinois regula falsi on it needs few
 // steps from the rest-to-rest first guess. The search stays inside the splits whose caps
 // admit both final velocities. When the minimum times jump (erratum 7) the bracket closes
 // on the jump without |t_x - t_y| getting within the tolerance; then the faster axis is
-// slowed to the earliest common arrival time at the better bracket end.
+// slowed to the earliest common arrival time (candidates below).
 SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim,
                        const Trajectory2DOptions &opt, bool slow_faster_axis)
 {

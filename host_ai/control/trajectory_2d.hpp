@@ -4,10 +4,10 @@
 // Translation: the acceleration and velocity limits are split between the axes as
 //   A_x = A_x,max * sin(alpha), A_y = A_y,max * cos(alpha)   (same for V)
 // and alpha in (0, pi/2) is searched until both axes' time-optimal profiles take the same
-// time (the paper bisects alpha; here s = sin(alpha) is solved by a safeguarded regula
-// falsi from a rest-to-rest first guess, which needs about a third of the steps). With different x and y
-// maxima the split is an ellipse: the caller expresses the states in the robot frame (x forward) and passes
-// the forward and sideways limits.
+// time (the paper bisects alpha; here log(t_x / t_y), nearly linear in log tan(alpha), is
+// solved by a safeguarded secant / regula falsi from a rest-to-rest first guess). With
+// different x and y maxima the split is an ellipse: the caller expresses the states in the
+// robot frame (x forward) and passes the forward and sideways limits.
 //
 // Each axis time is non-increasing in alpha (y: non-decreasing), but with nonzero final
 // velocities it can jump (erratum 7: e.g. when the direct ramp to v1 no longer fits and the
