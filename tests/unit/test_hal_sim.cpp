@@ -42,9 +42,10 @@ TEST(HalSim, WatchdogForcesGatesOffFiveMillisecondsAfterTheLastKick)
     }
     EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_FORWARD);
     const uint32_t last_kick = hal.time_us;
-    hal_sim_set_time(&hal, last_kick + 5000u);
+    EXPECT_EQ(hal_sim_watchdog_deadline_us(&hal), last_kick + 5000u);
+    hal_sim_set_time(&hal, last_kick + 4999u);
     EXPECT_FALSE(hal_sim_gates_forced_off(&hal));
-    hal_sim_set_time(&hal, last_kick + 5001u);
+    hal_sim_set_time(&hal, last_kick + 5000u); // at the stated time, not after it
     EXPECT_TRUE(hal_sim_gates_forced_off(&hal));
     EXPECT_EQ(hal_sim_drive(&hal, 0), HAL_DRIVE_OFF);
     hal_watchdog_kick(&hal); // too late: latched until power-up
