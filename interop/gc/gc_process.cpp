@@ -1,0 +1,100 @@
+#include "interop/gc/gc_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+namespace skuba::gc {
+
+std::vector<std::string> gc_command_line(const GcProcessOptions &opt)
+{
+    std::vector<std::string> args{opt.path,
+                                  "-timeAcquisitionMode", "ci",
+                                  "-ciAddress", "127.0.0.1:" + std::to_string(opt.ci_port),
+                                  "-address", opt.ui_address};
+    args.insert(args.end(), opt.extra_args.begin(), opt.extra_args.end());
+    return args;
+}
+
+GcProcess::GcProcess(GcProcessOptions opt) : opt_(std::move(opt)) {}
+
+GcProcess::~GcProcess() { stop(); }
+
+bool GcProcess::start()
+{
+    if (::access(opt_.path.c_str(), X_OK) != 0) {
+        error_ = "cannot execute '" + opt_.path + "': " + std::strerror(errno);
+        return false;
+    }
+    ::mkdir(opt_.workdir.c_str(), 0755);
+    const auto args = gc_command_line(opt_);
+    std::vector<char *> argv;
+    for (const auto &a : args) {
+        argv.push_back(const_cast<char *>(a.c_str()));
+    }
+    argv.push_back(nullptr);
+    const std::string log = opt_.workdir + "/ssl-game-controller.log";
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        error_ = std::string("fork: ") + std::strerror(errno);
+        return false;
+    }
+    if (pid == 0) {
+        if (::chdir(opt_.workdir.c_str()) != 0) {
+            ::_exit(126);
+        }
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+            ::dup2(fd, 1);
+            ::dup2(fd, 2);
+            ::close(fd);
+        }
+        ::setpgid(0, 0);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+    }
+    pid_ = pid;
+    return true;
+}
+
+bool GcProcess::running()
+{
+    if (pid_ <= 0) {
+        return false;
+    }
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        error_ = "ssl-game-controller exited (status " + std::to_string(status) + ")";
+        pid_ = -1;
+        return false;
+    }
+    return true;
+}
+
+void GcProcess::stop()
+{
+    if (pid_ <= 0) {
+        return;
+    }
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 200; ++i) {
+        int status = 0;
+        if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+            pid_ = -1;
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+}
+
+} // namespace skuba::gc

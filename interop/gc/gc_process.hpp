@@ -1,0 +1,49 @@
+// Runs an official ssl-game-controller binary as a child process in CI mode:
+//
+//   PATH -timeAcquisitionMode ci -ciAddress 127.0.0.1:10009 -address 127.0.0.1:8081 [extra...]
+//
+// in `workdir` (where the controller keeps config/ and its state), output to
+// workdir/ssl-game-controller.log. The destructor stops it (SIGTERM, then SIGKILL after
+// two seconds). Note: unless its configuration unsets network.publish-address, the
+// controller also publishes Referee multicast on its own.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace skuba::gc {
+
+struct GcProcessOptions {
+    std::string path;                  // the ssl-game-controller binary
+    std::string workdir = ".";
+    std::uint16_t ci_port = 10009;
+    std::string ui_address = "127.0.0.1:8081";
+    std::vector<std::string> extra_args;
+};
+
+// The command line GcProcess runs (argv[0] = path).
+std::vector<std::string> gc_command_line(const GcProcessOptions &opt);
+
+class GcProcess {
+public:
+    explicit GcProcess(GcProcessOptions opt);
+    GcProcess(const GcProcess &) = delete;
+    GcProcess &operator=(const GcProcess &) = delete;
+    ~GcProcess();
+
+    // false with error() when the binary cannot be started.
+    bool start();
+    bool running();
+    void stop();
+    const std::string &error() const { return error_; }
+
+private:
+    GcProcessOptions opt_;
+    pid_t pid_ = -1;
+    std::string error_;
+};
+
+} // namespace skuba::gc

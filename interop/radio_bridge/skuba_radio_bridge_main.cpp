@@ -1,0 +1,111 @@
+// skuba-radio-bridge: radio frames between LCM and a radio base station on a serial
+// port (docs/ssl_interop.md, "Radio bridge").
+//
+//   skuba-radio-bridge --device /dev/ttyACM0 --team blue [--baud 921600] [--stats-s 5]
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <chrono>
+#include <string>
+
+#include "interop/radio_bridge/bridge.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+void usage(std::FILE *out)
+{
+    std::fprintf(out,
+                 "usage: skuba-radio-bridge --device PATH [options]\n"
+                 "  --device PATH      serial device of the base station (USB CDC), e.g. /dev/ttyACM0\n"
+                 "  --team blue|yellow the team whose radio channels are bridged (default blue)\n"
+                 "  --baud N           9600 .. 4000000 (default 921600)\n"
+                 "  --url URL          LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+                 "  --stats-s S        print link statistics every S seconds, 0 = only at exit (default 5)\n"
+                 "  --help             this text\n");
+}
+
+[[noreturn]] void fail(const std::string &msg)
+{
+    std::fprintf(stderr, "skuba-radio-bridge: %s\n(see skuba-radio-bridge --help)\n", msg.c_str());
+    std::exit(2);
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    skuba::radio_bridge::BridgeOptions opt;
+    std::string url = "udpm://239.255.76.67:7667?ttl=0";
+    double stats_s = 5.0;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                fail(a + " needs a value");
+            }
+            return argv[++i];
+        };
+        if (a == "--help" || a == "-h") {
+            usage(stdout);
+            return 0;
+        } else if (a == "--device") {
+            opt.device = value();
+        } else if (a == "--team") {
+            const auto t = skuba::parse_team(value());
+            if (!t) {
+                fail("--team: must be blue or yellow");
+            }
+            opt.team = *t;
+        } else if (a == "--baud") {
+            const std::string v = value();
+            char *end = nullptr;
+            const long b = std::strtol(v.c_str(), &end, 10);
+            if (*end != '\0' || !skuba::radio_bridge::baud_supported(static_cast<int>(b))) {
+                fail("--baud: '" + v + "' is not one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, "
+                     "500000, 921600, 1000000, 2000000, 3000000, 4000000");
+            }
+            opt.baud = static_cast<int>(b);
+        } else if (a == "--url") {
+            url = value();
+        } else if (a == "--stats-s") {
+            const std::string v = value();
+            char *end = nullptr;
+            stats_s = std::strtod(v.c_str(), &end);
+            if (*end != '\0' || !(stats_s >= 0.0) || stats_s > 86400.0) {
+                fail("--stats-s: '" + v + "' is not a number in 0..86400");
+            }
+        } else {
+            fail("unknown option '" + a + "'");
+        }
+    }
+    if (opt.device.empty()) {
+        fail("--device is required");
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    try {
+        skuba::Bus bus(url);
+        skuba::radio_bridge::Bridge bridge(bus, opt);
+        if (!bridge.device_open()) {
+            std::fprintf(stderr, "skuba-radio-bridge: %s (retrying)\n", bridge.last_error().c_str());
+        }
+        auto next_report = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_s);
+        while (!g_stop) {
+            bus.handleTimeout(1);
+            bridge.poll(1);
+            if (stats_s > 0 && std::chrono::steady_clock::now() >= next_report) {
+                std::fprintf(stderr, "%s\n", bridge.report().c_str());
+                next_report += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(stats_s));
+            }
+        }
+        std::fprintf(stderr, "%s\n", bridge.report().c_str());
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "skuba-radio-bridge: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

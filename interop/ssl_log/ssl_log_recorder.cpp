@@ -1,0 +1,65 @@
+#include "interop/ssl_log/ssl_log_recorder.hpp"
+
+#include "common/channels.hpp"
+#include "interop/gc/referee_map.hpp"
+
+namespace skuba::ssl_log {
+
+Recorder::Recorder(Writer &writer, Options opt) : writer_(writer), opt_(std::move(opt)) {}
+
+void Recorder::attach(Bus &bus)
+{
+    bus.subscribe<skuba::referee_t>(channel::kReferee, [this](const skuba::referee_t &m) { on_referee(m); });
+    bus.subscribe<skuba::ground_truth_t>(channel::kGroundTruth, [this](const skuba::ground_truth_t &m) { on_ground_truth(m); });
+    bus.subscribe<skuba::vision_detection_t>(channel::kVision, [this](const skuba::vision_detection_t &m) { on_vision(m); });
+}
+
+void Recorder::write(std::int64_t utime, MessageType type, const std::string &bytes)
+{
+    if (!writer_.write(opt_.epoch_ns + utime * 1000, type, bytes)) {
+        ++stats_.write_failures;
+    }
+}
+
+void Recorder::on_referee(const skuba::referee_t &m)
+{
+    gc::ToLeagueOptions map;
+    map.time_offset_us = opt_.epoch_ns / 1000;
+    ssl_gc::Referee out;
+    if (!gc::to_league(m, map, out)) {
+        ++stats_.unmappable;
+        return;
+    }
+    out.SerializeToString(&buf_);
+    write(m.utime, MessageType::Refbox2013, buf_);
+    ++stats_.referee;
+}
+
+void Recorder::on_ground_truth(const skuba::ground_truth_t &m)
+{
+    if (!opt_.tracker || (last_tracker_us_ != INT64_MIN && m.utime - last_tracker_us_ < opt_.tracker_period_us)) {
+        return;
+    }
+    last_tracker_us_ = m.utime;
+    const std::int64_t t_ns = opt_.epoch_ns + m.utime * 1000;
+    gc::tracker_packet(m, opt_.tracker_uuid, "skuba-sim", tracker_frame_++, t_ns * 1e-9).SerializeToString(&buf_);
+    write(m.utime, MessageType::Tracker2020, buf_);
+    ++stats_.tracker;
+}
+
+void Recorder::on_vision(const skuba::vision_detection_t &m)
+{
+    if (!opt_.vision_encoder) {
+        ++stats_.vision_skipped;
+        return;
+    }
+    const auto bytes = opt_.vision_encoder(m);
+    if (!bytes) {
+        ++stats_.vision_skipped;
+        return;
+    }
+    write(m.utime, MessageType::Vision2014, *bytes);
+    ++stats_.vision;
+}
+
+} // namespace skuba::ssl_log
