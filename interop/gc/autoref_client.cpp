@@ -1,6 +1,7 @@
 #include "interop/gc/autoref_client.hpp"
 
 #include <algorithm>
+#include <thread>
 
 namespace skuba::gc {
 
@@ -100,7 +101,11 @@ void AutorefClient::step(int timeout_ms)
     do {
         if (state_ == State::Disconnected) {
             if (Clock::now() < next_attempt_) {
-                return;
+                // wait for the back-off, within this step's time
+                std::this_thread::sleep_until(std::min(next_attempt_, deadline));
+                if (Clock::now() < next_attempt_) {
+                    return;
+                }
             }
             if (!conn_.connect(opt_.host, opt_.port, opt_.connect_timeout_ms)) {
                 fail(conn_.last_error());

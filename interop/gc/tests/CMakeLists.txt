@@ -1,1 +1,12 @@
+add_library(skuba_gc_fake_peer STATIC fake_peer.cpp)
+target_include_directories(skuba_gc_fake_peer PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(Threads REQUIRED)
+target_link_libraries(skuba_gc_fake_peer PUBLIC Threads::Threads)
 
+skuba_gtest(gc_protocol_test SOURCES gc_protocol_test.cpp LIBS skuba_gc skuba_gc_fake_peer LABELS unit)
+
+# The generated Python decodes what the C++ side writes (a Referee after a goal).
+add_test(NAME gc.python_decodes_referee
+  COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py)
+set_tests_properties(gc.python_decodes_referee PROPERTIES LABELS unit
+  ENVIRONMENT "PYTHONPATH=${SKUBA_GC_PYTHON_DIR}")
