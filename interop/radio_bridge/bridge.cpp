@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "common/channels.hpp"
 
@@ -69,6 +70,8 @@ void Bridge::send(const skuba::radio_frame_t &frame)
 void Bridge::poll(int timeout_ms)
 {
     if (!port_.is_open()) {
+        // wait for the back-off, within this call's time
+        std::this_thread::sleep_until(std::min(next_open_, Clock::now() + std::chrono::milliseconds(timeout_ms)));
         if (Clock::now() >= next_open_) {
             try_open();
         }

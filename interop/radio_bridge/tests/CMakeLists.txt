@@ -1,1 +1,1 @@
-
+skuba_gtest(radio_bridge_test SOURCES radio_bridge_test.cpp LIBS skuba_radio_bridge skuba_gc_fake_peer LABELS unit)
