@@ -2,7 +2,7 @@
 //
 // Runs a world with N robots per team, every robot's firmware in the loop. Takes radio
 // frames from LCM (SKUBA_RADIO_CMD_<TEAM>), publishes vision (SKUBA_VISION), the robots'
-// radio feedback (SKUBA_RADIO_FB_<TEAM>), ground truth and referee messages, and obeys
+// radio feedback (SKUBA_RADIO_FB_<TEAM>) and ground truth (for skuba-referee), and obeys
 // SKUBA_SIM_CONTROL. Paced by the wall clock (default) or as fast as possible (--fast).
 #include <atomic>
 #include <chrono>
@@ -13,17 +13,18 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
-#include "bus.hpp"
-#include "simulation.hpp"
-#include "skuba_sim_options.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "common/progress.hpp"
+#include "sim/fil/run_loop.hpp"
+#include "sim/fil/simulation.hpp"
+#include "sim/fil/skuba_sim_options.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 
-void onSignal(int) { g_stop = true; }
+void on_signal(int) { g_stop = true; }
 
 } // namespace
 
@@ -32,56 +33,38 @@ int main(int argc, char **argv)
     using namespace skuba::sim;
     SimOptions opt;
     try {
-        opt = parseSimOptions(argc, argv);
+        opt = parse_sim_options(argc, argv);
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
     }
     if (opt.help) {
-        std::fputs(simUsage(), stdout);
+        std::fputs(sim_usage(), stdout);
         return 0;
     }
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     try {
         skuba::Bus bus(opt.url);
         if (!opt.log.empty()) {
-            bus.openLog(opt.log);
+            bus.open_log(opt.log);
         }
         Simulation sim(opt.config, bus);
+        RunLoop loop(sim, bus, RunOptions{opt.duration_s, opt.fast});
+        skuba::ProgressLine progress("skuba-sim", opt.duration_s);
         const auto wall0 = std::chrono::steady_clock::now();
-        const int64_t slice = clocksFromSeconds(0.01);
-        int64_t next_progress = clocksFromSeconds(1.0);
-        while (!g_stop && (opt.duration_s <= 0.0 || sim.nowS() < opt.duration_s)) {
-            int64_t until = sim.nowClocks() + slice;
-            if (opt.duration_s > 0.0) {
-                until = std::min(until, clocksFromSeconds(opt.duration_s));
-            }
-            sim.runUntil(until);
-            if (sim.paused()) {
-                std::this_thread::sleep_for(std::chrono::milliseconds(10));
-                continue;
-            }
-            if (!opt.fast) {
-                // Real time: wait until the wall clock has caught up with simulated time.
-                const auto due = wall0 + std::chrono::microseconds(sim.nowUs());
-                std::this_thread::sleep_until(due);
-            }
-            if (opt.progress && sim.nowClocks() >= next_progress) {
-                const double wall =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-                std::fprintf(stderr, "\rskuba-sim: %7.1f s simulated, %6.1fx real time", sim.nowS(),
-                             wall > 0 ? sim.nowS() / wall : 0.0);
-                next_progress += clocksFromSeconds(1.0);
-            }
-        }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        if (opt.progress) {
-            std::fputc('\n', stderr);
-        }
+        loop.run([] { return g_stop.load(); },
+                 [&] {
+                     if (opt.progress) {
+                         const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
+                         progress.update(sim.now_s(), wall.count(), "");
+                     }
+                 });
+        progress.finish();
+        const double wall = loop.wall_s();
         const SimulationStats s = sim.stats();
-        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.nowS(), wall,
-                    wall > 0 ? sim.nowS() / wall : 0.0, sim.robots().size());
+        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(), wall,
+                    wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
         std::printf("  vision frames %llu, radio frames taken %llu, to robots %llu sent / %llu lost, "
                     "to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.vision_frames),
@@ -90,12 +73,16 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_robot_lost),
                     static_cast<unsigned long long>(s.radio_to_host_sent),
                     static_cast<unsigned long long>(s.radio_to_host_lost));
-        for (const Goal &g : s.goals) {
-            std::printf("  goal for %s at %.2f s\n", g.scored_by == Team::Blue ? "blue" : "yellow", g.time_s);
+        if (s.controls_rejected > 0) {
+            std::printf("  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
+                        static_cast<unsigned long long>(s.controls_rejected));
+        }
+        if (bus.undecodable() > 0) {
+            std::printf("  undecodable LCM messages dropped: %llu\n", static_cast<unsigned long long>(bus.undecodable()));
         }
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events; replay with lcm-logplayer)\n", opt.log.c_str(),
-                        static_cast<unsigned long long>(bus.loggedEvents()));
+                        static_cast<unsigned long long>(bus.logged_events()));
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-sim: %s\n", e.what());
