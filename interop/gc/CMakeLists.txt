@@ -42,13 +42,5 @@ add_library(skuba_gc STATIC
 target_include_directories(skuba_gc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skuba_gc PUBLIC skuba_gc_proto skuba_common skuba_bus skuba_lcm_cpp)
 target_compile_options(skuba_gc PRIVATE -Wall -Wextra -Werror)
-# The referee engineer's extended referee_t and game_event_t: mapped when they are there.
-file(READ ${PROJECT_SOURCE_DIR}/lcm_types/referee_t.lcm referee_lcm)
-if(referee_lcm MATCHES "n_game_events")
-  target_compile_definitions(skuba_gc PUBLIC SKUBA_REFEREE_T_EXTENDED=1)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/lcm_types/game_event_t.lcm)
-  target_compile_definitions(skuba_gc PUBLIC SKUBA_HAVE_GAME_EVENT_T=1)
-endif()
 
 add_subdirectory(tests)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "common/channels.hpp"
+
 namespace skuba::gc {
 
 AutorefClient::AutorefClient(AutorefOptions opt) : opt_(std::move(opt)), backoff_ms_(opt_.backoff_min_ms) {}
@@ -125,6 +127,22 @@ void AutorefClient::step(int timeout_ms)
         }
         send_next();
     } while (Clock::now() < deadline);
+}
+
+AutorefBridge::AutorefBridge(Bus &bus, AutorefClient &client, TimeBase time) : client_(client), time_(time)
+{
+    bus.subscribe<skuba::game_event_t>(channel::kGameEvents, [this](const skuba::game_event_t &e) { on_event(e); });
+}
+
+void AutorefBridge::on_event(const skuba::game_event_t &e)
+{
+    ssl_gc::GameEvent g;
+    if (!to_league(e, time_, g)) {
+        ++unmappable_;
+        return;
+    }
+    g.clear_origin();  // the controller ignores it from autorefs and names the autoref itself
+    client_.queue(g);
 }
 
 } // namespace skuba::gc

@@ -18,7 +18,9 @@
 #include <deque>
 #include <string>
 
+#include "interop/gc/referee_map.hpp"
 #include "interop/gc/tcp_client.hpp"
+#include "lcm_types/bus/bus.hpp"
 #include "ssl_gc_rcon_autoref.pb.h"
 
 namespace skuba::gc {
@@ -76,6 +78,20 @@ private:
     Clock::time_point next_attempt_{};
     AutorefStats stats_;
     std::string reason_;
+};
+
+// Feeds the client from LCM: every game_event_t on channel::kGameEvents (the project's
+// auto-referee) is queued in the league's form; the caller keeps calling client.step().
+class AutorefBridge {
+public:
+    AutorefBridge(Bus &bus, AutorefClient &client, TimeBase time = {});
+    void on_event(const skuba::game_event_t &e);
+    std::uint64_t unmappable() const { return unmappable_; }
+
+private:
+    AutorefClient &client_;
+    TimeBase time_;
+    std::uint64_t unmappable_ = 0;
 };
 
 } // namespace skuba::gc

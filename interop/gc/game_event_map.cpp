@@ -2,7 +2,6 @@
 // which fields of each event's sub-message (docs/ssl_interop.md, game events).
 #include "interop/gc/referee_map.hpp"
 
-#ifdef SKUBA_HAVE_GAME_EVENT_T
 
 namespace skuba::gc {
 
@@ -328,4 +327,3 @@ bool from_league(const ssl_gc::GameEvent &g, const TimeBase &opt, skuba::game_ev
 
 } // namespace skuba::gc
 
-#endif

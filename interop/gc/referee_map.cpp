@@ -29,7 +29,6 @@ void team_to_league(const skuba::referee_team_t &in, ssl_gc::Referee::TeamInfo &
     out.set_timeouts(u32(in.timeouts));
     out.set_timeout_time(u32(in.timeout_time_us));
     out.set_goalkeeper(u32(in.goalie));
-#ifdef SKUBA_REFEREE_T_EXTENDED
     out.clear_yellow_card_times();
     for (int i = 0; i < in.n_yellow_card_times && i < static_cast<int>(in.yellow_card_times_us.size()); ++i) {
         out.add_yellow_card_times(u32(in.yellow_card_times_us[static_cast<std::size_t>(i)]));
@@ -39,7 +38,6 @@ void team_to_league(const skuba::referee_team_t &in, ssl_gc::Referee::TeamInfo &
     out.set_can_place_ball(in.can_place_ball);
     out.set_max_allowed_bots(u32(in.max_allowed_bots));
     out.set_ball_placement_failures_reached(in.ball_placement_failures_reached);
-#endif
 }
 
 void team_from_league(const ssl_gc::Referee::TeamInfo &in, skuba::referee_team_t &out)
@@ -51,7 +49,6 @@ void team_from_league(const ssl_gc::Referee::TeamInfo &in, skuba::referee_team_t
     out.timeouts = static_cast<std::int32_t>(std::min<std::uint32_t>(in.timeouts(), INT32_MAX));
     out.timeout_time_us = in.timeout_time();
     out.goalie = static_cast<std::int8_t>(std::min<std::uint32_t>(in.goalkeeper(), 127));
-#ifdef SKUBA_REFEREE_T_EXTENDED
     out.yellow_card_times_us.assign(in.yellow_card_times().begin(),
                                     in.yellow_card_times().begin() + std::min(in.yellow_card_times_size(), 32767));
     out.n_yellow_card_times = static_cast<std::int16_t>(out.yellow_card_times_us.size());
@@ -60,7 +57,6 @@ void team_from_league(const ssl_gc::Referee::TeamInfo &in, skuba::referee_team_t
     out.can_place_ball = in.can_place_ball();
     out.max_allowed_bots = static_cast<std::int32_t>(std::min<std::uint32_t>(in.max_allowed_bots(), INT32_MAX));
     out.ball_placement_failures_reached = in.ball_placement_failures_reached();
-#endif
 }
 
 } // namespace
@@ -100,7 +96,6 @@ bool to_league(const skuba::referee_t &in, const ToLeagueOptions &opt, ssl_gc::R
         out.mutable_designated_position()->set_y(static_cast<float>(in.designated_y_mm));
     }
     out.set_blue_team_on_positive_half(in.blue_team_on_positive_half);
-#ifdef SKUBA_REFEREE_T_EXTENDED
     if (in.has_next_command && ssl_gc::Referee::Command_IsValid(in.next_command)) {
         out.set_next_command(static_cast<ssl_gc::Referee::Command>(in.next_command));
     }
@@ -114,7 +109,6 @@ bool to_league(const skuba::referee_t &in, const ToLeagueOptions &opt, ssl_gc::R
             *out.add_game_events() = std::move(ev);
         }
     }
-#endif
     return true;
 }
 
@@ -135,7 +129,6 @@ bool from_league(const ssl_gc::Referee &in, const TimeBase &opt, skuba::referee_
     out.designated_x_mm = in.has_designated_position() ? in.designated_position().x() : 0.0;
     out.designated_y_mm = in.has_designated_position() ? in.designated_position().y() : 0.0;
     out.blue_team_on_positive_half = in.blue_team_on_positive_half();
-#ifdef SKUBA_REFEREE_T_EXTENDED
     out.has_next_command = in.has_next_command();
     out.next_command = static_cast<std::int8_t>(in.next_command());
     out.current_action_time_remaining_us = in.current_action_time_remaining();
@@ -148,7 +141,6 @@ bool from_league(const ssl_gc::Referee &in, const TimeBase &opt, skuba::referee_
         }
     }
     out.n_game_events = static_cast<std::int16_t>(out.game_events.size());
-#endif
     return true;
 }
 

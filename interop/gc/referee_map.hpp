@@ -14,9 +14,7 @@
 #include "ssl_gc_game_event.pb.h"
 #include "ssl_gc_referee_message.pb.h"
 #include "skuba/referee_t.hpp"
-#ifdef SKUBA_HAVE_GAME_EVENT_T
 #include "skuba/game_event_t.hpp"
-#endif
 
 #include "common/team.hpp"
 
@@ -40,10 +38,8 @@ bool to_league(const skuba::referee_t &in, const ToLeagueOptions &opt, ssl_gc::R
 // false when the message lacks what referee_t needs (it is then left as it was).
 bool from_league(const ssl_gc::Referee &in, const TimeBase &opt, skuba::referee_t &out);
 
-#ifdef SKUBA_HAVE_GAME_EVENT_T
 // false when the type is not one of the league's.
 bool to_league(const skuba::game_event_t &in, const TimeBase &opt, ssl_gc::GameEvent &out);
 bool from_league(const ssl_gc::GameEvent &in, const TimeBase &opt, skuba::game_event_t &out);
-#endif
 
 } // namespace skuba::gc

@@ -2,7 +2,7 @@
 //
 //   RefereePublisher pub(bus, addr, opt);   // every referee_t on SKUBA_REFEREE goes out
 //   RefereeReceiver rx(bus, addr, {});      // league Referee datagrams -> referee_t
-//   while (...) { bus.handleTimeout(5); rx.poll(0); }
+//   while (...) { bus.handle_timeout(5); rx.poll(0); }
 //
 // Both count what they cannot map or decode and drop it.
 #pragma once

@@ -95,7 +95,7 @@ int main(int argc, char **argv)
         }
         auto next_report = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_s);
         while (!g_stop) {
-            bus.handleTimeout(1);
+            bus.handle_timeout(1);
             bridge.poll(1);
             if (stats_s > 0 && std::chrono::steady_clock::now() >= next_report) {
                 std::fprintf(stderr, "%s\n", bridge.report().c_str());

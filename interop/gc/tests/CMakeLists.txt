@@ -4,6 +4,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(skuba_gc_fake_peer PUBLIC Threads::Threads)
 
 skuba_gtest(gc_protocol_test SOURCES gc_protocol_test.cpp LIBS skuba_gc skuba_gc_fake_peer LABELS unit)
+skuba_gtest(gc_game_event_map_test SOURCES game_event_map_test.cpp LIBS skuba_gc LABELS unit)
 
 # The generated Python decodes what the C++ side writes (a Referee after a goal).
 add_test(NAME gc.python_decodes_referee

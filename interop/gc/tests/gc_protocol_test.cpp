@@ -221,7 +221,7 @@ TEST(RefereeMulticast, PublishedRefereeArrivesOnLoopbackWithTheScoreAndGarbageIs
     for (int i = 0; i < 50 && rx.stats().received < 2; ++i) {
         rx.poll(100);
     }
-    bus.handleReady();
+    bus.handle_ready();
     EXPECT_EQ(pub.stats().published, 1u);
     EXPECT_EQ(rx.stats().undecodable, 1u) << "received " << rx.stats().received << " published " << rx.stats().published;
     EXPECT_GE(got, 1);
@@ -349,7 +349,7 @@ TEST(CiProtocol, RecordedExchangeMatchesByteForByteAndEachRefereeBecomesReferee_
         std::vector<skuba::referee_t> refs;
         bus.subscribe<skuba::referee_t>(channel::kReferee, [&](const skuba::referee_t &r) { refs.push_back(r); });
         EXPECT_TRUE(bridge.feed(one_robot_world(10'000)));
-        bus.handleReady();
+        bus.handle_ready();
         // both outputs may arrive in one read or two; the second at the latest with the next poll
         client.poll(200, [&](const ssl_gc::Referee &) {});
         EXPECT_GE(client.stats().referees, 1u);

@@ -194,7 +194,7 @@ TEST(RadioBridge, FramesCrossBetweenLcmAndAPseudoTerminalBothWays)
                                         [&](const skuba::radio_frame_t &f) { feedback.push_back(f); });
 
     bus.publish(channel::radio_command(Team::Yellow), radio_command(4, {0xA5, 0x00, 0x5A}));
-    bus.handleReady();
+    bus.handle_ready();
     LinkFrame expect = command(4, {0xA5, 0x00, 0x5A});
     expect.sequence = 0x2A;
     EXPECT_EQ(to_hex(base.read_available(500)), to_hex(*encode_frame(expect)));
@@ -205,7 +205,7 @@ TEST(RadioBridge, FramesCrossBetweenLcmAndAPseudoTerminalBothWays)
     for (int i = 0; i < 50 && bridge.stats().from_robots == 0; ++i) {
         bridge.poll(20);
     }
-    bus.handleReady();
+    bus.handle_ready();
     ASSERT_EQ(feedback.size(), 1u);
     EXPECT_EQ(feedback[0].robot_id, 4);
     EXPECT_EQ(feedback[0].direction, int{skuba::radio_frame_t::DIR_ROBOT_TO_HOST});
