@@ -43,4 +43,10 @@ target_include_directories(skuba_gc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skuba_gc PUBLIC skuba_gc_proto skuba_common skuba_bus skuba_lcm_cpp)
 target_compile_options(skuba_gc PRIVATE -Wall -Wextra -Werror)
 
+
+add_executable(skuba-gc skuba_gc_main.cpp)
+target_link_libraries(skuba-gc PRIVATE skuba_gc)
+target_compile_options(skuba-gc PRIVATE -Wall -Wextra -Werror)
+set_target_properties(skuba-gc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 add_subdirectory(tests)

@@ -1,5 +1,7 @@
 #include "interop/ssl_log/ssl_log_recorder.hpp"
 
+#include <lcm/lcm-cpp.hpp>
+
 #include "common/channels.hpp"
 #include "interop/gc/referee_map.hpp"
 
@@ -60,6 +62,49 @@ void Recorder::on_vision(const skuba::vision_detection_t &m)
     }
     write(m.utime, MessageType::Vision2014, *bytes);
     ++stats_.vision;
+}
+
+namespace {
+
+template <class Msg> bool decode(const lcm::LogEvent &ev, Msg &m) { return m.decode(ev.data, 0, ev.datalen) >= 0; }
+
+} // namespace
+
+ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log, const Recorder::Options &opt)
+{
+    ConvertResult res;
+    lcm::LogFile in(lcm_log, "r");
+    if (!in.good()) {
+        res.error = "cannot read LCM log '" + lcm_log + "'";
+        return res;
+    }
+    Writer writer(ssl_log);
+    if (!writer.ok()) {
+        res.error = writer.error();
+        return res;
+    }
+    Recorder rec(writer, opt);
+    while (const lcm::LogEvent *ev = in.readNextEvent()) {
+        ++res.events;
+        if (ev->channel == channel::kReferee) {
+            skuba::referee_t m;
+            decode(*ev, m) ? rec.on_referee(m) : void(++res.undecodable);
+        } else if (ev->channel == channel::kGroundTruth) {
+            skuba::ground_truth_t m;
+            decode(*ev, m) ? rec.on_ground_truth(m) : void(++res.undecodable);
+        } else if (ev->channel == channel::kVision) {
+            skuba::vision_detection_t m;
+            decode(*ev, m) ? rec.on_vision(m) : void(++res.undecodable);
+        }
+    }
+    writer.flush();
+    res.records = writer.records();
+    res.recorder = rec.stats();
+    res.ok = writer.ok();
+    if (!res.ok) {
+        res.error = writer.error();
+    }
+    return res;
 }
 
 } // namespace skuba::ssl_log

@@ -69,4 +69,16 @@ private:
     std::string buf_;
 };
 
+struct ConvertResult {
+    bool ok = false;
+    std::string error;
+    std::uint64_t events = 0;       // LCM events read
+    std::uint64_t undecodable = 0;  // events on a converted channel that did not decode
+    std::uint64_t records = 0;      // league records written
+    RecorderStats recorder;
+};
+
+// `skuba-log ssl IN OUT`: an LCM event log to the league's log format.
+ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log, const Recorder::Options &opt);
+
 } // namespace skuba::ssl_log

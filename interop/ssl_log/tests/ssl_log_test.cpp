@@ -133,3 +133,54 @@ TEST(SslLogRecorder, RefereeAndGroundTruthBecomeRefboxAndTrackerRecordsOnTheUnix
 
 } // namespace
 } // namespace skuba::ssl_log
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "common/channels.hpp"
+
+namespace skuba::ssl_log {
+namespace {
+
+TEST(SkubaLogSsl, LcmLogBecomesLeagueLogAndUndecodableEventsAreCounted)
+{
+    const auto lcm_path = temp_path("match.lcmlog");
+    const auto ssl_path = temp_path("match.log");
+    {
+        lcm::LogFile log(lcm_path, "w");
+        ASSERT_TRUE(log.good());
+        auto put = [&](const std::string &channel, std::int64_t t, const std::string &bytes) {
+            lcm::LogEvent ev{};
+            ev.timestamp = t;
+            ev.channel = channel;
+            ev.datalen = static_cast<int32_t>(bytes.size());
+            ev.data = const_cast<char *>(bytes.data());
+            log.writeEvent(&ev);
+        };
+        skuba::referee_t ref{};
+        ref.utime = 1'000'000;
+        ref.stage = skuba::referee_t::STAGE_NORMAL_FIRST_HALF;
+        ref.command = skuba::referee_t::COMMAND_NORMAL_START;
+        ref.yellow.score = 1;
+        std::string bytes(static_cast<std::size_t>(ref.getEncodedSize()), '\0');
+        ref.encode(bytes.data(), 0, ref.getEncodedSize());
+        put(channel::kReferee, 1'000'000, bytes);
+        put(channel::kReferee, 1'100'000, "garbage");
+        put("SKUBA_SOMETHING_ELSE", 1'200'000, "ignored");
+    }
+    const auto r = convert_lcm_log(lcm_path, ssl_path, {});
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.events, 3u);
+    EXPECT_EQ(r.undecodable, 1u);
+    EXPECT_EQ(r.records, 1u);
+    Reader reader(ssl_path);
+    Record rec;
+    ASSERT_EQ(reader.next(rec), Reader::Result::Record);
+    ssl_gc::Referee m;
+    ASSERT_TRUE(m.ParseFromString(rec.payload));
+    EXPECT_EQ(m.yellow().score(), 1u);
+    EXPECT_EQ(m.command(), ssl_gc::Referee::NORMAL_START);
+    EXPECT_FALSE(convert_lcm_log(temp_path("missing.lcmlog"), ssl_path, {}).ok);
+}
+
+} // namespace
+} // namespace skuba::ssl_log
