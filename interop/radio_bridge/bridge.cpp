@@ -114,7 +114,7 @@ std::string Bridge::report() const
     std::snprintf(line, sizeof line,
                   "radio bridge %s: %s; to robots %llu, from robots %llu, status %llu; dropped offline %llu, "
                   "invalid %llu; rx garbage %llu bytes (crc %llu, cobs %llu, length %llu, type %llu, oversize %llu); "
-                  "reopened %llu, lost %llu",
+                  "opened %llu, open failures %llu, lost %llu",
                   opt_.device.c_str(), port_.is_open() ? "open" : "closed",
                   static_cast<unsigned long long>(stats_.to_robots), static_cast<unsigned long long>(stats_.from_robots),
                   static_cast<unsigned long long>(stats_.status_frames),
@@ -123,7 +123,8 @@ std::string Bridge::report() const
                   static_cast<unsigned long long>(d.garbage_bytes), static_cast<unsigned long long>(d.bad_crc),
                   static_cast<unsigned long long>(d.bad_cobs), static_cast<unsigned long long>(d.bad_length),
                   static_cast<unsigned long long>(d.bad_type), static_cast<unsigned long long>(d.oversize),
-                  static_cast<unsigned long long>(stats_.opens), static_cast<unsigned long long>(stats_.disconnects));
+                  static_cast<unsigned long long>(stats_.opens), static_cast<unsigned long long>(stats_.open_failures),
+                  static_cast<unsigned long long>(stats_.disconnects));
     return line;
 }
 

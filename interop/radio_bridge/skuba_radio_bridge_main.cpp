@@ -9,6 +9,9 @@
 #include <chrono>
 #include <string>
 
+#include <stdexcept>
+
+#include "common/cli.hpp"
 #include "interop/radio_bridge/bridge.hpp"
 
 namespace {
@@ -28,12 +31,6 @@ void usage(std::FILE *out)
                  "  --help             this text\n");
 }
 
-[[noreturn]] void fail(const std::string &msg)
-{
-    std::fprintf(stderr, "skuba-radio-bridge: %s\n(see skuba-radio-bridge --help)\n", msg.c_str());
-    std::exit(2);
-}
-
 } // namespace
 
 int main(int argc, char **argv)
@@ -41,49 +38,38 @@ int main(int argc, char **argv)
     skuba::radio_bridge::BridgeOptions opt;
     std::string url = "udpm://239.255.76.67:7667?ttl=0";
     double stats_s = 5.0;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) {
-                fail(a + " needs a value");
+    try {
+        skuba::cli::Args args(argc, argv);
+        while (args.next()) {
+            const std::string &a = args.option();
+            if (a == "--help" || a == "-h") {
+                usage(stdout);
+                return 0;
+            } else if (a == "--device") {
+                opt.device = args.value();
+            } else if (a == "--team") {
+                opt.team = skuba::cli::team(a, args.value());
+            } else if (a == "--baud") {
+                const std::string v = args.value();
+                opt.baud = static_cast<int>(skuba::cli::integer(a, v, 9600, 4000000));
+                if (!skuba::radio_bridge::baud_supported(opt.baud)) {
+                    throw std::invalid_argument("--baud: '" + v + "' is not one of 9600, 19200, 38400, 57600, 115200, "
+                                                "230400, 460800, 500000, 921600, 1000000, 2000000, 3000000, 4000000");
+                }
+            } else if (a == "--url") {
+                url = args.value();
+            } else if (a == "--stats-s") {
+                stats_s = skuba::cli::number(a, args.value(), 0.0, 86400.0);
+            } else {
+                args.unknown();
             }
-            return argv[++i];
-        };
-        if (a == "--help" || a == "-h") {
-            usage(stdout);
-            return 0;
-        } else if (a == "--device") {
-            opt.device = value();
-        } else if (a == "--team") {
-            const auto t = skuba::parse_team(value());
-            if (!t) {
-                fail("--team: must be blue or yellow");
-            }
-            opt.team = *t;
-        } else if (a == "--baud") {
-            const std::string v = value();
-            char *end = nullptr;
-            const long b = std::strtol(v.c_str(), &end, 10);
-            if (*end != '\0' || !skuba::radio_bridge::baud_supported(static_cast<int>(b))) {
-                fail("--baud: '" + v + "' is not one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, "
-                     "500000, 921600, 1000000, 2000000, 3000000, 4000000");
-            }
-            opt.baud = static_cast<int>(b);
-        } else if (a == "--url") {
-            url = value();
-        } else if (a == "--stats-s") {
-            const std::string v = value();
-            char *end = nullptr;
-            stats_s = std::strtod(v.c_str(), &end);
-            if (*end != '\0' || !(stats_s >= 0.0) || stats_s > 86400.0) {
-                fail("--stats-s: '" + v + "' is not a number in 0..86400");
-            }
-        } else {
-            fail("unknown option '" + a + "'");
         }
-    }
-    if (opt.device.empty()) {
-        fail("--device is required");
+        if (opt.device.empty()) {
+            throw std::invalid_argument("--device is required");
+        }
+    } catch (const std::invalid_argument &e) {
+        std::fprintf(stderr, "skuba-radio-bridge: %s\n(see skuba-radio-bridge --help)\n", e.what());
+        return 2;
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
@@ -93,13 +79,14 @@ int main(int argc, char **argv)
         if (!bridge.device_open()) {
             std::fprintf(stderr, "skuba-radio-bridge: %s (retrying)\n", bridge.last_error().c_str());
         }
-        auto next_report = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_s);
+        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(stats_s));
+        auto next_report = std::chrono::steady_clock::now() + period;
         while (!g_stop) {
             bus.handle_timeout(1);
             bridge.poll(1);
             if (stats_s > 0 && std::chrono::steady_clock::now() >= next_report) {
                 std::fprintf(stderr, "%s\n", bridge.report().c_str());
-                next_report += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(stats_s));
+                next_report += period;
             }
         }
         std::fprintf(stderr, "%s\n", bridge.report().c_str());
