@@ -6,8 +6,11 @@ target_link_libraries(skuba_gc_fake_peer PUBLIC Threads::Threads)
 skuba_gtest(gc_protocol_test SOURCES gc_protocol_test.cpp LIBS skuba_gc skuba_gc_fake_peer LABELS unit)
 skuba_gtest(gc_game_event_map_test SOURCES game_event_map_test.cpp LIBS skuba_gc LABELS unit)
 
-# The generated Python decodes what the C++ side writes (a Referee after a goal).
+# The generated Python decodes what the C++ mapping writes (a Referee after a goal).
+add_executable(gc_write_referee write_referee.cpp)
+target_link_libraries(gc_write_referee PRIVATE skuba_gc)
+target_compile_options(gc_write_referee PRIVATE -Wall -Wextra -Werror)
 add_test(NAME gc.python_decodes_referee
-  COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py)
+  COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py $<TARGET_FILE:gc_write_referee>)
 set_tests_properties(gc.python_decodes_referee PROPERTIES LABELS unit
   ENVIRONMENT "PYTHONPATH=${SKUBA_GC_PYTHON_DIR}")
