@@ -47,7 +47,7 @@ void AutorefClient::send_next()
 void AutorefClient::on_frame(const std::string &payload)
 {
     ssl_gc::ControllerToAutoRef msg;
-    if (!msg.ParseFromString(payload)) {
+    if (!msg.ParsePartialFromString(payload) || !msg.IsInitialized()) {
         ++conn_.stats().undecodable;
         return;
     }

@@ -100,7 +100,7 @@ int CiClient::read(int timeout_ms, const std::function<void(const ssl_gc::Refere
 {
     return conn_.poll(timeout_ms, [&](const std::string &payload) {
         ssl_gc::CiOutput out;
-        if (!out.ParseFromString(payload)) {
+        if (!out.ParsePartialFromString(payload) || !out.IsInitialized()) {
             ++conn_.stats().undecodable;
             return;
         }

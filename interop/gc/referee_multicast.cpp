@@ -24,7 +24,9 @@ std::string random_uuid()
 bool decode_referee(const std::string &datagram, const TimeBase &opt, skuba::referee_t &out)
 {
     ssl_gc::Referee msg;
-    if (!msg.ParseFromString(datagram)) {
+    // partial parse, then the check: a datagram without required fields is dropped quietly
+    // (ParseFromString would log every one of them)
+    if (!msg.ParsePartialFromString(datagram) || !msg.IsInitialized()) {
         return false;
     }
     return from_league(msg, opt, out);
