@@ -218,12 +218,17 @@ TEST(RefereeMulticast, PublishedRefereeArrivesOnLoopbackWithTheScoreAndGarbageIs
     pub.publish(referee_after_blue_goal());
     MulticastSender junk(addr);
     junk.send("not a referee message");
-    for (int i = 0; i < 50 && rx.stats().received < 2; ++i) {
+    ssl_gc::Referee whole;
+    ASSERT_TRUE(to_league(referee_after_blue_goal(), {}, whole));
+    const std::string bytes = whole.SerializeAsString();
+    junk.send(bytes.substr(0, bytes.size() / 2));  // truncated
+    junk.send(std::string(60000, '\x0a'));         // oversize and malformed
+    for (int i = 0; i < 50 && rx.stats().received < 4; ++i) {
         rx.poll(100);
     }
     bus.handle_ready();
     EXPECT_EQ(pub.stats().published, 1u);
-    EXPECT_EQ(rx.stats().undecodable, 1u) << "received " << rx.stats().received << " published " << rx.stats().published;
+    EXPECT_EQ(rx.stats().undecodable, 3u) << "received " << rx.stats().received << " published " << rx.stats().published;
     EXPECT_GE(got, 1);
     EXPECT_EQ(blue_score, 1);
 }
