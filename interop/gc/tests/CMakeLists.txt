@@ -14,3 +14,13 @@ add_test(NAME gc.python_decodes_referee
   COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py $<TARGET_FILE:gc_write_referee>)
 set_tests_properties(gc.python_decodes_referee PROPERTIES LABELS unit
   ENVIRONMENT "PYTHONPATH=${SKUBA_GC_PYTHON_DIR}")
+
+# A wrong option stops with a message naming it (exit 2), never a crash.
+add_test(NAME gc.skuba_gc_needs_the_controller_path COMMAND skuba-gc ci)
+set_tests_properties(gc.skuba_gc_needs_the_controller_path PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--game-controller PATH is required")
+add_test(NAME gc.skuba_gc_port_out_of_range COMMAND skuba-gc autoref --port 70000)
+set_tests_properties(gc.skuba_gc_port_out_of_range PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--port")
+add_test(NAME gc.skuba_gc_missing_binary COMMAND skuba-gc ci --game-controller ${CMAKE_CURRENT_BINARY_DIR}/no-such-controller
+  --workdir ${CMAKE_CURRENT_BINARY_DIR}/gc-work)
+set_tests_properties(gc.skuba_gc_missing_binary PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "cannot execute")
