@@ -74,6 +74,16 @@ ssl_gc::Input game_event_input(const ssl_gc::GameEvent &event)
     return in;
 }
 
+ssl_gc::Input config_input(ssl_gc::Division division, ssl_gc::Team first_kickoff)
+{
+    ssl_gc::Input in;
+    auto *c = in.mutable_change()->mutable_update_config_change();
+    c->set_division(division);
+    c->set_first_kickoff_team(first_kickoff);
+    in.mutable_change()->set_origin("skuba-match");
+    return in;
+}
+
 CiClient::CiClient(CiOptions opt) : opt_(std::move(opt))
 {
     if (opt_.tracker_uuid.empty()) {

@@ -55,6 +55,8 @@ ssl_gc::TrackerWrapperPacket tracker_packet(const skuba::ground_truth_t &gt, con
 // API inputs that start and steer a match through the CI connection.
 ssl_gc::Input command_input(ssl_gc::Command::Type type, ssl_gc::Team for_team = ssl_gc::UNKNOWN);
 ssl_gc::Input game_event_input(const ssl_gc::GameEvent &event);
+// The division (the project's field is division B) and the first kick-off team.
+ssl_gc::Input config_input(ssl_gc::Division division, ssl_gc::Team first_kickoff);
 
 class CiClient {
 public:

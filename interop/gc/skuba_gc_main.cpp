@@ -160,6 +160,7 @@ int main(int argc, char **argv)
                                          proc.workdir + "/ssl-game-controller.log)");
             }
             gc::CiBridge bridge(bus, client);
+            bridge.queue_input(gc::config_input(ssl_gc::DIV_B, ssl_gc::BLUE));
             if (start) {
                 bridge.queue_input(gc::command_input(ssl_gc::Command::STOP));
                 bridge.queue_input(gc::command_input(ssl_gc::Command::KICKOFF, ssl_gc::BLUE));

@@ -389,6 +389,9 @@ TEST(CiProtocol, StartCommandsAreApiInputsWithTheLeaguesCommandNumbers)
     const auto in = command_input(ssl_gc::Command::KICKOFF, ssl_gc::BLUE);
     EXPECT_EQ(in.change().new_command_change().command().type(), 7);
     EXPECT_EQ(in.change().new_command_change().command().for_team(), 2);
+    const auto cfg = config_input(ssl_gc::DIV_B, ssl_gc::BLUE);
+    // Change field 12 (update_config_change), UpdateConfig division = 2, first_kickoff_team = 2
+    EXPECT_NE(to_hex(cfg.change().SerializeAsString()).find("62040802" "1002"), std::string::npos);
 }
 
 TEST(GcProcess, CommandLineIsTheControllersDocumentedCiModeFlags)
