@@ -9,6 +9,8 @@
 #include "common/cli.hpp"
 #include "common/progress.hpp"
 #include "host_ai/app/team_ai.hpp"
+#include "interop/ssl_log/log_format.hpp"
+#include "interop/ssl_log/ssl_log_recorder.hpp"
 #include "sim/fil/run_loop.hpp"
 
 namespace skuba::match {
@@ -77,6 +79,7 @@ const char *match_usage()
            "                         the simulator's input records, no decoded feedback\n"
            "  --log-full             log every message of every channel\n"
            "  --report DIR           write an HTML match report with plots into DIR (skuba-report)\n"
+           "  --ssl-log FILE         also write the league's log format (referee, tracker, vision packets)\n"
            "  --progress             show progress on stderr (one line per 10 % when not a terminal)\n"
            "  --realtime             pace by the wall clock (default: as fast as possible)\n"
            "  --url URL              LCM URL (default memq://: one deterministic process)\n"
@@ -134,6 +137,8 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.log = args.value();
         } else if (a == "--log-full") {
             o.log_full = true;
+        } else if (a == "--ssl-log") {
+            o.ssl_log = args.value();
         } else if (a == "--report") {
             o.report_dir = args.value();
         } else if (a == "--progress") {
@@ -175,6 +180,14 @@ Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
                 bus_.set_log_every(channel::radio_command(t), 0);
             }
         }
+    }
+    if (!opt_.ssl_log.empty()) {
+        ssl_writer_ = std::make_unique<ssl_log::Writer>(opt_.ssl_log);
+        if (!ssl_writer_->ok()) {
+            throw std::runtime_error("--ssl-log: " + ssl_writer_->error());
+        }
+        ssl_recorder_ = std::make_unique<ssl_log::Recorder>(*ssl_writer_, ssl_log::Recorder::Options{});
+        ssl_recorder_->attach(bus_);
     }
     sim_ = std::make_unique<sim::Simulation>(opt_.sim, bus_);
     referee_ = std::make_unique<referee::RefereeNode>(opt_.referee, bus_);

@@ -18,6 +18,10 @@
 namespace skuba::ai {
 class TeamAI;
 }
+namespace skuba::ssl_log {
+class Writer;
+class Recorder;
+}
 
 namespace skuba::match {
 
@@ -30,6 +34,7 @@ struct MatchOptions {
     bool log_full = false;    // false: the compact log (docs/match.md, "Logs")
     std::string summary_path; // summary JSON, empty: none
     std::string report_dir;   // skuba-report output, empty: none
+    std::string ssl_log;      // the league's log format (referee, tracker, vision), empty: none
     int until_goals = 0;      // stop after this many goals (0: play the match out)
     bool progress = false;
     bool fast = true; // false: paced by the wall clock
@@ -73,6 +78,8 @@ private:
     std::unique_ptr<sim::Simulation> sim_;
     std::unique_ptr<referee::RefereeNode> referee_;
     std::vector<std::unique_ptr<ai::TeamAI>> teams_;
+    std::unique_ptr<ssl_log::Writer> ssl_writer_;
+    std::unique_ptr<ssl_log::Recorder> ssl_recorder_;
     bool capped_ = false;
     double wall_s_ = 0.0;
 };
