@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -123,11 +124,14 @@ TEST(HilMatch, TwoShortHalvesArePlayedAndEveryBallOutIsFollowedByAPlacementOrAFr
         }
         EXPECT_TRUE(second_half) << "seed " << seed;
         // Every ball-out: the next restart the controller issues is a placement or a free kick.
+        // (A message repeats its events until play resumes: each event once, by its time.)
         int ball_outs = 0;
+        std::set<std::int64_t> seen;
         for (std::size_t i = 0; i + 1 < f.referee.size(); ++i) {
             for (const auto &e : f.referee[i].game_events) {
-                if (e.type != game_event_t::TYPE_BALL_LEFT_FIELD_TOUCH_LINE &&
-                    e.type != game_event_t::TYPE_BALL_LEFT_FIELD_GOAL_LINE) {
+                if ((e.type != game_event_t::TYPE_BALL_LEFT_FIELD_TOUCH_LINE &&
+                     e.type != game_event_t::TYPE_BALL_LEFT_FIELD_GOAL_LINE) ||
+                    !seen.insert(e.utime).second) {
                     continue;
                 }
                 ++ball_outs;
