@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "sim/carpet.hpp"
+
 namespace skuba::sim {
 
 constexpr double kGravity_m_s2 = 9.81;
@@ -20,7 +22,10 @@ struct ChassisParams {
     std::array<double, 4> wheel_angle_deg = {33.0, 147.0, 225.0, 315.0};
     double wheel_inertia_kg_m2 = 1.3e-5;       // one omni wheel (aluminium hub + rollers), rotor excluded
     double gear_ratio = 1.0;                   // motor turns per wheel turn (direct drive)
-    double creep_compliance_m_s_per_n = 0.002; // slip speed per newton in the stick regime
+    double creep_compliance_m_s_per_n = 0.002; // slip speed per newton when no slip stiffness is given
+    double creep_speed_floor_m_s = 0.05;       // slip-ratio creep: below this ground speed, as at it
+    double roller_drag_speed_m_s = 0.02;       // roller drag reaches its full value at this lateral speed
+    double cg_height_m = 0.045;                // centre of mass above the carpet (load transfer)
     double radius_m = 0.09;                    // body outline: circle of this radius
     double front_flat_m = 0.075;               // ... cut flat at this distance in front (+x)
     double height_m = 0.15;
@@ -41,20 +46,37 @@ struct TractionInput {
     double wheel_inertia_kg_m2 = 0.0; // wheel + rotor reflected through the gear
     double mu = 0.8;
     double rolling_resistance = 0.0;
+    double roller_drag = 0.0;    // c_roller: lateral drag c_roller * N_i of wheel i's rollers
+    double slip_stiffness = 0.0; // C_kappa; 0: constant creep compliance of ChassisParams
     double dt_s = 0.001;
 };
+
+// Sets the carpet's wheel coefficients (mu, rolling resistance, roller drag, slip stiffness).
+void apply_carpet(TractionInput &in, const Carpet &carpet);
 
 struct TractionOutput {
     std::array<double, 4> force_n{};           // on the chassis along the drive direction
     std::array<double, 4> wheel_speed_rad_s{}; // after the step
     std::array<double, 4> slip_m_s{};          // rim speed - ground speed at the contact, after the step
     std::array<bool, 4> sliding{};             // force at the friction limit
-    Eigen::Vector2d force_field_n = Eigen::Vector2d::Zero();
+    std::array<double, 4> roller_force_n{};    // roller drag on the chassis along wheel i's axis (radial)
+    Eigen::Vector2d force_field_n = Eigen::Vector2d::Zero(); // traction and roller drag
     double torque_nm = 0.0;
 };
 
+// Normal load of each wheel, robot frame acceleration `accel_robot_m_s2` of the chassis:
+// the weight shared by a rigid chassis on four equally stiff wheel contacts (the least-norm
+// loads that balance weight and the pitch and roll moments m h a of the inertial force at
+// the centre of mass, height h), loads never negative.
+std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const Eigen::Vector2d &accel_robot_m_s2);
+// The same from a step's traction output (its force is the chassis' acceleration times m).
+std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const TractionOutput &last, double heading_rad);
+
 // Semi-implicit step: solves A F = b with |F_i| <= mu N_i by projected Gauss-Seidel, where
-// the post-step slip of every wheel is creep_compliance * F (stick) or F saturates (slide).
+// the post-step slip of every wheel is its creep compliance times F (stick) or F saturates
+// (slide). The creep compliance is max(|v_i|, floor) / (C_kappa N_i) (slip ratio
+// proportional to force, v_i the contact's ground speed along the wheel) or a constant.
+// The rollers' drag (explicit, from the present velocity) acts along each wheel's axis.
 TractionOutput solve_traction(const ChassisParams &p, const TractionInput &in);
 // Same, with the drive directions (robot frame) precomputed.
 TractionOutput solve_traction(const ChassisParams &p, const std::array<Eigen::Vector2d, 4> &drive_dirs,

@@ -374,8 +374,8 @@ struct World::Impl {
         in.heading_rad = s.pose.theta_rad;
         in.wheel_inertia_kg_m2 =
             ch.wheel_inertia_kg_m2 + cfg.wheel_motor.rotor_inertia_kg_m2 * ch.gear_ratio * ch.gear_ratio;
-        in.mu = cp.wheel_mu;
-        in.rolling_resistance = cp.wheel_rolling_resistance;
+        apply_carpet(in, cp);
+        const std::array<double, 4> loads = wheel_normal_loads(ch, p.traction_, s.pose.theta_rad);
         in.dt_s = h;
         for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
             BldcMotor &m = p.motors_[w];
@@ -386,7 +386,7 @@ struct World::Impl {
             supply_a += r.supply_current_a;
             in.wheel_speed_rad_s[w] = p.wheel_speed_rad_s_[w];
             in.drive_torque_nm[w] = (r.torque_nm - m.friction_torque_nm()) * ch.gear_ratio;
-            in.normal_force_n[w] = ch.mass_kg * kGravity_m_s2 / 4.0;
+            in.normal_force_n[w] = loads[w];
         }
         if (rb.present) {
             p.traction_ = solve_traction(ch, wheel_dirs, in);

@@ -23,9 +23,13 @@ void robot_config_default(robot_config_t *cfg, uint8_t team, uint8_t robot_id)
      * far below the motor's stall torque. The bench gains of motor_channel_default_wheel()
      * assume the full reflected inertia of a gripping wheel; in slip the inertia is ten
      * times smaller and those gains limit-cycle. A quarter of them keeps the loop stable
-     * in both regimes (docs/robot.md, measured in tests/hil). */
+     * in both regimes (docs/robot.md, measured in tests/hil). The torque loop has the same
+     * loop shape and the same limit (docs/experiments.md, Table 2): its bench gains spun the
+     * wheels of a Table 2 run on carpet 0 and left the robot 0.6 m short. */
     cfg->wheel.velocity_pi.kp_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
     cfg->wheel.velocity_pi.ki_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
+    cfg->wheel.torque_pi.kp_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
+    cfg->wheel.torque_pi.ki_q12 /= WHEEL_GAIN_DIVISOR_ON_CARPET;
     motor_channel_default_dribbler(&cfg->dribbler);
 }
 

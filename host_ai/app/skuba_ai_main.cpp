@@ -11,10 +11,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "lcm_types/bus/bus.hpp"
 #include "host_ai/app/team_ai.hpp"
+#include "host_ai/calibration/body_gain.hpp"
 
 namespace {
 
@@ -37,6 +39,7 @@ void usage(std::FILE *out)
                  "  --force-start             play as in normal play until the first referee message\n"
                  "                            (default: halt until the referee says otherwise)\n"
                  "  --quiet                   no progress lines, only the summary\n"
+                 "  --calibration FILE        apply a skuba-calibrate body-velocity correction to every command\n"
                  "  --help                    this text\n");
 }
 
@@ -116,6 +119,13 @@ int main(int argc, char **argv)
             }
         } else if (a == "--duration") {
             duration_s = number(a, value(), 0.0);
+        } else if (a == "--calibration") {
+            std::string why;
+            const std::optional<skuba::ai::Calibration> c = skuba::ai::load_calibration(value(), &why);
+            if (!c) {
+                fail("--calibration: " + why);
+            }
+            cfg.body_correction = skuba::ai::body_correction(*c);
         } else if (a == "--force-start") {
             cfg.start_running = true;
         } else if (a == "--quiet") {

@@ -83,6 +83,7 @@ struct TeamAI::Impl {
         if (cfg.max_robots < 0) {
             throw std::invalid_argument("TeamAI: max_robots must be >= 0");
         }
+        radio.set_body_correction(cfg.body_correction); // section 3.5 (host_ai/calibration)
         if (cfg.start_running) {
             // A counter no game controller sends first: the first real message replaces it.
             tracker.on_referee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,

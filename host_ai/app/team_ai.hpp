@@ -24,6 +24,7 @@
 
 #include "host_ai/control/control_module.hpp"
 #include "host_ai/vision/config.hpp"
+#include "host_ai/radio/radio_link.hpp"
 #include "host_ai/strategy/strategy.hpp"
 
 namespace skuba {
@@ -66,6 +67,9 @@ struct TeamConfig {
     StrategyConfig strategy;     // includes the field geometry used by the planners
     Config vision;               // own_team and latency_s are overwritten from above
     std::uint64_t errt_seed = 1; // robot i's ERRT uses errt_seed + i
+    // Section 3.5: the carpet's body-velocity correction applied to every command
+    // (host_ai/calibration, skuba-calibrate); none by default.
+    std::optional<BodyCorrection> body_correction;
 };
 
 struct TeamCounters {

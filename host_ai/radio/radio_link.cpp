@@ -30,9 +30,21 @@ skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
     c.sequence = sequence_[cmd.robot_id]++;
     if (!cmd.stop) {
         c.mode = RADIO_MODE_BODY;
-        c.vx_mm_s = clamp_round(cmd.vx_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
-        c.vy_mm_s = clamp_round(cmd.vy_m_s * 1000.0, RADIO_VXY_MAX_MM_S);
-        c.omega_mrad_s = clamp_round(cmd.omega_rad_s * 1000.0, RADIO_OMEGA_MAX_MRAD_S);
+        double vx = cmd.vx_m_s, vy = cmd.vy_m_s, w = cmd.omega_rad_s;
+        if (correction_) {
+            const std::array<double, 9> &m = correction_->e_inverse;
+            const double sx = m[0] * vx + m[1] * vy + m[2] * w;
+            const double sy = m[3] * vx + m[4] * vy + m[5] * w;
+            const double sw = m[6] * vx + m[7] * vy + m[8] * w;
+            const double speed = std::hypot(sx, sy);
+            const double scale = speed > correction_->max_speed_m_s ? correction_->max_speed_m_s / speed : 1.0;
+            vx = std::isfinite(sx) ? sx * scale : 0.0;
+            vy = std::isfinite(sy) ? sy * scale : 0.0;
+            w = std::isfinite(sw) ? std::clamp(sw, -correction_->max_omega_rad_s, correction_->max_omega_rad_s) : 0.0;
+        }
+        c.vx_mm_s = clamp_round(vx * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.vy_mm_s = clamp_round(vy * 1000.0, RADIO_VXY_MAX_MM_S);
+        c.omega_mrad_s = clamp_round(w * 1000.0, RADIO_OMEGA_MAX_MRAD_S);
         c.dribbler_rpm = clamp_round(cmd.dribbler_rpm, RADIO_DRIBBLER_MAX_RPM);
         c.charge_enable = cmd.charge;
         if (cmd.kick != KickKind::None) {

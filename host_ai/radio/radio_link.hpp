@@ -4,6 +4,7 @@
 // bytes published on SKUBA_RADIO_CMD_<TEAM> are exactly what the robot's parser reads.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -28,9 +29,22 @@ struct RadioCommand {
     bool stop = false;  // every motor off (halt)
 };
 
+// The section 3.5 correction of body velocities (host_ai/calibration): the command sent is
+// E^-1 * (vx, vy, omega), row-major e_inverse, then the translation scaled down to
+// max_speed_m_s and omega clamped to max_omega_rad_s.
+struct BodyCorrection {
+    std::array<double, 9> e_inverse = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double max_speed_m_s = 3.5;
+    double max_omega_rad_s = 10.0;
+};
+
 class RadioLink {
 public:
     explicit RadioLink(int team) : team_(team) {}
+
+    // Applied to every body-velocity command from now on (nullopt: none).
+    void set_body_correction(std::optional<BodyCorrection> c) { correction_ = c; }
+    const std::optional<BodyCorrection> &body_correction() const { return correction_; }
 
     // The frame for one robot, with the next sequence number of that robot. Values
     // beyond the protocol's ranges are clamped (docs/radio_protocol.md).
@@ -44,6 +58,7 @@ public:
 
 private:
     int team_;
+    std::optional<BodyCorrection> correction_;
     uint8_t sequence_[16] = {};
     uint64_t sent_ = 0;
 };

@@ -1,7 +1,7 @@
 // Table 2 of the paper on the three carpets: the robot-frame x velocity follows a
 // trapezoid (accelerate, cruise, decelerate) sent as 60 Hz body-velocity commands, the
 // firmware's wheel speed loops drive the simulated motors, and
-//   - the robot travels the intended distance and stays on the field;
+//   - the robot travels the intended distance less the carpet's creep and stays on the field;
 //   - in steady cruise, the logged wheel speeds and motor currents obey eq. 8,
 //     tau = km i  against  (km/R) u - (km/(R kn)) phi_dot,  u = +-duty * Vbat,
 //     with the plant's own motor parameters, battery voltage and the firmware's duty.
@@ -87,7 +87,7 @@ std::string param_name(const testing::TestParamInfo<Param> &info)
 
 class HilTable2 : public testing::TestWithParam<Param> {};
 
-TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8Within1PercentOfStallOnAverage)
+TEST_P(HilTable2, Travels3MetresLessTheCarpetsCreepOnTheFieldAndCruiseTorqueMeetsEq8Within1PercentOfStallOnAverage)
 {
     const Param p = GetParam();
     SimulationConfig cfg = quiet_config(1, 0);
@@ -204,15 +204,21 @@ TEST_P(HilTable2, Travels3MetresWithin1PercentOnTheFieldAndCruiseTorqueMeetsEq8W
     std::printf("\n");
 
     // Distance: the wheel speed loops integrate their error, so the wheels' rim travel
-    // equals the commanded travel; the chassis departs from it only by the wheels' creep
-    // and slip. 1 % of the run (measured: within 2.6 mm of 3 m).
-    EXPECT_NEAR(moved.norm(), kDistanceM, 0.01 * kDistanceM);
-    EXPECT_NEAR(along, kDistanceM, 0.01 * kDistanceM);
-    // Without vision feedback the path drifts sideways while wheels slip (measured 0.12 m
-    // for case 1 on carpet 0, whose 3 m/s^2 is close to its 3.4 m/s^2 traction limit;
-    // 10-19 mm otherwise); the heading barely changes (measured <= 0.008 rad).
-    EXPECT_LT(std::abs(across), 0.05 * kDistanceM);
-    EXPECT_LT(std::abs(heading_change), 0.05);
+    // equals the commanded travel; the chassis departs from it by the rubber's creep, a
+    // slip ratio F / (C_kappa N): cruising, F carries the rolling resistance and the
+    // rollers' drag, at most (c_rr + c_roller) N (0.3 %, 0.7 %, 1.8 % on the three
+    // carpets), plus the creep of the inertial force while accelerating and braking,
+    // 10 mm per m/s^2 (the full matrix of controllers: test_hil_table2.cpp).
+    const Carpet &cp = kCarpets[static_cast<std::size_t>(p.carpet)];
+    const double creep = (cp.wheel_rolling_resistance + cp.roller_drag) / cp.slip_stiffness;
+    EXPECT_GT(along, kDistanceM * (1.0 - creep) - 0.010 * p.c.accel_m_s2);
+    EXPECT_LT(along, kDistanceM + 0.005);
+    // Without vision feedback the path drifts sideways with the unequal creep of the
+    // wheels (measured 0.24 m for case 1 on carpet 0, whose 3 m/s^2 takes the front
+    // wheels, unloaded by the braking robot's pitch, close to their traction limit; up to
+    // 0.11 m otherwise) and the heading by up to 0.066 rad.
+    EXPECT_LT(std::abs(across), 0.1 * kDistanceM);
+    EXPECT_LT(std::abs(heading_change), 0.1);
     EXPECT_GT(worst_field_margin_m, 0.09); // the whole robot (radius 90 mm) inside the field lines
     EXPECT_LT(std::hypot(end.velocity.vx_m_s, end.velocity.vy_m_s), 0.01); // and stopped
 

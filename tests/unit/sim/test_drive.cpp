@@ -51,7 +51,9 @@ TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise)
     // Equal torques are not exactly a pure rotation (the wheel angles are not symmetric
     // front to back: sum of -sin(a_i) = 0.33), so a slow drift is allowed.
     EXPECT_LT(std::hypot(s.pose.x_m - 1.0, s.pose.y_m + 0.5), 0.05);
-    // No slip at this torque: every rim speed equals the chassis speed at its contact.
+    // No sliding at this torque: every rim speed equals the chassis speed at its contact
+    // but for the rubber's creep, a slip ratio F / (C_kappa N): at most about
+    // 1.5 N / (12 x 3.68 N) = 3.4 % on carpet 2 (~40 mN m at the rim of 25.4 mm).
     const ChassisParams p;
     for (int w = 0; w < 4; ++w) {
         const Eigen::Vector2d u = wheel_drive_direction(p, w);
@@ -60,7 +62,8 @@ TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise)
         const double ground = (c * u.x() - sn * u.y()) * s.velocity.vx_m_s +
                               (sn * u.x() + c * u.y()) * s.velocity.vy_m_s +
                               p.wheel_distance_m * s.velocity.omega_rad_s;
-        EXPECT_NEAR(world.robot(r).wheel_speed_rad_s(w) * p.wheel_radius_m, ground, 0.005) << w;
+        EXPECT_NEAR(world.robot(r).wheel_speed_rad_s(w) * p.wheel_radius_m, ground, 0.034 * std::fabs(ground) + 0.002)
+            << w;
     }
 }
 
@@ -93,13 +96,17 @@ TEST(SimDrive, RobotSlidingSidewaysAlongWheelZeroAxisLeavesWheelZeroStill)
     const Eigen::Vector2d radial = wheel_position(p, 0).normalized();
     world.place_robot(r, {0.0, 0.0, 0.0}, {radial.x(), radial.y(), 0.0});
     world.run_for(0.2);
-    // The other wheels' rolling resistance turns the chassis a little, so wheel 0 sees a
-    // small d * omega; compare with 1 m/s along its rolling direction: 39 rad/s, mu N = 2.8 N.
-    EXPECT_LT(std::fabs(world.robot(r).wheel_speed_rad_s(0)), 0.02 * 1.0 / p.wheel_radius_m);
-    EXPECT_LT(std::fabs(world.robot(r).wheel_force_n(0)), 0.05);
+    // The other wheels' rolling resistance and their rollers' drag turn the chassis a
+    // little, so wheel 0 sees a small d * omega and carries a small force; compare with
+    // 1 m/s along its rolling direction: 39 rad/s, mu N = 3.1 N.
+    EXPECT_LT(std::fabs(world.robot(r).wheel_speed_rad_s(0)), 0.05 * 1.0 / p.wheel_radius_m);
+    EXPECT_LT(std::fabs(world.robot(r).wheel_force_n(0)), 0.25);
     const RobotState s = world.robot_state(r);
-    // Only rolling resistance of the other wheels slows it.
-    EXPECT_GT(Eigen::Vector2d(s.velocity.vx_m_s, s.velocity.vy_m_s).dot(radial), 0.9);
+    // Only the rollers' drag and the wheels' rolling resistance slow it: at most
+    // (c_roller + c_rr) g = 0.77 m/s^2 on carpet 2, i.e. 0.15 m/s in 0.2 s.
+    const Carpet &cp = world.carpet();
+    EXPECT_GT(Eigen::Vector2d(s.velocity.vx_m_s, s.velocity.vy_m_s).dot(radial),
+              1.0 - 0.2 * (cp.roller_drag + cp.wheel_rolling_resistance) * kGravity_m_s2);
 }
 
 double slip_after_full_torque(int carpet)

@@ -145,8 +145,9 @@ TEST(SimDribbler, SpinningBarPullsAStillBallAgainstTheFrontWithBackspin)
 TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout)
 {
     // Robot and ball move backwards together at 0.5 m/s; the ball's rolling resistance
-    // (0.4 m/s^2) is larger than the robot's (0.15 m/s^2), so without the bar the ball
-    // falls behind the robot's front.
+    // (0.4 m/s^2) is larger than the robot's (wheels' rolling resistance and rollers'
+    // drag, about 0.3 m/s^2 on carpet 2), so without the bar the ball falls behind the
+    // robot's front (measured 47 mm after 1 s).
     for (bool dribble : {false, true}) {
         World world;
         const std::size_t r = world.add_robot(Team::Blue, 0, {0.0, 0.0, 0.0});
@@ -164,7 +165,7 @@ TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout)
             EXPECT_LT(gap, 0.004);
             EXPECT_TRUE(world.robot(r).sensors().breakbeam);
         } else {
-            EXPECT_GT(gap, 0.05);
+            EXPECT_GT(gap, 0.02);
             EXPECT_FALSE(world.robot(r).sensors().breakbeam);
         }
     }
