@@ -229,7 +229,7 @@ PathRun run_test_path(int carpet, const std::optional<ai::BodyCorrection> &corre
     sim::SimulationConfig cfg;
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
+    cfg.record_inputs = false;
     cfg.world.carpet = carpet;
     cfg.world.seed = seed;
     Bus bus("memq://");
@@ -295,7 +295,7 @@ CalibrationOutcome calibrate_in_simulator(int carpet, std::uint64_t seed, const 
     sim::SimulationConfig cfg;
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
+    cfg.record_inputs = false;
     cfg.world.carpet = carpet;
     cfg.world.seed = seed;
     Bus bus("memq://");

@@ -8,6 +8,7 @@
 extern "C" {
 #include "robot/kinematics.h"
 }
+#include "common/channels.hpp"
 #include "common/constants.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "lcm_types/bus/bus.hpp"
@@ -99,7 +100,7 @@ Table2Result run_table2(const Table2Case &c, int carpet, WheelController control
     sim::SimulationConfig cfg;
     cfg.robots_blue = 1;
     cfg.robots_yellow = 0;
-    cfg.game.enabled = false;
+    cfg.record_inputs = false;
     cfg.camera.position_sigma_m = 0.0;
     cfg.camera.angle_sigma_rad = 0.0;
     cfg.world.current_noise_sigma_counts = 0.0;
@@ -134,7 +135,7 @@ Table2Result run_table2(const Table2Case &c, int carpet, WheelController control
         const double tp = sim.now_s() - o.start_s;
         cmd.vx_m_s = (traj.position(tp + frame) - traj.position(tp)) / frame;
         bus.set_time(sim.now_us());
-        bus.publish(sim::Simulation::radio_command_channel(Team::Blue), link.encode(cmd, sim.now_us()));
+        bus.publish(channel::radio_command(Team::Blue), link.encode(cmd, sim.now_us()));
     });
 
     Table2Result res;
