@@ -214,3 +214,78 @@ TEST(SimDrive, RobotStopsAtTheBoundaryWall)
 
 } // namespace
 } // namespace skuba::sim
+
+namespace skuba::sim {
+namespace {
+
+TEST(SimDriveCarpet, NormalLoadsSumToTheWeightAndBalanceThePitchAndRollMomentsOfTheInertialForce)
+{
+    const ChassisParams p;
+    for (const Eigen::Vector2d &a : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(-3.0, 1.0)}) {
+        const std::array<double, 4> n = wheel_normal_loads(p, a);
+        double sum = 0.0;
+        Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+        for (int i = 0; i < 4; ++i) {
+            sum += n[static_cast<std::size_t>(i)];
+            moment += n[static_cast<std::size_t>(i)] * wheel_position(p, i);
+        }
+        EXPECT_NEAR(sum, p.mass_kg * kGravity_m_s2, 1e-9);
+        EXPECT_NEAR(moment.x(), -p.cg_height_m * p.mass_kg * a.x(), 1e-9);
+        EXPECT_NEAR(moment.y(), -p.cg_height_m * p.mass_kg * a.y(), 1e-9);
+    }
+    // Accelerating forward at 3 m/s^2 unloads the front wheels (0 at 33 deg, 3 at 315 deg).
+    const std::array<double, 4> rest = wheel_normal_loads(p, Eigen::Vector2d::Zero());
+    const std::array<double, 4> fwd = wheel_normal_loads(p, Eigen::Vector2d(3.0, 0.0));
+    EXPECT_LT(fwd[0], rest[0] - 0.5);
+    EXPECT_LT(fwd[3], rest[3] - 0.5);
+    EXPECT_GT(fwd[1], rest[1] + 0.5);
+    EXPECT_GT(fwd[2], rest[2] + 0.5);
+}
+
+TEST(SimDriveCarpet, RollerDragActsAlongEachWheelsAxisWithoutTorqueAndIsCRollerTimesTheLoadAboveTheSmoothingSpeed)
+{
+    const ChassisParams p;
+    TractionInput in;
+    in.normal_force_n = {3.7, 3.7, 3.7, 3.7};
+    in.wheel_inertia_kg_m2 = 1.05e-5;
+    apply_carpet(in, kCarpets[2]);
+    in.velocity_m_s = {0.0, 1.0}; // sideways at 1 m/s, wheels free
+    const TractionOutput out = solve_traction(p, in);
+    double torque_of_drag = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i);
+        const Eigen::Vector2d n = wheel_position(p, i).normalized();
+        // Lateral speed v.n well above the 0.02 m/s smoothing: full drag, opposing.
+        EXPECT_NEAR(std::fabs(out.roller_force_n[k]), kCarpets[2].roller_drag * 3.7, 1e-9);
+        EXPECT_LT(out.roller_force_n[k] * n.y(), 0.0);
+        const Eigen::Vector2d f = out.roller_force_n[k] * n;
+        const Eigen::Vector2d r = wheel_position(p, i);
+        torque_of_drag += r.x() * f.y() - r.y() * f.x();
+    }
+    EXPECT_NEAR(torque_of_drag, 0.0, 1e-12);
+}
+
+TEST(SimDriveCarpet, CreepSlipIsSpeedTimesForceOverSlipStiffnessTimesLoad)
+{
+    // A wheel pushing the chassis at 1 m/s along its rolling direction with a steady
+    // torque: after many steps the rim leads the ground by |v| F / (C_kappa N).
+    const ChassisParams p;
+    TractionInput in;
+    in.normal_force_n = {3.7, 0.0, 0.0, 0.0};
+    in.wheel_inertia_kg_m2 = 1.05e-5;
+    apply_carpet(in, kCarpets[1]);
+    in.velocity_m_s = wheel_drive_direction(p, 0);
+    in.wheel_speed_rad_s[0] = 1.0 / p.wheel_radius_m;
+    in.drive_torque_nm[0] = 0.02; // 0.79 N at the rim, below mu N = 3.1 N
+    TractionOutput out;
+    for (int k = 0; k < 5; ++k) { // the wheel settles to its slip within a few steps
+        out = solve_traction(p, in);
+        in.wheel_speed_rad_s[0] = out.wheel_speed_rad_s[0];
+    }
+    const double f = out.force_n[0];
+    EXPECT_FALSE(out.sliding[0]);
+    EXPECT_NEAR(out.slip_m_s[0], 1.0 * f / (kCarpets[1].slip_stiffness * 3.7), 0.002);
+}
+
+} // namespace
+} // namespace skuba::sim
