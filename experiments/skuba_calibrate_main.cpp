@@ -14,6 +14,7 @@
 
 #include "common/channels.hpp"
 #include "experiments/calibration_run.hpp"
+#include "skuba/sim_control_t.hpp"
 
 namespace {
 
@@ -21,11 +22,13 @@ void usage(std::FILE *out)
 {
     std::fprintf(out,
                  "usage: skuba-calibrate [--carpet 0..2] [--seed N] [--out FILE]\n"
-                 "       skuba-calibrate --url URL [--team blue|yellow] [--id 0..15] [--out FILE]\n"
+                 "       skuba-calibrate --url URL [--team blue|yellow] [--id 0..15] [--place-at-centre] [--out FILE]\n"
                  "Fits the body-space gain E of section 3.5 (zeta_measured = E zeta_commanded) from an\n"
                  "excitation run seen by vision: in the in-process simulator on a carpet (default), or\n"
                  "over LCM against skuba-sim or a real field with --url. Writes the calibration file\n"
-                 "(default: standard output) that skuba-ai --calibration applies.\n");
+                 "(default: standard output) that skuba-ai --calibration applies. The robot needs about\n"
+                 "1.5 m of free carpet around it; against skuba-sim, --place-at-centre puts it at the\n"
+                 "field centre first (a sim_control_t on SKUBA_SIM_CONTROL).\n");
 }
 
 bool parse_long(const char *s, long lo, long hi, long *out)
@@ -47,6 +50,7 @@ int main(int argc, char **argv)
     long carpet = 1, seed = 1, id = 0;
     std::string url, out_path;
     Team team = Team::Blue;
+    bool place = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const bool has = i + 1 < argc;
@@ -61,6 +65,8 @@ int main(int argc, char **argv)
             ++i;
         } else if (a == "--url" && has) {
             url = argv[++i];
+        } else if (a == "--place-at-centre") {
+            place = true;
         } else if (a == "--out" && has) {
             out_path = argv[++i];
         } else if (a == "--team" && has && (std::string(argv[i + 1]) == "blue" || std::string(argv[i + 1]) == "yellow")) {
@@ -80,6 +86,18 @@ int main(int argc, char **argv)
     } else {
         // Over LCM: the vision capture times are the clock; one command per 1/60 s of them.
         Bus bus(url);
+        if (place) {
+            sim_control_t sc{};
+            sc.run = sim_control_t::RUN_KEEP;
+            sc.carpet = sim_control_t::CARPET_KEEP;
+            sim_robot_placement_t p{};
+            p.team = static_cast<int8_t>(team);
+            p.robot_id = static_cast<int8_t>(id);
+            p.present = true;
+            sc.robots.push_back(p);
+            sc.n_robots = 1;
+            bus.publish(channel::kSimControl, sc);
+        }
         experiments::Calibrator c(bus, team, static_cast<int>(id), experiments::default_excitation());
         double latest = NAN, last_tick = -1e9;
         bus.subscribe<vision_detection_t>(channel::kVision, [&](const vision_detection_t &m) {

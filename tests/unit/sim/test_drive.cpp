@@ -53,7 +53,7 @@ TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise)
     EXPECT_LT(std::hypot(s.pose.x_m - 1.0, s.pose.y_m + 0.5), 0.05);
     // No sliding at this torque: every rim speed equals the chassis speed at its contact
     // but for the rubber's creep, a slip ratio F / (C_kappa N): at most about
-    // 1.5 N / (12 x 3.68 N) = 3.4 % on carpet 2 (~40 mN m at the rim of 25.4 mm).
+    // 1.5 N / (12 x 3.68 N) = 3.4 % on carpet 1, the default (~40 mN m at the rim of 25.4 mm).
     const ChassisParams p;
     for (int w = 0; w < 4; ++w) {
         const Eigen::Vector2d u = wheel_drive_direction(p, w);
@@ -98,12 +98,12 @@ TEST(SimDrive, RobotSlidingSidewaysAlongWheelZeroAxisLeavesWheelZeroStill)
     world.run_for(0.2);
     // The other wheels' rolling resistance and their rollers' drag turn the chassis a
     // little, so wheel 0 sees a small d * omega and carries a small force; compare with
-    // 1 m/s along its rolling direction: 39 rad/s, mu N = 3.1 N.
+    // 1 m/s along its rolling direction: 39 rad/s, mu N = 0.85 x 4.16 N = 3.5 N.
     EXPECT_LT(std::fabs(world.robot(r).wheel_speed_rad_s(0)), 0.05 * 1.0 / p.wheel_radius_m);
     EXPECT_LT(std::fabs(world.robot(r).wheel_force_n(0)), 0.25);
     const RobotState s = world.robot_state(r);
     // Only the rollers' drag and the wheels' rolling resistance slow it: at most
-    // (c_roller + c_rr) g = 0.77 m/s^2 on carpet 2, i.e. 0.15 m/s in 0.2 s.
+    // (c_roller + c_rr) g = 0.77 m/s^2 on carpet 1 (the default), i.e. 0.15 m/s in 0.2 s.
     const Carpet &cp = world.carpet();
     EXPECT_GT(Eigen::Vector2d(s.velocity.vx_m_s, s.velocity.vy_m_s).dot(radial),
               1.0 - 0.2 * (cp.roller_drag + cp.wheel_rolling_resistance) * kGravity_m_s2);

@@ -146,7 +146,7 @@ TEST(SimDribbler, CoastingRobotKeepsTheBallWithTheDribblerAndLosesItWithout)
 {
     // Robot and ball move backwards together at 0.5 m/s; the ball's rolling resistance
     // (0.4 m/s^2) is larger than the robot's (wheels' rolling resistance and rollers'
-    // drag, about 0.3 m/s^2 on carpet 2), so without the bar the ball falls behind the
+    // drag, about 0.3 m/s^2 on carpet 1), so without the bar the ball falls behind the
     // robot's front (measured 47 mm after 1 s).
     for (bool dribble : {false, true}) {
         World world;
