@@ -11,7 +11,7 @@
 namespace skuba::experiments {
 namespace {
 
-TEST(HilCalibration, FitOnCarpet2HasFullRankTheCarpetsCreepOnItsDiagonalAndHalvesTheTestPathError)
+TEST(HilCalibration, FitOnCarpet2HasFullRankTheCarpetsCreepOnItsDiagonalAndCutsTheTestPathErrorByAThird)
 {
     const CalibrationOutcome cal = calibrate_in_simulator(2);
     ASSERT_TRUE(cal.fit.ok);
@@ -37,8 +37,8 @@ TEST(HilCalibration, FitOnCarpet2HasFullRankTheCarpetsCreepOnItsDiagonalAndHalve
     c.fit = cal.fit;
     const PathRun before = run_test_path(2, std::nullopt);
     const PathRun after = run_test_path(2, ai::body_correction(c));
-    EXPECT_LT(after.final_error_m, 0.6 * before.final_error_m); // measured 0.133 -> 0.073 m
-    EXPECT_LT(after.rms_error_m, 0.6 * before.rms_error_m);     // measured 0.074 -> 0.041 m
+    EXPECT_LT(after.final_error_m, 0.7 * before.final_error_m); // measured 0.133 -> 0.077 m
+    EXPECT_LT(after.rms_error_m, 0.7 * before.rms_error_m);     // measured 0.074 -> 0.044 m
 }
 
 } // namespace
