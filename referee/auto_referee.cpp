@@ -150,6 +150,22 @@ struct AutoReferee::Impl {
     }
 
     std::vector<game_event_t> step(const WorldSnapshot &w, const GameView &g);
+    void record_kick(const RobotState &rb, const BallState &b, const GameView &g)
+    {
+        Kick k;
+        k.team = rb.team;
+        k.id = rb.id;
+        k.t_us = prev ? prev->t_us : 0;
+        const Side opp = opposite(side_of(rb.team, g.blue_on_positive_half));
+        const Eigen::Vector2d bp = b.position.head<2>();
+        const Eigen::Vector2d v = b.velocity.head<2>();
+        const double gx = opp == Side::Left ? -f.half_length_m() : f.half_length_m();
+        if (v.norm() >= r.shot_min_speed_m_s && std::abs(v.x()) > 1e-6 && (gx - bp.x()) * v.x() > 0.0) {
+            const double y_at = bp.y() + v.y() * (gx - bp.x()) / v.x();
+            k.towards_goal = std::abs(y_at) <= 0.5 * f.goal_width_m;
+        }
+        kicks.push_back(k);
+    }
     void touches(const WorldSnapshot &w, const GameView &g, Phase ph, std::vector<game_event_t> &ev);
     void ball_leaving(const WorldSnapshot &w, const GameView &g, std::vector<game_event_t> &ev);
     void stop_rules(const WorldSnapshot &w, const GameView &g, Phase ph, std::vector<game_event_t> &ev);
@@ -175,6 +191,14 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
     }
     for (int s = 0; s < kSlots; ++s) {
         Contact &c = contact[s];
+        if (c.now && !now[s] && !c.kicked && speed - c.speed_at_start >= r.kick_speed_gain_m_s) {
+            // The contact ended with the ball faster: a kick by this robot.
+            for (const auto &rb : w.robots) {
+                if (slot(rb.team, rb.id) == s) {
+                    record_kick(rb, b, g);
+                }
+            }
+        }
         if (now[s] && !c.now) {
             c = Contact{};
             c.dribble_start = bp;
@@ -244,17 +268,7 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
         // A kick: the touch sped the ball up.
         if (!c.kicked && speed - c.speed_at_start >= r.kick_speed_gain_m_s) {
             c.kicked = true;
-            Kick k;
-            k.team = t;
-            k.id = rb->id;
-            k.t_us = w.t_us;
-            const Eigen::Vector2d v = b.velocity.head<2>();
-            const double gx = opp == Side::Left ? -f.half_length_m() : f.half_length_m();
-            if (speed >= r.shot_min_speed_m_s && std::abs(v.x()) > 1e-6 && (gx - bp.x()) * v.x() > 0.0) {
-                const double y_at = bp.y() + v.y() * (gx - bp.x()) / v.x();
-                k.towards_goal = std::abs(y_at) <= 0.5 * f.goal_width_m;
-            }
-            kicks.push_back(k);
+            record_kick(*rb, b, g);
         }
 
         team_last_touch[team_index(t)] = Touch{t, rb->id, w.t_us, bp};

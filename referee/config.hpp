@@ -23,6 +23,9 @@ struct RefereeConfig {
     // The rule book stops the game clock (and yellow cards) in HALT, STOP and ball
     // placement; true lets it run there too (shorter matches in simulated time).
     bool clock_runs_in_stoppages = false;
+    // Ball Placement, rule 1: the referee places the ball for kick-offs and penalty kicks
+    // (here the game controller, counted as its placement); true lets the teams place it.
+    bool teams_place_kickoff_and_penalty = false;
 
     // Empty when usable; otherwise one message naming the first bad value and the
     // allowed range ("half_us: 0 s is outside 1 s .. 3600 s").

@@ -122,6 +122,7 @@ struct GameController::Impl {
     bool in_play = false;
     std::int64_t in_play_since_us = 0;
     std::optional<Eigen::Vector2d> ball_ref; // where the ball lay when the restart was issued
+    std::optional<Eigen::Vector2d> last_ball; // the ball in the latest snapshot
     std::int64_t action_deadline_us = 0;
     bool action_timed = false;
 
@@ -131,7 +132,7 @@ struct GameController::Impl {
     Eigen::Vector2d placement_ball_start{0.0, 0.0};
     int placement_round = 0;            // 0: the first team asked, 1: the other team
     std::optional<std::int8_t> original_next; // the restart before a failed placement passed it on
-    bool placed_by_controller = false;  // this stoppage's ball was placed by the controller
+    bool ball_placed = false;  // this stoppage's ball is placed (by a team or the controller)
     std::int64_t ball_missing_since_us = -1;
 
     // running play watches (controller-raised events)
@@ -231,7 +232,7 @@ struct GameController::Impl {
             start_play();
         } else if (c == R::COMMAND_NORMAL_START || is_free_kick(c)) {
             in_play = false;
-            ball_ref.reset();
+            ball_ref = last_ball;
             action_timed = true;
             if (is_free_kick(c)) {
                 restart_team = command_team(c);
@@ -275,7 +276,7 @@ struct GameController::Impl {
         designated = where;
         original_next.reset();
         placement_round = 0;
-        placed_by_controller = false;
+        ball_placed = false;
         placing.reset();
         status = why;
         if (command != R::COMMAND_STOP) {
@@ -445,7 +446,18 @@ struct GameController::Impl {
         return std::nullopt;
     }
 
-    void controller_places_ball(const Eigen::Vector2d &p, ControllerOutput &out)
+    // Ball Placement, rule 4: the ball inside or behind a goal is placed by the referee.
+    bool ball_in_or_behind_goal(const WorldSnapshot &w) const
+    {
+        if (!w.ball) {
+            return false;
+        }
+        const Eigen::Vector3d &b = w.ball->position;
+        return std::abs(b.x()) > f.half_length_m() + f.ball_radius_m &&
+               std::abs(b.y()) < 0.5 * f.goal_width_m + f.goal_wall_thickness_m + f.ball_radius_m;
+    }
+
+    void controller_places_ball(const Eigen::Vector2d &p, ControllerOutput &out, const char *reason)
     {
         sim_control_t m{};
         m.utime = now_us;
@@ -458,9 +470,10 @@ struct GameController::Impl {
         m.carpet = sim_control_t::CARPET_KEEP;
         m.set_realism = false;
         out.place_ball = m;
-        placed_by_controller = true;
+        ball_placed = true;
         placing.reset();
-        status = "the game controller placed the ball";
+        out.place_reason = reason;
+        status = std::string("the game controller placed the ball: ") + reason;
         if (command != R::COMMAND_STOP) {
             set_command(R::COMMAND_STOP, out);
         }
@@ -630,6 +643,11 @@ void GameController::Impl::shootout_attempt_done(bool goal, ControllerOutput &ou
 void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
 {
     now_us = w.t_us;
+    if (w.ball) {
+        last_ball = w.ball->position.head<2>();
+    } else {
+        last_ball.reset();
+    }
     const std::int64_t dt = last_t_us ? std::max<std::int64_t>(0, w.t_us - *last_t_us) : 0;
     last_t_us = w.t_us;
 
@@ -734,18 +752,6 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
     // ---- running play: no progress, keeper holding, too many robots
     if (in_play && w.ball) {
         const Eigen::Vector2d b = w.ball->position.head<2>();
-        if ((b - progress_anchor).norm() > r.no_progress_radius_m) {
-            progress_anchor = b;
-            progress_since_us = now_us;
-        } else if (now_us - progress_since_us >= r.no_progress_us) {
-            game_event_t e = make_event(E::TYPE_NO_PROGRESS_IN_GAME, now_us, std::nullopt);
-            set_location(e, b);
-            e.duration = static_cast<float>(us_to_s(now_us - progress_since_us));
-            e.description = "Force Start: lack of progress for 10 s, stop and force start";
-            raise(e, out, true);
-            stop_then(R::COMMAND_FORCE_START, closest_valid_free_kick_position(b, f, r), out, "no progress");
-            return;
-        }
         for (Team t : {Team::Blue, Team::Yellow}) {
             auto &since = in_defense_since_us[team_index(t)];
             if (f.in_defense_area(b, side(t))) {
@@ -764,6 +770,18 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
             } else {
                 since = -1;
             }
+        }
+        if ((b - progress_anchor).norm() > r.no_progress_radius_m) {
+            progress_anchor = b;
+            progress_since_us = now_us;
+        } else if (now_us - progress_since_us >= r.no_progress_us) {
+            game_event_t e = make_event(E::TYPE_NO_PROGRESS_IN_GAME, now_us, std::nullopt);
+            set_location(e, b);
+            e.duration = static_cast<float>(us_to_s(now_us - progress_since_us));
+            e.description = "Force Start: lack of progress for 10 s, stop and force start";
+            raise(e, out, true);
+            stop_then(R::COMMAND_FORCE_START, closest_valid_free_kick_position(b, f, r), out, "no progress");
+            return;
         }
     }
     if (in_play || command == R::COMMAND_NORMAL_START || is_free_kick(command)) {
@@ -820,7 +838,7 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
                 continue_with_next(out);
             } else {
                 set_command(R::COMMAND_STOP, out);
-                placed_by_controller = true; // placed: STOP waits for the robots only
+                ball_placed = true; // placed: STOP waits for the robots only
             }
             return;
         }
@@ -861,7 +879,7 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
                 if (original_next) {
                     next = original_next;
                 }
-                controller_places_ball(*designated, out);
+                controller_places_ball(*designated, out, "no team placed the ball");
             }
         }
         return;
@@ -878,16 +896,23 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
                 ball_missing_since_us = now_us;
             } else if (now_us - ball_missing_since_us >= r.stop_timeout_us && designated) {
                 ball_missing_since_us = -1;
-                controller_places_ball(*designated, out);
+                controller_places_ball(*designated, out, "the ball is not seen");
             }
             return;
         }
         ball_missing_since_us = -1;
-        if (designated && !placed_by_controller && !ball_near(w, *designated, r.placement_tolerance_m)) {
-            if (auto t = first_placer(*next)) {
+        if (designated && !ball_placed && !ball_near(w, *designated, r.placement_tolerance_m)) {
+            // Ball Placement, rules 1, 4 and 8: the referee places for kick-offs and
+            // penalty kicks, a ball inside or behind a goal, and when no team can.
+            const bool set_piece = is_kickoff_prep(*next) || is_penalty_prep(*next);
+            if (set_piece && !cfg.teams_place_kickoff_and_penalty) {
+                controller_places_ball(*designated, out, is_kickoff_prep(*next) ? "kick-off" : "penalty kick");
+            } else if (ball_in_or_behind_goal(w)) {
+                controller_places_ball(*designated, out, "the ball is in or behind a goal");
+            } else if (auto t = first_placer(*next)) {
                 start_placement(*t, w, out);
             } else {
-                controller_places_ball(*designated, out);
+                controller_places_ball(*designated, out, "no team can place the ball");
             }
             return;
         }

@@ -50,6 +50,7 @@ struct GameView {
 struct ControllerOutput {
     std::vector<game_event_t> events;       // events the controller raised or accepted this step
     std::optional<sim_control_t> place_ball; // the controller places the ball itself
+    std::string place_reason;               // why (kick-off, penalty kick, no team placed the ball, ...)
     bool changed = false;                   // the referee message changed (besides its clocks)
     std::optional<game_event_t> goal;       // a goal counted this step
     std::optional<Team> placement_started;  // a team was asked to place the ball

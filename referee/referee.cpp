@@ -44,7 +44,7 @@ RefereeOutput Referee::step(const WorldSnapshot &world)
         stats_.placement_done(c.placement_done->first, c.placement_done->second, c.placement_time_s);
     }
     if (c.place_ball) {
-        stats_.auto_placement();
+        stats_.auto_placement(c.place_reason);
     }
     int shots[2] = {0, 0};
     for (const auto &k : auto_referee_.kicks()) {

@@ -45,6 +45,7 @@ void MatchStatistics::observe(const WorldSnapshot &world, const referee_t &msg, 
         if (world.ball) {
             const Eigen::Vector2d b = world.ball->position.head<2>();
             if (!stall_t0_us_ || (b - stall_anchor_).norm() > stalled_radius_m_) {
+                stall_last_us_ = world.t_us; // the stall lasted until the ball left the radius
                 close_stall();
                 stall_t0_us_ = world.t_us;
                 stall_anchor_ = b;
@@ -52,6 +53,9 @@ void MatchStatistics::observe(const WorldSnapshot &world, const referee_t &msg, 
             stall_last_us_ = world.t_us;
         }
     } else {
+        if (stall_t0_us_) {
+            stall_last_us_ = world.t_us; // running play lasted until this sample
+        }
         close_stall();
     }
 
@@ -210,6 +214,15 @@ std::string summary_json(const MatchStatistics &stats, const std::vector<std::pa
     }
     o << "},\n";
     o << "  \"auto_placements\": " << st.auto_placements() << ",\n";
+    o << "  \"auto_placement_reasons\": {";
+    {
+        bool first = true;
+        for (const auto &[why, n] : st.auto_placement_reasons) {
+            o << (first ? "" : ", ") << quoted(why) << ": " << n;
+            first = false;
+        }
+    }
+    o << "},\n";
     o << "  \"referee_input\": {\"frames\": " << st.input.frames << ", \"frames_dropped\": " << st.input.frames_dropped
       << ", \"robots_dropped\": " << st.input.robots_dropped << ", \"balls_dropped\": " << st.input.balls_dropped
       << "}\n";

@@ -50,7 +50,12 @@ public:
                  std::optional<Team> last_touch, int shots_blue, int shots_yellow, bool running);
     void placement_started(Team t);
     void placement_done(Team t, bool success, double time_s);
-    void auto_placement() { ++auto_placements_; }
+    void auto_placement(const std::string &reason)
+    {
+        ++auto_placements_;
+        ++auto_placement_reasons[reason];
+    }
+    std::map<std::string, int> auto_placement_reasons;
     void finish(); // closes the open stall window (call once at the end)
 
     std::array<int, 2> score{0, 0};
