@@ -39,7 +39,6 @@
     X(DBL, goal_kick_offset_m, 1.0, "m", "Goal Kick: 1 m from the goal line, 0.2 m from the touch line") \
     X(DBL, corner_kick_offset_m, 0.2, "m", "Corner Kick: 0.2 m from goal line and touch line") \
     X(DBL, penalty_behind_mark_m, 0.4, "m", "Penalty Kick: others 0.4 m behind the penalty mark") \
-    X(DBL, kickoff_centre_tolerance_m, 0.15, "m", "reading: ball \"in the centre\" = within the placement tolerance") \
     X(US, placement_time_us, 30'000'000, "s", "Ball Placement: 30 s") \
     X(DBL, placement_tolerance_m, 0.15, "m", "Ball Placement: within 0.15 m of the target") \
     X(DBL, placement_clearance_free_kick_m, 0.05, "m", "Ball Placement: no robot within 0.05 m (free kick next)") \

@@ -481,3 +481,28 @@ TEST(AutoRefereeDefenseArea, AttackerWithinTwentyCentimetresOfTheOpponentAreaInS
 
 } // namespace
 } // namespace skuba::referee::test
+
+namespace skuba::referee::test {
+namespace {
+
+TEST(AutoRefereeGoal, AGoalWithinTwoSecondsOfTheScorersNonStoppingFoulIsInvalid)
+{
+    for (const double wait_s : {1.0, 2.5}) {
+        MatchScript m;
+        m.to_running();
+        m.place(Team::Blue, 4, -1.0, -2.5, 2.0, 0.0); // blue crashes into yellow: a non-stopping foul
+        m.place(Team::Yellow, 4, -0.7, -2.5);
+        m.run_s(0.1);
+        m.place(Team::Blue, 4, -2.0, -2.0);
+        m.place(Team::Yellow, 4, 2.0, -2.0);
+        ASSERT_EQ(m.count(+E::TYPE_BOT_CRASH_UNIQUE), 1);
+        m.run_s(wait_s - 0.6);
+        m.ball(4.0, 0.2, -1, 2.0, 0.0); // 0.26 s to the line
+        m.run_s(0.5);
+        EXPECT_EQ(m.count(+E::TYPE_GOAL), wait_s > 2.0 ? 1 : 0) << wait_s;
+        EXPECT_EQ(m.count(+E::TYPE_INVALID_GOAL), wait_s > 2.0 ? 0 : 1) << wait_s;
+    }
+}
+
+} // namespace
+} // namespace skuba::referee::test

@@ -446,3 +446,99 @@ TEST(GameControllerDeterminism, TheSameGroundTruthGivesTheSameMessagesByteForByt
 
 } // namespace
 } // namespace skuba::referee::test
+
+namespace skuba::referee::test {
+namespace {
+
+TEST(GameControllerPenalty, PenaltyWaitsForTheKeeperOnItsLineAndTheOthersBehindTheMark)
+{
+    MatchScript m;
+    m.to_running();
+    m.ball(-4.0, 0.0);
+    m.place(Team::Blue, 2, -4.1, 0.0); // a field player wholly inside its own area touches the ball
+    m.step(2);
+    ASSERT_EQ(m.msg.next_command, +R::COMMAND_PREPARE_PENALTY_YELLOW);
+    const Eigen::Vector2d mark = m.cfg.field.penalty_mark(Side::Left);
+    // Everybody but the keeper and the kicker 0.4 m behind the mark, away from the goal.
+    for (int i = 1; i < 6; ++i) {
+        m.place(Team::Blue, i, mark.x() + 0.5, -2.5 + i);
+        m.place(Team::Yellow, i, mark.x() + 0.5, -2.0 + i);
+    }
+    m.place(Team::Blue, 0, -4.45, 0.0); // the keeper touches its goal line
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_PREPARE_PENALTY_YELLOW, 10.0));
+    EXPECT_NEAR((m.w.ball->position.head<2>() - mark).norm(), 0.0, 1e-9); // placed by the referee
+    m.place(Team::Yellow, 1, mark.x() + 0.2, 0.3); // the kicker may come close
+    m.run_s(2.1);
+    EXPECT_EQ(m.msg.command, +R::COMMAND_NORMAL_START);
+    // A goal from the penalty counts whatever height the ball reached.
+    m.place(Team::Blue, 0, -4.45, 0.4);
+    m.ball(-3.3, 0.0, 0.25, -3.0, 0.0);
+    m.step();
+    m.w.ball->position.z() = m.r_ball();
+    m.run_s(0.5);
+    EXPECT_EQ(m.count(+E::TYPE_INVALID_GOAL), 0);
+    EXPECT_EQ(m.msg.yellow.score, 1);
+}
+
+TEST(GameControllerPenalty, KeeperOffItsLineDelaysTheStartToTheTimeLimit)
+{
+    MatchScript m;
+    m.to_running();
+    m.ball(-4.0, 0.0);
+    m.place(Team::Blue, 2, -4.1, 0.0);
+    m.step(2);
+    const Eigen::Vector2d mark = m.cfg.field.penalty_mark(Side::Left);
+    for (int i = 1; i < 6; ++i) {
+        m.place(Team::Blue, i, mark.x() + 0.5, -2.5 + i);
+        m.place(Team::Yellow, i, mark.x() + 0.5, -2.0 + i);
+    }
+    m.place(Team::Blue, 0, -4.35, 0.0); // 0.15 m off the line
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_PREPARE_PENALTY_YELLOW, 10.0));
+    m.run_s(9.5);
+    EXPECT_EQ(m.msg.command, +R::COMMAND_PREPARE_PENALTY_YELLOW);
+    m.run_s(0.6);
+    EXPECT_EQ(m.msg.command, +R::COMMAND_NORMAL_START);
+}
+
+TEST(GameControllerShootout, ADrawAfterExtraTimeIsDecidedByPenaltiesThenPostGame)
+{
+    MatchScript m;
+    m.cfg.need_winner = true;
+    m.cfg.rules.half_us = 2'000'000;
+    m.cfg.rules.half_time_us = 1'000'000;
+    m.cfg.rules.extra_break_us = 1'000'000;
+    m.cfg.rules.extra_half_us = 2'000'000;
+    m.cfg.rules.extra_half_time_us = 1'000'000;
+    m.cfg.rules.shootout_break_us = 1'000'000;
+    m.cfg.rules.shootout_kicks = 1;
+    m.cfg.rules.no_progress_us = 1'000'000'000;
+    m.to_running();
+    for (int half = 0; half < 3; ++half) { // to the end of the extra second half
+        m.run_s(2.1);
+        m.run_s(1.1);
+        m.lineup();
+        m.ball(0.0, 0.0);
+        ASSERT_TRUE(m.run_until_command(+R::COMMAND_NORMAL_START, 20.0)) << half;
+        m.ball(0.1, 0.0);
+    }
+    m.run_s(2.2);
+    EXPECT_EQ(m.msg.stage, +R::STAGE_PENALTY_SHOOTOUT_BREAK);
+    m.run_s(1.1);
+    EXPECT_EQ(m.msg.stage, +R::STAGE_PENALTY_SHOOTOUT);
+    // Blue's attempt is not taken in time; yellow scores.
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_PREPARE_PENALTY_BLUE, 20.0));
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_PREPARE_PENALTY_YELLOW, 40.0));
+    EXPECT_EQ(m.count(+E::TYPE_PENALTY_KICK_FAILED), 1);
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_NORMAL_START, 20.0));
+    const bool blue_right = m.msg.blue_team_on_positive_half;
+    const double gx = blue_right ? 4.3 : -4.3;
+    m.ball(gx, 0.0, -1, blue_right ? 3.0 : -3.0, 0.0);
+    m.run_s(0.2);
+    EXPECT_EQ(m.msg.stage, +R::STAGE_POST_GAME);
+    EXPECT_EQ(m.ref->controller().shootout_goals()[team_index(Team::Yellow)], 1);
+    EXPECT_EQ(m.ref->controller().shootout_goals()[team_index(Team::Blue)], 0);
+    EXPECT_EQ(m.msg.yellow.score, 0); // the shoot-out is not in the score
+}
+
+} // namespace
+} // namespace skuba::referee::test

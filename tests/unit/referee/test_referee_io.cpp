@@ -215,13 +215,17 @@ TEST(RefereeRulesTable, EveryNumberOfTheCodeTableIsInDocsRefereeMd)
     ss << doc.rdbuf();
     const std::string text = ss.str();
     for (const RuleRow &row : rule_rows(Rules{})) {
-        const std::string key = "| `" + row.name + "` |";
-        const auto at = text.find(key);
-        ASSERT_NE(at, std::string::npos) << row.name;
-        const std::string line = text.substr(at, text.find('\n', at) - at);
+        // A row of the numbers table: | `name` | value unit | section | held by |
+        const std::string key = "\n| `" + row.name + "` |";
         std::ostringstream v;
         v << row.value;
-        EXPECT_NE(line.find("| " + v.str() + " " + row.unit + " |"), std::string::npos) << line;
+        const std::string cell = "| " + v.str() + " " + row.unit + " |";
+        bool found = false;
+        for (auto at = text.find(key); at != std::string::npos && !found; at = text.find(key, at + 1)) {
+            const std::string line = text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+            found = line.find(cell) == key.size() - 2;
+        }
+        EXPECT_TRUE(found) << row.name << " " << cell;
     }
 }
 
