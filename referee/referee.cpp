@@ -2,6 +2,11 @@
 
 #include "referee/events.hpp"
 
+#include <array>
+#include <cmath>
+
+#include "common/constants.hpp"
+
 namespace skuba::referee {
 
 Referee::Referee(const RefereeConfig &config)
@@ -10,8 +15,34 @@ Referee::Referee(const RefereeConfig &config)
 {
 }
 
-RefereeOutput Referee::step(const WorldSnapshot &world)
+namespace {
+
+bool finite2(const Eigen::Vector2d &v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+} // namespace
+
+RefereeOutput Referee::step(const WorldSnapshot &input)
 {
+    // The core trusts no source: robots with a bad id or team, non-finite numbers or a
+    // second entry, and a non-finite ball are dropped and counted here too.
+    WorldSnapshot world;
+    world.t_us = input.t_us;
+    std::array<std::array<bool, kRobotsPerTeam>, 2> seen{};
+    for (const auto &r : input.robots) {
+        const int t = static_cast<int>(r.team);
+        if ((t != 0 && t != 1) || r.id < 0 || r.id > kMaxRobotId || !finite2(r.position) || !finite2(r.velocity) ||
+            !std::isfinite(r.theta) || seen[t][r.id]) {
+            ++robots_dropped_;
+            continue;
+        }
+        seen[t][r.id] = true;
+        world.robots.push_back(r);
+    }
+    if (input.ball && input.ball->position.allFinite() && input.ball->velocity.allFinite()) {
+        world.ball = input.ball;
+    } else if (input.ball) {
+        ++balls_dropped_;
+    }
     RefereeOutput out;
     if (last_t_us_ && world.t_us < *last_t_us_) {
         ++dropped_;

@@ -31,7 +31,9 @@ public:
     explicit Referee(const RefereeConfig &config);
 
     // One snapshot; its t_us must not go backwards (such a snapshot is dropped and
-    // counted, and the output repeats the last message with publish = false).
+    // counted, and the output repeats the last message with publish = false). Robots
+    // with a bad id or team, non-finite numbers or a duplicate entry, and a non-finite
+    // ball, are dropped and counted.
     RefereeOutput step(const WorldSnapshot &world);
 
     const GameController &controller() const { return controller_; }
@@ -41,7 +43,9 @@ public:
     MatchStatistics &statistics() { return stats_; }
     const RefereeConfig &config() const { return config_; }
     bool finished() const { return controller_.finished(); }
-    std::uint64_t snapshots_dropped() const { return dropped_; }
+    std::uint64_t snapshots_dropped() const { return dropped_; }  // going back in time
+    std::uint64_t robots_dropped() const { return robots_dropped_; }
+    std::uint64_t balls_dropped() const { return balls_dropped_; }
 
 private:
     RefereeConfig config_;
@@ -51,6 +55,8 @@ private:
     std::optional<std::int64_t> last_t_us_;
     std::optional<std::int64_t> last_publish_us_;
     std::uint64_t dropped_ = 0;
+    std::uint64_t robots_dropped_ = 0;
+    std::uint64_t balls_dropped_ = 0;
 };
 
 } // namespace skuba::referee

@@ -96,6 +96,30 @@ TEST(RefereeInput, SnapshotsGoingBackInTimeAreDroppedByTheCore)
     EXPECT_EQ(out.message.command_counter, counter);
 }
 
+TEST(RefereeInput, TheCoreDropsRobotsWithBadIdsAndNonFiniteNumbersFedToItDirectly)
+{
+    MatchScript m;
+    m.to_running();
+    RobotState bad;
+    bad.team = Team::Blue;
+    bad.id = 40;
+    m.w.robots.push_back(bad);
+    bad.id = -3;
+    m.w.robots.push_back(bad);
+    bad.id = 7;
+    bad.position = {kNaN, 0.0};
+    m.w.robots.push_back(bad);
+    bad.team = static_cast<Team>(5);
+    bad.position = {0.0, 0.0};
+    m.w.robots.push_back(bad);
+    m.step(3);
+    EXPECT_EQ(m.ref->robots_dropped(), 12u);
+    m.w.ball->position.x() = kNaN;
+    m.step();
+    EXPECT_EQ(m.ref->balls_dropped(), 1u);
+    EXPECT_TRUE(m.in_play());
+}
+
 TEST(RefereeInput, AMissingBallStopsNothingAndIsPlacedAfterTheStopTimeLimit)
 {
     MatchScript m;
