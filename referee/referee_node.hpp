@@ -5,7 +5,7 @@
 //   channel::kSimControl  sim_control_t with place_ball only, when the game controller
 //                         places the ball itself (no team could); never moves a robot.
 // It works on any Bus: udpm:// in skuba-referee, memq:// inside skuba-match, where the
-// ground truth arrives when the simulation loop calls bus.handleReady().
+// ground truth arrives when the simulation loop calls bus.handle_ready().
 //
 // The node subscribes in its constructor and the Bus keeps the handler: construct it
 // after the Bus and let it live while the Bus dispatches.

@@ -69,7 +69,7 @@
     X(US, stop_min_us, 2'000'000, "s", "reading: STOP lasts at least the 2 s grace before anything follows") \
     X(US, stop_timeout_us, 15'000'000, "s", "reading: continue after this even when robots are not clear") \
     X(US, prepare_timeout_us, 10'000'000, "s", "reading: NORMAL_START after this even when positions are illegal") \
-    X(US, too_many_robots_grace_us, 2'000'000, "s", "reading: time to take a robot off before the foul") \
+    X(US, too_many_robots_grace_us, 10'000'000, "s", "reading: time to drive a robot off the field before the foul") \
     X(US, publish_period_us, 100'000, "s", "Game Controller: the referee message at 10 Hz (and on every change)") \
     X(DBL, stalled_radius_m, 0.1, "m", "summary: stalled = the ball stays within 0.1 m") \
     X(US, stalled_window_us, 10'000'000, "s", "summary: ... for at least 10 s of running play")

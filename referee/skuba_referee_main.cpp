@@ -48,7 +48,7 @@ int main(int argc, char **argv)
         RefereeNode node(opts->config, bus);
         std::int32_t last_counter = -1;
         while (!g_stop && !node.finished()) {
-            bus.handleTimeout(100);
+            bus.handle_timeout(100);
             const skuba::referee_t &m = node.last_message();
             if (m.command_counter != last_counter && node.counters().ground_truth > 0) {
                 last_counter = m.command_counter;

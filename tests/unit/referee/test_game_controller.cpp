@@ -213,7 +213,7 @@ TEST(GameControllerCards, ACardedTeamWithAllRobotsOnTheFieldHasTooManyRobots)
     blue_crashes(m, 4, 4);
     blue_crashes(m, 5, 5);
     ASSERT_EQ(m.msg.blue.max_allowed_bots, 5);
-    m.run_s(1.9);
+    m.run_s(9.8);
     EXPECT_EQ(m.count(+E::TYPE_TOO_MANY_ROBOTS), 0); // the grace to take one off
     m.run_s(0.2);
     ASSERT_EQ(m.count(+E::TYPE_TOO_MANY_ROBOTS), 1);

@@ -154,10 +154,10 @@ TEST(RefereeNodeBus, OnAMemqBusItPublishesTheRefereeAtTenHertzAndEventsAsRaised)
         const std::int64_t t = 1'000'000 + i * 10'000;
         const double by = i < 600 ? 0.0 : 3.2;
         bus.publish(channel::kGroundTruth, truth(t, 0.1 * (i > 450), by));
-        bus.publishRaw(channel::kGroundTruth, "garbage", 7); // undecodable: counted by the bus
-        bus.handleReady();
+        bus.publish_raw(channel::kGroundTruth, "garbage", 7); // undecodable: counted by the bus
+        bus.handle_ready();
     }
-    bus.handleReady();
+    bus.handle_ready();
     EXPECT_EQ(node.counters().ground_truth, 1000u);
     EXPECT_GE(referee_msgs, 100);
     EXPECT_LE(referee_msgs, 120);
