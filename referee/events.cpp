@@ -49,7 +49,7 @@ constexpr TypeInfo kTypes[] = {
     {E::TYPE_MULTIPLE_CARDS, "MULTIPLE_CARDS", EventKind::Info, false},
     {E::TYPE_MULTIPLE_FOULS, "MULTIPLE_FOULS", EventKind::Info, false},
     {E::TYPE_BOT_SUBSTITUTION, "BOT_SUBSTITUTION", EventKind::Info, false},
-    {E::TYPE_TOO_MANY_ROBOTS, "TOO_MANY_ROBOTS", EventKind::StoppingFoul, true},
+    {E::TYPE_TOO_MANY_ROBOTS, "TOO_MANY_ROBOTS", EventKind::StoppingOffence, false},
     {E::TYPE_CHALLENGE_FLAG, "CHALLENGE_FLAG", EventKind::Info, false},
     {E::TYPE_CHALLENGE_FLAG_HANDLED, "CHALLENGE_FLAG_HANDLED", EventKind::Info, false},
     {E::TYPE_EMERGENCY_STOP, "EMERGENCY_STOP", EventKind::Info, false},

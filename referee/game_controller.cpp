@@ -279,11 +279,7 @@ struct GameController::Impl {
         ball_placed = false;
         placing.reset();
         status = why;
-        if (command != R::COMMAND_STOP) {
-            set_command(R::COMMAND_STOP, out);
-        } else {
-            out.changed = true;
-        }
+        set_command(R::COMMAND_STOP, out); // a new stoppage: a new STOP (its grace starts again)
     }
 
     void free_kick_for(Team t, const Eigen::Vector2d &at, ControllerOutput &out, const std::string &why)
@@ -535,19 +531,22 @@ void GameController::Impl::begin_stage(std::int8_t s, ControllerOutput &out)
         stage_left_us = 0;
     }
     if (is_break(s)) {
+        // The teams change ends for the next half at the start of the break and drive
+        // there in STOP (no human carries robots in a simulated match); the auto-referee
+        // judges nothing during a break.
+        if (s != R::STAGE_PENALTY_SHOOTOUT_BREAK) {
+            blue_pos = !blue_pos;
+            half_kickoff = other_team(half_kickoff);
+        }
         next.reset();
         designated.reset();
         status = "break";
-        if (command != R::COMMAND_HALT) {
-            set_command(R::COMMAND_HALT, out);
+        if (command != R::COMMAND_STOP) {
+            set_command(R::COMMAND_STOP, out);
         }
         return;
     }
     if (is_pre(s)) {
-        if (s != R::STAGE_NORMAL_FIRST_HALF_PRE) {
-            blue_pos = !blue_pos; // the teams change ends
-            half_kickoff = other_team(half_kickoff);
-        }
         kickoff_for(half_kickoff, out, "kick-off");
         return;
     }

@@ -125,11 +125,16 @@ TEST(GameControllerStages, TwoHalvesWithHalfTimeChangeEndsAndEndInPostGame)
     EXPECT_EQ(m.msg.stage, +R::STAGE_NORMAL_FIRST_HALF);
     m.run_s(0.2);
     EXPECT_EQ(m.msg.stage, +R::STAGE_NORMAL_HALF_TIME);
-    EXPECT_EQ(m.msg.command, +R::COMMAND_HALT);
+    EXPECT_EQ(m.msg.command, +R::COMMAND_STOP); // the robots drive to their new ends
+    EXPECT_FALSE(m.msg.has_next_command);
+    EXPECT_TRUE(m.msg.blue_team_on_positive_half); // ends changed at the start of the break
     EXPECT_NEAR(static_cast<double>(m.msg.stage_time_left_us), 5e6, 0.2e6);
-    m.run_s(5.0);
+    m.place(Team::Blue, 0, 4.4, 0.0); // a keeper in the new opponent's area: no foul in a break
+    m.run_s(4.9);
+    EXPECT_EQ(m.count(+E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA), 0);
+    m.run_s(0.1);
     EXPECT_EQ(m.msg.stage, +R::STAGE_NORMAL_SECOND_HALF_PRE);
-    EXPECT_TRUE(m.msg.blue_team_on_positive_half); // ends changed
+    EXPECT_TRUE(m.msg.blue_team_on_positive_half);
     EXPECT_EQ(m.msg.next_command, +R::COMMAND_PREPARE_KICKOFF_YELLOW); // the other team kicks off
     m.lineup();
     m.ball(0.0, 0.0);
