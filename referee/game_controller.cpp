@@ -807,6 +807,10 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
                 s.too_many_since_us = -1;
             }
         }
+    } else {
+        for (auto &s : teams) {
+            s.too_many_since_us = -1; // the grace starts again when play resumes
+        }
     }
 
     // ---- ball placement

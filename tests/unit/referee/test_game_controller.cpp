@@ -227,6 +227,14 @@ TEST(GameControllerCards, ACardedTeamWithAllRobotsOnTheFieldHasTooManyRobots)
     EXPECT_EQ(e->num_robots_allowed, 5);
     EXPECT_EQ(e->num_robots_on_field, 6);
     EXPECT_EQ(m.msg.next_command, +R::COMMAND_DIRECT_FREE_YELLOW);
+    EXPECT_EQ(m.msg.blue.foul_counter, 3); // an offence, not a foul
+    // The restart waits (up to the STOP time limit) for the robot to go; then the grace
+    // starts again: no second call the moment play resumes.
+    m.ball(m.designated().x(), m.designated().y());
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_DIRECT_FREE_YELLOW, 20.0));
+    EXPECT_GT(m.msg.command_timestamp - m.find(+E::TYPE_TOO_MANY_ROBOTS)->utime, 14'000'000);
+    m.run_s(9.8);
+    EXPECT_EQ(m.count(+E::TYPE_TOO_MANY_ROBOTS), 1);
 }
 
 TEST(GameControllerCards, EveryThirdCardGivesThePenaltyKickToTheOpponent)
