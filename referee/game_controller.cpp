@@ -506,6 +506,7 @@ void GameController::Impl::begin_stage(std::int8_t s, ControllerOutput &out)
     stage = s;
     out.changed = true;
     in_play = false;
+    game_events.clear(); // a new stage starts without the last stoppage's events
     for (auto &t : teams) {
         if (s == R::STAGE_NORMAL_SECOND_HALF_PRE || s == R::STAGE_EXTRA_FIRST_HALF_PRE ||
             s == R::STAGE_EXTRA_SECOND_HALF_PRE) {
