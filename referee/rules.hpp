@@ -39,7 +39,6 @@
     X(DBL, goal_kick_offset_m, 1.0, "m", "Goal Kick: 1 m from the goal line, 0.2 m from the touch line") \
     X(DBL, corner_kick_offset_m, 0.2, "m", "Corner Kick: 0.2 m from goal line and touch line") \
     X(DBL, penalty_behind_mark_m, 0.4, "m", "Penalty Kick: others 0.4 m behind the penalty mark") \
-    X(DBL, kickoff_centre_tolerance_m, 0.15, "m", "reading: ball \"in the centre\" = within the placement tolerance") \
     X(US, placement_time_us, 30'000'000, "s", "Ball Placement: 30 s") \
     X(DBL, placement_tolerance_m, 0.15, "m", "Ball Placement: within 0.15 m of the target") \
     X(DBL, placement_clearance_free_kick_m, 0.05, "m", "Ball Placement: no robot within 0.05 m (free kick next)") \
@@ -70,7 +69,7 @@
     X(US, stop_min_us, 2'000'000, "s", "reading: STOP lasts at least the 2 s grace before anything follows") \
     X(US, stop_timeout_us, 15'000'000, "s", "reading: continue after this even when robots are not clear") \
     X(US, prepare_timeout_us, 10'000'000, "s", "reading: NORMAL_START after this even when positions are illegal") \
-    X(US, too_many_robots_grace_us, 2'000'000, "s", "reading: time to take a robot off before the foul") \
+    X(US, too_many_robots_grace_us, 10'000'000, "s", "reading: time to drive a robot off the field before the foul") \
     X(US, publish_period_us, 100'000, "s", "Game Controller: the referee message at 10 Hz (and on every change)") \
     X(DBL, stalled_radius_m, 0.1, "m", "summary: stalled = the ball stays within 0.1 m") \
     X(US, stalled_window_us, 10'000'000, "s", "summary: ... for at least 10 s of running play")
