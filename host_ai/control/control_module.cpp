@@ -28,18 +28,44 @@ const char *to_string(PlannerUsed p)
         return "sub_goal";
     case PlannerUsed::Errt:
         return "errt";
+    case PlannerUsed::ErrtPartial:
+        return "errt_partial";
     }
     return "?";
 }
 
+PlannerCounts &PlannerCounts::operator+=(const PlannerCounts &o)
+{
+    frames += o.frames;
+    subgoal += o.subgoal;
+    errt += o.errt;
+    errt_partial += o.errt_partial;
+    none += o.none;
+    goal_moved += o.goal_moved;
+    avoided_motion += o.avoided_motion;
+    kept_previous += o.kept_previous;
+    return *this;
+}
+
+namespace {
+
+ErrtConfig errt_config(const ControlConfig &c)
+{
+    ErrtConfig e = c.errt;
+    e.partial_on_failure = true; // never give up: follow the tree towards the goal
+    return e;
+}
+
+} // namespace
+
 ControlModule::ControlModule(const ControlConfig &config)
-    : config_(config), errt_(config.errt), subgoal_(config.subgoal)
+    : config_(config), errt_(errt_config(config)), subgoal_(config.subgoal)
 {
 }
 
 ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldView &world) const
 {
-    ObstacleMap map(config_.field, config_.field.robot_radius_m + config_.clearance_margin_m);
+    ObstacleMap map(config_.field, config_.margins.planner_clearance_m(config_.field), config_.margins.wall_gap_m);
     for (const Vector2d &r : world.robots_m)
         map.add_robot(r);
     if (goal.avoid_ball && world.ball_m) {
@@ -50,31 +76,159 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
             map.add_ball(*world.ball_m);
         }
     }
+    for (const Capsule &c : goal.keep_out)
+        map.add_capsule(c);
     map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area);
     return map;
+}
+
+PlanResult ControlModule::plan(const ObstacleMap &map, const Vector2d &p, const Vector2d &goal, PlannerUsed &used)
+{
+    PlanResult path;
+    used = PlannerUsed::None;
+    if (config_.planner != PlannerChoice::Errt) {
+        path = subgoal_.plan(map, p, goal);
+        if (path.found()) {
+            used = PlannerUsed::SubGoal;
+            return path;
+        }
+    }
+    if (config_.planner != PlannerChoice::SubGoal) {
+        // ERRT whenever Sub-Goal fails.
+        path = errt_.plan(map, p, goal);
+        if (path.found())
+            used = PlannerUsed::Errt;
+        else if (path.status == PlanStatus::Partial)
+            used = PlannerUsed::ErrtPartial;
+    }
+    return path;
+}
+
+std::optional<std::pair<std::size_t, double>>
+ControlModule::first_conflict(const State2D &robot, const std::vector<Vector2d> &path, const WorldView &world) const
+{
+    if (path.size() < 2 || world.robots_vel_m_s.empty())
+        return std::nullopt;
+    const RobotLimits &L = config_.limits;
+    // Progress along the path: from the current speed towards a cruise speed between the
+    // forward and the sideways limits at the smaller acceleration.
+    const double v_max = 0.5 * (L.max_vel_forward_m_s + L.max_vel_sideways_m_s);
+    const double a = std::min(L.max_acc_forward_m_s2, L.max_acc_sideways_m_s2);
+    const double v0 = std::min(robot.vel_m_s.norm(), v_max);
+    const double total = path_length_m(path);
+    const double contact = 2.0 * config_.field.robot_radius_m + config_.margins.obstacle_gap_m;
+    for (double t = config_.prediction_step_s; t <= config_.prediction_horizon_s + 1e-9; t += config_.prediction_step_s) {
+        const double t_acc = (v_max - v0) / a;
+        const double s = t < t_acc ? v0 * t + 0.5 * a * t * t : v0 * t_acc + 0.5 * a * t_acc * t_acc + v_max * (t - t_acc);
+        if (s >= total + contact)
+            break;
+        // The point at arc length s.
+        Vector2d q = path.back();
+        double left = s;
+        for (std::size_t k = 1; k < path.size(); ++k) {
+            const double l = (path[k] - path[k - 1]).norm();
+            if (left <= l) {
+                q = l > 1e-12 ? Vector2d(path[k - 1] + (path[k] - path[k - 1]) * (left / l)) : path[k - 1];
+                break;
+            }
+            left -= l;
+        }
+        for (std::size_t j = 0; j < world.robots_m.size() && j < world.robots_vel_m_s.size(); ++j) {
+            const Vector2d &v = world.robots_vel_m_s[j];
+            if (v.norm() < config_.prediction_min_speed_m_s)
+                continue;
+            if ((world.robots_m[j] + v * t - q).norm() < contact)
+                return std::make_pair(j, t);
+        }
+    }
+    return std::nullopt;
 }
 
 RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goal, const WorldView &world)
 {
     RobotCommand cmd;
-    const ObstacleMap map = obstacle_map(goal, world);
+    ObstacleMap map = obstacle_map(goal, world);
     const Vector2d p = robot.pos_m;
+    ++counts_.frames;
 
-    if (config_.planner != PlannerChoice::Errt) {
-        cmd.path = subgoal_.plan(map, p, goal.pos_m);
-        if (cmd.path.found())
-            cmd.planner = PlannerUsed::SubGoal;
+    // A blocked goal becomes the nearest free point.
+    auto free_goal = [&](const ObstacleMap &m) {
+        if (m.point_free(goal.pos_m))
+            return goal.pos_m;
+        cmd.goal_moved = true;
+        return m.nearest_free_point(goal.pos_m).value_or(p);
+    };
+    Vector2d goal_m = free_goal(map);
+    cmd.path = plan(map, p, goal_m, cmd.planner);
+
+    // Predicted motion of the others: re-plan around the space a robot sweeps until the
+    // time the path would meet it.
+    if (const auto conflict = first_conflict(robot, cmd.path.waypoints_m, world)) {
+        const auto [j, t] = *conflict;
+        ObstacleMap swept = map;
+        const Vector2d &o = world.robots_m[j];
+        // Swept from now until a while after the meeting (it keeps going).
+        const double t_end = std::min(t + config_.prediction_after_s, config_.prediction_horizon_s + config_.prediction_after_s);
+        swept.add_capsule(Capsule{o, o + world.robots_vel_m_s[j] * t_end, config_.field.robot_radius_m});
+        PlannerUsed used = PlannerUsed::None;
+        const Vector2d g2 = swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m).value_or(goal_m);
+        PlanResult alt = plan(swept, p, g2, used);
+        if (alt.found() || (alt.status == PlanStatus::Partial && !cmd.path.found())) {
+            cmd.path = std::move(alt);
+            cmd.planner = used;
+            cmd.avoided_motion = true;
+            goal_m = g2;
+            map = std::move(swept);
+        }
     }
-    if (!cmd.path.found() && config_.planner != PlannerChoice::SubGoal) {
-        cmd.path = errt_.plan(map, p, goal.pos_m);
-        if (cmd.path.found())
-            cmd.planner = PlannerUsed::Errt;
+
+    // Stable plans: keep the previous path while it stays free and not much longer.
+    if (cmd.path.found() && previous_path_.size() >= 2 &&
+        (previous_path_.back() - goal_m).norm() <= config_.keep_goal_shift_m) {
+        std::vector<Vector2d> old{p};
+        // Drop the waypoints already passed (the next one is the first still ahead).
+        std::size_t k = 1;
+        while (k + 1 < previous_path_.size() && (previous_path_[k] - p).norm() < 0.05)
+            ++k;
+        old.insert(old.end(), previous_path_.begin() + static_cast<std::ptrdiff_t>(k), previous_path_.end() - 1);
+        old.push_back(goal_m);
+        bool free = true;
+        for (std::size_t i = 1; i < old.size() && free; ++i)
+            free = map.segment_free(old[i - 1], old[i]) || (i == 1 && !map.point_free(p));
+        if (free) {
+            old = smooth_path(map, std::move(old), 0);
+            if (path_length_m(old) <= config_.keep_path_ratio * cmd.path.length_m() + config_.keep_path_extra_m &&
+                old.size() >= 2) {
+                cmd.path.waypoints_m = std::move(old);
+                cmd.kept_previous = true;
+            }
+        }
     }
+    previous_path_ = cmd.path.waypoints_m;
+    cmd.goal_m = goal_m;
+
+    switch (cmd.planner) {
+    case PlannerUsed::SubGoal:
+        ++counts_.subgoal;
+        break;
+    case PlannerUsed::Errt:
+        ++counts_.errt;
+        break;
+    case PlannerUsed::ErrtPartial:
+        ++counts_.errt_partial;
+        break;
+    case PlannerUsed::None:
+        ++counts_.none;
+        break;
+    }
+    counts_.goal_moved += cmd.goal_moved ? 1 : 0;
+    counts_.avoided_motion += cmd.avoided_motion ? 1 : 0;
+    counts_.kept_previous += cmd.kept_previous ? 1 : 0;
 
     const RobotLimits &L = config_.limits;
     Vector2d waypoint = p; // no path: brake to a stop where we are
     Vector2d waypoint_vel = Vector2d::Zero();
-    if (cmd.path.found()) {
+    if (cmd.path.waypoints_m.size() >= 2) {
         const auto &w = cmd.path.waypoints_m;
         waypoint = w[1];
         if (w.size() > 2 && config_.pass_through_fraction > 0.0) {
@@ -91,7 +245,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
     }
     cmd.waypoint_m = waypoint;
     cmd.waypoint_vel_m_s = waypoint_vel;
-    cmd.reached = (goal.pos_m - p).norm() <= config_.reached_tolerance_m;
+    cmd.reached = (goal_m - p).norm() <= config_.reached_tolerance_m;
 
     // Robot frame at the current heading: x forward, y left.
     const Eigen::Matrix2d r = rotation(robot.angle_rad);

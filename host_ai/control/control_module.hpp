@@ -1,6 +1,16 @@
 // ControlModule: plans a path for one robot (Sub-Goal or ERRT) and turns it into the
 // velocity command for the next frame with Trajectory_2D towards the next waypoint.
 //
+// Motion that never gives up: a goal inside an obstacle (another robot, the ball's
+// clearance, a defence area, outside the boundary) is replaced by the nearest free point;
+// when Sub-Goal finds no path, ERRT runs; when ERRT does not reach the goal either, the
+// robot follows ERRT's path to the tree node nearest to the goal. The path is checked
+// against the predicted motion of the other robots (constant velocity over
+// prediction_horizon_s) and re-planned around the space a robot it would meet sweeps
+// until prediction_after_s past the meeting.
+// A previous path that is still free and not much longer than the new one is kept, so
+// that the robot does not flip between the sides of an obstacle from frame to frame.
+//
 // Frames: inputs are in the field frame. The trajectory is computed in the robot frame at
 // the current heading (x forward, y left), so that the forward and sideways limits apply
 // to their own axes; the command is the robot-frame velocity at the end of the next frame
@@ -8,7 +18,9 @@
 // every frame, so the heading change during a move is followed frame by frame.
 #pragma once
 
+#include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,7 +37,12 @@ enum class PlannerChoice {
     Errt,    // ERRT only
 };
 
-enum class PlannerUsed { None, SubGoal, Errt };
+enum class PlannerUsed {
+    None,        // no path at all: the robot brakes where it is
+    SubGoal,
+    Errt,
+    ErrtPartial, // ERRT's path towards the goal, short of it
+};
 
 const char *to_string(PlannerUsed p);
 
@@ -45,13 +62,26 @@ struct ControlConfig {
     PlannerChoice planner = PlannerChoice::Auto;
     ErrtConfig errt;
     SubGoalConfig subgoal;
-    double clearance_margin_m = 0.02; // kept beyond the robot radius
+    MotionMargins margins; // shared with the strategy (StrategyConfig::margins)
     // Pass-through speed at intermediate waypoints, as a fraction of the sideways speed
     // limit, scaled by cos(turn angle) and by what still allows stopping on the next
     // segment. 0 stops at every waypoint.
     double pass_through_fraction = 0.5;
     double reached_tolerance_m = 0.01;
     Trajectory2DOptions trajectory;
+    // Stable plans: the previous path (its goal within keep_goal_shift_m of the new one)
+    // is kept while it is free and at most keep_path_ratio times (plus keep_path_extra_m)
+    // as long as the new plan.
+    double keep_path_ratio = 1.3;
+    double keep_path_extra_m = 0.15;
+    double keep_goal_shift_m = 0.25;
+    // Predicted motion of the other robots: the path is checked at prediction_step_s
+    // intervals up to prediction_horizon_s, robots moving slower than
+    // prediction_min_speed_m_s count as standing.
+    double prediction_horizon_s = 1.0;
+    double prediction_step_s = 0.05;
+    double prediction_min_speed_m_s = 0.2;
+    double prediction_after_s = 0.4; // the swept space reaches this far past the meeting
 };
 
 struct NavigationGoal {
@@ -64,11 +94,16 @@ struct NavigationGoal {
     double ball_clearance_m = 0.0;
     bool avoid_own_defense_area = true;
     bool avoid_opponent_defense_area = true;
+    // Further regions to keep out of (e.g. the corridor between the ball and its
+    // placement position), robot centre by the planner's clearance.
+    std::vector<Capsule> keep_out;
 };
 
 // What the robot must avoid besides the field: the other robots (both teams) and the ball.
 struct WorldView {
     std::vector<Eigen::Vector2d> robots_m;
+    // Field-frame velocities in the order of robots_m; missing entries: standing.
+    std::vector<Eigen::Vector2d> robots_vel_m_s;
     std::optional<Eigen::Vector2d> ball_m;
 };
 
@@ -82,6 +117,23 @@ struct RobotCommand {
     Eigen::Vector2d waypoint_m = Eigen::Vector2d::Zero();
     Eigen::Vector2d waypoint_vel_m_s = Eigen::Vector2d::Zero(); // field frame pass-through
     bool reached = false;                                       // at the goal (position within tolerance)
+    Eigen::Vector2d goal_m = Eigen::Vector2d::Zero(); // planned to: the goal or the nearest free point
+    bool goal_moved = false;        // the goal was blocked: goal_m is the nearest free point
+    bool avoided_motion = false;    // re-planned around a robot the path would have met
+    bool kept_previous = false;     // the previous frame's path was kept (stable plans)
+};
+
+// Frames per outcome, since construction.
+struct PlannerCounts {
+    std::uint64_t frames = 0;
+    std::uint64_t subgoal = 0;
+    std::uint64_t errt = 0;
+    std::uint64_t errt_partial = 0;
+    std::uint64_t none = 0;
+    std::uint64_t goal_moved = 0;
+    std::uint64_t avoided_motion = 0;
+    std::uint64_t kept_previous = 0;
+    PlannerCounts &operator+=(const PlannerCounts &o);
 };
 
 class ControlModule {
@@ -94,11 +146,22 @@ public:
     // The obstacle map step() plans in (for tests and tools).
     ObstacleMap obstacle_map(const NavigationGoal &goal, const WorldView &world) const;
     const ControlConfig &config() const { return config_; }
+    const PlannerCounts &counts() const { return counts_; }
 
 private:
+    PlanResult plan(const ObstacleMap &map, const Eigen::Vector2d &start, const Eigen::Vector2d &goal,
+                    PlannerUsed &used);
+    // The first time the path meets a moving robot (index into world.robots_m) within
+    // the horizon, when it does.
+    std::optional<std::pair<std::size_t, double>> first_conflict(const State2D &robot,
+                                                                 const std::vector<Eigen::Vector2d> &path,
+                                                                 const WorldView &world) const;
+
     ControlConfig config_;
     ErrtPlanner errt_;
     SubGoalPlanner subgoal_;
+    std::vector<Eigen::Vector2d> previous_path_;
+    PlannerCounts counts_;
 };
 
 } // namespace skuba::ai

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace skuba::ai {
 
 using Eigen::Vector2d;
@@ -17,8 +19,6 @@ double distance_point_segment(const Vector2d &p, const Vector2d &a, const Vector
 }
 
 namespace {
-
-constexpr double kWallGapM = 0.02; // robot edge to the field wall, at least
 
 double cross(const Vector2d &a, const Vector2d &b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -67,11 +67,11 @@ double distance_segment_box(const Vector2d &a, const Vector2d &b, const Box &box
     return d;
 }
 
-ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m)
-    : field_(field), clearance_(clearance_m)
+ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double wall_gap_m)
+    : field_(field), clearance_(clearance_m), wall_gap_(wall_gap_m)
 {
     // Robot centres may use the run-off area up to a robot radius and a small gap from the wall.
-    const double margin = field.boundary_width_m - field.robot_radius_m - kWallGapM;
+    const double margin = field.boundary_width_m - field.robot_radius_m - wall_gap_m;
     const double hx = field.half_length_m() + margin;
     const double hy = field.half_width_m() + margin;
     bounds_ = Box{Vector2d(-hx, -hy), Vector2d(hx, hy)};
@@ -151,7 +151,7 @@ bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
 
 ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
 {
-    ObstacleMap m(field_, clearance_);
+    ObstacleMap m(field_, clearance_, wall_gap_);
     for (const Capsule &c : capsules_) {
         if (distance_point_segment(p, c.a_m, c.b_m) >= c.radius_m + clearance_)
             m.capsules_.push_back(c);
@@ -161,6 +161,69 @@ ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
             m.boxes_.push_back(b);
     }
     return m;
+}
+
+std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, double max_radius_m) const
+{
+    if (point_free(p))
+        return p;
+    constexpr double kOut = 1e-4; // just beyond the surface
+    const Vector2d q = p.cwiseMax(bounds_.min_m + Vector2d::Constant(kOut)).cwiseMin(bounds_.max_m - Vector2d::Constant(kOut));
+    // Exact projections out of each obstacle holding a point.
+    auto projections = [&](const Vector2d &x, std::vector<Vector2d> &out) {
+        out.push_back(x);
+        for (const Capsule &c : capsules_) {
+            const Vector2d ab = c.b_m - c.a_m;
+            const double len2 = ab.squaredNorm();
+            const double t = len2 > 0.0 ? std::clamp((x - c.a_m).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            const Vector2d on = c.a_m + t * ab;
+            const double r = c.radius_m + clearance_ + kOut;
+            Vector2d d = x - on;
+            if (d.norm() >= r)
+                continue;
+            if (d.norm() < 1e-9) {
+                d = len2 > 0.0 ? Vector2d(-ab.y(), ab.x()) : Vector2d(-on.x(), -on.y());
+                if (d.norm() < 1e-9)
+                    d = Vector2d(-1.0, 0.0);
+            }
+            out.push_back(on + d.normalized() * r);
+        }
+        for (const Box &b : boxes_) {
+            const double r = clearance_ + kOut;
+            if (distance_point_box(x, b) >= r)
+                continue;
+            out.emplace_back(b.min_m.x() - r, x.y());
+            out.emplace_back(b.max_m.x() + r, x.y());
+            out.emplace_back(x.x(), b.min_m.y() - r);
+            out.emplace_back(x.x(), b.max_m.y() + r);
+        }
+    };
+    std::vector<Vector2d> first, second;
+    projections(q, first);
+    for (const Vector2d &c : first)
+        projections(c, second);
+    std::optional<Vector2d> best;
+    double best_d = max_radius_m;
+    for (const Vector2d &c : second) {
+        const double d = (c - p).norm();
+        if (d <= best_d && point_free(c)) {
+            best_d = d;
+            best = c;
+        }
+    }
+    // Rings around p, 1 cm apart, up to the best projection found.
+    constexpr double kRingStep = 0.01;
+    constexpr int kAngles = 64;
+    for (double r = kRingStep; r < best_d; r += kRingStep) {
+        for (int k = 0; k < kAngles; ++k) {
+            const double a = kTwoPi * k / kAngles;
+            const Vector2d c = p + r * Vector2d(std::cos(a), std::sin(a));
+            if (point_free(c)) {
+                return c;
+            }
+        }
+    }
+    return best;
 }
 
 } // namespace skuba::ai

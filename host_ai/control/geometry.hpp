@@ -2,6 +2,7 @@
 // the opponent goal, origin at the centre).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +29,24 @@ struct Capsule {
     double radius_m;
 };
 
+// Every distance the strategy and the planner must agree on, in one place: the planner
+// inflates obstacles by planner_clearance_m() and the strategy puts its targets at
+// least target_clearance_m() away from what the planner avoids, so that no target the
+// strategy chooses is "blocked" for the planner by a rounding of margins.
+struct MotionMargins {
+    double obstacle_gap_m = 0.02; // robot edge to any obstacle the planner avoids
+    double target_gap_m = 0.03;   // a strategy target, beyond the planner's inflated obstacle
+    double wall_gap_m = 0.02;     // robot edge to the field wall, at least
+
+    // Robot centre to an obstacle's surface, as the planner keeps it.
+    double planner_clearance_m(const FieldGeometry &f) const { return f.robot_radius_m + obstacle_gap_m; }
+    // Robot centre to an obstacle's surface, as the strategy places targets.
+    double target_clearance_m(const FieldGeometry &f) const { return planner_clearance_m(f) + target_gap_m; }
+    // How far beyond the field lines a robot centre may go (the run-off area less the
+    // robot and the wall gap).
+    double runoff_m(const FieldGeometry &f) const { return f.boundary_width_m - f.robot_radius_m - wall_gap_m; }
+};
+
 // Distance helpers.
 double distance_point_segment(const Eigen::Vector2d &p, const Eigen::Vector2d &a, const Eigen::Vector2d &b);
 double distance_segment_segment(const Eigen::Vector2d &a0, const Eigen::Vector2d &a1,
@@ -41,7 +60,7 @@ double distance_segment_box(const Eigen::Vector2d &a, const Eigen::Vector2d &b, 
 // centre). Other robots are circles of their radius, the ball a circle of its radius.
 class ObstacleMap {
 public:
-    ObstacleMap(const FieldGeometry &field, double clearance_m);
+    ObstacleMap(const FieldGeometry &field, double clearance_m, double wall_gap_m = MotionMargins{}.wall_gap_m);
 
     void add_robot(const Eigen::Vector2d &centre_m); // a circle of field.robot_radius_m
     void add_ball(const Eigen::Vector2d &centre_m);  // a circle of field.ball_radius_m
@@ -67,10 +86,16 @@ public:
     // A copy without the obstacles that contain p (used when a robot starts in collision,
     // e.g. touching another robot: it may then leave).
     ObstacleMap without_obstacles_at(const Eigen::Vector2d &p) const;
+    // The free point nearest to p (p itself when it is free): the exact projections of p
+    // out of the obstacles that hold it (twice, for overlapping obstacles), and failing
+    // those rings of growing radius around p; nullopt when nothing is free within
+    // max_radius_m.
+    std::optional<Eigen::Vector2d> nearest_free_point(const Eigen::Vector2d &p, double max_radius_m = 3.0) const;
 
 private:
     FieldGeometry field_;
     double clearance_;
+    double wall_gap_;
     Box bounds_;
     std::vector<Capsule> capsules_;
     std::vector<Box> boxes_;

@@ -77,6 +77,8 @@ const char *to_string(PlanStatus s)
         return "goal_blocked";
     case PlanStatus::NoPath:
         return "no_path";
+    case PlanStatus::Partial:
+        return "partial";
     }
     return "?";
 }
@@ -258,8 +260,13 @@ PlanResult ErrtPlanner::plan(const ObstacleMap &map_in, const Vector2d &start_in
         const bool ok = grow(map, start, goal, raw, attempts);
         total_attempts += attempts;
         if (!ok) {
-            if (t == 0)
-                return failure(PlanStatus::NoPath, pre, total_attempts);
+            if (t == 0) {
+                if (!config_.partial_on_failure || raw.size() < 2)
+                    return failure(PlanStatus::NoPath, pre, total_attempts);
+                PlanResult r = finish(pre, start_in, smooth_path(map, raw, config_.refine_passes), total_attempts);
+                r.status = PlanStatus::Partial;
+                return r;
+            }
             continue;
         }
         std::vector<Vector2d> smooth = smooth_path(map, raw, config_.refine_passes);
@@ -292,6 +299,8 @@ bool ErrtPlanner::grow(const ObstacleMap &map, const Vector2d &start, const Vect
     const std::size_t max_nodes = static_cast<std::size_t>(std::max(config_.max_nodes, 2));
     const int max_attempts = 4 * config_.max_nodes;
     int goal_parent = -1;
+    std::size_t closest = 0; // the node nearest to the goal
+    double closest_d2 = (start - goal).squaredNorm();
     attempts = 0;
     for (; attempts < max_attempts && nodes_.size() < max_nodes; ++attempts) {
         const double r = rng_.uniform01();
@@ -337,6 +346,10 @@ bool ErrtPlanner::grow(const ObstacleMap &map, const Vector2d &start, const Vect
                 break;
             add_node(to, static_cast<int>(from_index));
             from_index = nodes_.size() - 1;
+            if ((to - goal).squaredNorm() < closest_d2) {
+                closest_d2 = (to - goal).squaredNorm();
+                closest = from_index;
+            }
             if (map.segment_free(to, goal)) {
                 goal_parent = static_cast<int>(from_index);
                 break;
@@ -347,9 +360,13 @@ bool ErrtPlanner::grow(const ObstacleMap &map, const Vector2d &start, const Vect
         if (goal_parent >= 0)
             break;
     }
-    if (goal_parent < 0)
-        return false;
     raw.clear();
+    if (goal_parent < 0) {
+        for (int k = static_cast<int>(closest); k >= 0; k = parents_[static_cast<std::size_t>(k)])
+            raw.push_back(nodes_[static_cast<std::size_t>(k)]);
+        std::reverse(raw.begin(), raw.end());
+        return false;
+    }
     raw.push_back(goal);
     for (int k = goal_parent; k >= 0; k = parents_[static_cast<std::size_t>(k)]) {
         raw.push_back(nodes_[static_cast<std::size_t>(k)]);

@@ -17,6 +17,8 @@ enum class PlanStatus {
     StartBlocked, // never returned: a start in collision is tolerated (see PlanResult)
     GoalBlocked,  // the goal is inside an obstacle or outside the boundary
     NoPath,       // none found within the planner's bounds
+    Partial,      // ERRT with partial_on_failure: no path to the goal; the waypoints lead
+                  // to the tree node nearest to it (found() is false)
 };
 
 const char *to_string(PlanStatus s);
@@ -63,6 +65,9 @@ struct ErrtConfig {
     int max_connect_steps = 8;    // steps per extension towards one target
     int refine_passes = 3;        // smoothing (smooth_path)
     int tries = 4;                // independent trees per plan; the shortest path wins
+    // When no path reaches the goal: return the path to the tree node nearest to it
+    // (status Partial) instead of nothing, so that a robot still moves towards its goal.
+    bool partial_on_failure = false;
     std::uint64_t seed = 1;
 };
 
@@ -85,6 +90,8 @@ private:
     ErrtConfig config_;
     Rng rng_;
     std::vector<Eigen::Vector2d> cache_;
+    // Grows one tree; false when it does not reach the goal (raw then leads to the node
+    // nearest to the goal).
     bool grow(const ObstacleMap &map, const Eigen::Vector2d &start, const Eigen::Vector2d &goal,
               std::vector<Eigen::Vector2d> &raw, int &attempts);
     void reset_grid(const Box &bounds);

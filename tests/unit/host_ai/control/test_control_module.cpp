@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "host_ai/control/control_module.hpp"
 
 namespace skuba::ai {
@@ -117,20 +118,133 @@ TEST(ControlModule, AutoUsesSubGoalWhenItFindsAPathAndErrtOtherwise)
     EXPECT_EQ(errt_only.step(robot, goal, w).planner, PlannerUsed::Errt);
 }
 
-TEST(ControlModule, NoPathBrakesToAStopAndSaysSo)
+TEST(ControlModule, AGoalInsideAnInflatedRobotBecomesTheNearestFreePointAndTheRobotMoves)
 {
-    ControlConfig cfg;
-    cfg.planner = PlannerChoice::SubGoal;
-    ControlModule cm(cfg);
+    ControlModule cm;
+    State2D robot;
+    robot.pos_m = {-1.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {1.05, 0.0}; // 5 cm from the centre of a robot at (1, 0)
+    WorldView w;
+    w.robots_m.push_back({1.0, 0.0});
+    const RobotCommand c = cm.step(robot, goal, w);
+    EXPECT_TRUE(c.goal_moved);
+    // The obstacle's radius 0.09 m plus the planner's clearance (robot 0.09 + gap 0.02):
+    // the free point straight out from the centre through the goal, 1.2 m from the origin.
+    const double r = 0.09 + cm.config().margins.planner_clearance_m(cm.config().field);
+    EXPECT_NEAR(c.goal_m.x(), 1.0 + r, 1e-3);
+    EXPECT_NEAR(c.goal_m.y(), 0.0, 1e-3);
+    EXPECT_EQ(c.planner, PlannerUsed::SubGoal);
+    EXPECT_GT(c.vel_field_m_s.x(), 0.01); // it sets off towards the free point
+}
+
+TEST(ControlModule, AGoalInsideTheOpponentDefenceAreaBecomesThePointJustInFrontOfIt)
+{
+    ControlModule cm;
     State2D robot;
     robot.pos_m = {0.0, 0.0};
     robot.vel_m_s = {1.0, 0.0};
     NavigationGoal goal;
-    goal.pos_m = {4.2, 0.0}; // inside the opponent defence area
+    goal.pos_m = {4.0, 0.3};
     const RobotCommand c = cm.step(robot, goal, WorldView{});
-    EXPECT_EQ(c.planner, PlannerUsed::None);
-    EXPECT_EQ(c.path.status, PlanStatus::GoalBlocked);
-    EXPECT_LT(c.vel_robot_m_s.x(), 1.0); // decelerating
+    EXPECT_TRUE(c.goal_moved);
+    // Defence area front at x = 4.5 - 1.0; the planner keeps robot radius + gap from it.
+    EXPECT_NEAR(c.goal_m.x(), 3.5 - cm.config().margins.planner_clearance_m(cm.config().field), 1e-3);
+    EXPECT_NEAR(c.goal_m.y(), 0.3, 1e-3);
+    EXPECT_TRUE(c.path.found());
+    EXPECT_GT(c.vel_robot_m_s.x(), 0.5); // still driving, not braking
+}
+
+TEST(ControlModule, AGoalWalledInByRobotsStillMovesTheRobotAlongErrtsPartialPath)
+{
+    ControlModule cm;
+    State2D robot;
+    robot.pos_m = {-2.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {2.0, 0.0};
+    WorldView w; // a closed ring of robots (centres 0.18 m apart) around the goal
+    for (int k = 0; k < 24; ++k) {
+        const double a = 2.0 * kPi * k / 24.0;
+        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
+    }
+    const RobotCommand c = cm.step(robot, goal, w);
+    EXPECT_EQ(c.planner, PlannerUsed::ErrtPartial);
+    EXPECT_GT(c.vel_field_m_s.x(), 0.01);
+    EXPECT_EQ(cm.counts().errt_partial, 1u);
+    EXPECT_EQ(cm.counts().frames, 1u);
+}
+
+TEST(ControlModule, PlannerCountsAddUpToTheFramesRun)
+{
+    ControlConfig cfg;
+    cfg.subgoal.max_depth = 0; // straight lines only
+    ControlModule cm(cfg);
+    State2D robot;
+    robot.pos_m = {-2.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {2.0, 0.0};
+    cm.step(robot, goal, wall_of_robots()); // blocked: ERRT
+    cm.step(robot, goal, WorldView{});      // free: Sub-Goal
+    const PlannerCounts &n = cm.counts();
+    EXPECT_EQ(n.frames, 2u);
+    EXPECT_EQ(n.errt, 1u);
+    EXPECT_EQ(n.subgoal, 1u);
+    EXPECT_EQ(n.subgoal + n.errt + n.errt_partial + n.none, n.frames);
+}
+
+TEST(ControlModule, APathThatWouldMeetACrossingRobotWithin1sIsRePlannedAroundItsSweptPath)
+{
+    ControlModule cm;
+    State2D robot;
+    robot.pos_m = {-1.0, 0.0};
+    robot.vel_m_s = {2.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {2.0, 0.0};
+    WorldView w;
+    w.robots_m.push_back({0.0, -0.8}); // crosses our line at 1.6 m/s: at (0, 0) after 0.5 s
+    w.robots_vel_m_s.push_back({0.0, 1.6});
+    const RobotCommand c = cm.step(robot, goal, w);
+    EXPECT_TRUE(c.avoided_motion);
+    ASSERT_TRUE(c.path.found());
+    // Every segment keeps two robot radii from the crossing robot's path up to (0, 0).
+    for (std::size_t k = 1; k < c.path.waypoints_m.size(); ++k) {
+        EXPECT_GE(distance_segment_segment(c.path.waypoints_m[k - 1], c.path.waypoints_m[k], Vector2d(0.0, -0.8),
+                                           Vector2d(0.0, 0.0)),
+                  0.18);
+    }
+    // A robot standing there is no reason to re-plan for motion.
+    WorldView still = w;
+    still.robots_vel_m_s[0] = Vector2d::Zero();
+    ControlModule cm2;
+    EXPECT_FALSE(cm2.step(robot, goal, still).avoided_motion);
+}
+
+TEST(ControlModule, ARobotPassingASymmetricObstacleNeverSwitchesSides)
+{
+    ControlModule cm;
+    State2D robot;
+    robot.pos_m = {-2.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {2.0, 0.0};
+    WorldView w;
+    w.robots_m.push_back({0.0, 0.0}); // dead ahead: either side is as short
+    const double dt = cm.config().frame_s;
+    int side = 0;
+    int switches = 0;
+    for (int k = 0; k < 240 && robot.pos_m.x() < 0.0; ++k) {
+        const RobotCommand c = cm.step(robot, goal, w);
+        if (c.path.waypoints_m.size() > 2) {
+            const int s = c.path.waypoints_m[1].y() > 0.0 ? 1 : -1;
+            switches += (side != 0 && s != side) ? 1 : 0;
+            side = s;
+        }
+        robot.pos_m += 0.5 * (robot.vel_m_s + c.vel_field_m_s) * dt;
+        robot.vel_m_s = c.vel_field_m_s;
+        // Vision noise of a few millimetres sideways.
+        robot.pos_m.y() += (k % 2 == 0 ? 0.003 : -0.003);
+    }
+    EXPECT_EQ(switches, 0);
+    EXPECT_GT(robot.pos_m.x(), -0.5);
 }
 
 TEST(ControlModule, RobotFrameCommandRotatesBackToFieldFrameVelocity)
