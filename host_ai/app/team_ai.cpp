@@ -8,10 +8,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "lcm_types/bus/bus.hpp"
-#include "host_ai/strategy/game_state.hpp"
+#include "common/channels.hpp"
 #include "host_ai/radio/radio_link.hpp"
+#include "host_ai/strategy/game_state.hpp"
+#include "host_ai/strategy/simple_policy.hpp"
+#include "host_ai/vision/model_estimators.hpp"
 #include "host_ai/vision/vision_module.hpp"
+#include "lcm_types/bus/bus.hpp"
 #include "skuba/ai_debug_t.hpp"
 #include "skuba/ai_robot_debug_t.hpp"
 #include "skuba/radio_frame_t.hpp"
@@ -29,16 +32,26 @@ namespace {
 // its 60 Hz frames 16 or 17 ms apart).
 constexpr double kJitterToleranceShare = 0.25;
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
-
-const char *team_suffix(Team t) { return t == Team::Blue ? "BLUE" : "YELLOW"; }
-
 // Field frame <-> team frame: the identity, or a rotation by 180 deg (its own inverse).
 struct Frame {
     bool flip = false;
     Eigen::Vector2d vec(const Eigen::Vector2d &v) const { return flip ? Eigen::Vector2d(-v) : v; }
-    double angle(double a) const { return flip ? wrap(a + kPi) : a; }
+    double angle(double a) const { return flip ? wrap_angle(a + kPi) : a; }
 };
+
+// The referee's max_allowed_bots for a team when the message carries it (-1 otherwise).
+template <class T>
+auto max_allowed_bots(const T &team, int) -> decltype(static_cast<int>(team.max_allowed_bots))
+{
+    return static_cast<int>(team.max_allowed_bots);
+}
+template <class T> int max_allowed_bots(const T &, long) { return -1; }
+
+Eigen::Vector2d rotate(const Eigen::Vector2d &v, double a)
+{
+    const double c = std::cos(a), s = std::sin(a);
+    return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
 
 } // namespace
 
@@ -72,7 +85,8 @@ const char *play_name(Play p)
 struct TeamAI::Impl {
     Impl(TeamConfig c, Bus &b)
         : cfg(std::move(c)), bus(b), frame_conv{cfg.our_goal_at_positive_x}, vision(vision_config(cfg)),
-          tracker(cfg.team), strategy(cfg.strategy), radio(static_cast<int>(cfg.team))
+          tracker(cfg.team), strategy(cfg.strategy), simple(cfg.strategy.field), radio(static_cast<int>(cfg.team)),
+          latency(latency_params(cfg))
     {
         if (!(cfg.frame_rate_hz > 0.0) || !std::isfinite(cfg.frame_rate_hz)) {
             throw std::invalid_argument("TeamAI: frame_rate_hz must be positive");
@@ -88,11 +102,18 @@ struct TeamAI::Impl {
             tracker.on_referee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,
                               Eigen::Vector2d::Zero(), 0);
         }
-        const std::string s = team_suffix(cfg.team);
-        cmd_channel = "SKUBA_RADIO_CMD_" + s;
-        fb_channel = "SKUBA_RADIO_FB_" + s;
-        feedback_channel = "SKUBA_FEEDBACK_" + s;
-        debug_channel = "SKUBA_AI_DEBUG_" + s;
+        cmd_channel = channel::radio_command(cfg.team);
+        fb_channel = channel::radio_feedback(cfg.team);
+        feedback_channel = channel::feedback(cfg.team);
+        debug_channel = channel::ai_debug(cfg.team);
+    }
+
+    static LatencyEstimator::Params latency_params(const TeamConfig &c)
+    {
+        LatencyEstimator::Params p;
+        p.default_s = c.latency_s;
+        p.default_tau_s = c.vision.robot.tau_lin_s;
+        return p;
     }
 
     static Config vision_config(const TeamConfig &c)
@@ -109,6 +130,7 @@ struct TeamAI::Impl {
         if (it == controls.end()) {
             ControlConfig cc;
             cc.field = cfg.strategy.field;
+            cc.margins = cfg.strategy.margins; // one source for the strategy's and the planner's margins
             cc.limits = cfg.limits;
             cc.frame_s = 1.0 / cfg.frame_rate_hz;
             cc.planner = cfg.planner;
@@ -126,6 +148,7 @@ struct TeamAI::Impl {
         if (!std::isfinite(t)) {
             return;
         }
+        learn_from_detections(msg, t);
         if (!first_vision_s) {
             first_vision_s = t;
         }
@@ -150,8 +173,9 @@ struct TeamAI::Impl {
                 controls.clear(); // their ERRT caches hold waypoints of the other team frame
             }
         }
-        const Eigen::Vector2d target_field(msg.designated_x_mm / 1000.0, msg.designated_y_mm / 1000.0);
+        const Eigen::Vector2d target_field(msg.designated_x_mm / kMmPerM, msg.designated_y_mm / kMmPerM);
         tracker.on_referee(msg.command, msg.command_counter, frame_conv.vec(target_field), us.goalie);
+        tracker.set_max_robots(max_allowed_bots(us, 0));
     }
 
     void on_feedback(const radio_frame_t &frame)
@@ -178,7 +202,19 @@ struct TeamAI::Impl {
         bus.publish(feedback_channel, *fb);
     }
 
+    // The frame, in named steps.
     void run_frame(double t_s);
+    void learn_from_detections(const vision_detection_t &msg, double t_s);
+    void update_models(double t_s);
+    StrategyInput strategy_input(const WorldState &ws, double t_s, std::vector<double> &own_omega);
+    std::vector<RobotTask> decide(const StrategyInput &in);
+    State2D start_state(const RobotView &me, double omega_rad_s) const;
+    NavigationGoal navigation_goal(const RobotTask &task, const StrategyInput &in) const;
+    WorldView obstacles(const StrategyInput &in, std::size_t self) const;
+    RadioCommand drive(const RobotTask &task, const RobotView &me, double omega_rad_s, const StrategyInput &in,
+                       ai_robot_debug_t &rd);
+    void send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime);
+    ai_debug_t debug_header(const StrategyInput &in, std::int64_t utime) const;
 
     struct RobotLinkState {
         bool has_ball = false;
@@ -196,7 +232,11 @@ struct TeamAI::Impl {
     VisionModule vision;
     GameStateTracker tracker;
     StrategyModule strategy;
+    SimplePolicy simple;
     RadioLink radio;
+    LatencyEstimator latency;
+    BallDecelEstimator ball_decel;
+    ChipTracker chips;
     std::map<int, ControlModule> controls; // one per robot id: each keeps its ERRT cache
     std::array<RobotLinkState, kRobotsPerTeam> links{};
     TeamCounters counters;
@@ -208,16 +248,71 @@ struct TeamAI::Impl {
     std::string cmd_channel, fb_channel, feedback_channel, debug_channel;
 };
 
-void TeamAI::Impl::run_frame(double t_s)
+void TeamAI::Impl::learn_from_detections(const vision_detection_t &msg, double t_s)
 {
-    const auto wall_start = std::chrono::steady_clock::now(); // informational only
-    last_frame_s = t_s;
-    ++counters.frames;
-    const std::int64_t utime = std::llround(t_s * 1e6);
-    const WorldState ws = vision.estimate(t_s);
+    // Raw detections (not the filter's estimates, which already assume a latency and a
+    // ball model) feed the estimators.
     const Team us = cfg.team;
-    const Team them = us == Team::Blue ? Team::Yellow : Team::Blue;
+    const auto &own = us == Team::Blue ? msg.robots_blue : msg.robots_yellow;
+    const int n_own = us == Team::Blue ? msg.n_robots_blue : msg.n_robots_yellow;
+    double nearest_robot = 1e9;
+    const bool ball_seen = msg.n_balls > 0 && !msg.balls.empty() && std::isfinite(msg.balls[0].x) &&
+                           std::isfinite(msg.balls[0].y);
+    const Eigen::Vector2d ball = ball_seen ? Eigen::Vector2d(msg.balls[0].x / kMmPerM, msg.balls[0].y / kMmPerM)
+                                           : Eigen::Vector2d::Zero();
+    for (int i = 0; i < n_own && i < static_cast<int>(own.size()); ++i) {
+        const vision_robot_t &r = own[static_cast<std::size_t>(i)];
+        if (std::isfinite(r.x) && std::isfinite(r.y)) {
+            const Eigen::Vector2d p(r.x / kMmPerM, r.y / kMmPerM);
+            latency.note_detection(r.robot_id, t_s, p);
+            nearest_robot = std::min(nearest_robot, (p - ball).norm());
+        }
+    }
+    const auto &other = us == Team::Blue ? msg.robots_yellow : msg.robots_blue;
+    const int n_other = us == Team::Blue ? msg.n_robots_yellow : msg.n_robots_blue;
+    for (int i = 0; i < n_other && i < static_cast<int>(other.size()); ++i) {
+        const vision_robot_t &r = other[static_cast<std::size_t>(i)];
+        if (std::isfinite(r.x) && std::isfinite(r.y)) {
+            nearest_robot = std::min(nearest_robot, (Eigen::Vector2d(r.x / kMmPerM, r.y / kMmPerM) - ball).norm());
+        }
+    }
+    if (ball_seen && msg.n_balls == 1) {
+        ball_decel.note_ball(t_s, ball, nearest_robot);
+        if (msg.camera_id >= 0 && static_cast<std::size_t>(msg.camera_id) < cfg.vision.cameras_m.size()) {
+            chips.note_ball(t_s, ball, cfg.vision.cameras_m[static_cast<std::size_t>(msg.camera_id)]);
+        }
+    }
+}
 
+void TeamAI::Impl::update_models(double t_s)
+{
+    // Latency: the age of the newest vision frame (time stamps) plus the actuation
+    // latency learnt from commands against observed motion.
+    counters.actuation_latency_s = latency.latency_s();
+    counters.latency_converged = latency.converged();
+    if (cfg.estimate_latency && latency.converged()) {
+        const double age = last_vision_s ? std::max(0.0, t_s - *last_vision_s) : 0.0;
+        counters.latency_s = age + counters.actuation_latency_s;
+    } else {
+        counters.latency_s = cfg.latency_s;
+    }
+    vision.set_latency_s(counters.latency_s);
+    if (cfg.estimate_latency && latency.converged()) {
+        vision.set_robot_response_s(latency.tau_s());
+    }
+    counters.robot_response_s = vision.config().robot.tau_lin_s;
+    if (cfg.estimate_ball_model) {
+        vision.set_ball_decelerations(ball_decel.slide_decel_m_s2(), ball_decel.roll_decel_m_s2());
+    }
+    counters.ball_roll_decel_m_s2 = vision.config().ball_model.roll_decel_m_s2;
+    counters.ball_slide_decel_m_s2 = vision.config().ball_model.slide_decel_m_s2;
+    counters.chips_tracked = chips.chips();
+}
+
+StrategyInput TeamAI::Impl::strategy_input(const WorldState &ws, double t_s, std::vector<double> &own_omega)
+{
+    const Team us = cfg.team;
+    const Team them = other_team(us);
     // The world in the team frame, own robots and the ball at the predicted time.
     StrategyInput in;
     in.t_s = t_s;
@@ -245,9 +340,8 @@ void TeamAI::Impl::run_frame(double t_s)
     if (in.own.size() > static_cast<size_t>(cfg.max_robots)) {
         in.own.resize(static_cast<size_t>(cfg.max_robots));
     }
-    std::stable_sort(in.own.begin(), in.own.end(),
-                     [](const RobotView &a, const RobotView &b) { return a.id < b.id; });
-    std::vector<double> own_omega;
+    std::stable_sort(in.own.begin(), in.own.end(), [](const RobotView &a, const RobotView &b) { return a.id < b.id; });
+    own_omega.clear();
     for (const RobotView &r : in.own) {
         const RobotEstimate &e = ws.robot(us, r.id);
         own_omega.push_back(e.has_prediction ? e.predicted_velocity.z() : e.velocity.z());
@@ -271,14 +365,156 @@ void TeamAI::Impl::run_frame(double t_s)
         in.ball_vel_m_s = frame_conv.vec(ws.ball.predicted_vel_m_s);
         tracker.on_ball(last_ball_team_m);
     }
+    // A chip in the air: the strategy sees the ball where and when it lands (its rolling
+    // path from there), since nobody can take it before.
+    if (const auto chip = chips.flight(ws.t_predicted_s)) {
+        last_ball_team_m = frame_conv.vec(chip->landing_point_m());
+        in.ball_vel_m_s = frame_conv.vec(chip->v_m_s);
+    }
     in.ball_m = last_ball_team_m;
+    in.ball_decel_m_s2 = vision.config().ball_model.roll_decel_m_s2;
     in.game = tracker.state();
+    return in;
+}
 
-    const std::vector<RobotTask> tasks = strategy.step(in);
+std::vector<RobotTask> TeamAI::Impl::decide(const StrategyInput &in)
+{
+    std::vector<RobotTask> tasks = cfg.policy == Policy::Simple ? simple.step(in) : strategy.step(in);
+    for (const RobotTask &t : tasks) {
+        counters.robots_taken_off += t.role == Role::Substitute ? 1 : 0;
+    }
+    return tasks;
+}
 
+State2D TeamAI::Impl::start_state(const RobotView &me, double omega_rad_s) const
+{
+    State2D s;
+    s.pos_m = me.pos_m;
+    s.vel_m_s = me.vel_m_s;
+    s.angle_rad = me.theta_rad;
+    s.ang_vel_rad_s = omega_rad_s;
+    // Continue from the previous command while the robot follows it: the velocity
+    // estimate lags the robot during accelerations, and planning from it would re-send
+    // ever smaller accelerations.
+    const RobotLinkState &l = links[static_cast<size_t>(me.id)];
+    if (l.last_cmd_moving && l.last_cmd_frame + 1 == counters.frames) {
+        const Eigen::Vector2d v_cmd = rotate(l.last_cmd.head<2>(), me.theta_rad);
+        if ((v_cmd - me.vel_m_s).norm() <= cfg.follow_tolerance_m_s &&
+            std::abs(l.last_cmd.z() - omega_rad_s) <= cfg.follow_tolerance_rad_s) {
+            s.vel_m_s = v_cmd;
+            s.ang_vel_rad_s = l.last_cmd.z();
+        }
+    }
+    return s;
+}
+
+NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const StrategyInput &in) const
+{
+    NavigationGoal goal;
+    goal.pos_m = task.target_m;
+    goal.angle_rad = task.target_theta_rad;
+    goal.avoid_ball = task.avoid_ball && in.ball_visible;
+    // 1 cm less than asked, so that a target placed exactly at the clearance (the
+    // strategy's push_out) is not inside the obstacle by rounding.
+    goal.ball_clearance_m = std::max(0.0, task.ball_clearance_m - 0.01);
+    // A robot already inside the clearance (e.g. when STOP comes) leaves it without
+    // crossing the ball: the planners shrink an obstacle that holds the start to just
+    // short of it (ObstacleMap::without_obstacles_at).
+    goal.avoid_own_defense_area = task.avoid_defense_areas;
+    goal.avoid_opponent_defense_area = task.role != Role::Goalie;
+    goal.opponent_defense_extra_m = task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
+    goal.keep_out = task.keep_out;
+    return goal;
+}
+
+WorldView TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self) const
+{
+    WorldView world;
+    for (size_t j = 0; j < in.own.size(); ++j) {
+        if (j != self) {
+            world.robots_m.push_back(in.own[j].pos_m);
+            world.robots_vel_m_s.push_back(in.own[j].vel_m_s);
+        }
+    }
+    for (const RobotView &o : in.opponents) {
+        world.robots_m.push_back(o.pos_m);
+        world.robots_vel_m_s.push_back(o.vel_m_s);
+    }
+    if (in.ball_visible) {
+        world.ball_m = in.ball_m;
+    }
+    return world;
+}
+
+RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, double omega_rad_s,
+                                 const StrategyInput &in, ai_robot_debug_t &rd)
+{
+    RadioCommand rc;
+    rc.robot_id = task.id;
+    if (task.stop) {
+        rc.stop = true;
+        rc.charge = false;
+        return rc;
+    }
+    const std::size_t self = static_cast<std::size_t>(&me - in.own.data());
+    ControlModule &cm = control(task.id);
+    const PlannerCounts before = cm.counts();
+    const RobotCommand cmd = cm.step(start_state(me, omega_rad_s), navigation_goal(task, in), obstacles(in, self));
+    PlannerCounts delta = cm.counts();
+    delta.frames -= before.frames;
+    delta.subgoal -= before.subgoal;
+    delta.errt -= before.errt;
+    delta.errt_partial -= before.errt_partial;
+    delta.none -= before.none;
+    delta.goal_moved -= before.goal_moved;
+    delta.avoided_motion -= before.avoided_motion;
+    delta.kept_previous -= before.kept_previous;
+    counters.planner += delta;
+    Eigen::Vector2d v = cmd.vel_robot_m_s;
+    if (task.max_speed_m_s >= 0.0 && v.norm() > task.max_speed_m_s) {
+        v *= task.max_speed_m_s / v.norm();
+    }
+    rc.vx_m_s = v.x();
+    rc.vy_m_s = v.y();
+    rc.omega_rad_s = cmd.ang_vel_rad_s;
+    rc.dribbler_rpm = std::clamp(task.dribbler, 0.0, 1.0) * cfg.max_dribbler_rpm;
+    rc.kick = task.kick;
+    // Never above the rules' ball speed (the strategy asks for less).
+    const double speed = std::min(task.kick_speed_m_s, cfg.strategy.rules.max_ball_speed_m_s);
+    rc.kick_power = std::clamp(speed / cfg.kick_speed_full_power_m_s, 0.0, 1.0);
+    rc.kick_on_breakbeam = task.kick_on_breakbeam;
+    rc.charge = true;
+    rd.planner = to_string(cmd.planner);
+    for (const Eigen::Vector2d &w : cmd.path.waypoints_m) {
+        const Eigen::Vector2d wf = frame_conv.vec(w);
+        rd.path_x.push_back(wf.x());
+        rd.path_y.push_back(wf.y());
+    }
+    return rc;
+}
+
+void TeamAI::Impl::send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime)
+{
+    const radio_frame_t rf = radio.encode(rc, utime);
+    bus.publish(cmd_channel, rf);
+    ++counters.commands_sent;
+    const Eigen::Vector3d sent = rc.stop ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rc.vx_m_s, rc.vy_m_s, rc.omega_rad_s);
+    vision.note_command(task.id, ws.t_predicted_s, sent);
+    // The latency estimator gets the command in the field frame, stamped when sent.
+    const RobotEstimate &e = ws.robot(cfg.team, task.id);
+    const double heading = e.has_prediction ? e.predicted_pose.z() : e.pose.z();
+    latency.note_command(task.id, utime * 1e-6, rotate(sent.head<2>(), heading));
+    RobotLinkState &link = links[static_cast<size_t>(task.id)];
+    link.last_cmd = sent;
+    link.last_cmd_moving = !task.stop;
+    link.last_cmd_frame = counters.frames;
+}
+
+ai_debug_t TeamAI::Impl::debug_header(const StrategyInput &in, std::int64_t utime) const
+{
     ai_debug_t dbg;
     dbg.utime = utime;
-    dbg.team = static_cast<int8_t>(us);
+    dbg.team = static_cast<int8_t>(cfg.team);
     dbg.play = play_name(in.game.play);
     dbg.ours = in.game.ours;
     const Eigen::Vector2d ball_field = frame_conv.vec(in.ball_m);
@@ -287,12 +523,25 @@ void TeamAI::Impl::run_frame(double t_s)
     dbg.ball_y = ball_field.y();
     dbg.ball_vx = ball_vel_field.x();
     dbg.ball_vy = ball_vel_field.y();
+    return dbg;
+}
 
+void TeamAI::Impl::run_frame(double t_s)
+{
+    const auto wall_start = std::chrono::steady_clock::now(); // informational only
+    last_frame_s = t_s;
+    ++counters.frames;
+    const std::int64_t utime = std::llround(t_s * 1e6);
+
+    update_models(t_s);
+    const WorldState ws = vision.estimate(t_s);
+    std::vector<double> own_omega;
+    const StrategyInput in = strategy_input(ws, t_s, own_omega);
+    const std::vector<RobotTask> tasks = decide(in);
+
+    ai_debug_t dbg = debug_header(in, utime);
     for (size_t i = 0; i < tasks.size(); ++i) {
         const RobotTask &task = tasks[i];
-        const RobotView &me = in.own[i];
-        RadioCommand rc;
-        rc.robot_id = task.id;
         ai_robot_debug_t rd;
         rd.robot_id = static_cast<int8_t>(task.id);
         rd.role = role_name(task.role);
@@ -302,92 +551,12 @@ void TeamAI::Impl::run_frame(double t_s)
         rd.target_y = target_field.y();
         rd.target_theta = frame_conv.angle(task.target_theta_rad);
         rd.planner = "none";
-        Eigen::Vector3d sent = Eigen::Vector3d::Zero();
-        if (task.stop) {
-            rc.stop = true;
-            rc.charge = false;
-        } else {
-            State2D s;
-            s.pos_m = me.pos_m;
-            s.vel_m_s = me.vel_m_s;
-            s.angle_rad = me.theta_rad;
-            s.ang_vel_rad_s = own_omega[i];
-            // Continue from the previous command while the robot follows it: the velocity
-            // estimate lags the robot during accelerations, and planning from it would
-            // re-send ever smaller accelerations.
-            const RobotLinkState &l = links[static_cast<size_t>(task.id)];
-            if (l.last_cmd_moving && l.last_cmd_frame + 1 == counters.frames) {
-                const double c = std::cos(me.theta_rad), sn = std::sin(me.theta_rad);
-                const Eigen::Vector2d v_cmd(c * l.last_cmd.x() - sn * l.last_cmd.y(),
-                                            sn * l.last_cmd.x() + c * l.last_cmd.y());
-                if ((v_cmd - me.vel_m_s).norm() <= cfg.follow_tolerance_m_s &&
-                    std::abs(l.last_cmd.z() - own_omega[i]) <= cfg.follow_tolerance_rad_s) {
-                    s.vel_m_s = v_cmd;
-                    s.ang_vel_rad_s = l.last_cmd.z();
-                }
-            }
-            NavigationGoal goal;
-            goal.pos_m = task.target_m;
-            goal.angle_rad = task.target_theta_rad;
-            goal.avoid_ball = task.avoid_ball && in.ball_visible;
-            // 1 cm less than asked, so that a target placed exactly at the clearance
-            // (the strategy's push_out) is not inside the obstacle by rounding.
-            goal.ball_clearance_m = std::max(0.0, task.ball_clearance_m - 0.01);
-            // A robot already inside the clearance (e.g. when STOP comes) keeps the ball
-            // as an obstacle just smaller than its distance, so that it leaves without
-            // crossing the ball (the planners ignore an obstacle that holds the start).
-            const double ball_dist_m = (me.pos_m - in.ball_m).norm();
-            if (ball_dist_m < goal.ball_clearance_m + 0.005) {
-                goal.ball_clearance_m = std::max(0.0, ball_dist_m - 0.02);
-            }
-            goal.avoid_own_defense_area = task.avoid_defense_areas;
-            goal.avoid_opponent_defense_area = task.role != Role::Goalie;
-            WorldView world;
-            for (size_t j = 0; j < in.own.size(); ++j) {
-                if (j != i) {
-                    world.robots_m.push_back(in.own[j].pos_m);
-                }
-            }
-            for (const RobotView &o : in.opponents) {
-                world.robots_m.push_back(o.pos_m);
-            }
-            if (in.ball_visible) {
-                world.ball_m = in.ball_m;
-            }
-            const RobotCommand cmd = control(task.id).step(s, goal, world);
-            Eigen::Vector2d v = cmd.vel_robot_m_s;
-            if (task.max_speed_m_s >= 0.0 && v.norm() > task.max_speed_m_s) {
-                v *= task.max_speed_m_s / v.norm();
-            }
-            rc.vx_m_s = v.x();
-            rc.vy_m_s = v.y();
-            rc.omega_rad_s = cmd.ang_vel_rad_s;
-            rc.dribbler_rpm = std::clamp(task.dribbler, 0.0, 1.0) * cfg.max_dribbler_rpm;
-            rc.kick = task.kick;
-            rc.kick_power = std::clamp(task.kick_speed_m_s / cfg.kick_speed_full_power_m_s, 0.0, 1.0);
-            rc.kick_on_breakbeam = task.kick_on_breakbeam;
-            rc.charge = true;
-            sent = Eigen::Vector3d(rc.vx_m_s, rc.vy_m_s, rc.omega_rad_s);
-            rd.planner = to_string(cmd.planner);
-            for (const Eigen::Vector2d &w : cmd.path.waypoints_m) {
-                const Eigen::Vector2d wf = frame_conv.vec(w);
-                rd.path_x.push_back(wf.x());
-                rd.path_y.push_back(wf.y());
-            }
-        }
-        const radio_frame_t rf = radio.encode(rc, utime);
-        bus.publish(cmd_channel, rf);
-        ++counters.commands_sent;
-        vision.note_command(task.id, ws.t_predicted_s, sent);
-        RobotLinkState &link = links[static_cast<size_t>(task.id)];
-        link.last_cmd = sent;
-        link.last_cmd_moving = !task.stop;
-        link.last_cmd_frame = counters.frames;
-
+        const RadioCommand rc = drive(task, in.own[i], own_omega[i], in, rd);
+        send(task, rc, ws, utime);
         rd.n_path = static_cast<int16_t>(rd.path_x.size());
-        rd.cmd_vx = sent.x();
-        rd.cmd_vy = sent.y();
-        rd.cmd_omega = sent.z();
+        rd.cmd_vx = rc.stop ? 0.0 : rc.vx_m_s;
+        rd.cmd_vy = rc.stop ? 0.0 : rc.vy_m_s;
+        rd.cmd_omega = rc.stop ? 0.0 : rc.omega_rad_s;
         rd.kick = static_cast<int8_t>(task.stop ? 0 : static_cast<int>(task.kick));
         rd.kick_speed = task.stop ? 0.0 : task.kick_speed_m_s;
         rd.dribbler = task.stop ? 0.0 : task.dribbler;
@@ -396,8 +565,8 @@ void TeamAI::Impl::run_frame(double t_s)
     dbg.n_robots = static_cast<int16_t>(dbg.robots.size());
     dbg.frame_time_us = 0;
     if (cfg.measure_frame_time) {
-        const auto us_spent = std::chrono::duration_cast<std::chrono::microseconds>(
-            std::chrono::steady_clock::now() - wall_start);
+        const auto us_spent =
+            std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - wall_start);
         dbg.frame_time_us = static_cast<int32_t>(std::min<long long>(us_spent.count(), INT32_MAX));
     }
     bus.publish(debug_channel, dbg);
@@ -408,12 +577,12 @@ TeamAI::TeamAI(TeamConfig config, Bus &bus) : impl_(std::make_shared<Impl>(std::
     // The bus cannot unsubscribe: the handlers hold weak references and do nothing once
     // this TeamAI is gone.
     const std::weak_ptr<Impl> weak = impl_;
-    bus.subscribe<vision_detection_t>("SKUBA_VISION", [weak](const vision_detection_t &m) {
+    bus.subscribe<vision_detection_t>(channel::kVision, [weak](const vision_detection_t &m) {
         if (auto p = weak.lock()) {
             p->on_vision(m);
         }
     });
-    bus.subscribe<referee_t>("SKUBA_REFEREE", [weak](const referee_t &m) {
+    bus.subscribe<referee_t>(channel::kReferee, [weak](const referee_t &m) {
         if (auto p = weak.lock()) {
             p->on_referee(m);
         }

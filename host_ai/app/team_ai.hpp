@@ -1,11 +1,12 @@
 // TeamAI: one team's host AI over LCM (docs/host_ai.md).
 //
-// Per frame: VisionModule (world estimate, own robots predicted across the latency) ->
-// team frame (we attack +x) -> GameStateTracker + StrategyModule (one task per robot) ->
-// one ControlModule per robot (path + velocity for the next frame, robot frame) ->
-// RadioLink (the firmware's codec) -> SKUBA_RADIO_CMD_<TEAM>, plus ai_debug_t on
-// SKUBA_AI_DEBUG_<TEAM>. Each command is told back to the VisionModule for its latency
-// prediction.
+// Per frame (TeamAI::Impl::run_frame, one named step each): models learnt from data
+// (latency, ball decelerations) -> VisionModule (world estimate, own robots predicted
+// across the latency) -> team frame (we attack +x) -> GameStateTracker + StrategyModule
+// or the fixed SimplePolicy (one task per robot) -> one ControlModule per robot (path +
+// velocity for the next frame, robot frame) -> RadioLink (the firmware's codec) ->
+// SKUBA_RADIO_CMD_<TEAM>, plus ai_debug_t on SKUBA_AI_DEBUG_<TEAM>. Each command is told
+// back to the VisionModule for its prediction and to the LatencyEstimator.
 //
 // Inputs arrive through the Bus: SKUBA_VISION, SKUBA_REFEREE, SKUBA_RADIO_FB_<TEAM>
 // (decoded feedback is republished on SKUBA_FEEDBACK_<TEAM>). Frames run either when
@@ -32,15 +33,26 @@ class Bus;
 
 namespace skuba::ai {
 
+// Which decisions: the full strategy, or the fixed baseline (host_ai/strategy/simple_policy.hpp).
+enum class Policy { Full, Simple };
+
 struct TeamConfig {
     Team team = Team::Blue;
+    Policy policy = Policy::Full;
     // Where our goal is in the field frame. false: at -x (the team frame equals the
     // field frame); true: at +x (the team frame is the field frame turned by 180 deg).
     bool our_goal_at_positive_x = false;
     // Follow the referee's blue_team_on_positive_half instead (from the first referee
     // message on; config().our_goal_at_positive_x then tells the side in use).
     bool side_from_referee = false;
-    double latency_s = 0.07;     // predicted across by the VisionModule
+    // Predicted across by the VisionModule: with estimate_latency, the age of the newest
+    // vision frame plus the actuation latency learnt from commands against observed
+    // motion (latency_s until that estimate has converged); otherwise latency_s.
+    double latency_s = 0.07;
+    bool estimate_latency = true;
+    // The ball's rolling and sliding decelerations learnt from observed free balls
+    // (the VisionModule's defaults until enough balls were seen).
+    bool estimate_ball_model = true;
     double frame_rate_hz = 60.0; // AI frames per second (ControlModule frame = 1/rate)
     PlannerChoice planner = PlannerChoice::Auto;
     RobotLimits limits; // forward/sideways speed and acceleration limits
@@ -81,6 +93,18 @@ struct TeamCounters {
     // Duplicates and reordered answers are ignored.
     std::uint64_t frames_lost_estimate = 0;
     std::uint64_t commands_acknowledged = 0; // distinct sequence numbers acknowledged
+    // Robot-frames per planner outcome, summed over our robots (the share of frames each
+    // planner ran: planner.subgoal / planner.frames, ...).
+    PlannerCounts planner;
+    std::uint64_t robots_taken_off = 0; // robot-frames of carded robots sent off the field
+    // The models in use.
+    double latency_s = 0.0;           // predicted across in the newest frame
+    double actuation_latency_s = 0.0; // learnt part: command stamp to observed motion
+    bool latency_converged = false;
+    double robot_response_s = 0.0; // the robots' velocity time constant found with it
+    double ball_roll_decel_m_s2 = 0.0;
+    double ball_slide_decel_m_s2 = 0.0;
+    std::uint64_t chips_tracked = 0; // chip kicks fitted in 3D
 };
 
 class TeamAI {

@@ -78,7 +78,7 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
     }
     for (const Capsule &c : goal.keep_out)
         map.add_capsule(c);
-    map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area);
+    map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area, goal.opponent_defense_extra_m);
     return map;
 }
 
@@ -159,7 +159,25 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         return m.nearest_free_point(goal.pos_m).value_or(p);
     };
     Vector2d goal_m = free_goal(map);
-    cmd.path = plan(map, p, goal_m, cmd.planner);
+    // A start inside an obstacle's clearance (tracking error, a robot that came close,
+    // STOP near the ball): first straight out to the nearest free point, then on. Planning
+    // from the start with the obstacle shrunk would let the robot creep in frame by frame.
+    // A shallow intrusion (up to shallow_intrusion_m) is left along the way instead.
+    auto plan_from_free_start = [&](const ObstacleMap &m_full, const Vector2d &g, PlannerUsed &used) {
+        const ObstacleMap m = m_full.point_free(p) ? m_full : m_full.shrunk_around(p, config_.shallow_intrusion_m);
+        if (!m.point_free(p)) {
+            const auto out = m.nearest_free_point(p, config_.escape_max_m);
+            if (out && (*out - p).norm() > 1e-6) {
+                PlanResult r = plan(m, *out, g, used);
+                if (!r.waypoints_m.empty()) {
+                    r.waypoints_m.insert(r.waypoints_m.begin(), p);
+                    return r;
+                }
+            }
+        }
+        return plan(m, p, g, used);
+    };
+    cmd.path = plan_from_free_start(map, goal_m, cmd.planner);
 
     // Predicted motion of the others: re-plan around the space a robot sweeps until the
     // time the path would meet it.
@@ -172,7 +190,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         swept.add_capsule(Capsule{o, o + world.robots_vel_m_s[j] * t_end, config_.field.robot_radius_m});
         PlannerUsed used = PlannerUsed::None;
         const Vector2d g2 = swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m).value_or(goal_m);
-        PlanResult alt = plan(swept, p, g2, used);
+        PlanResult alt = plan_from_free_start(swept, g2, used);
         if (alt.found() || (alt.status == PlanStatus::Partial && !cmd.path.found())) {
             cmd.path = std::move(alt);
             cmd.planner = used;
@@ -192,11 +210,23 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
             ++k;
         old.insert(old.end(), previous_path_.begin() + static_cast<std::ptrdiff_t>(k), previous_path_.end() - 1);
         old.push_back(goal_m);
-        bool free = true;
+        // Only from a free start (else the new path leaves the obstacle first), every
+        // segment free.
+        bool free = map.point_free(p);
         for (std::size_t i = 1; i < old.size() && free; ++i)
-            free = map.segment_free(old[i - 1], old[i]) || (i == 1 && !map.point_free(p));
+            free = map.segment_free(old[i - 1], old[i]);
+        // ...and the way to its next waypoint not grazing an obstacle (tracking error).
+        for (int k2 = 0; k2 <= 10 && free && old.size() >= 2; ++k2)
+            free = map.clearance_at(old[0] + (old[1] - old[0]) * (k2 / 10.0)) >= config_.keep_path_gap_m;
+        // Only against a flip: the new path passes on the other side of the straight line.
+        auto side = [&](const std::vector<Vector2d> &w) {
+            const Vector2d d = goal_m - p;
+            return w.size() > 2 ? (d.x() * (w[1] - p).y() - d.y() * (w[1] - p).x() >= 0.0 ? 1 : -1) : 0;
+        };
+        const int s_old = side(old), s_new = side(cmd.path.waypoints_m);
+        free = free && s_old != 0 && s_new != 0 && s_old != s_new;
         if (free) {
-            old = smooth_path(map, std::move(old), 0);
+            // Not shortcut: a shortcut from here would graze the obstacle it went round.
             if (path_length_m(old) <= config_.keep_path_ratio * cmd.path.length_m() + config_.keep_path_extra_m &&
                 old.size() >= 2) {
                 cmd.path.waypoints_m = std::move(old);

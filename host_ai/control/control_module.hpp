@@ -1,7 +1,8 @@
 // ControlModule: plans a path for one robot (Sub-Goal or ERRT) and turns it into the
 // velocity command for the next frame with Trajectory_2D towards the next waypoint.
 //
-// Motion that never gives up: a goal inside an obstacle (another robot, the ball's
+// A start inside an obstacle's clearance first leaves it straight to the nearest free
+// point. Motion that never gives up: a goal inside an obstacle (another robot, the ball's
 // clearance, a defence area, outside the boundary) is replaced by the nearest free point;
 // when Sub-Goal finds no path, ERRT runs; when ERRT does not reach the goal either, the
 // robot follows ERRT's path to the tree node nearest to the goal. The path is checked
@@ -75,6 +76,7 @@ struct ControlConfig {
     double keep_path_ratio = 1.3;
     double keep_path_extra_m = 0.15;
     double keep_goal_shift_m = 0.25;
+    double keep_path_gap_m = 0.03; // the kept path's next segment keeps this beyond the clearance
     // Predicted motion of the other robots: the path is checked at prediction_step_s
     // intervals up to prediction_horizon_s, robots moving slower than
     // prediction_min_speed_m_s count as standing.
@@ -82,6 +84,12 @@ struct ControlConfig {
     double prediction_step_s = 0.05;
     double prediction_min_speed_m_s = 0.2;
     double prediction_after_s = 0.4; // the swept space reaches this far past the meeting
+    // A start inside an obstacle's clearance: the path first leaves to the nearest free
+    // point when it is at most this far.
+    double escape_max_m = 0.5;
+    // ...unless it is in by at most this: then the obstacle shrinks to just short of the
+    // start for this frame (it cannot creep further in: deeper is left first).
+    double shallow_intrusion_m = 0.03;
 };
 
 struct NavigationGoal {
@@ -97,6 +105,8 @@ struct NavigationGoal {
     // Further regions to keep out of (e.g. the corridor between the ball and its
     // placement position), robot centre by the planner's clearance.
     std::vector<Capsule> keep_out;
+    // The opponent defence area grown by this (the rules' distance during stoppages).
+    double opponent_defense_extra_m = 0.0;
 };
 
 // What the robot must avoid besides the field: the other robots (both teams) and the ball.

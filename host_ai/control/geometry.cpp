@@ -80,17 +80,18 @@ ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double 
 void ObstacleMap::add_robot(const Vector2d &c) { add_circle(Circle{c, field_.robot_radius_m}); }
 void ObstacleMap::add_ball(const Vector2d &c) { add_circle(Circle{c, field_.ball_radius_m}); }
 
-void ObstacleMap::add_defense_areas(bool own, bool opponent)
+void ObstacleMap::add_defense_areas(bool own, bool opponent, double opponent_extra_m)
 {
     const double gx = 0.5 * field_.length_m;
     for (int side : {-1, 1}) {
         if ((side < 0 && !own) || (side > 0 && !opponent))
             continue;
+        const double extra = side > 0 ? std::max(0.0, opponent_extra_m) : 0.0;
         if (field_.defense_shape == DefenseAreaShape::Rectangle) {
             // Extends behind the goal line to the boundary so robots cannot slip round it.
-            const double inner = gx - field_.defense_depth_m;
+            const double inner = gx - field_.defense_depth_m - extra;
             const double outer = gx + field_.boundary_width_m + 1.0;
-            const double hw = 0.5 * field_.defense_width_m;
+            const double hw = 0.5 * field_.defense_width_m + extra;
             if (side > 0) {
                 add_box(Box{Vector2d(inner, -hw), Vector2d(outer, hw)});
             } else {
@@ -98,7 +99,7 @@ void ObstacleMap::add_defense_areas(bool own, bool opponent)
             }
         } else {
             const double hs = 0.5 * field_.defense_stretch_m;
-            add_capsule(Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m});
+            add_capsule(Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m + extra});
         }
     }
 }
@@ -152,13 +153,32 @@ bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
 ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
 {
     ObstacleMap m(field_, clearance_, wall_gap_);
+    constexpr double kInside = 1e-3; // the start lies this far outside a shrunk obstacle
     for (const Capsule &c : capsules_) {
-        if (distance_point_segment(p, c.a_m, c.b_m) >= c.radius_m + clearance_)
+        const double d = distance_point_segment(p, c.a_m, c.b_m);
+        if (d >= c.radius_m + clearance_) {
             m.capsules_.push_back(c);
+        } else if (d - clearance_ - kInside > 0.0) {
+            // Shrunk to just short of the start: the robot may leave, not cross it.
+            m.capsules_.push_back(Capsule{c.a_m, c.b_m, d - clearance_ - kInside});
+        }
     }
     for (const Box &b : boxes_) {
         if (distance_point_box(p, b) >= clearance_)
             m.boxes_.push_back(b);
+    }
+    return m;
+}
+
+ObstacleMap ObstacleMap::shrunk_around(const Vector2d &p, double max_depth_m) const
+{
+    ObstacleMap m = *this;
+    constexpr double kInside = 1e-3;
+    for (Capsule &c : m.capsules_) {
+        const double d = distance_point_segment(p, c.a_m, c.b_m);
+        const double depth = c.radius_m + clearance_ - d;
+        if (depth > 0.0 && depth <= max_depth_m)
+            c.radius_m = std::max(0.0, d - clearance_ - kInside);
     }
     return m;
 }

@@ -67,8 +67,9 @@ public:
     void add_circle(const Circle &c) { capsules_.push_back(Capsule{c.centre_m, c.centre_m, c.radius_m}); }
     void add_capsule(const Capsule &c) { capsules_.push_back(c); }
     void add_box(const Box &b) { boxes_.push_back(b); }
-    // Both defence areas (own at -x, opponent at +x) in the configured shape.
-    void add_defense_areas(bool own, bool opponent);
+    // Both defence areas (own at -x, opponent at +x) in the configured shape; the
+    // opponent's grown by opponent_extra_m (the rules' distance during stoppages).
+    void add_defense_areas(bool own, bool opponent, double opponent_extra_m = 0.0);
 
     const FieldGeometry &field() const { return field_; }
     double clearance_m() const { return clearance_; }
@@ -83,9 +84,14 @@ public:
     bool segment_free(const Eigen::Vector2d &a, const Eigen::Vector2d &b) const;
     // Smallest distance from p to any obstacle surface minus clearance (< 0: in collision).
     double clearance_at(const Eigen::Vector2d &p) const;
-    // A copy without the obstacles that contain p (used when a robot starts in collision,
-    // e.g. touching another robot: it may then leave).
+    // A copy in which the obstacles that contain p no longer do (used when a robot starts
+    // in collision, e.g. touching another robot or inside the ball's clearance): circles
+    // and capsules shrink to just short of p, so that the robot may leave but not cross
+    // them; those p is inside of even without the clearance, and boxes, are dropped.
     ObstacleMap without_obstacles_at(const Eigen::Vector2d &p) const;
+    // A copy in which circles and capsules that hold p by at most max_depth_m shrink to
+    // just short of p (deeper ones, and boxes, stay as they are).
+    ObstacleMap shrunk_around(const Eigen::Vector2d &p, double max_depth_m) const;
     // The free point nearest to p (p itself when it is free): the exact projections of p
     // out of the obstacles that hold it (twice, for overlapping obstacles), and failing
     // those rings of growing radius around p; nullopt when nothing is free within

@@ -32,6 +32,9 @@ struct GameState {
     bool indirect = false; // free kick: indirect (a direct shot at goal does not count)
     Eigen::Vector2d placement_target_m{0.0, 0.0}; // BallPlacement, in the team's frame
     int goalie_id = 0;                            // our goalkeeper's robot id, from the referee
+    // Robots we may have on the field (the referee's max_allowed_bots: the division's
+    // number less one per active yellow card); -1 when the referee does not say.
+    int max_robots = -1;
 };
 
 // Raw referee command numbers (SSL numbering, as in lcm_types/referee_t.lcm).
@@ -66,6 +69,9 @@ public:
     // The ball's position this frame (team frame): a kick-off, penalty or free kick is
     // in play once the ball moved 0.05 m from where it lay at NORMAL_START / the free kick.
     void on_ball(const Eigen::Vector2d &ball_m);
+
+    // The referee's max_allowed_bots for our team (-1: not known).
+    void set_max_robots(int n) { state_.max_robots = n; }
 
     const GameState &state() const { return state_; }
 

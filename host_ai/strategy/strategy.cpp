@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+
 #include "common/constants.hpp"
+#include "host_ai/strategy/skills.hpp"
 
 namespace skuba::ai {
 
@@ -29,6 +31,24 @@ Eigen::Vector2d push_out(const Eigen::Vector2d &p, const Eigen::Vector2d &c, dou
     return c + unit_or(d, Eigen::Vector2d(-1.0, 0.0)) * r;
 }
 
+double facing_error(double theta, const Eigen::Vector2d &u) { return std::abs(wrap_angle(theta - heading_of(u))); }
+
+// Moves p out of the capsule (a, b, r): perpendicular to its axis (or along c->p at the ends).
+Eigen::Vector2d push_out_of_capsule(const Eigen::Vector2d &p, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
+                                    double r)
+{
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d on = a + t * ab;
+    const Eigen::Vector2d d = p - on;
+    if (d.norm() >= r) {
+        return p;
+    }
+    const Eigen::Vector2d n = len2 > 0.0 ? Eigen::Vector2d(-ab.y(), ab.x()).normalized() : Eigen::Vector2d(0.0, 1.0);
+    return on + unit_or(d, d.dot(n) >= 0.0 ? n : Eigen::Vector2d(-n)) * r;
+}
+
 double segment_distance(const Eigen::Vector2d &a, const Eigen::Vector2d &b, const Eigen::Vector2d &p)
 {
     const Eigen::Vector2d ab = b - a;
@@ -50,6 +70,10 @@ const char *role_name(Role r)
         return "support";
     case Role::Defender:
         return "defender";
+    case Role::Marker:
+        return "marker";
+    case Role::Substitute:
+        return "substitute";
     case Role::Idle:
         return "idle";
     }
@@ -109,6 +133,32 @@ bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eige
                         [&](const RobotView &o) { return segment_distance(a, b, o.pos_m) < r; });
 }
 
+double receive_score(const StrategyConfig &cfg, const Eigen::Vector2d &p, const Eigen::Vector2d &ball_m,
+                     const std::vector<RobotView> &opponents)
+{
+    const FieldGeometry &f = cfg.field;
+    const auto shot = best_shot(f, p, opponents);
+    double score = 2.0 * (shot ? shot->open_angle_rad : 0.0);
+    if (lane_clear(f, ball_m, p, opponents)) {
+        score += 0.3;
+    } else {
+        score -= 0.3;
+    }
+    double room = 1.0;
+    for (const RobotView &o : opponents) {
+        room = std::min(room, (o.pos_m - p).norm());
+    }
+    score += 0.3 * room;
+    score -= 0.15 * std::abs((p - ball_m).norm() - 2.5);
+    score += 0.05 * p.x();
+    return score;
+}
+
+double StrategyModule::decel(const StrategyInput &in) const
+{
+    return in.ball_decel_m_s2 > 0.0 ? in.ball_decel_m_s2 : cfg_.ball_rolling_decel_m_s2;
+}
+
 std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
 {
     std::vector<RobotTask> tasks(in.own.size());
@@ -121,9 +171,13 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     if (tasks.empty()) {
         return tasks;
     }
+    remember(in);
+    substitutes(in, tasks);
     assign_roles(in, tasks);
     const FieldGeometry &f = cfg_.field;
     const GameState &g = in.game;
+    const RuleNumbers &R = cfg_.rules;
+    const double stop_clearance = R.stop_ball_distance_m + R.distance_margin_m;
 
     switch (g.play) {
     case Play::Halt:
@@ -153,109 +207,126 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     case Play::FreeKick:
         normal_play(in, tasks);
         if (!g.ours) {
+            const double keep = R.free_kick_distance_m + R.distance_margin_m;
             for (auto &t : tasks) {
                 if (t.role == Role::Attacker) {
                     // Stand between the ball and our goal, at the legal distance.
-                    const Eigen::Vector2d u = unit_or(f.goal_centre(Side::Left) - in.ball_m, Eigen::Vector2d(-1.0, 0.0));
-                    t.target_m = in.ball_m + u * cfg_.stop_clearance_m;
+                    const Eigen::Vector2d u =
+                        unit_or(f.goal_centre(Side::Left) - in.ball_m, Eigen::Vector2d(-1.0, 0.0));
+                    t.target_m = in.ball_m + u * keep;
                     t.target_theta_rad = heading_of(-u);
                     t.kick = KickKind::None;
                     t.dribbler = 0.0;
                     t.note = "block free kick";
                 }
-                t.ball_clearance_m = std::max(t.ball_clearance_m, cfg_.stop_clearance_m);
+                t.ball_clearance_m = std::max(t.ball_clearance_m, keep);
                 t.avoid_ball = true;
+                t.target_m = push_out(t.target_m, in.ball_m, keep);
             }
         }
         break;
     case Play::BallPlacement:
-        normal_play(in, tasks);
-        for (size_t i = 0; i < tasks.size(); ++i) {
-            RobotTask &t = tasks[i];
-            if (g.ours && t.role == Role::Attacker) {
-                const RobotView &me = in.own[i];
-                const Eigen::Vector2d to_target = g.placement_target_m - in.ball_m;
-                const Eigen::Vector2d u =
-                    unit_or(to_target, unit_or(in.ball_m - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
-                const double reach = f.robot_radius_m + f.ball_radius_m;
-                t.kick = KickKind::None;
-                t.target_theta_rad = heading_of(u);
-                if (to_target.norm() < 0.08 && !me.has_ball) {
-                    t.target_m = in.ball_m - u * (reach + 0.3); // placed: back off
-                    t.dribbler = 0.0;
-                    t.note = "placement done";
-                } else if (me.has_ball) {
-                    t.target_m = g.placement_target_m - u * reach;
-                    t.dribbler = to_target.norm() < 0.08 ? 0.0 : 1.0;
-                    t.avoid_ball = false;
-                    t.max_speed_m_s = 1.0;
-                    t.note = "carry ball to placement";
-                } else {
-                    t.target_m = in.ball_m - u * (reach - 0.01);
-                    t.dribbler = 1.0;
-                    t.avoid_ball = false;
-                    t.max_speed_m_s = 1.5;
-                    t.note = "fetch ball for placement";
-                }
-            } else {
-                t.kick = KickKind::None;
-                t.dribbler = 0.0;
-                t.target_m = push_out(t.target_m, in.ball_m, cfg_.stop_clearance_m);
-                t.target_m = push_out(t.target_m, g.placement_target_m, cfg_.stop_clearance_m);
-                t.ball_clearance_m = cfg_.stop_clearance_m;
-                t.avoid_ball = true;
-            }
-        }
+        placement(in, tasks);
         break;
     case Play::Stop:
         normal_play(in, tasks);
         for (auto &t : tasks) {
+            if (t.role == Role::Substitute) {
+                continue;
+            }
             if (t.role == Role::Attacker) {
-                const Eigen::Vector2d u = unit_or(f.goal_centre(Side::Right) - in.ball_m, Eigen::Vector2d(1.0, 0.0));
-                t.target_m = in.ball_m - u * cfg_.stop_clearance_m;
+                const Eigen::Vector2d u =
+                    unit_or(f.goal_centre(Side::Right) - in.ball_m, Eigen::Vector2d(1.0, 0.0));
+                t.target_m = in.ball_m - u * stop_clearance;
                 t.target_theta_rad = heading_of(u);
                 t.note = "wait behind ball (stop)";
             }
-            t.target_m = push_out(t.target_m, in.ball_m, cfg_.stop_clearance_m);
-            t.ball_clearance_m = cfg_.stop_clearance_m;
+            t.target_m = push_out(t.target_m, in.ball_m, stop_clearance);
+            t.ball_clearance_m = stop_clearance;
             t.avoid_ball = true;
             t.kick = KickKind::None;
             t.dribbler = 0.0;
-            t.max_speed_m_s = std::min(t.max_speed_m_s, cfg_.stop_max_speed_m_s);
         }
         break;
     case Play::Running:
         normal_play(in, tasks);
         break;
     }
+    keep_rules(in, tasks);
+    return tasks;
+}
 
-    // Every target inside the field; only the goalie inside our defence area; nobody in theirs.
-    for (auto &t : tasks) {
-        const double m = f.robot_radius_m;
-        t.target_m.x() = std::clamp(t.target_m.x(), -f.length_m / 2.0 + m, f.length_m / 2.0 - m);
-        t.target_m.y() = std::clamp(t.target_m.y(), -f.width_m / 2.0 + m, f.width_m / 2.0 - m);
-        for (const bool own : {true, false}) {
-            if ((own && t.role == Role::Goalie) || !f.in_defense_area(t.target_m, own ? Side::Left : Side::Right, m)) {
-                continue;
-            }
-            const double gx = own ? -f.length_m / 2.0 : f.length_m / 2.0;
-            const double front = gx + (own ? 1.0 : -1.0) * (f.defense_depth_m + m + 0.02);
-            const double side = f.defense_width_m / 2.0 + m + 0.02;
-            // Leave by the nearer edge: the front line, or a side.
-            if (std::abs(t.target_m.x() - front) < side - std::abs(t.target_m.y())) {
-                t.target_m.x() = front;
-            } else {
-                t.target_m.y() = t.target_m.y() >= 0.0 ? side : -side;
-            }
+void StrategyModule::remember(const StrategyInput &in)
+{
+    const GameState &g = in.game;
+    // Dribbling: where each robot's possession began.
+    for (const RobotView &r : in.own) {
+        if (r.has_ball) {
+            dribble_start_.emplace(r.id, r.pos_m);
+        } else {
+            dribble_start_.erase(r.id);
         }
     }
-    return tasks;
+    // Double touch: our restart (kick-off, free kick, penalty) went into play.
+    const bool restart = last_ours_ && (last_play_ == Play::Kickoff || last_play_ == Play::FreeKick ||
+                                        last_play_ == Play::Penalty);
+    if (restart && g.play == Play::Running && attacker_id_ >= 0) {
+        kicker_guard_id_ = attacker_id_;
+        kicker_guard_since_s_ = in.t_s;
+    }
+    if (kicker_guard_id_ >= 0) {
+        bool touched_by_other = false;
+        const double touch = cfg_.field.robot_radius_m + cfg_.field.ball_radius_m + 0.03;
+        for (const RobotView &r : in.own) {
+            touched_by_other |= r.id != kicker_guard_id_ && (r.pos_m - in.ball_m).norm() < touch;
+        }
+        for (const RobotView &r : in.opponents) {
+            touched_by_other |= (r.pos_m - in.ball_m).norm() < touch;
+        }
+        if (touched_by_other || g.play != Play::Running || in.t_s - kicker_guard_since_s_ > cfg_.double_touch_guard_s) {
+            kicker_guard_id_ = -1;
+        }
+    }
+    if (g.play != Play::BallPlacement) {
+        placement_pull_ = false;
+    }
+    last_play_ = g.play;
+    last_ours_ = g.ours;
+}
+
+void StrategyModule::substitutes(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+{
+    const int allowed = in.game.max_robots;
+    if (allowed < 0 || static_cast<int>(tasks.size()) <= allowed) {
+        return;
+    }
+    // The highest ids except the goalie leave, at the touch line in our half.
+    const FieldGeometry &f = cfg_.field;
+    int excess = static_cast<int>(tasks.size()) - allowed;
+    for (size_t k = tasks.size(); k-- > 0 && excess > 0;) {
+        RobotTask &t = tasks[k];
+        if (t.id == in.game.goalie_id && allowed > 0) {
+            continue;
+        }
+        const RobotView &me = in.own[k];
+        const double side = me.pos_m.y() >= 0.0 ? 1.0 : -1.0;
+        t.role = Role::Substitute;
+        t.target_m = Eigen::Vector2d(std::clamp(me.pos_m.x(), -f.half_length_m() + 1.0, -0.3),
+                                     side * (f.half_width_m() + cfg_.margins.runoff_m(f) - 0.01));
+        t.target_theta_rad = me.theta_rad;
+        t.max_speed_m_s = std::min(t.max_speed_m_s, cfg_.rules.stop_max_speed_m_s - cfg_.rules.speed_margin_m_s);
+        t.note = "carded: off the field";
+        --excess;
+    }
 }
 
 void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask> &tasks)
 {
     std::vector<size_t> free;
     for (size_t i = 0; i < in.own.size(); ++i) {
+        if (tasks[i].role == Role::Substitute) {
+            continue;
+        }
         if (in.own[i].id == in.game.goalie_id) {
             tasks[i].role = Role::Goalie;
         } else {
@@ -266,30 +337,56 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
         attacker_id_ = -1;
         return;
     }
-    // Attacker: the robot nearest to the ball, with hysteresis so that roles do not flap.
-    auto dist = [&](size_t i) { return (in.own[i].pos_m - in.ball_m).norm(); };
+    // Attacker: the robot that reaches the ball first (on its predicted path), with
+    // hysteresis so that roles do not flap; not our restart kicker before another robot
+    // touched the ball (double touch).
+    const FieldGeometry &f = cfg_.field;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    auto time_of = [&](size_t i) {
+        const Intercept ic = earliest_intercept(in.ball_m, in.ball_vel_m_s, decel(in), in.own[i].pos_m,
+                                                in.own[i].vel_m_s, cfg_.robot_max_speed_m_s * 0.8,
+                                                cfg_.robot_max_acc_m_s2, reach);
+        return ic.t_s + (in.own[i].id == kicker_guard_id_ ? 1e6 : 0.0);
+    };
+    std::vector<double> times(in.own.size(), 0.0);
+    for (size_t i : free) {
+        times[i] = time_of(i);
+    }
     size_t best = free.front();
     for (size_t i : free) {
-        if (dist(i) < dist(best)) {
+        if (times[i] < times[best]) {
             best = i;
         }
     }
     for (size_t i : free) {
-        if (in.own[i].id == attacker_id_ && dist(best) > cfg_.attacker_hysteresis * dist(i)) {
+        if (in.own[i].id == attacker_id_ && in.own[i].id != kicker_guard_id_ &&
+            times[best] > cfg_.attacker_hysteresis * times[i] - 0.05) {
             best = i;
         }
     }
-    tasks[best].role = Role::Attacker;
     attacker_id_ = in.own[best].id;
+    tasks[best].role = Role::Attacker;
     free.erase(std::find(free.begin(), free.end(), best));
-    // The rest alternate defender / supporting attacker, defence first; which robot
-    // takes which spot is settled by the position tasks (nearest robot per spot).
+    // The rest: defenders first (two of four), then markers while opponents threaten in
+    // our half, then supporters positioned for passes.
+    const size_t n_def = free.size() >= 3 ? 2 : std::min<size_t>(free.size(), 1);
+    size_t threats = 0;
+    const RobotView *nearest_opp = nullptr;
+    for (const RobotView &o : in.opponents) {
+        if (!nearest_opp || (o.pos_m - in.ball_m).norm() < (nearest_opp->pos_m - in.ball_m).norm()) {
+            nearest_opp = &o;
+        }
+    }
+    for (const RobotView &o : in.opponents) {
+        threats += (&o != nearest_opp && o.pos_m.x() < 0.0 && !f.in_defense_area(o.pos_m, Side::Left)) ? 1 : 0;
+    }
+    const size_t n_mark = in.ball_m.x() < 0.5 ? std::min(threats, free.size() - n_def) : 0;
     for (size_t k = 0; k < free.size(); ++k) {
-        tasks[free[k]].role = (k % 2 == 0) ? Role::Defender : Role::SupportAttacker;
+        tasks[free[k]].role = k < n_def ? Role::Defender : (k < n_def + n_mark ? Role::Marker : Role::SupportAttacker);
     }
 }
 
-void StrategyModule::normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks)
 {
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
@@ -299,6 +396,7 @@ void StrategyModule::normal_play(const StrategyInput &in, std::vector<RobotTask>
         }
     }
     defender_tasks(in, tasks);
+    marker_tasks(in, tasks);
     support_tasks(in, tasks);
     for (size_t i = 0; i < tasks.size(); ++i) {
         if (tasks[i].role == Role::Attacker) {
@@ -318,29 +416,47 @@ void StrategyModule::goalie_task(const StrategyInput &in, RobotTask &t) const
     t.target_theta_rad = heading_of(in.ball_m - goal);
     const Eigen::Vector2d &b = in.ball_m;
     const Eigen::Vector2d &v = in.ball_vel_m_s;
-    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5) {
-        // A slow ball in our defence area: clear it with a chip towards the other half.
-        const Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
-        t.target_m = b - u * (f.robot_radius_m + f.ball_radius_m - 0.01);
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    // A shot: the predicted path crosses our goal line between the posts (and a bit).
+    const auto at_goal = crossing_x(b, v, decel(in), goal.x());
+    if (v.x() < -0.3 && at_goal && std::abs(at_goal->y_m) < f.goal_width_m / 2.0 + 0.15 && b.x() > line_x) {
+        const auto at_line = crossing_x(b, v, decel(in), line_x);
+        const double y = at_line ? at_line->y_m : at_goal->y_m;
+        t.target_m = Eigen::Vector2d(line_x, std::clamp(y, -max_y, max_y));
+        t.target_theta_rad = heading_of(-v);
+        t.kick = KickKind::Chip; // a saved ball goes away at once
+        t.kick_speed_m_s = 3.0;
+        t.dribbler = 0.0;
+        t.note = "intercept shot";
+        return;
+    }
+    // A slow ball in our defence area, no opponent near it: clear it (the goalie leaves
+    // its line only then, and only inside the area).
+    bool opponent_near = false;
+    for (const RobotView &o : in.opponents) {
+        opponent_near |= (o.pos_m - b).norm() < 0.4;
+    }
+    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5 && !opponent_near) {
+        Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
+        if (const auto d = reachable_kick_direction(f, cfg_.margins, b, u, reach + 0.06, 1.2)) {
+            u = *d;
+        }
         t.target_theta_rad = heading_of(u);
-        t.avoid_ball = false;
+        const Eigen::Vector2d rel = t.target_m - b;
+        const bool lined_up = rel.dot(-u) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-u.y(), u.x()))) < 0.05;
+        t.target_m = lined_up ? Eigen::Vector2d(b - u * (reach - 0.02)) : Eigen::Vector2d(b - u * (reach + 0.06));
+        t.avoid_ball = !lined_up;
         t.dribbler = 0.3;
         t.kick = KickKind::Chip;
         t.kick_speed_m_s = 4.0;
         t.note = "clear ball";
         return;
     }
-    double y;
-    if (v.x() < -0.5 && b.x() > line_x) {
-        y = b.y() + v.y() * (line_x - b.x()) / v.x(); // where the ball crosses our line
-        t.note = "intercept shot";
-    } else {
-        // On the line from the goal centre to the ball, at the goal line.
-        const double dx = std::max(b.x() - goal.x(), 0.05);
-        y = (b.y() - goal.y()) * (line_x - goal.x()) / dx;
-        t.note = "cover goal";
-    }
+    // Cover: on the line from the ball to the goal centre, at the goalie's line.
+    const double dx = std::max(b.x() - goal.x(), 0.05);
+    const double y = (b.y() - goal.y()) * (line_x - goal.x()) / dx;
     t.target_m = Eigen::Vector2d(line_x, std::clamp(y, -max_y, max_y));
+    t.note = "cover goal";
     t.max_speed_m_s = cfg_.robot_max_speed_m_s;
 }
 
@@ -356,31 +472,40 @@ void StrategyModule::defender_tasks(const StrategyInput &in, std::vector<RobotTa
     if (who.empty()) {
         return;
     }
-    // Spots on the ray from our goal to the ball, just outside the defence area, spread
-    // sideways by a robot diameter and a bit.
+    // Cover the shot angle: defender k stands where the ray from the ball's predicted
+    // position (0.3 s ahead) to point k of the goal mouth leaves the defence area, just
+    // outside it by the strategy's target clearance.
+    const Eigen::Vector2d b = ball_position_at(in.ball_m, in.ball_vel_m_s, decel(in), 0.3);
     const Eigen::Vector2d goal = f.goal_centre(Side::Left);
-    const Eigen::Vector2d u = unit_or(in.ball_m - goal, Eigen::Vector2d(1.0, 0.0));
-    const double hx = f.defense_depth_m + f.robot_radius_m + 0.05;
-    const double hy = f.defense_width_m / 2.0 + f.robot_radius_m + 0.05;
-    // Distance along u to leave the box |dx| <= hx, |dy| <= hy.
-    const double s =
-        std::min(u.x() > 1e-9 ? hx / u.x() : 1e9, std::abs(u.y()) > 1e-9 ? hy / std::abs(u.y()) : 1e9);
-    const Eigen::Vector2d centre = goal + u * s;
-    const Eigen::Vector2d side(-u.y(), u.x());
+    const double margin = cfg_.margins.target_clearance_m(f);
+    const size_t n = who.size();
     std::vector<Eigen::Vector2d> spots;
+    for (size_t k = 0; k < n; ++k) {
+        const double share = n == 1 ? 0.0 : (static_cast<double>(k) + 0.5) / static_cast<double>(n) - 0.5;
+        const Eigen::Vector2d g(goal.x(), share * f.goal_width_m * 0.8);
+        const Eigen::Vector2d towards = b.x() > goal.x() + 0.05 ? b : Eigen::Vector2d(goal.x() + 2.0, b.y());
+        spots.push_back(defense_area_exit(f, g, towards, margin));
+    }
+    // At least a robot diameter and a bit apart, sideways to the ball.
     const double spread = 2.0 * f.robot_radius_m + 0.04;
-    for (size_t k = 0; k < who.size(); ++k) {
-        spots.push_back(
-            centre +
-            side * ((static_cast<double>(k) - 0.5 * (static_cast<double>(who.size()) - 1.0)) * spread));
+    for (size_t k = 1; k < spots.size(); ++k) {
+        const Eigen::Vector2d d = spots[k] - spots[k - 1];
+        if (d.norm() < spread) {
+            const Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
+            const Eigen::Vector2d side(-u.y(), u.x());
+            const Eigen::Vector2d mid = 0.5 * (spots[k] + spots[k - 1]);
+            const double sgn = d.dot(side) >= 0.0 ? 1.0 : -1.0;
+            spots[k - 1] = push_out_of_defense_area(f, mid - sgn * side * spread / 2.0, Side::Left, margin);
+            spots[k] = push_out_of_defense_area(f, mid + sgn * side * spread / 2.0, Side::Left, margin);
+        }
     }
     // Nearest robot to each spot, greedily over all pairs.
-    std::vector<bool> used_robot(who.size(), false), used_spot(spots.size(), false);
-    for (size_t n = 0; n < who.size(); ++n) {
+    std::vector<bool> used_robot(n, false), used_spot(n, false);
+    for (size_t m = 0; m < n; ++m) {
         double best = std::numeric_limits<double>::infinity();
         size_t br = 0, bs = 0;
-        for (size_t r = 0; r < who.size(); ++r) {
-            for (size_t sp = 0; sp < spots.size(); ++sp) {
+        for (size_t r = 0; r < n; ++r) {
+            for (size_t sp = 0; sp < n; ++sp) {
                 const double d = (in.own[who[r]].pos_m - spots[sp]).norm();
                 if (!used_robot[r] && !used_spot[sp] && d < best) {
                     best = d;
@@ -397,89 +522,290 @@ void StrategyModule::defender_tasks(const StrategyInput &in, std::vector<RobotTa
     }
 }
 
-void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+void StrategyModule::marker_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
     const FieldGeometry &f = cfg_.field;
-    const double side = in.ball_m.y() >= 0.0 ? -1.0 : 1.0; // the half away from the ball
-    const std::vector<Eigen::Vector2d> spots = {
-        {std::clamp(in.ball_m.x() + 1.5, 0.5, f.length_m / 2.0 - f.defense_depth_m - 0.5),
-         side * f.width_m / 4.0},
-        {std::clamp(in.ball_m.x() - 0.5, -0.5, f.length_m / 4.0), -side * f.width_m / 3.0},
-        {0.0, side * f.width_m / 3.0}};
+    const Eigen::Vector2d goal = f.goal_centre(Side::Left);
+    // The threats: opponents in our half, nearest to our goal first, except the one at the ball.
+    std::vector<const RobotView *> threats;
+    const RobotView *at_ball = nullptr;
+    for (const RobotView &o : in.opponents) {
+        if (!at_ball || (o.pos_m - in.ball_m).norm() < (at_ball->pos_m - in.ball_m).norm()) {
+            at_ball = &o;
+        }
+    }
+    for (const RobotView &o : in.opponents) {
+        if (&o != at_ball && o.pos_m.x() < 0.0 && !f.in_defense_area(o.pos_m, Side::Left)) {
+            threats.push_back(&o);
+        }
+    }
+    std::sort(threats.begin(), threats.end(), [&](const RobotView *a, const RobotView *b) {
+        return (a->pos_m - goal).norm() < (b->pos_m - goal).norm();
+    });
     size_t k = 0;
-    for (auto &t : tasks) {
-        if (t.role != Role::SupportAttacker) {
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        RobotTask &t = tasks[i];
+        if (t.role != Role::Marker) {
             continue;
         }
-        t.target_m = spots[std::min(k, spots.size() - 1)];
-        if (k >= spots.size()) {
-            t.target_m.x() -= 0.5 * static_cast<double>(k - spots.size() + 1);
+        if (k >= threats.size()) {
+            t.role = Role::SupportAttacker;
+            continue;
         }
+        const Eigen::Vector2d o = threats[k++]->pos_m;
+        // Goal side of the opponent, leaning towards the ball: blocks the pass and the shot.
+        const Eigen::Vector2d to_goal = unit_or(goal - o, Eigen::Vector2d(-1.0, 0.0));
+        const Eigen::Vector2d to_ball = unit_or(in.ball_m - o, to_goal);
+        const Eigen::Vector2d u = unit_or(to_goal + to_ball, to_goal);
+        t.target_m = push_out_of_defense_area(f, o + u * (2.0 * f.robot_radius_m + 0.15), Side::Left,
+                                              cfg_.margins.target_clearance_m(f));
         t.target_theta_rad = heading_of(in.ball_m - t.target_m);
-        t.note = "get open";
-        ++k;
+        t.note = "mark";
     }
 }
 
-void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
-                                  const std::vector<RobotTask> &tasks, RobotTask &t, bool may_shoot) const
+void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks)
+{
+    const FieldGeometry &f = cfg_.field;
+    // Candidate spots on a 0.5 m grid in the field, clear of both defence areas.
+    std::vector<Eigen::Vector2d> grid;
+    for (double x = -1.0; x <= f.half_length_m() - 0.4; x += 0.5) {
+        for (double y = -f.half_width_m() + 0.4; y <= f.half_width_m() - 0.4 + 1e-9; y += 0.5) {
+            const Eigen::Vector2d p(x, y);
+            if (!f.in_defense_area(p, Side::Right, cfg_.margins.target_clearance_m(f) + 0.2)) {
+                grid.push_back(p);
+            }
+        }
+    }
+    std::vector<Eigen::Vector2d> taken;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        if (tasks[i].role == Role::Attacker) {
+            taken.push_back(in.ball_m);
+        }
+    }
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        RobotTask &t = tasks[i];
+        if (t.role != Role::SupportAttacker) {
+            continue;
+        }
+        auto score = [&](const Eigen::Vector2d &p) {
+            double s = receive_score(cfg_, p, in.ball_m, in.opponents);
+            for (const Eigen::Vector2d &q : taken) {
+                s -= (p - q).norm() < 1.2 ? 1.0 : 0.0;
+            }
+            return s;
+        };
+        Eigen::Vector2d best = grid.empty() ? in.own[i].pos_m : grid.front();
+        double best_s = -std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector2d &p : grid) {
+            const double s = score(p);
+            if (s > best_s) {
+                best_s = s;
+                best = p;
+            }
+        }
+        // Hysteresis: keep the previous spot unless the new one is clearly better.
+        const auto prev = support_spot_.find(t.id);
+        if (prev != support_spot_.end() && score(prev->second) + 0.15 >= best_s) {
+            best = prev->second;
+        }
+        support_spot_[t.id] = best;
+        taken.push_back(best);
+        t.target_m = best;
+        t.target_theta_rad = heading_of(in.ball_m - best);
+        t.note = "get open";
+    }
+}
+
+void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
+                                   RobotTask &t, bool may_shoot) const
 {
     const FieldGeometry &f = cfg_.field;
     const Eigen::Vector2d &b = in.ball_m;
-    // Where to send the ball: an open shot, else a pass to a supporting attacker with a
-    // clear lane (and a shot of his own), else a chip towards the goal.
+    const Eigen::Vector2d &v = in.ball_vel_m_s;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    const double hold = reach - 0.02; // robot centre to the ball's centre when it touches the dribbler
+
+    // A moving ball (a pass, a rebound, an opponent's kick): meet it at the earliest
+    // point of its path we reach, facing it, dribbler on (receiving). Not our own shot
+    // on its way into the goal.
+    const auto into_goal = crossing_x(b, v, decel(in), f.half_length_m());
+    const bool our_shot = into_goal && std::abs(into_goal->y_m) < f.goal_width_m / 2.0;
+    if (v.norm() > cfg_.moving_ball_m_s && !me.has_ball && !our_shot) {
+        const Intercept ic = earliest_intercept(b, v, decel(in), me.pos_m, me.vel_m_s, cfg_.robot_max_speed_m_s * 0.8,
+                                                cfg_.robot_max_acc_m_s2, hold);
+        if (!ic.ball_stopped) {
+            t.target_m = ic.robot_m;
+            t.target_theta_rad = heading_of(-v);
+            t.avoid_ball = false;
+            t.dribbler = 1.0;
+            t.kick = KickKind::None;
+            t.note = v.dot(me.pos_m - b) > 0.0 ? "receive" : "intercept";
+            return;
+        }
+    }
+
+    // Where to send the ball: an open shot; else a pass (flat on a clear lane, chipped
+    // over a robot near the ball); else a chip at goal or forward.
     Eigen::Vector2d aim = f.goal_centre(Side::Right);
     KickKind kick = KickKind::Chip;
-    double speed = 4.0;
+    double speed = 3.0;
     const auto shot = best_shot(f, b, in.opponents);
+    auto chip_over = [&](const Eigen::Vector2d &to) -> std::optional<double> {
+        // The first opponent near the line: clear it, land well before `to`.
+        const Eigen::Vector2d u = unit_or(to - b, Eigen::Vector2d(1.0, 0.0));
+        const double len = (to - b).norm();
+        double first = std::numeric_limits<double>::infinity();
+        for (const RobotView &o : in.opponents) {
+            const double along = (o.pos_m - b).dot(u);
+            const double lateral = std::abs((o.pos_m - b).dot(Eigen::Vector2d(-u.y(), u.x())));
+            if (along > 0.0 && along < len && lateral < f.robot_radius_m + f.ball_radius_m) {
+                first = std::min(first, along);
+            }
+        }
+        if (!std::isfinite(first)) {
+            return std::nullopt;
+        }
+        return chip_speed_m_s(first - f.robot_radius_m, first + f.robot_radius_m, f.robot_height_m + f.ball_radius_m,
+                              std::max(len - 0.5, first + f.robot_radius_m + 0.1), cfg_.chip_angle_rad,
+                              cfg_.max_chip_speed_m_s);
+    };
     if (may_shoot && shot && shot->open_angle_rad >= cfg_.shoot_min_open_rad) {
         aim = shot->point_m;
         kick = KickKind::Flat;
-        speed = cfg_.shot_speed_m_s;
+        speed = std::min(cfg_.shot_speed_m_s, cfg_.max_kick_speed_m_s);
         t.note = "shoot";
     } else {
         double best_open = -1.0;
+        std::optional<double> best_chip;
         for (size_t j = 0; j < tasks.size(); ++j) {
-            if (tasks[j].role != Role::SupportAttacker) {
+            if (tasks[j].role != Role::SupportAttacker && tasks[j].role != Role::Marker) {
                 continue;
             }
             const Eigen::Vector2d &mate = in.own[j].pos_m;
-            if ((mate - b).norm() < 0.5 || !lane_clear(f, b, mate, in.opponents)) {
+            if ((mate - b).norm() < 0.8) {
+                continue;
+            }
+            const bool clear = lane_clear(f, b, mate, in.opponents);
+            const std::optional<double> chip = clear ? std::nullopt : chip_over(mate);
+            if (!clear && !chip) {
                 continue;
             }
             const auto mate_shot = best_shot(f, mate, in.opponents);
-            const double open = mate_shot ? mate_shot->open_angle_rad : 0.0;
+            const double open = (mate_shot ? mate_shot->open_angle_rad : 0.0) + (clear ? 0.1 : 0.0);
             if (open > best_open) {
                 best_open = open;
                 aim = mate;
+                best_chip = chip;
             }
         }
         if (best_open >= 0.0) {
-            const double d = (aim - b).norm();
+            if (best_chip) {
+                kick = KickKind::Chip;
+                speed = *best_chip;
+                t.note = "chip pass";
+            } else {
+                kick = KickKind::Flat;
+                speed = pass_speed_m_s((aim - b).norm(), cfg_.pass_arrival_speed_m_s, decel(in), cfg_.max_kick_speed_m_s);
+                t.note = "pass";
+            }
+        } else if (may_shoot && shot) {
+            aim = shot->point_m; // a narrow gap: better than nothing
             kick = KickKind::Flat;
-            speed = std::min(cfg_.max_kick_speed_m_s,
-                             std::sqrt(cfg_.pass_arrival_speed_m_s * cfg_.pass_arrival_speed_m_s +
-                                       2.0 * cfg_.ball_rolling_decel_m_s2 * d));
-            t.note = "pass";
+            speed = std::min(cfg_.shot_speed_m_s, cfg_.max_kick_speed_m_s);
+            t.note = "shoot (narrow)";
+        } else if (const auto c = may_shoot ? chip_over(aim) : std::nullopt) {
+            kick = KickKind::Chip;
+            speed = *c;
+            t.note = "chip at goal";
         } else {
-            t.note = may_shoot ? "chip at goal" : "chip forward (indirect)";
+            aim = Eigen::Vector2d(std::min(b.x() + 2.0, f.half_length_m() - f.defense_depth_m - 0.5), 0.5 * b.y());
+            kick = KickKind::Chip;
+            speed = std::min(cfg_.max_chip_speed_m_s, 3.5);
+            t.note = may_shoot ? "chip forward" : "chip forward (indirect)";
         }
     }
-    const Eigen::Vector2d u = unit_or(aim - b, Eigen::Vector2d(1.0, 0.0));
-    const double reach = f.robot_radius_m + f.ball_radius_m;
+    Eigen::Vector2d u = unit_or(aim - b, Eigen::Vector2d(1.0, 0.0));
+
+    // A ball on a line, in a corner or against a wall: kick it from the field side (the
+    // direction turned as little as needed); if no direction reaches, pull it back off
+    // the wall with the dribbler.
+    const auto dir = reachable_kick_direction(f, cfg_.margins, b, u, reach + 0.06, 1.2);
+    if (!dir) {
+        const Eigen::Vector2d inward = inward_direction(f, b);
+        const Eigen::Vector2d rel = me.pos_m - b;
+        const bool in_front = rel.dot(inward) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-inward.y(), inward.x()))) < 0.05 &&
+                              facing_error(me.theta_rad, -inward) < 0.2;
+        t.target_theta_rad = heading_of(-inward);
+        t.kick = KickKind::None;
+        t.dribbler = 1.0;
+        if (me.has_ball) {
+            t.target_m = b + inward * (hold + 0.45);
+            t.avoid_ball = false;
+            t.max_speed_m_s = 1.0;
+            t.note = "recover: pull the ball off the wall";
+        } else if (in_front) {
+            t.target_m = b + inward * (hold - 0.02);
+            t.avoid_ball = false;
+            t.max_speed_m_s = 1.0;
+            t.note = "recover: take the ball at the wall";
+        } else {
+            t.target_m = b + inward * (reach + 0.08);
+            t.avoid_ball = true;
+            t.note = "recover: approach from the field side";
+        }
+        return;
+    }
+    if (facing_error(heading_of(*dir), u) > 0.3) {
+        // Turned away from the aim: free the ball softly along the wall instead.
+        kick = KickKind::Flat;
+        speed = 2.0;
+        t.note += " (along the wall)";
+    }
+    u = *dir;
+
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
     const double along = rel.dot(-u); // how far behind the ball
     const double lateral = std::abs(rel.dot(Eigen::Vector2d(-u.y(), u.x())));
-    const double facing_err = std::abs(std::remainder(me.theta_rad - heading_of(u), 2.0 * kPi));
+    const double facing_err = facing_error(me.theta_rad, u);
     t.target_theta_rad = heading_of(u);
+    // Dribbling: how far we carried the ball since possession began.
+    const auto start = dribble_start_.find(me.id);
+    const double dribbled = start != dribble_start_.end() ? (me.pos_m - start->second).norm() : 0.0;
+    if (me.has_ball && dribbled > cfg_.dribble_limit_m) {
+        // Near the legal limit: kick now if roughly facing the aim, else let go.
+        t.target_m = me.pos_m;
+        t.avoid_ball = false;
+        if (facing_err < 0.8) {
+            t.kick = kick;
+            t.kick_speed_m_s = std::min(speed, cfg_.max_kick_speed_m_s);
+            t.dribbler = 0.3;
+        } else {
+            t.kick = KickKind::None;
+            t.dribbler = 0.0;
+        }
+        t.note += " (dribble limit)";
+        return;
+    }
+    if (me.has_ball && facing_err > 0.3) {
+        // Turn on the spot with the ball on the dribbler.
+        t.target_m = me.pos_m;
+        t.avoid_ball = false;
+        t.dribbler = 1.0;
+        t.kick = KickKind::None;
+        t.note += " (turn with ball)";
+        return;
+    }
     if (me.has_ball || (along > 0.0 && lateral < 0.04 && facing_err < 0.15)) {
-        // Lined up: drive onto the ball; the kicker fires when the breakbeam sees it.
+        // Lined up: drive onto the ball; the kicker fires when the breakbeam sees it and
+        // we face the aim.
         t.target_m = b - u * (reach - 0.02);
         t.avoid_ball = false;
         t.dribbler = 0.5;
-        t.kick = kick;
-        t.kick_speed_m_s = speed;
+        t.max_speed_m_s = std::min(t.max_speed_m_s, 1.2); // meet the ball gently
+        t.kick = facing_err < 0.12 ? kick : KickKind::None;
+        t.kick_speed_m_s = std::min(speed, cfg_.max_kick_speed_m_s);
         t.kick_on_breakbeam = true;
     } else {
         t.target_m = behind;
@@ -493,24 +819,31 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
 void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &tasks, bool ours) const
 {
     const FieldGeometry &f = cfg_.field;
-    const double keep = f.center_circle_radius_m + f.robot_radius_m + 0.1;
-    // Own half, outside the centre circle; the kicker (ours) close behind the ball.
-    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0}, {-1.2, 1.2}, {-1.2, -1.2}, {-2.2, 0.6},
-                                                {-2.2, -0.6}, {-1.0, 2.0}, {-1.0, -2.0}};
+    const double keep = f.center_circle_radius_m + f.robot_radius_m + cfg_.rules.distance_margin_m;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    // Own half, outside the centre circle; our kicker close behind the ball. The referee
+    // does not move robots: each takes its spot itself.
+    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0},  {-1.2, 1.2},  {-1.2, -1.2}, {-2.2, 0.6},
+                                                {-2.2, -0.6}, {-1.0, 2.0},  {-1.0, -2.0}, {-3.0, 1.5},
+                                                {-3.0, -1.5}, {-0.5, 2.6},  {-0.5, -2.6}};
     size_t k = 1;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
+        if (t.role == Role::Substitute) {
+            continue;
+        }
         t.kick = KickKind::None;
         t.dribbler = 0.0;
         t.avoid_ball = true;
         t.ball_clearance_m = keep;
         if (t.role == Role::Goalie) {
             goalie_task(in, t);
+            t.kick = KickKind::None;
             continue;
         }
         if (t.role == Role::Attacker) {
-            t.target_m = ours ? Eigen::Vector2d(-(f.robot_radius_m + f.ball_radius_m + 0.1), 0.0) : spots[0];
-            t.ball_clearance_m = ours ? f.robot_radius_m + f.ball_radius_m + 0.05 : keep;
+            t.target_m = ours ? Eigen::Vector2d(in.ball_m.x() - (reach + 0.1), in.ball_m.y()) : spots[0];
+            t.ball_clearance_m = ours ? reach + 0.05 : keep;
             t.note = ours ? "kick-off kicker" : "kick-off (theirs)";
         } else {
             t.target_m = spots[std::min(k, spots.size() - 1)];
@@ -524,14 +857,21 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
 void StrategyModule::penalty_positions(const StrategyInput &in, std::vector<RobotTask> &tasks) const
 {
     const FieldGeometry &f = cfg_.field;
+    const RuleNumbers &R = cfg_.rules;
     const bool ours = in.game.ours;
-    const double gx = ours ? f.length_m / 2.0 : -f.length_m / 2.0;
-    const Eigen::Vector2d mark(gx + (ours ? -1.0 : 1.0) * f.penalty_mark_distance_m, 0.0);
-    // Everyone but the kicker and the defending goalie stays 0.4 m behind the ball.
-    const double behind_x = mark.x() + (ours ? -1.0 : 1.0) * (0.4 + f.robot_radius_m + 0.1);
+    // The mark in front of the goal attacked: theirs (+x) for our penalty, ours otherwise.
+    const Eigen::Vector2d mark = f.penalty_mark(ours ? Side::Right : Side::Left);
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    // Everyone but the kicker and the defending keeper stays behind the mark (seen from
+    // the goal attacked) by the rule's distance and a margin.
+    const double behind_x =
+        mark.x() + (ours ? -1.0 : 1.0) * (R.penalty_behind_mark_m + f.robot_radius_m + R.distance_margin_m);
     double y = -1.5;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
+        if (t.role == Role::Substitute) {
+            continue;
+        }
         t.kick = KickKind::None;
         t.dribbler = 0.0;
         if (t.role == Role::Goalie) {
@@ -541,7 +881,9 @@ void StrategyModule::penalty_positions(const StrategyInput &in, std::vector<Robo
                 t.note = "goalie (our penalty)";
             } else {
                 goalie_task(in, t);
-                t.target_m.x() = f.goal_centre(Side::Left).x() + f.robot_radius_m; // on the goal line
+                t.kick = KickKind::None;
+                // On the goal line (within a robot radius) until the kick.
+                t.target_m.x() = f.goal_centre(Side::Left).x() + 0.03;
                 t.note = "goalie on the line (penalty)";
             }
             continue;
@@ -550,16 +892,129 @@ void StrategyModule::penalty_positions(const StrategyInput &in, std::vector<Robo
             if (in.game.play == Play::Penalty) {
                 attacker_task(in, in.own[i], tasks, t, true);
             } else {
-                t.target_m = in.ball_m - Eigen::Vector2d(f.robot_radius_m + f.ball_radius_m + 0.1, 0.0);
+                t.target_m = in.ball_m - Eigen::Vector2d(reach + 0.1, 0.0);
                 t.target_theta_rad = 0.0;
+                t.ball_clearance_m = reach + 0.05;
                 t.note = "penalty kicker";
             }
             continue;
         }
         t.target_m = Eigen::Vector2d(behind_x, y);
         t.target_theta_rad = ours ? 0.0 : kPi;
-        t.note = "penalty: behind the ball";
+        t.note = "penalty: behind the mark";
         y += 0.6;
+    }
+}
+
+void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &tasks)
+{
+    normal_play(in, tasks);
+    const FieldGeometry &f = cfg_.field;
+    const RuleNumbers &R = cfg_.rules;
+    const GameState &g = in.game;
+    const Eigen::Vector2d &b = in.ball_m;
+    const Eigen::Vector2d target = g.placement_target_m;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    const double hold = reach - 0.02;
+    const double d = (target - b).norm();
+    // Keep clear of the ball and of the line from the ball to the target (both teams:
+    // the rule binds the other team, and our others must not be in the way).
+    const double corridor = R.placement_interference_m + R.distance_margin_m;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        RobotTask &t = tasks[i];
+        const RobotView &me = in.own[i];
+        if (t.role == Role::Substitute) {
+            continue;
+        }
+        t.kick = KickKind::None;
+        if (g.ours && t.role == Role::Attacker) {
+            Eigen::Vector2d u = unit_or(target - b, unit_or(b - me.pos_m, Eigen::Vector2d(1.0, 0.0)));
+            if (!me.has_ball && d > 0.03) {
+                // Push (robot behind the ball) when that spot is reachable, else pull
+                // (robot between ball and target, driving backwards).
+                placement_pull_ = !reachable_kick_direction(f, cfg_.margins, b, u, reach + 0.06, 0.0);
+            }
+            const double s = placement_pull_ ? -1.0 : 1.0; // the robot faces s * u
+            const Eigen::Vector2d face = s * u;
+            const Eigen::Vector2d rel = me.pos_m - b;
+            const bool lined_up = rel.dot(-face) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-face.y(), face.x()))) < 0.04 &&
+                                  facing_error(me.theta_rad, face) < 0.2;
+            const bool placed = d < R.placement_tolerance_m * 0.5 && in.ball_vel_m_s.norm() < 0.1;
+            t.target_theta_rad = heading_of(face);
+            t.avoid_ball = false;
+            if (placed && !me.has_ball) {
+                // Done: leave the ball, backing away along our heading.
+                t.target_m = b - face * (reach + 0.25);
+                t.target_theta_rad = heading_of(face);
+                t.dribbler = 0.0;
+                t.avoid_ball = true;
+                t.ball_clearance_m = reach + R.placement_clearance_m + 0.05;
+                t.max_speed_m_s = 1.0;
+                t.note = "placement done: leave the ball";
+            } else if (me.has_ball) {
+                // Carry it: ball at the target, robot centre behind (push) or in front (pull).
+                t.target_m = target - face * hold;
+                const bool there = d < R.placement_tolerance_m * 0.3;
+                t.dribbler = there ? 0.0 : 1.0; // at the target: let go
+                t.max_speed_m_s = std::clamp(0.2 + 1.5 * d, 0.2, placement_pull_ ? 0.8 : 1.2);
+                t.note = placement_pull_ ? "pull ball to placement" : "carry ball to placement";
+            } else if (lined_up || (me.pos_m - b).norm() < reach + 0.03) {
+                t.target_m = b - face * hold;
+                t.dribbler = 1.0;
+                t.max_speed_m_s = 0.8;
+                t.note = "fetch ball for placement";
+            } else {
+                t.target_m = b - face * (reach + 0.08);
+                t.dribbler = 0.0;
+                t.avoid_ball = true;
+                t.ball_clearance_m = reach + 0.04;
+                t.max_speed_m_s = 2.0;
+                t.note = "fetch ball for placement";
+            }
+            continue;
+        }
+        t.dribbler = 0.0;
+        t.target_m = push_out(t.target_m, b, corridor);
+        t.target_m = push_out_of_capsule(t.target_m, b, target, corridor);
+        t.ball_clearance_m = corridor;
+        t.avoid_ball = true;
+        t.keep_out.push_back(Capsule{b, target, std::max(0.0, corridor - cfg_.margins.planner_clearance_m(f))});
+        if (t.note.find("placement") == std::string::npos) {
+            t.note += " (keep clear of placement)";
+        }
+    }
+}
+
+void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> &tasks) const
+{
+    const FieldGeometry &f = cfg_.field;
+    const RuleNumbers &R = cfg_.rules;
+    const Play play = in.game.play;
+    const bool stopped = play == Play::Stop || play == Play::BallPlacement || play == Play::KickoffPrepare ||
+                         play == Play::PenaltyPrepare || (play == Play::FreeKick && !in.game.ours);
+    const double runoff = cfg_.margins.runoff_m(f);
+    const double margin = cfg_.margins.target_clearance_m(f);
+    for (auto &t : tasks) {
+        if (t.stop) {
+            continue;
+        }
+        // Targets may lie beyond the field lines (a ball on a line or in a corner is
+        // fetched from there), never beyond what the planner lets robot centres use.
+        t.target_m.x() = std::clamp(t.target_m.x(), -f.half_length_m() - runoff, f.half_length_m() + runoff);
+        t.target_m.y() = std::clamp(t.target_m.y(), -f.half_width_m() - runoff, f.half_width_m() + runoff);
+        if (t.role == Role::Substitute) {
+            continue;
+        }
+        // Only the goalie in our defence area; nobody in theirs, and during stoppages the
+        // rule's distance from it too.
+        if (t.role != Role::Goalie) {
+            t.target_m = push_out_of_defense_area(f, t.target_m, Side::Left, margin);
+        }
+        t.avoid_opponent_defense_area_extra = stopped;
+        t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right, margin + (stopped ? R.defense_area_distance_m : 0.0));
+        if (play == Play::Stop || play == Play::BallPlacement) {
+            t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);
+        }
     }
 }
 

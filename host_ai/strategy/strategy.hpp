@@ -8,12 +8,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "host_ai/strategy/game_state.hpp"
 #include "host_ai/control/geometry.hpp"
+#include "host_ai/strategy/game_state.hpp"
 
 namespace skuba::ai {
 
@@ -32,11 +33,21 @@ struct StrategyInput {
     Eigen::Vector2d ball_m{0.0, 0.0};
     Eigen::Vector2d ball_vel_m_s{0.0, 0.0};
     bool ball_visible = true;
+    // The rolling ball's deceleration (estimated from observed balls when known; <= 0:
+    // StrategyConfig::ball_rolling_decel_m_s2).
+    double ball_decel_m_s2 = 0.0;
     GameState game;
 };
 
-enum class Role { Goalie, Attacker, SupportAttacker, Defender, Idle };
-enum class Kick { None, Flat, Chip };
+enum class Role {
+    Goalie,
+    Attacker,
+    SupportAttacker, // positioned for a pass (scored evaluation)
+    Defender,        // covers the shot angle at the defence area
+    Marker,          // marks an opponent in our half
+    Substitute,      // carded: leaves the field at the touch line
+    Idle
+};
 
 const char *role_name(Role r);
 
@@ -54,21 +65,56 @@ struct RobotTask {
     KickKind kick = KickKind::None;
     double kick_speed_m_s = 0.0;
     bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam
+    std::vector<Capsule> keep_out; // further regions to stay out of (robot centre, planner's clearance added)
+    bool avoid_opponent_defense_area_extra = false; // keep the rule's distance from it too
     std::string note;              // why: for the debug channel
+};
+
+// The rule book's numbers the AI plays by (RoboCup SSL rules, Division B; the referee's
+// table in referee/rules.hpp holds the same with their sections) and the margins the AI
+// keeps on them.
+struct RuleNumbers {
+    double stop_ball_distance_m = 0.5;     // Stop: 0.5 m from the ball (robot centre)
+    double stop_max_speed_m_s = 1.5;       // Robot Stop Speed
+    double free_kick_distance_m = 0.5;     // Defender Too Close To Ball: 0.5 m at their free kick
+    double placement_tolerance_m = 0.15;   // Ball Placement: within 0.15 m of the target
+    double placement_clearance_m = 0.05;   // Ball Placement: no robot within 0.05 m afterwards
+    double placement_interference_m = 0.5; // Ball Placement Interference: 0.5 m from the ball-target line
+    double max_ball_speed_m_s = 6.5;       // Ball Speed: 6.5 m/s
+    double max_dribbling_m = 1.0;          // Dribbling: 1 m from where it began
+    double defense_area_distance_m = 0.2;  // Attacker Too Close To Defense Area: 0.2 m
+    double penalty_behind_mark_m = 0.4;    // Penalty Kick: others 0.4 m behind the mark
+    // Margins the AI keeps on them.
+    double distance_margin_m = 0.1;
+    double speed_margin_m_s = 0.3;
 };
 
 struct StrategyConfig {
     FieldGeometry field;
-    double stop_clearance_m = 0.55;   // rules: 0.5 m, plus a margin
-    double stop_max_speed_m_s = 1.4;  // rules: 1.5 m/s
-    double attacker_hysteresis = 0.8; // a new attacker must be this much closer (time ratio)
+    MotionMargins margins; // shared with the planner (ControlConfig::margins)
+    RuleNumbers rules;
+    double attacker_hysteresis = 0.8; // a new attacker must reach the ball in this share of the time
     double shoot_min_open_rad = 0.04; // below this open angle, pass instead if possible
-    double shot_speed_m_s = 6.0;
+    double shot_speed_m_s = 5.5;      // flat shots (below rules.max_ball_speed_m_s)
     double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver
-    double ball_rolling_decel_m_s2 = 0.4; // to size passes
-    double max_kick_speed_m_s = 8.0;
+    double ball_rolling_decel_m_s2 = 0.4; // when StrategyInput has no estimate
+    double max_kick_speed_m_s = 6.0;      // what we ever ask for (rules: 6.5 m/s)
+    double chip_angle_rad = 0.785398;     // the chip kicker's launch angle (45 deg)
+    double max_chip_speed_m_s = 6.0;
     double robot_max_speed_m_s = 3.0;
+    double robot_max_acc_m_s2 = 2.5; // for interception times
+    double dribble_limit_m = 0.7;    // kick or release before rules.max_dribbling_m
+    double moving_ball_m_s = 0.6;    // faster: intercept it on its path
+    // Double touch: after our restart kick the kicker leaves the ball to others for this
+    // long at most (or until another robot touched it).
+    double double_touch_guard_s = 3.0;
 };
+
+// Skill geometry that needs the strategy's types (see skills.hpp for the rest): how good
+// a place is to receive a pass, higher is better (open angle at the goal, a clear or
+// chippable lane from the ball, room from opponents, a pass of about 2.5 m).
+double receive_score(const StrategyConfig &cfg, const Eigen::Vector2d &p, const Eigen::Vector2d &ball_m,
+                     const std::vector<RobotView> &opponents);
 
 // The widest gap of the opponent goal as seen from `from`, with the opponents as
 // circles; nullopt when the whole goal is covered.
@@ -93,18 +139,35 @@ public:
     const StrategyConfig &config() const { return cfg_; }
 
 private:
+    void remember(const StrategyInput &in);
+    void substitutes(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
     void assign_roles(const StrategyInput &in, std::vector<RobotTask> &tasks);
-    void normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void normal_play(const StrategyInput &in, std::vector<RobotTask> &tasks);
     void attacker_task(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
-                      RobotTask &t, bool may_shoot) const;
+                       RobotTask &t, bool may_shoot) const;
     void goalie_task(const StrategyInput &in, RobotTask &t) const;
     void defender_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
-    void support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void marker_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks);
     void formation(const StrategyInput &in, std::vector<RobotTask> &tasks, bool ours) const;
     void penalty_positions(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void placement(const StrategyInput &in, std::vector<RobotTask> &tasks);
+    void keep_rules(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    double decel(const StrategyInput &in) const;
 
     StrategyConfig cfg_;
     int attacker_id_ = -1; // hysteresis across frames
+    Play last_play_ = Play::Halt;
+    bool last_ours_ = false;
+    // Dribbling: where each robot's possession began.
+    std::map<int, Eigen::Vector2d> dribble_start_;
+    // Double touch: our restart kicker and when the ball went into play.
+    int kicker_guard_id_ = -1;
+    double kicker_guard_since_s_ = 0.0;
+    // Ball placement: pull the ball back (robot between ball and target) instead of pushing.
+    bool placement_pull_ = false;
+    // Pass-receiving spots of the supporters, for hysteresis.
+    std::map<int, Eigen::Vector2d> support_spot_;
 };
 
 } // namespace skuba::ai

@@ -5,7 +5,8 @@ add_library(skuba_ai_vision STATIC
   ball_filter.cpp
   robot_filter.cpp
   tracker.cpp
-  vision_module.cpp)
+  vision_module.cpp
+  model_estimators.cpp)
 target_include_directories(skuba_ai_vision PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skuba_ai_vision PUBLIC Eigen3::Eigen skuba_common skuba_lcm_cpp)
 add_dependencies(skuba_ai_vision skuba_lcm_cpp_headers)

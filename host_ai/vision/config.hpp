@@ -2,6 +2,8 @@
 // SSL-Vision at 60 Hz with about 2 mm / 0.01 rad noise per detection (docs/host_ai_vision.md).
 #pragma once
 
+#include <vector>
+
 #include "host_ai/vision/world_state.hpp"
 
 namespace skuba::ai {
@@ -87,6 +89,10 @@ struct Config {
     double reorder_window_s = 0.1;
     // Added to every t_capture (maps the vision clock to the AI clock; 0 in simulation).
     double capture_time_offset_s = 0.0;
+    // Camera positions (x, y, height; m) by camera id, for chip kicks tracked in 3D
+    // (SSL-Vision's calibration gives them; these are the simulator's two cameras over a
+    // Division B field).
+    std::vector<Eigen::Vector3d> cameras_m = {{-2.4, 0.0, 4.0}, {2.4, 0.0, 4.0}};
     RobotFilterParams robot;
     BallFilterParams ball;
     BallModelParams ball_model;

@@ -253,4 +253,26 @@ WorldState VisionModule::estimate(double t_now_s) const
     return ws;
 }
 
+void VisionModule::set_latency_s(double latency_s)
+{
+    if (std::isfinite(latency_s) && latency_s >= 0.0 && latency_s < 1.0)
+        impl_->cfg.latency_s = latency_s;
+}
+
+void VisionModule::set_robot_response_s(double tau_s)
+{
+    if (std::isfinite(tau_s) && tau_s > 0.0 && tau_s < 1.0) {
+        impl_->cfg.robot.tau_lin_s = tau_s;
+        impl_->cfg.robot.tau_ang_s = tau_s;
+    }
+}
+
+void VisionModule::set_ball_decelerations(double slide_decel_m_s2, double roll_decel_m_s2)
+{
+    if (std::isfinite(slide_decel_m_s2) && slide_decel_m_s2 > 0.0 && slide_decel_m_s2 < 20.0)
+        impl_->cfg.ball_model.slide_decel_m_s2 = slide_decel_m_s2;
+    if (std::isfinite(roll_decel_m_s2) && roll_decel_m_s2 > 0.0 && roll_decel_m_s2 < 5.0)
+        impl_->cfg.ball_model.roll_decel_m_s2 = roll_decel_m_s2;
+}
+
 } // namespace skuba::ai

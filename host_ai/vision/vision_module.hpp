@@ -57,6 +57,11 @@ public:
     RobotEstimate predict_robot(Team team, int robot_id, double t_s) const;
 
     const Config &config() const;
+    // Models learnt online (TeamAI: LatencyEstimator, BallDecelEstimator): the latency to
+    // predict across and the ball's decelerations, from the next frame on.
+    void set_latency_s(double latency_s);
+    void set_robot_response_s(double tau_s); // RobotFilterParams::tau_lin_s and tau_ang_s
+    void set_ball_decelerations(double slide_decel_m_s2, double roll_decel_m_s2);
 
 private:
     struct Impl;

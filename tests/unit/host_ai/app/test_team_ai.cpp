@@ -272,7 +272,7 @@ TEST(TeamAI, AttackerVelocityInRobotFramePointsTowardsBallWithin20Degrees)
     EXPECT_LT(v_robot.y(), 0.0);
 }
 
-TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower191For6mpsAndDribbler6000Rpm)
+TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower175For5p5mpsAndDribbler6000Rpm)
 {
     Bus bus("memq://");
     Sink sink(bus, Team::Blue);
@@ -287,10 +287,10 @@ TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower191For6mpsAndDribbler6000Rpm)
     const radio_frame_t &f = sink.radio.back();
     ASSERT_EQ(f.robot_id, 1);
     const radio_command_t c = decode(f);
-    // Strategy: shot at 6 m/s, dribbler 0.5. Mapping: power = 6 / 8 * 255, 0.5 * 12000 rpm.
+    // Strategy: shot at 5.5 m/s, dribbler 0.5. Mapping: power = 5.5 / 8 * 255, 0.5 * 12000 rpm.
     EXPECT_EQ(c.kick_device, RADIO_KICK_STRAIGHT);
     EXPECT_EQ(c.kick_trigger, RADIO_TRIGGER_BREAKBEAM);
-    EXPECT_EQ(c.kick_power, 191);
+    EXPECT_EQ(c.kick_power, 175);
     EXPECT_EQ(c.dribbler_rpm, 6000);
     EXPECT_TRUE(c.charge_enable);
     EXPECT_EQ(entry(sink.debug.back(), 1)->kick, 1);
@@ -505,7 +505,8 @@ TEST(TeamAI, BreakbeamFeedbackMakesTheAttackerArmItsKickFor15FramesOnly)
     publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
     bus.handle_ready();
     Scene s;
-    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, {-0.5, 0.5, kPi / 2}}}; // not lined up
+    // Facing the goal but beside the ball: not lined up (with the ball in the beam it is).
+    s.robots = {{Team::Blue, 0, {-4.2, 0.0, 0.0}}, {Team::Blue, 1, {-0.5, 0.5, 0.0}}};
     s.ball_m = {0.0, 0.0};
     auto last_kick = [&]() {
         for (size_t i = sink.radio.size(); i-- > 0;) {
@@ -721,7 +722,7 @@ TEST(TeamAI, ClosedLoopAttackerGetsBehindTheBallFacingTheGoalAndArmsAFlatKickWit
 {
     Bus bus("memq://");
     Sink sink(bus, Team::Blue);
-    TeamAI ai(TeamConfig{}, bus);
+    TeamAI ai(TeamConfig{}, bus); // the latency learnt online (about 0.058 s here)
     publish_referee(bus, RefereeCommand::ForceStart, 1, 0, 0);
     bus.handle_ready();
     Scene s;

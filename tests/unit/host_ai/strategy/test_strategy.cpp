@@ -214,7 +214,8 @@ TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoa
     in.ball_m = {-1.0, 0.5};
     for (const auto &t : s.step(in)) {
         if (t.role == Role::Attacker) {
-            EXPECT_NEAR((t.target_m - in.ball_m).norm(), 0.55, 1e-9);
+            const RuleNumbers &r = s.config().rules;
+            EXPECT_NEAR((t.target_m - in.ball_m).norm(), r.free_kick_distance_m + r.distance_margin_m, 1e-9);
             EXPECT_LT(t.target_m.x(), in.ball_m.x());
         }
         EXPECT_GE(t.ball_clearance_m, 0.5);

@@ -1,0 +1,187 @@
+// Models learnt from data while the AI runs (docs/host_ai_vision.md, "Models from
+// data"): the actuation latency (commands against observed motion), the ball's sliding
+// and rolling decelerations (fits to observed free balls), and a chipped ball's flight in
+// 3D (a ballistic fit to the cameras' projections). Field frame, SI units, capture time
+// base.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/constants.hpp"
+
+namespace skuba::ai {
+
+// Latency from commands against observed motion. Each command (field-frame velocity,
+// stamped with the time the AI sent it) is delayed by a candidate latency L and passed
+// through a first-order velocity response of a candidate time constant tau; the pair
+// (L, tau) whose model velocity best matches the velocity observed by vision (finite
+// differences of raw detections, so that the vision filter's own latency model does not
+// feed back) wins: a dead time and the robot's response, which a single lag would mix.
+// Errors are summed with exponential forgetting; observations where the candidates do
+// not differ (steady driving, standing) carry no information and are skipped.
+class LatencyEstimator {
+public:
+    struct Params {
+        double min_s = 0.0;
+        double max_s = 0.2;
+        double step_s = 0.005;
+        double tau_min_s = 0.02; // the robot's velocity time constant: candidates
+        double tau_max_s = 0.20;
+        double tau_step_s = 0.03;
+        double default_tau_s = 0.10;
+        double forget_s = 20.0;        // time constant of the exponential forgetting
+        double diff_window_s = 0.05;   // finite differences over at least this
+        double min_samples = 120;      // observations before the estimate is used
+        double default_s = 0.07;       // until then
+        double max_robot_speed_m_s = 4.0; // larger observed speeds are outliers (teleports)
+    };
+
+    LatencyEstimator() : LatencyEstimator(Params{}) {}
+    explicit LatencyEstimator(const Params &p);
+
+    // A command sent to robot `id` at t_s: field-frame velocity (m/s).
+    void note_command(int id, double t_s, const Eigen::Vector2d &vel_field_m_s);
+    // A raw detection of robot `id` at capture time t_s (field frame, m).
+    void note_detection(int id, double t_s, const Eigen::Vector2d &pos_m);
+
+    // The estimate (default_s until min_samples observations arrived).
+    double latency_s() const;
+    // The robot's velocity time constant found with it (default_tau_s until then).
+    double tau_s() const;
+    bool converged() const { return samples_ >= params_.min_samples; }
+    long samples() const { return samples_; }
+
+private:
+    struct Command {
+        double t_s;
+        Eigen::Vector2d v;
+    };
+    struct Robot {
+        std::deque<Command> commands;
+        std::deque<std::pair<double, Eigen::Vector2d>> detections;
+    };
+    Eigen::Vector2d model_velocity(const Robot &r, double t_s, double lag_s, double tau_s) const;
+    std::size_t best_index() const;
+    int n_lags_ = 1;
+    int n_taus_ = 1;
+
+    Params params_;
+    std::array<Robot, kRobotsPerTeam> robots_{};
+    std::vector<double> error_; // per candidate lag
+    std::vector<double> weight_;
+    double last_t_s_ = 0.0;
+    bool has_time_ = false;
+    long samples_ = 0;
+};
+
+// Ball decelerations from observed free balls: over sliding windows of raw ball
+// positions, a quadratic fit along the direction of travel gives the deceleration; a
+// window counts when the fit is tight (no kick or touch inside), the ball is fast enough
+// and no robot is near it. Decelerations below split_m_s2 are rolling, above sliding;
+// each is the running median of its samples.
+class BallDecelEstimator {
+public:
+    struct Params {
+        double window_s = 0.4;
+        double min_speed_m_s = 0.3;
+        double max_residual_m = 0.004; // RMS of the fit
+        double robot_clearance_m = 0.3; // robot centre to ball centre, at least, over the window
+        double split_m_s2 = 1.5;
+        double default_roll_m_s2 = 0.4;
+        double default_slide_m_s2 = 4.0;
+        int min_samples = 5;
+    };
+
+    BallDecelEstimator() : BallDecelEstimator(Params{}) {}
+    explicit BallDecelEstimator(const Params &p) : params_(p) {}
+
+    // One frame's raw ball position and the distance from it to the nearest robot.
+    void note_ball(double t_s, const Eigen::Vector2d &pos_m, double nearest_robot_m);
+
+    double roll_decel_m_s2() const;
+    double slide_decel_m_s2() const;
+    int roll_samples() const { return static_cast<int>(roll_.size()); }
+    int slide_samples() const { return static_cast<int>(slide_.size()); }
+
+private:
+    struct Sample {
+        double t_s;
+        Eigen::Vector2d p;
+        double clearance_m;
+    };
+    Params params_;
+    std::deque<Sample> window_;
+    std::vector<double> roll_, slide_;
+    double last_accepted_s_ = -1e9;
+};
+
+// A chipped ball in 3D from its projections. SSL-Vision reports a lifted ball where the
+// camera ray through it meets the plane of a resting ball's centre: for a camera at C
+// (height h) and the ball at (P, z), the detection is D = C + (P - C) (h - r) / (h - z).
+// With a ballistic flight from the kick at t0, P(t) = P0 + V (t - t0) and
+// z(t) = Vz (t - t0) - g (t - t0)^2 / 2, the relation (D - C)(h - z) = (P - C)(h - r)
+// is linear in (P0, V, Vz): each detection gives two equations of a least-squares fit.
+struct ChipObservation {
+    double t_s;
+    Eigen::Vector2d detection_m;
+    Eigen::Vector3d camera_m; // camera position (x, y, height)
+};
+
+struct ChipFit {
+    Eigen::Vector2d p0_m = Eigen::Vector2d::Zero(); // ground position at the kick
+    Eigen::Vector2d v_m_s = Eigen::Vector2d::Zero(); // horizontal velocity
+    double vz_m_s = 0.0;                             // vertical launch speed
+    double t0_s = 0.0;
+    double rms_m = 0.0; // fit residual in the detection plane
+
+    Eigen::Vector3d position_at(double t_s) const;
+    double landing_time_s() const;           // z back to the ball radius' plane (0 height)
+    Eigen::Vector2d landing_point_m() const; // where it touches down first
+    double speed_m_s() const;                // 3D launch speed
+};
+
+// Needs at least 3 observations after t0_s (5 unknowns); nullopt when the system is
+// degenerate.
+std::optional<ChipFit> fit_chip(const std::vector<ChipObservation> &obs, double t0_s, double ball_radius_m = 0.0215);
+
+// Watches raw ball detections for kicks and fits each kicked ball's flight: a chip while
+// the fit says it is in the air (vertical launch speed above min_vz_m_s, tight fit).
+class ChipTracker {
+public:
+    struct Params {
+        double kick_speed_m_s = 1.0; // a detection this much faster than the previous: a kick
+        double fit_after_s = 0.08;   // first fit once this much flight is seen
+        double max_rms_m = 0.01;
+        double min_vz_m_s = 0.5;
+        double ball_radius_m = 0.0215;
+    };
+    ChipTracker() : ChipTracker(Params{}) {}
+    explicit ChipTracker(const Params &p) : params_(p) {}
+
+    void note_ball(double t_s, const Eigen::Vector2d &detection_m, const Eigen::Vector3d &camera_m);
+    // The chip in the air at t_s, if any.
+    std::optional<ChipFit> flight(double t_s) const;
+    std::uint64_t chips() const { return chips_; }
+
+private:
+    Params params_;
+    std::vector<ChipObservation> obs_;
+    bool active_ = false;
+    double t0_s_ = 0.0;
+    std::optional<ChipFit> fit_;
+    std::optional<ChipObservation> last_;
+    double last_speed_m_s_ = 0.0;
+    std::uint64_t chips_ = 0;
+};
+
+// The detection a camera reports for a ball at (p, z) (the camera model above).
+Eigen::Vector2d project_ball(const Eigen::Vector3d &camera_m, const Eigen::Vector2d &p_m, double z_m,
+                             double ball_radius_m = 0.0215);
+
+} // namespace skuba::ai
