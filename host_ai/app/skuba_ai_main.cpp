@@ -2,6 +2,7 @@
 //
 //   skuba-ai --team blue --side left                 # our goal at -x, default LCM URL
 //   skuba-ai --team yellow --side right --duration 60 --planner errt
+//   skuba-ai --team yellow --side referee --policy simple   # the fixed baseline opponent
 //
 // Runs vision-driven (one AI frame per vision message at least one frame period after
 // the previous frame's capture time) and prints a summary at exit (SIGINT, SIGTERM, or
@@ -30,7 +31,11 @@ void usage(std::FILE *out)
                  "  --side left|right|referee where our goal is: left = -x, right = +x, or as the referee's\n"
                  "                            blue_team_on_positive_half says (default left)\n"
                  "  --url URL                 LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
-                 "  --latency S               latency to predict across, s (default 0.07)\n"
+                 "  --policy full|simple      full: the strategy (default); simple: the fixed baseline\n"
+                 "                            (every robot goes for the ball and kicks at the goal)\n"
+                 "  --latency S               latency to predict across until it is learnt online, s\n"
+                 "                            (default 0.07)\n"
+                 "  --fixed-latency           always predict across --latency (no online estimate)\n"
                  "  --planner auto|subgoal|errt   path planner (default auto)\n"
                  "  --rate HZ                 AI frames per second (default 60)\n"
                  "  --duration S              stop after S seconds of vision time (default 0 = forever)\n"
@@ -101,6 +106,17 @@ int main(int argc, char **argv)
             url = value();
         } else if (a == "--latency") {
             cfg.latency_s = number(a, value(), 0.0);
+        } else if (a == "--fixed-latency") {
+            cfg.estimate_latency = false;
+        } else if (a == "--policy") {
+            const std::string v = value();
+            if (v == "full") {
+                cfg.policy = skuba::ai::Policy::Full;
+            } else if (v == "simple") {
+                cfg.policy = skuba::ai::Policy::Simple;
+            } else {
+                fail("--policy: '" + v + "' is neither full nor simple");
+            }
         } else if (a == "--rate") {
             cfg.frame_rate_hz = number(a, value(), 1.0);
         } else if (a == "--planner") {
@@ -138,7 +154,8 @@ int main(int argc, char **argv)
         ai.on_vision_driven();
         const char *team = cfg.team == skuba::Team::Blue ? "blue" : "yellow";
         if (!quiet) {
-            std::printf("skuba-ai: team %s, our goal at %s, latency %.3f s, %.0f Hz, on %s\n", team,
+            std::printf("skuba-ai: team %s (%s policy), our goal at %s, latency %.3f s, %.0f Hz, on %s\n", team,
+                        cfg.policy == skuba::ai::Policy::Simple ? "simple" : "full",
                         cfg.side_from_referee        ? "(from the referee)"
                         : cfg.our_goal_at_positive_x ? "+x"
                                                      : "-x",
@@ -176,6 +193,17 @@ int main(int argc, char **argv)
             static_cast<unsigned long long>(c.feedback_rejected),
             static_cast<unsigned long long>(c.commands_acknowledged),
             static_cast<unsigned long long>(c.frames_lost_estimate));
+        const double n = c.planner.frames > 0 ? static_cast<double>(c.planner.frames) : 1.0;
+        std::printf("skuba-ai planners (%s): robot-frames %llu: sub-goal %.1f %%, ERRT %.1f %%, ERRT partial %.1f %%, "
+                    "none %.1f %%; goal moved to the nearest free point %.1f %%\n",
+                    team, static_cast<unsigned long long>(c.planner.frames), 100.0 * c.planner.subgoal / n,
+                    100.0 * c.planner.errt / n, 100.0 * c.planner.errt_partial / n, 100.0 * c.planner.none / n,
+                    100.0 * c.planner.goal_moved / n);
+        std::printf("skuba-ai models (%s): latency %.3f s (actuation %.3f s, %s), robot response %.3f s, ball rolling "
+                    "%.2f m/s^2, sliding %.2f m/s^2, chips tracked %llu\n",
+                    team, c.latency_s, c.actuation_latency_s, c.latency_converged ? "learnt" : "default",
+                    c.robot_response_s, c.ball_roll_decel_m_s2, c.ball_slide_decel_m_s2,
+                    static_cast<unsigned long long>(c.chips_tracked));
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-ai: %s\n", e.what());
         return 1;
