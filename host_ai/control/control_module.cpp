@@ -156,7 +156,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         if (m.point_free(goal.pos_m))
             return goal.pos_m;
         cmd.goal_moved = true;
-        return m.nearest_free_point(goal.pos_m).value_or(p);
+        return m.nearest_free_point(goal.pos_m, 3.0, p).value_or(p);
     };
     Vector2d goal_m = free_goal(map);
     // A start inside an obstacle's clearance (tracking error, a robot that came close,
@@ -189,7 +189,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         const double t_end = std::min(t + config_.prediction_after_s, config_.prediction_horizon_s + config_.prediction_after_s);
         swept.add_capsule(Capsule{o, o + world.robots_vel_m_s[j] * t_end, config_.field.robot_radius_m});
         PlannerUsed used = PlannerUsed::None;
-        const Vector2d g2 = swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m).value_or(goal_m);
+        const Vector2d g2 = swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m, 3.0, p).value_or(goal_m);
         PlanResult alt = plan_from_free_start(swept, g2, used);
         if (alt.found() || (alt.status == PlanStatus::Partial && !cmd.path.found())) {
             cmd.path = std::move(alt);

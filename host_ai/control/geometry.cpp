@@ -183,7 +183,8 @@ ObstacleMap ObstacleMap::shrunk_around(const Vector2d &p, double max_depth_m) co
     return m;
 }
 
-std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, double max_radius_m) const
+std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, double max_radius_m,
+                                                        const std::optional<Vector2d> &towards) const
 {
     if (point_free(p))
         return p;
@@ -202,7 +203,9 @@ std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, doubl
             if (d.norm() >= r)
                 continue;
             if (d.norm() < 1e-9) {
-                d = len2 > 0.0 ? Vector2d(-ab.y(), ab.x()) : Vector2d(-on.x(), -on.y());
+                d = towards && (*towards - on).norm() > 1e-9 ? Vector2d(*towards - on)
+                    : len2 > 0.0                          ? Vector2d(-ab.y(), ab.x())
+                                                          : Vector2d(-on.x(), -on.y());
                 if (d.norm() < 1e-9)
                     d = Vector2d(-1.0, 0.0);
             }
@@ -224,23 +227,35 @@ std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, doubl
         projections(c, second);
     std::optional<Vector2d> best;
     double best_d = max_radius_m;
+    constexpr double kTie = 0.01;
+    auto better = [&](const Vector2d &c, double d) {
+        if (!best || d < best_d - kTie)
+            return true;
+        if (d > best_d + kTie || !towards)
+            return d < best_d;
+        return (c - *towards).norm() < (*best - *towards).norm();
+    };
     for (const Vector2d &c : second) {
         const double d = (c - p).norm();
-        if (d <= best_d && point_free(c)) {
-            best_d = d;
+        if (d <= max_radius_m && point_free(c) && better(c, d)) {
+            best_d = best ? std::min(best_d, d) : d;
             best = c;
         }
     }
-    // Rings around p, 1 cm apart, up to the best projection found.
+    // Rings around p, 1 cm apart, while they can still beat the best projection.
     constexpr double kRingStep = 0.01;
     constexpr int kAngles = 64;
-    for (double r = kRingStep; r < best_d; r += kRingStep) {
+    for (double r = kRingStep; r < best_d - kTie; r += kRingStep) {
+        std::optional<Vector2d> ring;
         for (int k = 0; k < kAngles; ++k) {
             const double a = kTwoPi * k / kAngles;
             const Vector2d c = p + r * Vector2d(std::cos(a), std::sin(a));
-            if (point_free(c)) {
-                return c;
+            if (point_free(c) && (!ring || (towards && (c - *towards).norm() < (*ring - *towards).norm()))) {
+                ring = c;
             }
+        }
+        if (ring) {
+            return ring;
         }
     }
     return best;

@@ -95,8 +95,10 @@ public:
     // The free point nearest to p (p itself when it is free): the exact projections of p
     // out of the obstacles that hold it (twice, for overlapping obstacles), and failing
     // those rings of growing radius around p; nullopt when nothing is free within
-    // max_radius_m.
-    std::optional<Eigen::Vector2d> nearest_free_point(const Eigen::Vector2d &p, double max_radius_m = 3.0) const;
+    // max_radius_m. Ties (within a centimetre) go to the point nearest to `towards` (e.g.
+    // the robot), which also gives the way out of an obstacle whose centre is p.
+    std::optional<Eigen::Vector2d> nearest_free_point(const Eigen::Vector2d &p, double max_radius_m = 3.0,
+                                                      const std::optional<Eigen::Vector2d> &towards = std::nullopt) const;
 
 private:
     FieldGeometry field_;

@@ -381,6 +381,11 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
         threats += (&o != nearest_opp && o.pos_m.x() < 0.0 && !f.in_defense_area(o.pos_m, Side::Left)) ? 1 : 0;
     }
     const size_t n_mark = in.ball_m.x() < 0.5 ? std::min(threats, free.size() - n_def) : 0;
+    // Defenders: those nearest to our goal.
+    const Eigen::Vector2d goal = f.goal_centre(Side::Left);
+    std::stable_sort(free.begin(), free.end(), [&](size_t a, size_t b) {
+        return (in.own[a].pos_m - goal).norm() < (in.own[b].pos_m - goal).norm();
+    });
     for (size_t k = 0; k < free.size(); ++k) {
         tasks[free[k]].role = k < n_def ? Role::Defender : (k < n_def + n_mark ? Role::Marker : Role::SupportAttacker);
     }
@@ -939,13 +944,15 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
             const Eigen::Vector2d rel = me.pos_m - b;
             const bool lined_up = rel.dot(-face) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-face.y(), face.x()))) < 0.04 &&
                                   facing_error(me.theta_rad, face) < 0.2;
-            const bool placed = d < R.placement_tolerance_m * 0.5 && in.ball_vel_m_s.norm() < 0.1;
+            // Within the tolerance (less a margin) and still: leave it, do not fiddle.
+            const bool placed = d < R.placement_tolerance_m * 0.7 && in.ball_vel_m_s.norm() < 0.15;
             t.target_theta_rad = heading_of(face);
             t.avoid_ball = false;
-            if (placed && !me.has_ball) {
-                // Done: leave the ball, backing away along our heading.
-                t.target_m = b - face * (reach + 0.25);
-                t.target_theta_rad = heading_of(face);
+            if (placed) {
+                // Done: let go and back straight away from the ball.
+                const Eigen::Vector2d away = unit_or(me.pos_m - b, -face);
+                t.target_m = b + away * (reach + 0.25);
+                t.target_theta_rad = heading_of(-away);
                 t.dribbler = 0.0;
                 t.avoid_ball = true;
                 t.ball_clearance_m = reach + R.placement_clearance_m + 0.05;
@@ -956,18 +963,21 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
                 t.target_m = target - face * hold;
                 const bool there = d < R.placement_tolerance_m * 0.3;
                 t.dribbler = there ? 0.0 : 1.0; // at the target: let go
-                t.max_speed_m_s = std::clamp(0.2 + 1.5 * d, 0.2, placement_pull_ ? 0.8 : 1.2);
+                if (there) {
+                    t.target_m = me.pos_m; // and stop
+                }
+                t.max_speed_m_s = std::clamp(0.15 + 0.6 * d, 0.15, 0.5);
                 t.note = placement_pull_ ? "pull ball to placement" : "carry ball to placement";
             } else if (lined_up || (me.pos_m - b).norm() < reach + 0.03) {
                 t.target_m = b - face * hold;
                 t.dribbler = 1.0;
-                t.max_speed_m_s = 0.8;
+                t.max_speed_m_s = 0.4;
                 t.note = "fetch ball for placement";
             } else {
                 t.target_m = b - face * (reach + 0.08);
                 t.dribbler = 0.0;
                 t.avoid_ball = true;
-                t.ball_clearance_m = reach + 0.04;
+                t.ball_clearance_m = reach + 0.1;
                 t.max_speed_m_s = 2.0;
                 t.note = "fetch ball for placement";
             }

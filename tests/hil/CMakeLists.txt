@@ -13,3 +13,4 @@ skuba_gtest(test_hil_determinism SOURCES test_hil_determinism.cpp hil_rig.hpp hi
   LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_match SOURCES test_hil_match.cpp LIBS skuba_sim_fil skuba_ai_team LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_sim_control SOURCES test_hil_sim_control.cpp LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_ai_skills SOURCES test_hil_ai_skills.cpp hil_rig.hpp hil_fixture.hpp LIBS skuba_sim_fil skuba_ai_team LABELS hil TIMEOUT 600)
