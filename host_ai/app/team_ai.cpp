@@ -1,5 +1,7 @@
 #include "host_ai/app/team_ai.hpp"
 
+#include "common/channels.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -8,7 +10,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "common/channels.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "host_ai/strategy/game_state.hpp"
 #include "host_ai/strategy/simple_policy.hpp"
@@ -38,14 +39,6 @@ struct Frame {
     Eigen::Vector2d vec(const Eigen::Vector2d &v) const { return flip ? Eigen::Vector2d(-v) : v; }
     double angle(double a) const { return flip ? wrap_angle(a + kPi) : a; }
 };
-
-// The referee's max_allowed_bots for a team when the message carries it (-1 otherwise).
-template <class T>
-auto max_allowed_bots(const T &team, int) -> decltype(static_cast<int>(team.max_allowed_bots))
-{
-    return static_cast<int>(team.max_allowed_bots);
-}
-template <class T> int max_allowed_bots(const T &, long) { return -1; }
 
 Eigen::Vector2d rotate(const Eigen::Vector2d &v, double a)
 {
@@ -175,7 +168,8 @@ struct TeamAI::Impl {
         }
         const Eigen::Vector2d target_field(msg.designated_x_mm / kMmPerM, msg.designated_y_mm / kMmPerM);
         tracker.on_referee(msg.command, msg.command_counter, frame_conv.vec(target_field), us.goalie);
-        tracker.set_max_robots(max_allowed_bots(us, 0));
+        // Robots allowed on the field (cards); 0 or less from a message that does not set it.
+        tracker.set_max_robots(us.max_allowed_bots > 0 ? us.max_allowed_bots : -1);
     }
 
     void on_feedback(const radio_frame_t &frame)

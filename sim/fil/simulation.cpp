@@ -4,33 +4,22 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/channels.hpp"
+#include "common/constants.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/vision_detection_t.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::sim {
 
 namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
-constexpr double kDefenseDepthM = 1.0; // Division B defence area (the AI's field geometry)
-constexpr double kDefenseWidthM = 2.0;
+constexpr std::size_t kMaxRadioPayloadBytes = 64; // radio_frame_t.lcm: 0..64 bytes on air
 
 } // namespace
 
-std::string Simulation::radio_command_channel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_CMD_BLUE" : "SKUBA_RADIO_CMD_YELLOW";
-}
-
-std::string Simulation::radio_feedback_channel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_FB_BLUE" : "SKUBA_RADIO_FB_YELLOW";
-}
-
 Simulation::Simulation(const SimulationConfig &config, Bus &bus)
-    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world)),
-      next_kickoff_(config.game.first_kickoff)
+    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world))
 {
     if (cfg_.robots_blue < 0 || cfg_.robots_blue > 16 || cfg_.robots_yellow < 0 || cfg_.robots_yellow > 16) {
         throw std::invalid_argument("Simulation: 0..16 robots per team");
@@ -45,36 +34,28 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
-    rebuild_sensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
-                                        cfg_.camera.latency_s, cfg_.camera.drop_probability,
-                                        cfg_.radio.latency_s, cfg_.radio.loss_probability,
-                                        cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
-                                        cfg_.world.pwm_mode == PwmMode::SwitchLevel});
+    rebuild_sensors(describe().realism);
 
-    referee_.stage = skuba::referee_t::STAGE_NORMAL_FIRST_HALF;
-    referee_.command = skuba::referee_t::COMMAND_HALT;
-    referee_.yellow.name = "yellow";
-    referee_.blue.name = "blue";
-    referee_.blue_team_on_positive_half = cfg_.game.blue_on_positive_half;
-    place_for_kickoff();
-    if (cfg_.game.enabled) {
-        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    }
+    place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
-        bus_.subscribe<skuba::radio_frame_t>(
-            radio_command_channel(team), [this, team](const skuba::radio_frame_t &f) {
-                ++stats_.commands_received;
-                FirmwareRobot *r = robot(team, f.robot_id);
-                if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
-                    return; // no such robot on the field: the frame goes nowhere
-                }
-                links_[r->index()]->to_robot.send(now_us(), f.payload);
-            });
+        bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
+            if (!replaying_) {
+                record(channel::radio_command(team), f);
+                consume_radio(team, f);
+            }
+        });
     }
-    bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL",
-                                         [this](const skuba::sim_control_t &m) { control(m); });
+    bus_.subscribe<skuba::sim_control_t>(channel::kSimControl, [this](const skuba::sim_control_t &m) {
+        if (!replaying_) {
+            record(channel::kSimControl, m);
+            control(m);
+        }
+    });
+    if (cfg_.record_inputs) {
+        bus_.set_time(0);
+        bus_.publish(channel::kSimConfig, describe());
+    }
 
     // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
     // own instant (a 1 ms step against the 1.667 ms tick left them up to 0.67 ms stale).
@@ -140,6 +121,7 @@ void Simulation::run_until(std::int64_t until_clocks)
 {
     if (paused_) {
         bus_.handle_ready();
+        apply_replay_inputs();
         return;
     }
     if (step_end_clocks_ >= 0 && until_clocks > step_end_clocks_) {
@@ -157,18 +139,37 @@ void Simulation::advance(double seconds) { run_until(scheduler_.now() + clocks_f
 void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
-    const int64_t start_us = world_->time_us();
+    int64_t start_us = world_->time_us();
+    // A watchdog that runs out inside the step cuts its robot's gates at its own instant:
+    // the step ends there first (only ever with a halted or stalled soft core).
+    for (;;) {
+        std::optional<int64_t> cut;
+        for (const auto &r : robots_) {
+            const auto d = r.watchdog_deadline_in(start_us, end_us);
+            if (d && *d < end_us && (!cut || *d < *cut)) {
+                cut = d;
+            }
+        }
+        if (!cut) {
+            break;
+        }
+        world_->step_to(*cut);
+        for (auto &r : robots_) {
+            r.after_physics_step(start_us, *cut);
+            if (r.watchdog_deadline_in(start_us, *cut) == cut) {
+                r.watchdog_cut(*cut);
+            }
+        }
+        start_us = *cut;
+    }
     world_->step_to(end_us);
     for (auto &r : robots_) {
         r.after_physics_step(start_us, end_us);
     }
     bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
-        bus_.publish("SKUBA_VISION", frame);
+        bus_.publish(channel::kVision, frame);
         ++stats_.vision_frames;
-    }
-    if (cfg_.game.enabled) {
-        game_controller();
     }
 }
 
@@ -177,6 +178,7 @@ void Simulation::main_boards(std::int64_t now_clocks)
     const int64_t now_us = now_clocks / kClocksPerUs;
     bus_.set_time(now_us);
     bus_.handle_ready();
+    apply_replay_inputs();
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         for (const RadioDelivery &d : link.to_robot.receive(now_us)) {
@@ -197,9 +199,127 @@ void Simulation::main_boards(std::int64_t now_clocks)
             f.sequence = static_cast<int32_t>(d.sequence);
             f.payload = d.payload;
             f.length = static_cast<int16_t>(f.payload.size());
-            bus_.publish(radio_feedback_channel(p.team()), f);
+            bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
+}
+
+void Simulation::consume_radio(Team team, const skuba::radio_frame_t &f)
+{
+    ++stats_.commands_received;
+    if (f.length < 0 || static_cast<std::size_t>(f.length) != f.payload.size() ||
+        f.payload.size() > kMaxRadioPayloadBytes) {
+        ++stats_.commands_rejected; // no radio carries it
+        return;
+    }
+    FirmwareRobot *r = robot(team, f.robot_id);
+    if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
+        return; // no such robot on the field: the frame goes nowhere
+    }
+    links_[r->index()]->to_robot.send(now_us(), f.payload);
+}
+
+template <class Msg> void Simulation::record(const std::string &channel, const Msg &msg)
+{
+    if (!cfg_.record_inputs) {
+        return;
+    }
+    skuba::sim_input_t in;
+    in.utime = bus_.time();
+    in.channel = channel;
+    in.length = msg.getEncodedSize();
+    in.data.resize(static_cast<std::size_t>(in.length));
+    msg.encode(in.data.data(), 0, in.length);
+    bus_.publish(channel::kSimInput, in);
+}
+
+void Simulation::replay(std::vector<skuba::sim_input_t> inputs)
+{
+    replay_ = std::move(inputs);
+    replay_next_ = 0;
+    replaying_ = true;
+}
+
+void Simulation::apply_replay_inputs()
+{
+    // The inputs consumed at this instant in the recorded run, in their order there.
+    const std::int64_t t = bus_.time();
+    while (replaying_ && replay_next_ < replay_.size() && replay_[replay_next_].utime <= t) {
+        const skuba::sim_input_t &in = replay_[replay_next_++];
+        record_replayed(in);
+    }
+}
+
+void Simulation::record_replayed(const skuba::sim_input_t &in)
+{
+    const int len = static_cast<int>(in.data.size());
+    if (in.channel == channel::kSimControl) {
+        skuba::sim_control_t m;
+        if (m.decode(in.data.data(), 0, len) == len) {
+            record(channel::kSimControl, m);
+            control(m);
+            return;
+        }
+    }
+    for (const Team team : {Team::Blue, Team::Yellow}) {
+        skuba::radio_frame_t f;
+        if (in.channel == channel::radio_command(team) && f.decode(in.data.data(), 0, len) == len) {
+            record(in.channel, f);
+            consume_radio(team, f);
+            return;
+        }
+    }
+    ++stats_.controls_rejected; // a record of no input the simulator knows
+}
+
+skuba::sim_config_t Simulation::describe() const
+{
+    skuba::sim_config_t c{};
+    c.utime = 0;
+    c.schema_version = 1;
+    c.seed = static_cast<std::int64_t>(cfg_.world.seed);
+    c.robots_blue = static_cast<std::int16_t>(cfg_.robots_blue);
+    c.robots_yellow = static_cast<std::int16_t>(cfg_.robots_yellow);
+    c.carpet = static_cast<std::int8_t>(cfg_.world.carpet);
+    c.blue_on_positive_half = cfg_.blue_on_positive_half;
+    c.physics_steps_per_tick = static_cast<std::int16_t>(cfg_.physics_steps_per_tick);
+    c.ground_truth_hz = cfg_.ground_truth_hz;
+    c.realism = skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
+                                     cfg_.camera.latency_s,       cfg_.camera.drop_probability,
+                                     cfg_.radio.latency_s,        cfg_.radio.loss_probability,
+                                     cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
+                                     cfg_.world.pwm_mode == PwmMode::SwitchLevel};
+    return c;
+}
+
+SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
+{
+    if (c.schema_version != 1) {
+        throw std::invalid_argument("sim_config_t: schema version " + std::to_string(c.schema_version) +
+                                    " is not 1");
+    }
+    SimulationConfig cfg;
+    cfg.world.seed = static_cast<std::uint64_t>(c.seed);
+    cfg.robots_blue = c.robots_blue;
+    cfg.robots_yellow = c.robots_yellow;
+    cfg.world.carpet = c.carpet;
+    cfg.blue_on_positive_half = c.blue_on_positive_half;
+    cfg.physics_steps_per_tick = c.physics_steps_per_tick;
+    cfg.ground_truth_hz = c.ground_truth_hz;
+    const skuba::sim_realism_t &r = c.realism;
+    cfg.camera.position_sigma_m = r.vision_position_sigma_m;
+    cfg.camera.angle_sigma_rad = r.vision_angle_sigma_rad;
+    cfg.camera.latency_s = r.vision_latency_s;
+    cfg.camera.drop_probability = r.vision_drop_probability;
+    cfg.radio.latency_s = r.radio_latency_s;
+    cfg.radio.loss_probability = r.radio_loss_probability;
+    cfg.radio.duplicate_probability = r.radio_duplicate_probability;
+    cfg.radio.reorder_probability = r.radio_reorder_probability;
+    cfg.world.pwm_mode = r.switch_level_pwm ? PwmMode::SwitchLevel : PwmMode::Averaged;
+    if (!realism_valid(r) || cfg.world.carpet < 0 || cfg.world.carpet > 2) {
+        throw std::invalid_argument("sim_config_t: a value out of range");
+    }
+    return cfg;
 }
 
 void Simulation::kicker_boards(std::int64_t now_clocks)
@@ -213,7 +333,7 @@ void Simulation::kicker_boards(std::int64_t now_clocks)
 void Simulation::publish_truth()
 {
     bus_.set_time(now_us());
-    bus_.publish("SKUBA_GROUND_TRUTH", world_->ground_truth());
+    bus_.publish(channel::kGroundTruth, world_->ground_truth());
 }
 
 SimulationStats Simulation::stats() const
@@ -233,6 +353,7 @@ void Simulation::control(const skuba::sim_control_t &m)
     switch (m.run) {
     case skuba::sim_control_t::RUN_PAUSE:
         paused_ = true;
+        scheduler_.stop(); // at this instant, whatever the caller's time slice
         break;
     case skuba::sim_control_t::RUN_RESUME:
         paused_ = false;
@@ -248,9 +369,9 @@ void Simulation::control(const skuba::sim_control_t &m)
         break;
     }
     for (const auto &p : m.robots) {
-        const Team team = p.team == 0 ? Team::Blue : Team::Yellow;
-        FirmwareRobot *r = robot(team, p.robot_id);
-        if (r == nullptr) {
+        FirmwareRobot *r = (p.team == 0 || p.team == 1) ? robot(static_cast<Team>(p.team), p.robot_id) : nullptr;
+        if (r == nullptr || !placement_valid(p)) {
+            ++stats_.controls_rejected; // no such robot, or a pose no robot can take
             continue;
         }
         world_->set_robot_present(r->index(), p.present);
@@ -259,99 +380,88 @@ void Simulation::control(const skuba::sim_control_t &m)
         }
     }
     if (m.place_ball) {
-        world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        if (ball_placement_valid(m.ball)) {
+            world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
     if (m.carpet >= 0 && m.carpet <= 2) {
         world_->set_carpet(m.carpet);
+    } else if (m.carpet != skuba::sim_control_t::CARPET_KEEP) {
+        ++stats_.controls_rejected;
     }
     if (m.set_realism) {
-        rebuild_sensors(m.realism);
+        if (realism_valid(m.realism)) {
+            rebuild_sensors(m.realism);
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
 }
 
-// ---- A small game controller: kick-offs, goals, scores ------------------------------
+// ---- What SKUBA_SIM_CONTROL may ask for: finite values on the playing surface -------
 
-void Simulation::set_command(int8_t command)
+namespace {
+
+bool finite_in(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
+
+constexpr double kMaxPlacedSpeed_m_s = 20.0;    // beyond any robot or kick
+constexpr double kMaxPlacedOmega_rad_s = 100.0;
+constexpr double kMaxBallHeight_m = 5.0;
+
+} // namespace
+
+bool Simulation::on_surface(double x_m, double y_m) const
 {
-    referee_.command = command;
-    ++referee_.command_counter;
-    referee_.command_timestamp = now_us();
-    command_since_s_ = now_s();
-    publish_referee();
+    const FieldGeometry &f = world_->config().field;
+    return finite_in(x_m, f.half_length_m() + f.boundary_width_m) && finite_in(y_m, f.half_width_m() + f.boundary_width_m);
 }
 
-void Simulation::publish_referee()
+bool Simulation::placement_valid(const skuba::sim_robot_placement_t &p) const
 {
-    referee_.utime = now_us();
-    referee_.packet_timestamp = now_us();
-    last_referee_us_ = now_us();
-    bus_.set_time(now_us());
-    bus_.publish("SKUBA_REFEREE", referee_);
+    if (!p.present) {
+        return true; // taken off the field: the pose is not used
+    }
+    return on_surface(p.x, p.y) && finite_in(p.theta, 1e3) && finite_in(p.vx, kMaxPlacedSpeed_m_s) &&
+           finite_in(p.vy, kMaxPlacedSpeed_m_s) && finite_in(p.omega, kMaxPlacedOmega_rad_s);
 }
 
-void Simulation::place_for_kickoff()
+bool Simulation::ball_placement_valid(const skuba::sim_ball_placement_t &b) const
 {
-    // Ball on the centre mark; each team in its own half in a fixed formation.
+    return on_surface(b.x, b.y) && std::isfinite(b.z) && b.z >= 0.0 && b.z <= kMaxBallHeight_m &&
+           finite_in(b.vx, kMaxPlacedSpeed_m_s) && finite_in(b.vy, kMaxPlacedSpeed_m_s) &&
+           finite_in(b.vz, kMaxPlacedSpeed_m_s);
+}
+
+bool Simulation::realism_valid(const skuba::sim_realism_t &r)
+{
+    auto probability = [](double p) { return std::isfinite(p) && p >= 0.0 && p <= 1.0; };
+    auto nonneg = [](double v, double hi) { return std::isfinite(v) && v >= 0.0 && v <= hi; };
+    return nonneg(r.vision_position_sigma_m, 1.0) && nonneg(r.vision_angle_sigma_rad, kPi) &&
+           nonneg(r.vision_latency_s, 1.0) && probability(r.vision_drop_probability) &&
+           nonneg(r.radio_latency_s, 1.0) && probability(r.radio_loss_probability) &&
+           probability(r.radio_duplicate_probability) && probability(r.radio_reorder_probability);
+}
+
+// The robots enter the field once, before the match: each team in its own half in a
+// fixed formation, the ball on the centre mark. (During a match only SKUBA_SIM_CONTROL
+// moves anything; the referee never does.)
+void Simulation::place_initial_formation()
+{
     world_->place_ball({0.0, 0.0, world_->config().ball.radius_m});
-    const double half_len = world_->config().field.length_m / 2.0;
+    const double half_len = world_->config().field.half_length_m();
     const Pose2d spots[6] = {{-half_len + 0.3, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {-1.5, 1.2, 0.0},
                              {-1.5, -1.2, 0.0},           {-2.5, 0.8, 0.0}, {-2.5, -0.8, 0.0}};
     for (auto &r : robots_) {
         const RobotPlant &p = world_->robot(r.index());
-        const bool positive_half = (p.team() == Team::Blue) == cfg_.game.blue_on_positive_half;
+        const bool positive_half = (p.team() == Team::Blue) == cfg_.blue_on_positive_half;
         Pose2d pose = spots[p.id() % 6];
         pose.x_m -= 0.4 * (p.id() / 6);
         if (positive_half) {
             pose = Pose2d{-pose.x_m, -pose.y_m, kPi};
         }
         world_->place_robot(r.index(), pose);
-    }
-}
-
-void Simulation::game_controller()
-{
-    const double t = now_s();
-    const auto &fc = world_->config().field;
-    const BallState ball = world_->ball_state();
-    const int8_t c = referee_.command;
-    const bool kickoff_prep = c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE ||
-                              c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW;
-    if (kickoff_prep && t - command_since_s_ >= cfg_.game.ready_s) {
-        set_command(skuba::referee_t::COMMAND_NORMAL_START);
-    } else if (c == skuba::referee_t::COMMAND_STOP && t - command_since_s_ >= cfg_.game.after_goal_s) {
-        place_for_kickoff();
-        set_command(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    } else if (c == skuba::referee_t::COMMAND_NORMAL_START || c == skuba::referee_t::COMMAND_FORCE_START) {
-        const double bx = ball.position_m.x();
-        const bool in_mouth = std::abs(ball.position_m.y()) < fc.goal_width_m / 2.0;
-        const double line = fc.length_m / 2.0 + world_->config().ball.radius_m;
-        if (in_mouth && std::abs(bx) > line) {
-            // The team defending the other goal scored.
-            const bool positive_goal = bx > 0.0;
-            const Team scorer =
-                (positive_goal != cfg_.game.blue_on_positive_half) ? Team::Blue : Team::Yellow;
-            stats_.goals.push_back(Goal{t, scorer});
-            (scorer == Team::Blue ? referee_.blue : referee_.yellow).score += 1;
-            next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
-            set_command(skuba::referee_t::COMMAND_STOP);
-        } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 ||
-                   std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
-            // Out of play: the controller puts the ball back at the nearest point inside,
-            // 0.2 m from the lines and out of the defence areas (1 m x 2 m), where no
-            // attacker may go.
-            double x = std::clamp(bx, -fc.length_m / 2.0 + 0.2, fc.length_m / 2.0 - 0.2);
-            const double y = std::clamp(ball.position_m.y(), -fc.width_m / 2.0 + 0.2, fc.width_m / 2.0 - 0.2);
-            const double defense_front = fc.length_m / 2.0 - kDefenseDepthM - 0.2;
-            if (std::abs(y) < kDefenseWidthM / 2.0 + 0.2 && std::abs(x) > defense_front) {
-                x = std::copysign(defense_front, x);
-            }
-            world_->place_ball({x, y, world_->config().ball.radius_m});
-            set_command(skuba::referee_t::COMMAND_FORCE_START);
-        }
-    }
-    if (now_us() - last_referee_us_ >= 100'000) {
-        publish_referee(); // 10 Hz, like the SSL game controller
     }
 }
 
