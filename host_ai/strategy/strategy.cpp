@@ -805,10 +805,10 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     if (me.has_ball || (along > 0.0 && lateral < 0.04 && facing_err < 0.15)) {
         // Lined up: drive onto the ball; the kicker fires when the breakbeam sees it and
         // we face the aim.
-        t.target_m = b - u * (reach - 0.02);
+        t.target_m = b - u * (reach - 0.01);
         t.avoid_ball = false;
         t.dribbler = 0.5;
-        t.max_speed_m_s = std::min(t.max_speed_m_s, 1.2); // meet the ball gently
+        t.max_speed_m_s = std::min(t.max_speed_m_s, 0.8); // meet the ball gently
         t.kick = facing_err < 0.12 ? kick : KickKind::None;
         t.kick_speed_m_s = std::min(speed, cfg_.max_kick_speed_m_s);
         t.kick_on_breakbeam = true;

@@ -6,11 +6,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <array>
 #include <memory>
 
 #include "common/channels.hpp"
 #include "host_ai/app/team_ai.hpp"
 #include "host_ai/control/control_module.hpp"
+#include "host_ai/vision/ball_model.hpp"
+#include "host_ai/vision/model_estimators.hpp"
+#include "host_ai/vision/vision_module.hpp"
+#include "skuba/vision_detection_t.hpp"
 #include "hil_fixture.hpp"
 #include "hil_rig.hpp"
 #include "lcm_types/bus/bus.hpp"
@@ -219,6 +224,65 @@ TEST(HilAiSkills, ARobotWhoseTargetIsInsideAnotherRobotStillDrivesToTheNearestFr
     EXPECT_LT(d, 0.09 + cm.config().margins.planner_clearance_m(cm.config().field) + 0.1);
     EXPECT_GT(d, 2.0 * 0.09);
     EXPECT_EQ(cm.counts().none, 0u);
+}
+
+} // namespace
+} // namespace skuba::sim
+
+namespace skuba::sim {
+namespace {
+
+// The ball's predicted position against the simulator's ground truth for a ball rolled at
+// 2 m/s (flat kick, sliding first): the VisionModule with its default model, and with the
+// decelerations the BallDecelEstimator learnt from three earlier balls of the same run.
+TEST(HilAiModels, BallPredictedAt2mpsIsWithin10cmOneSecondAheadOnceTheDecelerationsAreLearnt)
+{
+    Bus bus("memq://");
+    SimulationConfig cfg = quiet_config(0, 0);
+    cfg.camera.position_sigma_m = 0.002;
+    Simulation sim(cfg, bus);
+    ai::Config vc;
+    ai::VisionModule vision(vc);
+    ai::BallDecelEstimator decel;
+    bus.subscribe<skuba::vision_detection_t>(channel::kVision, [&](const skuba::vision_detection_t &m) {
+        vision.add_detection(m);
+        if (m.n_balls == 1) {
+            decel.note_ball(m.t_capture, Vector2d(m.balls[0].x / 1000.0, m.balls[0].y / 1000.0), 9.0);
+        }
+    });
+    auto roll = [&](double y, bool learnt) {
+        sim.world().place_ball(Eigen::Vector3d(-3.0, y, 0.0215), Eigen::Vector3d(2.0, 0.0, 0.0));
+        sim.advance(0.3); // the track sees the kick
+        if (learnt) {
+            vision.set_ball_decelerations(decel.slide_decel_m_s2(), decel.roll_decel_m_s2());
+        }
+        const ai::WorldState ws = vision.estimate(sim.now_s());
+        // Predictions 0.5 s and 1 s ahead along the model (straight, never reversing).
+        ai::Config c = vision.config();
+        const double v = ws.ball.vel_m_s.norm();
+        std::array<double, 2> err{};
+        const double dt_ahead[2] = {0.5, 1.0};
+        const Vector2d dir = v > 1e-9 ? Vector2d(ws.ball.vel_m_s / v) : Vector2d(1.0, 0.0);
+        for (int k = 0; k < 2; ++k) {
+            const ai::BallStep st = ai::advance_ball(c.ball_model, v, ws.ball.motion == ai::BallMotion::Sliding,
+                                                     ws.ball.switch_speed_m_s, dt_ahead[k]);
+            const Vector2d predicted = ws.ball.pos_m + dir * st.distance_m;
+            // Ground truth at the capture instant the prediction is for.
+            sim.advance(ws.t_vision_s + dt_ahead[k] - sim.now_s());
+            err[static_cast<std::size_t>(k)] = (sim.world().ball_state().position_m.head<2>() - predicted).norm();
+        }
+        sim.advance(3.0); // let it stop
+        return err;
+    };
+    const auto before = roll(-1.0, false);
+    for (double y : {-0.5, 0.0, 0.5}) {
+        roll(y, false); // more balls to learn from
+    }
+    const auto after = roll(1.0, true);
+    std::printf("ball at 2 m/s: prediction error 0.5 s / 1 s ahead: default model %.3f / %.3f m, learnt "
+                "(slide %.2f, roll %.2f m/s^2) %.3f / %.3f m\n",
+                before[0], before[1], decel.slide_decel_m_s2(), decel.roll_decel_m_s2(), after[0], after[1]);
+    EXPECT_LT(after[1], 0.10);
 }
 
 } // namespace
