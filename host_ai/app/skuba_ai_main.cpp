@@ -14,8 +14,8 @@
 #include <exception>
 #include <string>
 
-#include "lcm_types/bus/bus.hpp"
 #include "host_ai/app/team_ai.hpp"
+#include "lcm_types/bus/bus.hpp"
 
 namespace {
 
@@ -154,8 +154,8 @@ int main(int argc, char **argv)
         ai.on_vision_driven();
         const char *team = cfg.team == skuba::Team::Blue ? "blue" : "yellow";
         if (!quiet) {
-            std::printf("skuba-ai: team %s (%s policy), our goal at %s, latency %.3f s, %.0f Hz, on %s\n", team,
-                        cfg.policy == skuba::ai::Policy::Simple ? "simple" : "full",
+            std::printf("skuba-ai: team %s (%s policy), our goal at %s, latency %.3f s, %.0f Hz, on %s\n",
+                        team, cfg.policy == skuba::ai::Policy::Simple ? "simple" : "full",
                         cfg.side_from_referee        ? "(from the referee)"
                         : cfg.our_goal_at_positive_x ? "+x"
                                                      : "-x",
@@ -194,12 +194,14 @@ int main(int argc, char **argv)
             static_cast<unsigned long long>(c.commands_acknowledged),
             static_cast<unsigned long long>(c.frames_lost_estimate));
         const double n = c.planner.frames > 0 ? static_cast<double>(c.planner.frames) : 1.0;
-        std::printf("skuba-ai planners (%s): robot-frames %llu: sub-goal %.1f %%, ERRT %.1f %%, ERRT partial %.1f %%, "
+        std::printf("skuba-ai planners (%s): robot-frames %llu: sub-goal %.1f %%, ERRT %.1f %%, ERRT partial "
+                    "%.1f %%, "
                     "none %.1f %%; goal moved to the nearest free point %.1f %%\n",
                     team, static_cast<unsigned long long>(c.planner.frames), 100.0 * c.planner.subgoal / n,
-                    100.0 * c.planner.errt / n, 100.0 * c.planner.errt_partial / n, 100.0 * c.planner.none / n,
-                    100.0 * c.planner.goal_moved / n);
-        std::printf("skuba-ai models (%s): latency %.3f s (actuation %.3f s, %s), robot response %.3f s, ball rolling "
+                    100.0 * c.planner.errt / n, 100.0 * c.planner.errt_partial / n,
+                    100.0 * c.planner.none / n, 100.0 * c.planner.goal_moved / n);
+        std::printf("skuba-ai models (%s): latency %.3f s (actuation %.3f s, %s), robot response %.3f s, "
+                    "ball rolling "
                     "%.2f m/s^2, sliding %.2f m/s^2, chips tracked %llu\n",
                     team, c.latency_s, c.actuation_latency_s, c.latency_converged ? "learnt" : "default",
                     c.robot_response_s, c.ball_roll_decel_m_s2, c.ball_slide_decel_m_s2,

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/constants.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "host_ai/strategy/game_state.hpp"
 #include "host_ai/strategy/simple_policy.hpp"
@@ -22,7 +23,6 @@
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::ai {
 
@@ -78,8 +78,8 @@ const char *play_name(Play p)
 struct TeamAI::Impl {
     Impl(TeamConfig c, Bus &b)
         : cfg(std::move(c)), bus(b), frame_conv{cfg.our_goal_at_positive_x}, vision(vision_config(cfg)),
-          tracker(cfg.team), strategy(cfg.strategy), simple(cfg.strategy.field), radio(static_cast<int>(cfg.team)),
-          latency(latency_params(cfg))
+          tracker(cfg.team), strategy(cfg.strategy), simple(cfg.strategy.field),
+          radio(static_cast<int>(cfg.team)), latency(latency_params(cfg))
     {
         if (!(cfg.frame_rate_hz > 0.0) || !std::isfinite(cfg.frame_rate_hz)) {
             throw std::invalid_argument("TeamAI: frame_rate_hz must be positive");
@@ -93,7 +93,7 @@ struct TeamAI::Impl {
         if (cfg.start_running) {
             // A counter no game controller sends first: the first real message replaces it.
             tracker.on_referee(static_cast<int8_t>(RefereeCommand::ForceStart), INT32_MIN,
-                              Eigen::Vector2d::Zero(), 0);
+                               Eigen::Vector2d::Zero(), 0);
         }
         cmd_channel = channel::radio_command(cfg.team);
         fb_channel = channel::radio_feedback(cfg.team);
@@ -205,8 +205,8 @@ struct TeamAI::Impl {
     State2D start_state(const RobotView &me, double omega_rad_s) const;
     NavigationGoal navigation_goal(const RobotTask &task, const StrategyInput &in) const;
     WorldView obstacles(const StrategyInput &in, std::size_t self) const;
-    RadioCommand drive(const RobotTask &task, const RobotView &me, double omega_rad_s, const StrategyInput &in,
-                       ai_robot_debug_t &rd);
+    RadioCommand drive(const RobotTask &task, const RobotView &me, double omega_rad_s,
+                       const StrategyInput &in, ai_robot_debug_t &rd);
     void send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime);
     ai_debug_t debug_header(const StrategyInput &in, std::int64_t utime) const;
 
@@ -252,8 +252,9 @@ void TeamAI::Impl::learn_from_detections(const vision_detection_t &msg, double t
     double nearest_robot = 1e9;
     const bool ball_seen = msg.n_balls > 0 && !msg.balls.empty() && std::isfinite(msg.balls[0].x) &&
                            std::isfinite(msg.balls[0].y);
-    const Eigen::Vector2d ball = ball_seen ? Eigen::Vector2d(msg.balls[0].x / kMmPerM, msg.balls[0].y / kMmPerM)
-                                           : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d ball = ball_seen
+                                     ? Eigen::Vector2d(msg.balls[0].x / kMmPerM, msg.balls[0].y / kMmPerM)
+                                     : Eigen::Vector2d::Zero();
     for (int i = 0; i < n_own && i < static_cast<int>(own.size()); ++i) {
         const vision_robot_t &r = own[static_cast<std::size_t>(i)];
         if (std::isfinite(r.x) && std::isfinite(r.y)) {
@@ -267,7 +268,8 @@ void TeamAI::Impl::learn_from_detections(const vision_detection_t &msg, double t
     for (int i = 0; i < n_other && i < static_cast<int>(other.size()); ++i) {
         const vision_robot_t &r = other[static_cast<std::size_t>(i)];
         if (std::isfinite(r.x) && std::isfinite(r.y)) {
-            nearest_robot = std::min(nearest_robot, (Eigen::Vector2d(r.x / kMmPerM, r.y / kMmPerM) - ball).norm());
+            nearest_robot =
+                std::min(nearest_robot, (Eigen::Vector2d(r.x / kMmPerM, r.y / kMmPerM) - ball).norm());
         }
     }
     if (ball_seen && msg.n_balls == 1) {
@@ -334,7 +336,8 @@ StrategyInput TeamAI::Impl::strategy_input(const WorldState &ws, double t_s, std
     if (in.own.size() > static_cast<size_t>(cfg.max_robots)) {
         in.own.resize(static_cast<size_t>(cfg.max_robots));
     }
-    std::stable_sort(in.own.begin(), in.own.end(), [](const RobotView &a, const RobotView &b) { return a.id < b.id; });
+    std::stable_sort(in.own.begin(), in.own.end(),
+                     [](const RobotView &a, const RobotView &b) { return a.id < b.id; });
     own_omega.clear();
     for (const RobotView &r : in.own) {
         const RobotEstimate &e = ws.robot(us, r.id);
@@ -416,7 +419,8 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     // short of it (ObstacleMap::without_obstacles_at).
     goal.avoid_own_defense_area = task.avoid_defense_areas;
     goal.avoid_opponent_defense_area = task.role != Role::Goalie;
-    goal.opponent_defense_extra_m = task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
+    goal.opponent_defense_extra_m =
+        task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
     goal.keep_out = task.keep_out;
     return goal;
 }
@@ -453,7 +457,8 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     const std::size_t self = static_cast<std::size_t>(&me - in.own.data());
     ControlModule &cm = control(task.id);
     const PlannerCounts before = cm.counts();
-    const RobotCommand cmd = cm.step(start_state(me, omega_rad_s), navigation_goal(task, in), obstacles(in, self));
+    const RobotCommand cmd =
+        cm.step(start_state(me, omega_rad_s), navigation_goal(task, in), obstacles(in, self));
     PlannerCounts delta = cm.counts();
     delta.frames -= before.frames;
     delta.subgoal -= before.subgoal;
@@ -487,12 +492,14 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     return rc;
 }
 
-void TeamAI::Impl::send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime)
+void TeamAI::Impl::send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws,
+                        std::int64_t utime)
 {
     const radio_frame_t rf = radio.encode(rc, utime);
     bus.publish(cmd_channel, rf);
     ++counters.commands_sent;
-    const Eigen::Vector3d sent = rc.stop ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rc.vx_m_s, rc.vy_m_s, rc.omega_rad_s);
+    const Eigen::Vector3d sent =
+        rc.stop ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rc.vx_m_s, rc.vy_m_s, rc.omega_rad_s);
     vision.note_command(task.id, ws.t_predicted_s, sent);
     // The latency estimator gets the command in the field frame, stamped when sent.
     const RobotEstimate &e = ws.robot(cfg.team, task.id);
@@ -559,8 +566,8 @@ void TeamAI::Impl::run_frame(double t_s)
     dbg.n_robots = static_cast<int16_t>(dbg.robots.size());
     dbg.frame_time_us = 0;
     if (cfg.measure_frame_time) {
-        const auto us_spent =
-            std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - wall_start);
+        const auto us_spent = std::chrono::duration_cast<std::chrono::microseconds>(
+            std::chrono::steady_clock::now() - wall_start);
         dbg.frame_time_us = static_cast<int32_t>(std::min<long long>(us_spent.count(), INT32_MAX));
     }
     bus.publish(debug_channel, dbg);

@@ -24,8 +24,8 @@
 #include <string>
 
 #include "host_ai/control/control_module.hpp"
-#include "host_ai/vision/config.hpp"
 #include "host_ai/strategy/strategy.hpp"
+#include "host_ai/vision/config.hpp"
 
 namespace skuba {
 class Bus;

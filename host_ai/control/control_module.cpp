@@ -65,7 +65,8 @@ ControlModule::ControlModule(const ControlConfig &config)
 
 ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldView &world) const
 {
-    ObstacleMap map(config_.field, config_.margins.planner_clearance_m(config_.field), config_.margins.wall_gap_m);
+    ObstacleMap map(config_.field, config_.margins.planner_clearance_m(config_.field),
+                    config_.margins.wall_gap_m);
     for (const Vector2d &r : world.robots_m)
         map.add_robot(r);
     if (goal.avoid_ball && world.ball_m) {
@@ -78,11 +79,13 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
     }
     for (const Capsule &c : goal.keep_out)
         map.add_capsule(c);
-    map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area, goal.opponent_defense_extra_m);
+    map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area,
+                          goal.opponent_defense_extra_m);
     return map;
 }
 
-PlanResult ControlModule::plan(const ObstacleMap &map, const Vector2d &p, const Vector2d &goal, PlannerUsed &used)
+PlanResult ControlModule::plan(const ObstacleMap &map, const Vector2d &p, const Vector2d &goal,
+                               PlannerUsed &used)
 {
     PlanResult path;
     used = PlannerUsed::None;
@@ -104,8 +107,9 @@ PlanResult ControlModule::plan(const ObstacleMap &map, const Vector2d &p, const 
     return path;
 }
 
-std::optional<std::pair<std::size_t, double>>
-ControlModule::first_conflict(const State2D &robot, const std::vector<Vector2d> &path, const WorldView &world) const
+std::optional<std::pair<std::size_t, double>> ControlModule::first_conflict(const State2D &robot,
+                                                                            const std::vector<Vector2d> &path,
+                                                                            const WorldView &world) const
 {
     if (path.size() < 2 || world.robots_vel_m_s.empty())
         return std::nullopt;
@@ -117,9 +121,11 @@ ControlModule::first_conflict(const State2D &robot, const std::vector<Vector2d> 
     const double v0 = std::min(robot.vel_m_s.norm(), v_max);
     const double total = path_length_m(path);
     const double contact = 2.0 * config_.field.robot_radius_m + config_.margins.obstacle_gap_m;
-    for (double t = config_.prediction_step_s; t <= config_.prediction_horizon_s + 1e-9; t += config_.prediction_step_s) {
+    for (double t = config_.prediction_step_s; t <= config_.prediction_horizon_s + 1e-9;
+         t += config_.prediction_step_s) {
         const double t_acc = (v_max - v0) / a;
-        const double s = t < t_acc ? v0 * t + 0.5 * a * t * t : v0 * t_acc + 0.5 * a * t_acc * t_acc + v_max * (t - t_acc);
+        const double s =
+            t < t_acc ? v0 * t + 0.5 * a * t * t : v0 * t_acc + 0.5 * a * t_acc * t_acc + v_max * (t - t_acc);
         if (s >= total + contact)
             break;
         // The point at arc length s.
@@ -164,7 +170,8 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
     // from the start with the obstacle shrunk would let the robot creep in frame by frame.
     // A shallow intrusion (up to shallow_intrusion_m) is left along the way instead.
     auto plan_from_free_start = [&](const ObstacleMap &m_full, const Vector2d &g, PlannerUsed &used) {
-        const ObstacleMap m = m_full.point_free(p) ? m_full : m_full.shrunk_around(p, config_.shallow_intrusion_m);
+        const ObstacleMap m =
+            m_full.point_free(p) ? m_full : m_full.shrunk_around(p, config_.shallow_intrusion_m);
         if (!m.point_free(p)) {
             const auto out = m.nearest_free_point(p, config_.escape_max_m);
             if (out && (*out - p).norm() > 1e-6) {
@@ -186,10 +193,12 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         ObstacleMap swept = map;
         const Vector2d &o = world.robots_m[j];
         // Swept from now until a while after the meeting (it keeps going).
-        const double t_end = std::min(t + config_.prediction_after_s, config_.prediction_horizon_s + config_.prediction_after_s);
+        const double t_end = std::min(t + config_.prediction_after_s,
+                                      config_.prediction_horizon_s + config_.prediction_after_s);
         swept.add_capsule(Capsule{o, o + world.robots_vel_m_s[j] * t_end, config_.field.robot_radius_m});
         PlannerUsed used = PlannerUsed::None;
-        const Vector2d g2 = swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m, 3.0, p).value_or(goal_m);
+        const Vector2d g2 =
+            swept.point_free(goal_m) ? goal_m : swept.nearest_free_point(goal_m, 3.0, p).value_or(goal_m);
         PlanResult alt = plan_from_free_start(swept, g2, used);
         if (alt.found() || (alt.status == PlanStatus::Partial && !cmd.path.found())) {
             cmd.path = std::move(alt);
@@ -208,7 +217,8 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         std::size_t k = 1;
         while (k + 1 < previous_path_.size() && (previous_path_[k] - p).norm() < 0.05)
             ++k;
-        old.insert(old.end(), previous_path_.begin() + static_cast<std::ptrdiff_t>(k), previous_path_.end() - 1);
+        old.insert(old.end(), previous_path_.begin() + static_cast<std::ptrdiff_t>(k),
+                   previous_path_.end() - 1);
         old.push_back(goal_m);
         // Only from a free start (else the new path leaves the obstacle first), every
         // segment free.
@@ -227,7 +237,8 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         free = free && s_old != 0 && s_new != 0 && s_old != s_new;
         if (free) {
             // Not shortcut: a shortcut from here would graze the obstacle it went round.
-            if (path_length_m(old) <= config_.keep_path_ratio * cmd.path.length_m() + config_.keep_path_extra_m &&
+            if (path_length_m(old) <=
+                    config_.keep_path_ratio * cmd.path.length_m() + config_.keep_path_extra_m &&
                 old.size() >= 2) {
                 cmd.path.waypoints_m = std::move(old);
                 cmd.kept_previous = true;

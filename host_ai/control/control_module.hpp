@@ -39,7 +39,7 @@ enum class PlannerChoice {
 };
 
 enum class PlannerUsed {
-    None,        // no path at all: the robot brakes where it is
+    None, // no path at all: the robot brakes where it is
     SubGoal,
     Errt,
     ErrtPartial, // ERRT's path towards the goal, short of it
@@ -128,9 +128,9 @@ struct RobotCommand {
     Eigen::Vector2d waypoint_vel_m_s = Eigen::Vector2d::Zero(); // field frame pass-through
     bool reached = false;                                       // at the goal (position within tolerance)
     Eigen::Vector2d goal_m = Eigen::Vector2d::Zero(); // planned to: the goal or the nearest free point
-    bool goal_moved = false;        // the goal was blocked: goal_m is the nearest free point
-    bool avoided_motion = false;    // re-planned around a robot the path would have met
-    bool kept_previous = false;     // the previous frame's path was kept (stable plans)
+    bool goal_moved = false;     // the goal was blocked: goal_m is the nearest free point
+    bool avoided_motion = false; // re-planned around a robot the path would have met
+    bool kept_previous = false;  // the previous frame's path was kept (stable plans)
 };
 
 // Frames per outcome, since construction.

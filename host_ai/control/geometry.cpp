@@ -99,7 +99,8 @@ void ObstacleMap::add_defense_areas(bool own, bool opponent, double opponent_ext
             }
         } else {
             const double hs = 0.5 * field_.defense_stretch_m;
-            add_capsule(Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m + extra});
+            add_capsule(
+                Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m + extra});
         }
     }
 }
@@ -189,7 +190,8 @@ std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, doubl
     if (point_free(p))
         return p;
     constexpr double kOut = 1e-4; // just beyond the surface
-    const Vector2d q = p.cwiseMax(bounds_.min_m + Vector2d::Constant(kOut)).cwiseMin(bounds_.max_m - Vector2d::Constant(kOut));
+    const Vector2d q = p.cwiseMax(bounds_.min_m + Vector2d::Constant(kOut))
+                           .cwiseMin(bounds_.max_m - Vector2d::Constant(kOut));
     // Exact projections out of each obstacle holding a point.
     auto projections = [&](const Vector2d &x, std::vector<Vector2d> &out) {
         out.push_back(x);
@@ -204,8 +206,8 @@ std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, doubl
                 continue;
             if (d.norm() < 1e-9) {
                 d = towards && (*towards - on).norm() > 1e-9 ? Vector2d(*towards - on)
-                    : len2 > 0.0                          ? Vector2d(-ab.y(), ab.x())
-                                                          : Vector2d(-on.x(), -on.y());
+                    : len2 > 0.0                             ? Vector2d(-ab.y(), ab.x())
+                                                             : Vector2d(-on.x(), -on.y());
                 if (d.norm() < 1e-9)
                     d = Vector2d(-1.0, 0.0);
             }

@@ -44,7 +44,10 @@ struct MotionMargins {
     double target_clearance_m(const FieldGeometry &f) const { return planner_clearance_m(f) + target_gap_m; }
     // How far beyond the field lines a robot centre may go (the run-off area less the
     // robot and the wall gap).
-    double runoff_m(const FieldGeometry &f) const { return f.boundary_width_m - f.robot_radius_m - wall_gap_m; }
+    double runoff_m(const FieldGeometry &f) const
+    {
+        return f.boundary_width_m - f.robot_radius_m - wall_gap_m;
+    }
 };
 
 // Distance helpers.
@@ -60,7 +63,8 @@ double distance_segment_box(const Eigen::Vector2d &a, const Eigen::Vector2d &b, 
 // centre). Other robots are circles of their radius, the ball a circle of its radius.
 class ObstacleMap {
 public:
-    ObstacleMap(const FieldGeometry &field, double clearance_m, double wall_gap_m = MotionMargins{}.wall_gap_m);
+    ObstacleMap(const FieldGeometry &field, double clearance_m,
+                double wall_gap_m = MotionMargins{}.wall_gap_m);
 
     void add_robot(const Eigen::Vector2d &centre_m); // a circle of field.robot_radius_m
     void add_ball(const Eigen::Vector2d &centre_m);  // a circle of field.ball_radius_m
@@ -97,8 +101,9 @@ public:
     // those rings of growing radius around p; nullopt when nothing is free within
     // max_radius_m. Ties (within a centimetre) go to the point nearest to `towards` (e.g.
     // the robot), which also gives the way out of an obstacle whose centre is p.
-    std::optional<Eigen::Vector2d> nearest_free_point(const Eigen::Vector2d &p, double max_radius_m = 3.0,
-                                                      const std::optional<Eigen::Vector2d> &towards = std::nullopt) const;
+    std::optional<Eigen::Vector2d>
+    nearest_free_point(const Eigen::Vector2d &p, double max_radius_m = 3.0,
+                       const std::optional<Eigen::Vector2d> &towards = std::nullopt) const;
 
 private:
     FieldGeometry field_;

@@ -1,17 +1,16 @@
 #include "host_ai/control/planners.hpp"
 
+#include "common/constants.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include "common/constants.hpp"
 
 namespace skuba::ai {
 
 using Eigen::Vector2d;
 
 namespace {
-
 
 // Common preparation: tolerate a start in collision (ignore what contains it), reject a
 // blocked goal. Returns the map to plan in.
@@ -263,7 +262,8 @@ PlanResult ErrtPlanner::plan(const ObstacleMap &map_in, const Vector2d &start_in
             if (t == 0) {
                 if (!config_.partial_on_failure || raw.size() < 2)
                     return failure(PlanStatus::NoPath, pre, total_attempts);
-                PlanResult r = finish(pre, start_in, smooth_path(map, raw, config_.refine_passes), total_attempts);
+                PlanResult r =
+                    finish(pre, start_in, smooth_path(map, raw, config_.refine_passes), total_attempts);
                 r.status = PlanStatus::Partial;
                 return r;
             }

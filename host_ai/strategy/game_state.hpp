@@ -64,7 +64,7 @@ public:
     // A referee message: `command_counter` tells a new command from a repeated one.
     // `placement_target_m` is in the team's frame; `goalie_id` is our goalkeeper.
     void on_referee(int8_t command, int32_t command_counter, const Eigen::Vector2d &placement_target_m,
-                   int goalie_id);
+                    int goalie_id);
 
     // The ball's position this frame (team frame): a kick-off, penalty or free kick is
     // in play once the ball moved 0.05 m from where it lay at NORMAL_START / the free kick.

@@ -62,19 +62,24 @@ std::vector<RobotTask> SimplePolicy::step(const StrategyInput &in) const
             continue;
         }
         t.role = Role::Attacker;
-        const bool our_restart = g.ours && (g.play == Play::Kickoff || g.play == Play::FreeKick || g.play == Play::Penalty);
-        const bool wait = g.play == Play::Stop || g.play == Play::BallPlacement || g.play == Play::KickoffPrepare ||
-                          g.play == Play::PenaltyPrepare || ((g.play == Play::Kickoff || g.play == Play::FreeKick || g.play == Play::Penalty) && !our_restart);
+        const bool our_restart =
+            g.ours && (g.play == Play::Kickoff || g.play == Play::FreeKick || g.play == Play::Penalty);
+        const bool wait = g.play == Play::Stop || g.play == Play::BallPlacement ||
+                          g.play == Play::KickoffPrepare || g.play == Play::PenaltyPrepare ||
+                          ((g.play == Play::Kickoff || g.play == Play::FreeKick || g.play == Play::Penalty) &&
+                           !our_restart);
         const bool kicker = our_restart ? me.id == nearest : !wait;
         if (g.play == Play::KickoffPrepare || g.play == Play::Kickoff || g.play == Play::PenaltyPrepare ||
             (g.play == Play::Penalty && !kicker)) {
             // Kick-off: own half, outside the centre circle; penalty: behind the mark.
             const bool penalty = g.play == Play::PenaltyPrepare || g.play == Play::Penalty;
-            const double x = penalty ? (g.ours ? f.penalty_mark(Side::Right).x() - 1.0 : f.penalty_mark(Side::Left).x() + 1.0)
+            const double x = penalty ? (g.ours ? f.penalty_mark(Side::Right).x() - 1.0
+                                               : f.penalty_mark(Side::Left).x() + 1.0)
                                      : -1.0;
             t.target_m = Eigen::Vector2d(x, line_y);
             line_y += 0.8;
-            if ((g.play == Play::KickoffPrepare || g.play == Play::PenaltyPrepare) && g.ours && me.id == nearest) {
+            if ((g.play == Play::KickoffPrepare || g.play == Play::PenaltyPrepare) && g.ours &&
+                me.id == nearest) {
                 t.target_m = b - u * (reach + 0.15);
             }
             if (!(g.play == Play::Kickoff && g.ours && me.id == nearest)) {

@@ -83,17 +83,20 @@ Intercept earliest_intercept(const Vector2d &ball_m, const Vector2d &ball_vel_m_
         }
     }
     // Nothing reachable on the way: the rest point, approached from the robot's side.
-    out.ball_m = ball_position_at(ball_m, ball_vel_m_s, decel_m_s2, std::min(ball_stop_time_s(ball_vel_m_s, decel_m_s2), 10.0));
+    out.ball_m = ball_position_at(ball_m, ball_vel_m_s, decel_m_s2,
+                                  std::min(ball_stop_time_s(ball_vel_m_s, decel_m_s2), 10.0));
     out.robot_m = out.ball_m + unit_or(robot_m - out.ball_m, Vector2d(-1.0, 0.0)) * reach_m;
     const Vector2d to = out.robot_m - robot_m;
     const double dist = to.norm();
-    out.t_s = std::max(time_to_reach_s(dist, dist > 1e-9 ? robot_vel_m_s.dot(to / dist) : 0.0, v_max_m_s, a_max_m_s2),
-                       v > 1e-9 ? ball_stop_time_s(ball_vel_m_s, decel_m_s2) : 0.0);
+    out.t_s = std::max(
+        time_to_reach_s(dist, dist > 1e-9 ? robot_vel_m_s.dot(to / dist) : 0.0, v_max_m_s, a_max_m_s2),
+        v > 1e-9 ? ball_stop_time_s(ball_vel_m_s, decel_m_s2) : 0.0);
     out.ball_stopped = true;
     return out;
 }
 
-std::optional<Crossing> crossing_x(const Vector2d &ball_m, const Vector2d &vel_m_s, double decel_m_s2, double line_x)
+std::optional<Crossing> crossing_x(const Vector2d &ball_m, const Vector2d &vel_m_s, double decel_m_s2,
+                                   double line_x)
 {
     const double v = vel_m_s.norm();
     if (v < 1e-9) {
@@ -189,7 +192,8 @@ Vector2d inward_direction(const FieldGeometry &field, const Vector2d &ball_m)
     return unit_or(n, unit_or(-ball_m, Vector2d(1.0, 0.0)));
 }
 
-Vector2d defense_area_exit(const FieldGeometry &field, const Vector2d &from_m, const Vector2d &towards_m, double margin_m)
+Vector2d defense_area_exit(const FieldGeometry &field, const Vector2d &from_m, const Vector2d &towards_m,
+                           double margin_m)
 {
     if (field.in_defense_area(towards_m, Side::Left, margin_m)) {
         return push_out_of_defense_area(field, towards_m, Side::Left, margin_m);

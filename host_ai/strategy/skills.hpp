@@ -23,9 +23,9 @@ double ball_stop_time_s(const Eigen::Vector2d &vel_m_s, double decel_m_s2);
 double time_to_reach_s(double distance_m, double v0_m_s, double v_max_m_s, double a_max_m_s2);
 
 struct Intercept {
-    Eigen::Vector2d ball_m;  // where the ball is when the robot gets there
-    Eigen::Vector2d robot_m; // robot centre: the ball at its front, facing the ball
-    double t_s = 0.0;        // from now
+    Eigen::Vector2d ball_m;    // where the ball is when the robot gets there
+    Eigen::Vector2d robot_m;   // robot centre: the ball at its front, facing the ball
+    double t_s = 0.0;          // from now
     bool ball_stopped = false; // the ball is at rest by then (nothing earlier was reachable)
 };
 
@@ -44,8 +44,8 @@ struct Crossing {
     double y_m;
     double t_s;
 };
-std::optional<Crossing> crossing_x(const Eigen::Vector2d &ball_m, const Eigen::Vector2d &vel_m_s, double decel_m_s2,
-                                   double line_x);
+std::optional<Crossing> crossing_x(const Eigen::Vector2d &ball_m, const Eigen::Vector2d &vel_m_s,
+                                   double decel_m_s2, double line_x);
 
 // A chip kick: launch speed for a ball flying at launch_angle_rad that clears an obstacle
 // of height obstacle_height_m over [clear_from_m, clear_to_m] from the ball and lands
@@ -64,9 +64,11 @@ double pass_speed_m_s(double distance_m, double arrival_speed_m_s, double decel_
 // use (the run-off area less the robot and the wall gap), the direction is turned towards
 // the field, by as little as possible (at most max_turn_rad); nullopt when no direction
 // within max_turn_rad works: the ball is against the wall and has to be pulled back.
-std::optional<Eigen::Vector2d> reachable_kick_direction(const FieldGeometry &field, const MotionMargins &margins,
-                                                        const Eigen::Vector2d &ball_m, const Eigen::Vector2d &dir,
-                                                        double offset_m, double max_turn_rad);
+std::optional<Eigen::Vector2d> reachable_kick_direction(const FieldGeometry &field,
+                                                        const MotionMargins &margins,
+                                                        const Eigen::Vector2d &ball_m,
+                                                        const Eigen::Vector2d &dir, double offset_m,
+                                                        double max_turn_rad);
 // Into the field from a ball near the boundary: the inward normal of the nearest walls
 // (diagonal in a corner), towards the centre when the ball is well inside.
 Eigen::Vector2d inward_direction(const FieldGeometry &field, const Eigen::Vector2d &ball_m);

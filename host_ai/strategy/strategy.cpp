@@ -12,7 +12,6 @@ namespace skuba::ai {
 
 namespace {
 
-
 double heading_of(const Eigen::Vector2d &v) { return std::atan2(v.y(), v.x()); }
 
 Eigen::Vector2d unit_or(const Eigen::Vector2d &v, const Eigen::Vector2d &fallback)
@@ -31,11 +30,14 @@ Eigen::Vector2d push_out(const Eigen::Vector2d &p, const Eigen::Vector2d &c, dou
     return c + unit_or(d, Eigen::Vector2d(-1.0, 0.0)) * r;
 }
 
-double facing_error(double theta, const Eigen::Vector2d &u) { return std::abs(wrap_angle(theta - heading_of(u))); }
+double facing_error(double theta, const Eigen::Vector2d &u)
+{
+    return std::abs(wrap_angle(theta - heading_of(u)));
+}
 
 // Moves p out of the capsule (a, b, r): perpendicular to its axis (or along c->p at the ends).
-Eigen::Vector2d push_out_of_capsule(const Eigen::Vector2d &p, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
-                                    double r)
+Eigen::Vector2d push_out_of_capsule(const Eigen::Vector2d &p, const Eigen::Vector2d &a,
+                                    const Eigen::Vector2d &b, double r)
 {
     const Eigen::Vector2d ab = b - a;
     const double len2 = ab.squaredNorm();
@@ -45,7 +47,8 @@ Eigen::Vector2d push_out_of_capsule(const Eigen::Vector2d &p, const Eigen::Vecto
     if (d.norm() >= r) {
         return p;
     }
-    const Eigen::Vector2d n = len2 > 0.0 ? Eigen::Vector2d(-ab.y(), ab.x()).normalized() : Eigen::Vector2d(0.0, 1.0);
+    const Eigen::Vector2d n =
+        len2 > 0.0 ? Eigen::Vector2d(-ab.y(), ab.x()).normalized() : Eigen::Vector2d(0.0, 1.0);
     return on + unit_or(d, d.dot(n) >= 0.0 ? n : Eigen::Vector2d(-n)) * r;
 }
 
@@ -81,7 +84,7 @@ const char *role_name(Role r)
 }
 
 std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
-                                   const std::vector<RobotView> &opponents)
+                                    const std::vector<RobotView> &opponents)
 {
     const double gx = field.length_m / 2.0;
     if (from.x() >= gx) {
@@ -126,7 +129,7 @@ std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vec
 }
 
 bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
-               const std::vector<RobotView> &opponents)
+                const std::vector<RobotView> &opponents)
 {
     const double r = field.robot_radius_m + field.ball_radius_m;
     return std::none_of(opponents.begin(), opponents.end(),
@@ -283,7 +286,8 @@ void StrategyModule::remember(const StrategyInput &in)
         for (const RobotView &r : in.opponents) {
             touched_by_other |= (r.pos_m - in.ball_m).norm() < touch;
         }
-        if (touched_by_other || g.play != Play::Running || in.t_s - kicker_guard_since_s_ > cfg_.double_touch_guard_s) {
+        if (touched_by_other || g.play != Play::Running ||
+            in.t_s - kicker_guard_since_s_ > cfg_.double_touch_guard_s) {
             kicker_guard_id_ = -1;
         }
     }
@@ -314,7 +318,8 @@ void StrategyModule::substitutes(const StrategyInput &in, std::vector<RobotTask>
         t.target_m = Eigen::Vector2d(std::clamp(me.pos_m.x(), -f.half_length_m() + 1.0, -0.3),
                                      side * (f.half_width_m() + cfg_.margins.runoff_m(f) - 0.01));
         t.target_theta_rad = me.theta_rad;
-        t.max_speed_m_s = std::min(t.max_speed_m_s, cfg_.rules.stop_max_speed_m_s - cfg_.rules.speed_margin_m_s);
+        t.max_speed_m_s =
+            std::min(t.max_speed_m_s, cfg_.rules.stop_max_speed_m_s - cfg_.rules.speed_margin_m_s);
         t.note = "carded: off the field";
         --excess;
     }
@@ -343,9 +348,9 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
     const FieldGeometry &f = cfg_.field;
     const double reach = f.robot_radius_m + f.ball_radius_m;
     auto time_of = [&](size_t i) {
-        const Intercept ic = earliest_intercept(in.ball_m, in.ball_vel_m_s, decel(in), in.own[i].pos_m,
-                                                in.own[i].vel_m_s, cfg_.robot_max_speed_m_s * 0.8,
-                                                cfg_.robot_max_acc_m_s2, reach);
+        const Intercept ic =
+            earliest_intercept(in.ball_m, in.ball_vel_m_s, decel(in), in.own[i].pos_m, in.own[i].vel_m_s,
+                               cfg_.robot_max_speed_m_s * 0.8, cfg_.robot_max_acc_m_s2, reach);
         return ic.t_s + (in.own[i].id == kicker_guard_id_ ? 1e6 : 0.0);
     };
     std::vector<double> times(in.own.size(), 0.0);
@@ -378,7 +383,8 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
         }
     }
     for (const RobotView &o : in.opponents) {
-        threats += (&o != nearest_opp && o.pos_m.x() < 0.0 && !f.in_defense_area(o.pos_m, Side::Left)) ? 1 : 0;
+        threats +=
+            (&o != nearest_opp && o.pos_m.x() < 0.0 && !f.in_defense_area(o.pos_m, Side::Left)) ? 1 : 0;
     }
     const size_t n_mark = in.ball_m.x() < 0.5 ? std::min(threats, free.size() - n_def) : 0;
     // Defenders: those nearest to our goal.
@@ -387,7 +393,8 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
         return (in.own[a].pos_m - goal).norm() < (in.own[b].pos_m - goal).norm();
     });
     for (size_t k = 0; k < free.size(); ++k) {
-        tasks[free[k]].role = k < n_def ? Role::Defender : (k < n_def + n_mark ? Role::Marker : Role::SupportAttacker);
+        tasks[free[k]].role =
+            k < n_def ? Role::Defender : (k < n_def + n_mark ? Role::Marker : Role::SupportAttacker);
     }
 }
 
@@ -449,7 +456,8 @@ void StrategyModule::goalie_task(const StrategyInput &in, RobotTask &t) const
         t.target_theta_rad = heading_of(u);
         const Eigen::Vector2d rel = t.target_m - b;
         const bool lined_up = rel.dot(-u) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-u.y(), u.x()))) < 0.05;
-        t.target_m = lined_up ? Eigen::Vector2d(b - u * (reach - 0.02)) : Eigen::Vector2d(b - u * (reach + 0.06));
+        t.target_m =
+            lined_up ? Eigen::Vector2d(b - u * (reach - 0.02)) : Eigen::Vector2d(b - u * (reach + 0.06));
         t.avoid_ball = !lined_up;
         t.dribbler = 0.3;
         t.kick = KickKind::Chip;
@@ -622,8 +630,8 @@ void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTas
     }
 }
 
-void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me, const std::vector<RobotTask> &tasks,
-                                   RobotTask &t, bool may_shoot) const
+void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
+                                   const std::vector<RobotTask> &tasks, RobotTask &t, bool may_shoot) const
 {
     const FieldGeometry &f = cfg_.field;
     const Eigen::Vector2d &b = in.ball_m;
@@ -637,8 +645,9 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     const auto into_goal = crossing_x(b, v, decel(in), f.half_length_m());
     const bool our_shot = into_goal && std::abs(into_goal->y_m) < f.goal_width_m / 2.0;
     if (v.norm() > cfg_.moving_ball_m_s && !me.has_ball && !our_shot) {
-        const Intercept ic = earliest_intercept(b, v, decel(in), me.pos_m, me.vel_m_s, cfg_.robot_max_speed_m_s * 0.8,
-                                                cfg_.robot_max_acc_m_s2, hold);
+        const Intercept ic =
+            earliest_intercept(b, v, decel(in), me.pos_m, me.vel_m_s, cfg_.robot_max_speed_m_s * 0.8,
+                               cfg_.robot_max_acc_m_s2, hold);
         if (!ic.ball_stopped) {
             t.target_m = ic.robot_m;
             t.target_theta_rad = heading_of(-v);
@@ -671,7 +680,8 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
         if (!std::isfinite(first)) {
             return std::nullopt;
         }
-        return chip_speed_m_s(first - f.robot_radius_m, first + f.robot_radius_m, f.robot_height_m + f.ball_radius_m,
+        return chip_speed_m_s(first - f.robot_radius_m, first + f.robot_radius_m,
+                              f.robot_height_m + f.ball_radius_m,
                               std::max(len - 0.5, first + f.robot_radius_m + 0.1), cfg_.chip_angle_rad,
                               cfg_.max_chip_speed_m_s);
     };
@@ -711,7 +721,8 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
                 t.note = "chip pass";
             } else {
                 kick = KickKind::Flat;
-                speed = pass_speed_m_s((aim - b).norm(), cfg_.pass_arrival_speed_m_s, decel(in), cfg_.max_kick_speed_m_s);
+                speed = pass_speed_m_s((aim - b).norm(), cfg_.pass_arrival_speed_m_s, decel(in),
+                                       cfg_.max_kick_speed_m_s);
                 t.note = "pass";
             }
         } else if (may_shoot && shot) {
@@ -724,7 +735,8 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
             speed = *c;
             t.note = "chip at goal";
         } else {
-            aim = Eigen::Vector2d(std::min(b.x() + 2.0, f.half_length_m() - f.defense_depth_m - 0.5), 0.5 * b.y());
+            aim = Eigen::Vector2d(std::min(b.x() + 2.0, f.half_length_m() - f.defense_depth_m - 0.5),
+                                  0.5 * b.y());
             kick = KickKind::Chip;
             speed = std::min(cfg_.max_chip_speed_m_s, 3.5);
             t.note = may_shoot ? "chip forward" : "chip forward (indirect)";
@@ -739,7 +751,8 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     if (!dir) {
         const Eigen::Vector2d inward = inward_direction(f, b);
         const Eigen::Vector2d rel = me.pos_m - b;
-        const bool in_front = rel.dot(inward) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-inward.y(), inward.x()))) < 0.05 &&
+        const bool in_front = rel.dot(inward) > 0.0 &&
+                              std::abs(rel.dot(Eigen::Vector2d(-inward.y(), inward.x()))) < 0.05 &&
                               facing_error(me.theta_rad, -inward) < 0.2;
         t.target_theta_rad = heading_of(-inward);
         t.kick = KickKind::None;
@@ -828,9 +841,9 @@ void StrategyModule::formation(const StrategyInput &in, std::vector<RobotTask> &
     const double reach = f.robot_radius_m + f.ball_radius_m;
     // Own half, outside the centre circle; our kicker close behind the ball. The referee
     // does not move robots: each takes its spot itself.
-    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0},  {-1.2, 1.2},  {-1.2, -1.2}, {-2.2, 0.6},
-                                                {-2.2, -0.6}, {-1.0, 2.0},  {-1.0, -2.0}, {-3.0, 1.5},
-                                                {-3.0, -1.5}, {-0.5, 2.6},  {-0.5, -2.6}};
+    const std::vector<Eigen::Vector2d> spots = {{-keep, 0.0}, {-1.2, 1.2}, {-1.2, -1.2}, {-2.2, 0.6},
+                                                {-2.2, -0.6}, {-1.0, 2.0}, {-1.0, -2.0}, {-3.0, 1.5},
+                                                {-3.0, -1.5}, {-0.5, 2.6}, {-0.5, -2.6}};
     size_t k = 1;
     for (size_t i = 0; i < tasks.size(); ++i) {
         RobotTask &t = tasks[i];
@@ -942,7 +955,8 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
             const double s = placement_pull_ ? -1.0 : 1.0; // the robot faces s * u
             const Eigen::Vector2d face = s * u;
             const Eigen::Vector2d rel = me.pos_m - b;
-            const bool lined_up = rel.dot(-face) > 0.0 && std::abs(rel.dot(Eigen::Vector2d(-face.y(), face.x()))) < 0.04 &&
+            const bool lined_up = rel.dot(-face) > 0.0 &&
+                                  std::abs(rel.dot(Eigen::Vector2d(-face.y(), face.x()))) < 0.04 &&
                                   facing_error(me.theta_rad, face) < 0.2;
             // Within the tolerance (less a margin) and still: leave it, do not fiddle.
             const bool placed = d < R.placement_tolerance_m * 0.7 && in.ball_vel_m_s.norm() < 0.15;
@@ -988,7 +1002,8 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
         t.target_m = push_out_of_capsule(t.target_m, b, target, corridor);
         t.ball_clearance_m = corridor;
         t.avoid_ball = true;
-        t.keep_out.push_back(Capsule{b, target, std::max(0.0, corridor - cfg_.margins.planner_clearance_m(f))});
+        t.keep_out.push_back(
+            Capsule{b, target, std::max(0.0, corridor - cfg_.margins.planner_clearance_m(f))});
         if (t.note.find("placement") == std::string::npos) {
             t.note += " (keep clear of placement)";
         }
@@ -1021,7 +1036,8 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
             t.target_m = push_out_of_defense_area(f, t.target_m, Side::Left, margin);
         }
         t.avoid_opponent_defense_area_extra = stopped;
-        t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right, margin + (stopped ? R.defense_area_distance_m : 0.0));
+        t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right,
+                                              margin + (stopped ? R.defense_area_distance_m : 0.0));
         if (play == Play::Stop || play == Play::BallPlacement) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);
         }

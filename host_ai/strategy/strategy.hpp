@@ -67,7 +67,7 @@ struct RobotTask {
     bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam
     std::vector<Capsule> keep_out; // further regions to stay out of (robot centre, planner's clearance added)
     bool avoid_opponent_defense_area_extra = false; // keep the rule's distance from it too
-    std::string note;              // why: for the debug channel
+    std::string note;                               // why: for the debug channel
 };
 
 // The rule book's numbers the AI plays by (RoboCup SSL rules, Division B; the referee's
@@ -93,9 +93,9 @@ struct StrategyConfig {
     FieldGeometry field;
     MotionMargins margins; // shared with the planner (ControlConfig::margins)
     RuleNumbers rules;
-    double attacker_hysteresis = 0.8; // a new attacker must reach the ball in this share of the time
-    double shoot_min_open_rad = 0.04; // below this open angle, pass instead if possible
-    double shot_speed_m_s = 5.5;      // flat shots (below rules.max_ball_speed_m_s)
+    double attacker_hysteresis = 0.8;     // a new attacker must reach the ball in this share of the time
+    double shoot_min_open_rad = 0.04;     // below this open angle, pass instead if possible
+    double shot_speed_m_s = 5.5;          // flat shots (below rules.max_ball_speed_m_s)
     double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver
     double ball_rolling_decel_m_s2 = 0.4; // when StrategyInput has no estimate
     double max_kick_speed_m_s = 6.0;      // what we ever ask for (rules: 6.5 m/s)
@@ -123,11 +123,11 @@ struct ShotTarget {
     double open_angle_rad;
 };
 std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
-                                   const std::vector<RobotView> &opponents);
+                                    const std::vector<RobotView> &opponents);
 
 // True when a ball from `a` to `b` passes no opponent closer than robot + ball radius.
 bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
-               const std::vector<RobotView> &opponents);
+                const std::vector<RobotView> &opponents);
 
 class StrategyModule {
 public:

@@ -28,7 +28,8 @@ double median(std::vector<double> v)
 LatencyEstimator::LatencyEstimator(const Params &p) : params_(p)
 {
     n_lags_ = std::max(1, static_cast<int>(std::floor((p.max_s - p.min_s) / p.step_s + 1e-9)) + 1);
-    n_taus_ = std::max(1, static_cast<int>(std::floor((p.tau_max_s - p.tau_min_s) / p.tau_step_s + 1e-9)) + 1);
+    n_taus_ =
+        std::max(1, static_cast<int>(std::floor((p.tau_max_s - p.tau_min_s) / p.tau_step_s + 1e-9)) + 1);
     error_.assign(static_cast<std::size_t>(n_lags_ * n_taus_), 0.0);
     weight_.assign(error_.size(), 0.0);
 }
@@ -132,8 +133,10 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
             while (k > 0 && c[k].t_s > t_cmd) {
                 --k;
             }
-            const Vector2d m = c[k].t_s > t_cmd ? Vector2d::Zero()
-                                                : Vector2d(c[k].v + (start[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
+            const Vector2d m =
+                c[k].t_s > t_cmd
+                    ? Vector2d::Zero()
+                    : Vector2d(c[k].v + (start[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
             const std::size_t k2 = static_cast<std::size_t>(j * n_lags_ + i);
             error_[k2] = error_[k2] * forget + (m - v_obs).squaredNorm();
             weight_[k2] = weight_[k2] * forget + 1.0;
@@ -158,7 +161,8 @@ double LatencyEstimator::tau_s() const
     if (!converged()) {
         return params_.default_tau_s;
     }
-    return params_.tau_min_s + params_.tau_step_s * static_cast<double>(static_cast<int>(best_index()) / n_lags_);
+    return params_.tau_min_s +
+           params_.tau_step_s * static_cast<double>(static_cast<int>(best_index()) / n_lags_);
 }
 
 double LatencyEstimator::latency_s() const
@@ -248,7 +252,8 @@ double BallDecelEstimator::roll_decel_m_s2() const
 
 double BallDecelEstimator::slide_decel_m_s2() const
 {
-    return static_cast<int>(slide_.size()) >= params_.min_samples ? median(slide_) : params_.default_slide_m_s2;
+    return static_cast<int>(slide_.size()) >= params_.min_samples ? median(slide_)
+                                                                  : params_.default_slide_m_s2;
 }
 
 // ---- Chip ----------------------------------------------------------------------------------
@@ -334,7 +339,8 @@ void ChipTracker::note_ball(double t_s, const Vector2d &detection_m, const Eigen
     if (last_) {
         speed = (detection_m - last_->detection_m).norm() / std::max(1e-3, t_s - last_->t_s);
     }
-    if (!active_ && last_ && speed > params_.kick_speed_m_s && last_speed_m_s_ < 0.5 * params_.kick_speed_m_s) {
+    if (!active_ && last_ && speed > params_.kick_speed_m_s &&
+        last_speed_m_s_ < 0.5 * params_.kick_speed_m_s) {
         active_ = true;
         t0_s_ = last_->t_s;
         obs_.assign(1, *last_);

@@ -35,10 +35,10 @@ public:
         double tau_max_s = 0.20;
         double tau_step_s = 0.03;
         double default_tau_s = 0.10;
-        double forget_s = 20.0;        // time constant of the exponential forgetting
-        double diff_window_s = 0.05;   // finite differences over at least this
-        double min_samples = 120;      // observations before the estimate is used
-        double default_s = 0.07;       // until then
+        double forget_s = 20.0;           // time constant of the exponential forgetting
+        double diff_window_s = 0.05;      // finite differences over at least this
+        double min_samples = 120;         // observations before the estimate is used
+        double default_s = 0.07;          // until then
         double max_robot_speed_m_s = 4.0; // larger observed speeds are outliers (teleports)
     };
 
@@ -90,7 +90,7 @@ public:
     struct Params {
         double window_s = 0.4;
         double min_speed_m_s = 0.3;
-        double max_residual_m = 0.004; // RMS of the fit
+        double max_residual_m = 0.004;  // RMS of the fit
         double robot_clearance_m = 0.3; // robot centre to ball centre, at least, over the window
         double split_m_s2 = 1.5;
         double default_roll_m_s2 = 0.4;
@@ -134,7 +134,7 @@ struct ChipObservation {
 };
 
 struct ChipFit {
-    Eigen::Vector2d p0_m = Eigen::Vector2d::Zero(); // ground position at the kick
+    Eigen::Vector2d p0_m = Eigen::Vector2d::Zero();  // ground position at the kick
     Eigen::Vector2d v_m_s = Eigen::Vector2d::Zero(); // horizontal velocity
     double vz_m_s = 0.0;                             // vertical launch speed
     double t0_s = 0.0;
@@ -148,7 +148,8 @@ struct ChipFit {
 
 // Needs at least 3 observations after t0_s (5 unknowns); nullopt when the system is
 // degenerate.
-std::optional<ChipFit> fit_chip(const std::vector<ChipObservation> &obs, double t0_s, double ball_radius_m = 0.0215);
+std::optional<ChipFit> fit_chip(const std::vector<ChipObservation> &obs, double t0_s,
+                                double ball_radius_m = 0.0215);
 
 // Watches raw ball detections for kicks and fits each kicked ball's flight: a chip while
 // the fit says it is in the air (vertical launch speed above min_vz_m_s, tight fit).

@@ -5,8 +5,8 @@
 #include <deque>
 #include <utility>
 
-#include "skuba/vision_detection_t.hpp"
 #include "host_ai/vision/tracker.hpp"
+#include "skuba/vision_detection_t.hpp"
 
 namespace skuba::ai {
 
@@ -25,7 +25,7 @@ bool frame_before(double t_a, int cam_a, double t_b, int cam_b)
 }
 
 void convert_robots(const std::vector<skuba::vision_robot_t> &in, int n,
-                   std::vector<detail::RobotDetection> &out)
+                    std::vector<detail::RobotDetection> &out)
 {
     const std::size_t count = std::min(in.size(), static_cast<std::size_t>(std::max(0, n)));
     for (std::size_t i = 0; i < count; ++i) {

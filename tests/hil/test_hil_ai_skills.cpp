@@ -3,24 +3,24 @@
 // publishes (no game controller). Each scene runs a few simulated seconds.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <array>
 #include <memory>
 
 #include "common/channels.hpp"
+#include "hil_fixture.hpp"
+#include "hil_rig.hpp"
 #include "host_ai/app/team_ai.hpp"
 #include "host_ai/control/control_module.hpp"
 #include "host_ai/vision/ball_model.hpp"
 #include "host_ai/vision/model_estimators.hpp"
 #include "host_ai/vision/vision_module.hpp"
-#include "skuba/vision_detection_t.hpp"
-#include "hil_fixture.hpp"
-#include "hil_rig.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "sim/fil/simulation.hpp"
 #include "skuba/referee_t.hpp"
+#include "skuba/vision_detection_t.hpp"
 
 namespace skuba::sim {
 namespace {
@@ -213,8 +213,8 @@ TEST(HilAiSkills, ARobotWhoseTargetIsInsideAnotherRobotStillDrivesToTheNearestFr
         const RobotState a = rig.state();
         const RobotState o = rig.sim().world().robot_state(rig.sim().robot(Team::Yellow, 0)->index());
         if (std::getenv("HIL_DBG"))
-            std::printf("t %.1f me %.3f %.3f v %.2f %.2f other %.3f %.3f\n", rig.sim().now_s(), a.pose.x_m, a.pose.y_m,
-                        a.velocity.vx_m_s, a.velocity.vy_m_s, o.pose.x_m, o.pose.y_m);
+            std::printf("t %.1f me %.3f %.3f v %.2f %.2f other %.3f %.3f\n", rig.sim().now_s(), a.pose.x_m,
+                        a.pose.y_m, a.velocity.vx_m_s, a.velocity.vy_m_s, o.pose.x_m, o.pose.y_m);
     }
     const RobotState st = rig.state();
     const Vector2d p(st.pose.x_m, st.pose.y_m);
@@ -264,12 +264,14 @@ TEST(HilAiModels, BallPredictedAt2mpsIsWithin10cmOneSecondAheadOnceTheDecelerati
         const double dt_ahead[2] = {0.5, 1.0};
         const Vector2d dir = v > 1e-9 ? Vector2d(ws.ball.vel_m_s / v) : Vector2d(1.0, 0.0);
         for (int k = 0; k < 2; ++k) {
-            const ai::BallStep st = ai::advance_ball(c.ball_model, v, ws.ball.motion == ai::BallMotion::Sliding,
-                                                     ws.ball.switch_speed_m_s, dt_ahead[k]);
+            const ai::BallStep st =
+                ai::advance_ball(c.ball_model, v, ws.ball.motion == ai::BallMotion::Sliding,
+                                 ws.ball.switch_speed_m_s, dt_ahead[k]);
             const Vector2d predicted = ws.ball.pos_m + dir * st.distance_m;
             // Ground truth at the capture instant the prediction is for.
             sim.advance(ws.t_vision_s + dt_ahead[k] - sim.now_s());
-            err[static_cast<std::size_t>(k)] = (sim.world().ball_state().position_m.head<2>() - predicted).norm();
+            err[static_cast<std::size_t>(k)] =
+                (sim.world().ball_state().position_m.head<2>() - predicted).norm();
         }
         sim.advance(3.0); // let it stop
         return err;

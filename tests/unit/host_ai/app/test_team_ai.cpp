@@ -11,17 +11,17 @@
 
 #include <Eigen/Core>
 
+#include "host_ai/app/team_ai.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "skuba/ai_debug_t.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
-#include "host_ai/app/team_ai.hpp"
 
 extern "C" {
-#include "robot/radio.h"
 #include "common/constants.hpp"
+#include "robot/radio.h"
 }
 
 namespace skuba::ai {

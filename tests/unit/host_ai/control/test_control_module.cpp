@@ -208,8 +208,8 @@ TEST(ControlModule, APathThatWouldMeetACrossingRobotWithin1sIsRePlannedAroundIts
     ASSERT_TRUE(c.path.found());
     // Every segment keeps two robot radii from the crossing robot's path up to (0, 0).
     for (std::size_t k = 1; k < c.path.waypoints_m.size(); ++k) {
-        EXPECT_GE(distance_segment_segment(c.path.waypoints_m[k - 1], c.path.waypoints_m[k], Vector2d(0.0, -0.8),
-                                           Vector2d(0.0, 0.0)),
+        EXPECT_GE(distance_segment_segment(c.path.waypoints_m[k - 1], c.path.waypoints_m[k],
+                                           Vector2d(0.0, -0.8), Vector2d(0.0, 0.0)),
                   0.18);
     }
     // A robot standing there is no reason to re-plan for motion.

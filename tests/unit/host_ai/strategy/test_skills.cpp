@@ -49,7 +49,8 @@ TEST(Skills, InterceptIsTheEarliestPointOfTheBallPathTheRobotReachesFirst)
 
 TEST(Skills, AStillBallIsMetFromTheRobotsSide)
 {
-    const Intercept ic = earliest_intercept({1.0, 0.0}, Vector2d::Zero(), 0.4, {0.0, 0.0}, Vector2d::Zero(), 2.0, 2.0, 0.1);
+    const Intercept ic =
+        earliest_intercept({1.0, 0.0}, Vector2d::Zero(), 0.4, {0.0, 0.0}, Vector2d::Zero(), 2.0, 2.0, 0.1);
     EXPECT_TRUE(ic.ball_stopped);
     EXPECT_NEAR(ic.robot_m.x(), 0.9, 1e-12);
 }
@@ -75,7 +76,8 @@ TEST(Skills, AChipAt45DegreesClearsARobot0p5mAheadAndLandsBeforeTheTarget)
     ASSERT_TRUE(v);
     EXPECT_LE(*v, 6.0);
     for (double x : {0.41, 0.5, 0.59}) {
-        const double z = x * std::tan(a) - kGravity_m_s2 * x * x / (2.0 * *v * *v * std::cos(a) * std::cos(a));
+        const double z =
+            x * std::tan(a) - kGravity_m_s2 * x * x / (2.0 * *v * *v * std::cos(a) * std::cos(a));
         EXPECT_GE(z, h) << "x " << x;
     }
     EXPECT_LE(chip_carry_m(*v, a), 2.0);
@@ -146,13 +148,14 @@ TEST(StrategySkills, BlockedStraightLineAtGoalIsChippedOverTheRobot)
 {
     StrategyModule s;
     StrategyInput in = scene();
-    in.own.resize(2);     // goalie and attacker only: nobody to pass to
+    in.own.resize(2); // goalie and attacker only: nobody to pass to
     in.ball_m = {2.0, 0.0};
     in.own[1].pos_m = {2.0 - 0.12, 0.0};
     in.own[1].has_ball = true;
     // A wall of opponents 0.6 m ahead closes every gap of the goal.
     for (double y = -0.6; y <= 0.61; y += 0.15) {
-        in.opponents.push_back(RobotView{static_cast<int>(in.opponents.size()), {2.6, y}, kPi, {0.0, 0.0}, false});
+        in.opponents.push_back(
+            RobotView{static_cast<int>(in.opponents.size()), {2.6, y}, kPi, {0.0, 0.0}, false});
     }
     const auto tasks = s.step(in);
     EXPECT_EQ(tasks[1].kick, KickKind::Chip);
@@ -260,8 +263,8 @@ TEST(StrategySkills, OpponentsInOurHalfAreMarkedOnTheirGoalSide)
     StrategyModule s;
     StrategyInput in = scene();
     in.ball_m = {-0.5, 0.0};
-    in.opponents.push_back(RobotView{0, {-0.3, 0.1}, 0.0, {0.0, 0.0}, false});  // at the ball
-    in.opponents.push_back(RobotView{1, {-2.0, 2.0}, 0.0, {0.0, 0.0}, false});  // a threat
+    in.opponents.push_back(RobotView{0, {-0.3, 0.1}, 0.0, {0.0, 0.0}, false}); // at the ball
+    in.opponents.push_back(RobotView{1, {-2.0, 2.0}, 0.0, {0.0, 0.0}, false}); // a threat
     const auto tasks = s.step(in);
     int markers = 0;
     for (const auto &t : tasks) {

@@ -3,12 +3,11 @@
 #include <cmath>
 #include <map>
 
-#include "host_ai/strategy/strategy.hpp"
 #include "common/constants.hpp"
+#include "host_ai/strategy/strategy.hpp"
 
 namespace skuba::ai {
 namespace {
-
 
 StrategyInput six_robots(Play play, bool ours = true)
 {

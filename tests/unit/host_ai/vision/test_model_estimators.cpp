@@ -62,7 +62,8 @@ TEST(LatencyEstimator, WithoutMotionItKeepsTheDefault)
     EXPECT_DOUBLE_EQ(est.latency_s(), LatencyEstimator::Params{}.default_s);
 }
 
-void roll_ball(BallDecelEstimator &est, double t0, Vector2d p, Vector2d v, double decel, double t_end, std::mt19937 &rng)
+void roll_ball(BallDecelEstimator &est, double t0, Vector2d p, Vector2d v, double decel, double t_end,
+               std::mt19937 &rng)
 {
     std::normal_distribution<double> noise(0.0, 0.001);
     for (double t = 0.0; t < t_end; t += 1.0 / 60.0) {
@@ -119,7 +120,8 @@ TEST(ChipFit, A4mpsChipAt45DegreesSeenByTwoCamerasIsRecoveredIn3D)
         const double z = vz * tau - kGravity_m_s2 * tau * tau / 2.0;
         for (const auto &c : cams) {
             if ((p.x() < 0.2 && c.x() < 0.0) || (p.x() > -0.2 && c.x() > 0.0)) {
-                obs.push_back({10.0 + tau, project_ball(c, p, z + 0.0215) + Vector2d(noise(rng), noise(rng)), c});
+                obs.push_back(
+                    {10.0 + tau, project_ball(c, p, z + 0.0215) + Vector2d(noise(rng), noise(rng)), c});
             }
         }
     }
