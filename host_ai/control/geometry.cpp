@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace skuba::ai {
 
 using Eigen::Vector2d;
@@ -17,8 +19,6 @@ double distance_point_segment(const Vector2d &p, const Vector2d &a, const Vector
 }
 
 namespace {
-
-constexpr double kWallGapM = 0.02; // robot edge to the field wall, at least
 
 double cross(const Vector2d &a, const Vector2d &b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -67,11 +67,11 @@ double distance_segment_box(const Vector2d &a, const Vector2d &b, const Box &box
     return d;
 }
 
-ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m)
-    : field_(field), clearance_(clearance_m)
+ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double wall_gap_m)
+    : field_(field), clearance_(clearance_m), wall_gap_(wall_gap_m)
 {
     // Robot centres may use the run-off area up to a robot radius and a small gap from the wall.
-    const double margin = field.boundary_width_m - field.robot_radius_m - kWallGapM;
+    const double margin = field.boundary_width_m - field.robot_radius_m - wall_gap_m;
     const double hx = field.half_length_m() + margin;
     const double hy = field.half_width_m() + margin;
     bounds_ = Box{Vector2d(-hx, -hy), Vector2d(hx, hy)};
@@ -80,17 +80,18 @@ ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m)
 void ObstacleMap::add_robot(const Vector2d &c) { add_circle(Circle{c, field_.robot_radius_m}); }
 void ObstacleMap::add_ball(const Vector2d &c) { add_circle(Circle{c, field_.ball_radius_m}); }
 
-void ObstacleMap::add_defense_areas(bool own, bool opponent)
+void ObstacleMap::add_defense_areas(bool own, bool opponent, double opponent_extra_m)
 {
     const double gx = 0.5 * field_.length_m;
     for (int side : {-1, 1}) {
         if ((side < 0 && !own) || (side > 0 && !opponent))
             continue;
+        const double extra = side > 0 ? std::max(0.0, opponent_extra_m) : 0.0;
         if (field_.defense_shape == DefenseAreaShape::Rectangle) {
             // Extends behind the goal line to the boundary so robots cannot slip round it.
-            const double inner = gx - field_.defense_depth_m;
+            const double inner = gx - field_.defense_depth_m - extra;
             const double outer = gx + field_.boundary_width_m + 1.0;
-            const double hw = 0.5 * field_.defense_width_m;
+            const double hw = 0.5 * field_.defense_width_m + extra;
             if (side > 0) {
                 add_box(Box{Vector2d(inner, -hw), Vector2d(outer, hw)});
             } else {
@@ -98,7 +99,8 @@ void ObstacleMap::add_defense_areas(bool own, bool opponent)
             }
         } else {
             const double hs = 0.5 * field_.defense_stretch_m;
-            add_capsule(Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m});
+            add_capsule(
+                Capsule{Vector2d(side * gx, -hs), Vector2d(side * gx, hs), field_.defense_radius_m + extra});
         }
     }
 }
@@ -151,16 +153,114 @@ bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
 
 ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
 {
-    ObstacleMap m(field_, clearance_);
+    ObstacleMap m(field_, clearance_, wall_gap_);
+    constexpr double kInside = 1e-3; // the start lies this far outside a shrunk obstacle
     for (const Capsule &c : capsules_) {
-        if (distance_point_segment(p, c.a_m, c.b_m) >= c.radius_m + clearance_)
+        const double d = distance_point_segment(p, c.a_m, c.b_m);
+        if (d >= c.radius_m + clearance_) {
             m.capsules_.push_back(c);
+        } else if (d - clearance_ - kInside > 0.0) {
+            // Shrunk to just short of the start: the robot may leave, not cross it.
+            m.capsules_.push_back(Capsule{c.a_m, c.b_m, d - clearance_ - kInside});
+        }
     }
     for (const Box &b : boxes_) {
         if (distance_point_box(p, b) >= clearance_)
             m.boxes_.push_back(b);
     }
     return m;
+}
+
+ObstacleMap ObstacleMap::shrunk_around(const Vector2d &p, double max_depth_m) const
+{
+    ObstacleMap m = *this;
+    constexpr double kInside = 1e-3;
+    for (Capsule &c : m.capsules_) {
+        const double d = distance_point_segment(p, c.a_m, c.b_m);
+        const double depth = c.radius_m + clearance_ - d;
+        if (depth > 0.0 && depth <= max_depth_m)
+            c.radius_m = std::max(0.0, d - clearance_ - kInside);
+    }
+    return m;
+}
+
+std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, double max_radius_m,
+                                                        const std::optional<Vector2d> &towards) const
+{
+    if (point_free(p))
+        return p;
+    constexpr double kOut = 1e-4; // just beyond the surface
+    const Vector2d q = p.cwiseMax(bounds_.min_m + Vector2d::Constant(kOut))
+                           .cwiseMin(bounds_.max_m - Vector2d::Constant(kOut));
+    // Exact projections out of each obstacle holding a point.
+    auto projections = [&](const Vector2d &x, std::vector<Vector2d> &out) {
+        out.push_back(x);
+        for (const Capsule &c : capsules_) {
+            const Vector2d ab = c.b_m - c.a_m;
+            const double len2 = ab.squaredNorm();
+            const double t = len2 > 0.0 ? std::clamp((x - c.a_m).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            const Vector2d on = c.a_m + t * ab;
+            const double r = c.radius_m + clearance_ + kOut;
+            Vector2d d = x - on;
+            if (d.norm() >= r)
+                continue;
+            if (d.norm() < 1e-9) {
+                d = towards && (*towards - on).norm() > 1e-9 ? Vector2d(*towards - on)
+                    : len2 > 0.0                             ? Vector2d(-ab.y(), ab.x())
+                                                             : Vector2d(-on.x(), -on.y());
+                if (d.norm() < 1e-9)
+                    d = Vector2d(-1.0, 0.0);
+            }
+            out.push_back(on + d.normalized() * r);
+        }
+        for (const Box &b : boxes_) {
+            const double r = clearance_ + kOut;
+            if (distance_point_box(x, b) >= r)
+                continue;
+            out.emplace_back(b.min_m.x() - r, x.y());
+            out.emplace_back(b.max_m.x() + r, x.y());
+            out.emplace_back(x.x(), b.min_m.y() - r);
+            out.emplace_back(x.x(), b.max_m.y() + r);
+        }
+    };
+    std::vector<Vector2d> first, second;
+    projections(q, first);
+    for (const Vector2d &c : first)
+        projections(c, second);
+    std::optional<Vector2d> best;
+    double best_d = max_radius_m;
+    constexpr double kTie = 0.01;
+    auto better = [&](const Vector2d &c, double d) {
+        if (!best || d < best_d - kTie)
+            return true;
+        if (d > best_d + kTie || !towards)
+            return d < best_d;
+        return (c - *towards).norm() < (*best - *towards).norm();
+    };
+    for (const Vector2d &c : second) {
+        const double d = (c - p).norm();
+        if (d <= max_radius_m && point_free(c) && better(c, d)) {
+            best_d = best ? std::min(best_d, d) : d;
+            best = c;
+        }
+    }
+    // Rings around p, 1 cm apart, while they can still beat the best projection.
+    constexpr double kRingStep = 0.01;
+    constexpr int kAngles = 64;
+    for (double r = kRingStep; r < best_d - kTie; r += kRingStep) {
+        std::optional<Vector2d> ring;
+        for (int k = 0; k < kAngles; ++k) {
+            const double a = kTwoPi * k / kAngles;
+            const Vector2d c = p + r * Vector2d(std::cos(a), std::sin(a));
+            if (point_free(c) && (!ring || (towards && (c - *towards).norm() < (*ring - *towards).norm()))) {
+                ring = c;
+            }
+        }
+        if (ring) {
+            return ring;
+        }
+    }
+    return best;
 }
 
 } // namespace skuba::ai

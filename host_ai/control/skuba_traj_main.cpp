@@ -371,7 +371,7 @@ int run_plan(const Options &o)
     ControlConfig base;
     const skuba::FieldGeometry &field = base.field;
     const RandomField rf = make_random_field(static_cast<std::uint64_t>(seed_d), static_cast<int>(robots_d), field,
-                                             field.robot_radius_m + base.clearance_margin_m);
+                                             base.margins.planner_clearance_m(field));
     WorldView world;
     world.robots_m = rf.robots_m;
     world.ball_m = rf.ball_m;

@@ -5,8 +5,8 @@
 #include <deque>
 #include <utility>
 
-#include "skuba/vision_detection_t.hpp"
 #include "host_ai/vision/tracker.hpp"
+#include "skuba/vision_detection_t.hpp"
 
 namespace skuba::ai {
 
@@ -25,7 +25,7 @@ bool frame_before(double t_a, int cam_a, double t_b, int cam_b)
 }
 
 void convert_robots(const std::vector<skuba::vision_robot_t> &in, int n,
-                   std::vector<detail::RobotDetection> &out)
+                    std::vector<detail::RobotDetection> &out)
 {
     const std::size_t count = std::min(in.size(), static_cast<std::size_t>(std::max(0, n)));
     for (std::size_t i = 0; i < count; ++i) {
@@ -251,6 +251,28 @@ WorldState VisionModule::estimate(double t_now_s) const
         b.predicted_vel_m_s = f.vel();
     }
     return ws;
+}
+
+void VisionModule::set_latency_s(double latency_s)
+{
+    if (std::isfinite(latency_s) && latency_s >= 0.0 && latency_s < 1.0)
+        impl_->cfg.latency_s = latency_s;
+}
+
+void VisionModule::set_robot_response_s(double tau_s)
+{
+    if (std::isfinite(tau_s) && tau_s > 0.0 && tau_s < 1.0) {
+        impl_->cfg.robot.tau_lin_s = tau_s;
+        impl_->cfg.robot.tau_ang_s = tau_s;
+    }
+}
+
+void VisionModule::set_ball_decelerations(double slide_decel_m_s2, double roll_decel_m_s2)
+{
+    if (std::isfinite(slide_decel_m_s2) && slide_decel_m_s2 > 0.0 && slide_decel_m_s2 < 20.0)
+        impl_->cfg.ball_model.slide_decel_m_s2 = slide_decel_m_s2;
+    if (std::isfinite(roll_decel_m_s2) && roll_decel_m_s2 > 0.0 && roll_decel_m_s2 < 5.0)
+        impl_->cfg.ball_model.roll_decel_m_s2 = roll_decel_m_s2;
 }
 
 } // namespace skuba::ai

@@ -16,3 +16,4 @@ skuba_gtest(test_hil_sim_control SOURCES test_hil_sim_control.cpp LIBS skuba_sim
 skuba_gtest(test_hil_table2 SOURCES test_hil_table2.cpp LIBS skuba_experiments LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_calibration SOURCES test_hil_calibration.cpp LIBS skuba_experiments LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_replay SOURCES test_hil_replay.cpp LIBS skuba_match LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_ai_skills SOURCES test_hil_ai_skills.cpp hil_rig.hpp hil_fixture.hpp LIBS skuba_sim_fil skuba_ai_team LABELS hil TIMEOUT 600)
