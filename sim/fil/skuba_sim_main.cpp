@@ -14,8 +14,10 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "bus.hpp"
+#include "interop/ssl_interfaces.hpp"
 #include "simulation.hpp"
 #include "skuba_sim_options.hpp"
 
@@ -25,20 +27,63 @@ std::atomic<bool> g_stop{false};
 
 void onSignal(int) { g_stop = true; }
 
+// The simulator's facts that the league's interfaces publish or convert with.
+void fill_ssl_facts(const skuba::sim::SimulationConfig &c, skuba::interop::SslSimOptions &o)
+{
+    const skuba::sim::FieldConfig &f = c.world.field;
+    o.field.length_m = f.length_m;
+    o.field.width_m = f.width_m;
+    o.field.boundary_width_m = f.boundary_width_m;
+    o.field.goal_width_m = f.goal_width_m;
+    o.field.goal_depth_m = f.goal_depth_m;
+    o.field.goal_height_m = f.goal_wall_height_m;
+    o.field.ball_radius_m = c.world.ball.radius_m;
+    o.field.robot_radius_m = c.world.chassis.radius_m;
+    o.field.robot_height_m = c.world.chassis.height_m;
+    o.cameras = skuba::interop::simulator_cameras(o.field, c.camera.cameras, c.camera.overlap_margin_m,
+                                                  c.camera.camera_height_m, c.camera.image_width_px,
+                                                  c.camera.image_height_px);
+    const skuba::sim::Carpet &carpet = skuba::sim::kCarpets[static_cast<std::size_t>(c.world.carpet)];
+    skuba::interop::BallModels ball;
+    ball.acc_slide_m_s2 = -carpet.ball_sliding_mu * skuba::sim::kGravity_m_s2;
+    ball.acc_roll_m_s2 = -carpet.ball_rolling_decel_m_s2;
+    o.ball_models = ball;
+    for (std::size_t i = 0; i < 4; ++i) {
+        o.robot.wheel_angle_rad[i] = c.world.chassis.wheel_angle_deg[i] * skuba::kPi / 180.0;
+    }
+    o.robot.wheel_distance_m = c.world.chassis.wheel_distance_m;
+    o.robot.wheel_radius_m = c.world.chassis.wheel_radius_m;
+    o.robot.max_flat_kick_m_s = c.world.kicker.max_flat_speed_m_s;
+    o.robot.max_chip_kick_m_s = c.world.kicker.max_chip_speed_m_s;
+    o.robot.chip_angle_deg = c.world.kicker.chip_angle_deg;
+    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m, c.camera.angle_sigma_rad,
+                                             c.camera.latency_s,         c.camera.drop_probability,
+                                             c.radio.latency_s,          c.radio.loss_probability,
+                                             c.radio.duplicate_probability, c.radio.reorder_probability,
+                                             c.world.pwm_mode == skuba::sim::PwmMode::SwitchLevel};
+}
+
 } // namespace
 
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
     SimOptions opt;
+    skuba::interop::SslSimOptions ssl;
     try {
-        opt = parseSimOptions(argc, argv);
+        const std::vector<std::string> rest = skuba::interop::take_ssl_sim_options(argc, argv, ssl);
+        std::vector<const char *> args;
+        for (const std::string &a : rest) {
+            args.push_back(a.c_str());
+        }
+        opt = parseSimOptions(static_cast<int>(args.size()), args.data());
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
     }
     if (opt.help) {
         std::fputs(simUsage(), stdout);
+        std::fputs(skuba::interop::ssl_sim_usage(), stdout);
         return 0;
     }
     std::signal(SIGINT, onSignal);
@@ -49,6 +94,16 @@ int main(int argc, char **argv)
             bus.openLog(opt.log);
         }
         Simulation sim(opt.config, bus);
+        fill_ssl_facts(opt.config, ssl);
+        const std::unique_ptr<skuba::interop::SslSimInterfaces> league =
+            skuba::interop::attach_ssl_sim_interfaces(bus, ssl);
+        if (league) {
+            std::printf("skuba-sim: league interfaces on: SSL-Vision %s, tracker %s, simulation protocol on UDP "
+                        "%u (control), %u (blue), %u (yellow)\n",
+                        ssl.vision_group.to_string().c_str(), ssl.tracker_group.to_string().c_str(),
+                        ssl.control_port, ssl.blue_port, ssl.yellow_port);
+            std::fflush(stdout);
+        }
         const auto wall0 = std::chrono::steady_clock::now();
         const int64_t slice = clocksFromSeconds(0.01);
         int64_t next_progress = clocksFromSeconds(1.0);
@@ -57,9 +112,16 @@ int main(int argc, char **argv)
             if (opt.duration_s > 0.0) {
                 until = std::min(until, clocksFromSeconds(opt.duration_s));
             }
+            if (league) {
+                league->poll(0); // answers the simulation protocol, publishes on the bus
+            }
             sim.runUntil(until);
             if (sim.paused()) {
-                std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                if (league) {
+                    league->poll(10);
+                } else {
+                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                }
                 continue;
             }
             if (!opt.fast) {
@@ -92,6 +154,9 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_host_lost));
         for (const Goal &g : s.goals) {
             std::printf("  goal for %s at %.2f s\n", g.scored_by == Team::Blue ? "blue" : "yellow", g.time_s);
+        }
+        if (league) {
+            std::fputs(league->report().c_str(), stdout);
         }
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events; replay with lcm-logplayer)\n", opt.log.c_str(),
