@@ -1,4 +1,5 @@
 #include "interop/sim_protocol_client.hpp"
+#include "interop/parse.hpp"
 
 #include "common/channels.hpp"
 #include "ssl_simulation_robot_feedback.pb.h"
@@ -128,7 +129,7 @@ void SimProtocolClient::handle_response(const std::uint8_t *data, std::size_t le
         return;
     }
     RobotControlResponse r;
-    if (!r.ParseFromArray(data, static_cast<int>(len))) {
+    if (!parse_datagram(r, data, len)) {
         ++stats_.undecodable;
         return;
     }

@@ -1,4 +1,5 @@
 #include "interop/sim_protocol_server.hpp"
+#include "interop/parse.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,38 @@ std::optional<Team> project_team(int league)
         return Team::Yellow;
     }
     return std::nullopt;
+}
+
+bool finite_command(const RobotCommand &c)
+{
+    auto ok = [](float v) { return std::isfinite(v); };
+    if (!ok(c.kick_speed()) || !ok(c.kick_angle()) || !ok(c.dribbler_speed())) {
+        return false;
+    }
+    const RobotMoveCommand &m = c.move_command();
+    if (m.has_local_velocity()) {
+        return ok(m.local_velocity().forward()) && ok(m.local_velocity().left()) && ok(m.local_velocity().angular());
+    }
+    if (m.has_global_velocity()) {
+        return ok(m.global_velocity().x()) && ok(m.global_velocity().y()) && ok(m.global_velocity().angular());
+    }
+    if (m.has_wheel_velocity()) {
+        const MoveWheelVelocity &w = m.wheel_velocity();
+        return ok(w.front_right()) && ok(w.back_right()) && ok(w.back_left()) && ok(w.front_left());
+    }
+    return true;
+}
+
+bool finite_teleport(const TeleportRobot &t)
+{
+    return std::isfinite(t.x()) && std::isfinite(t.y()) && std::isfinite(t.orientation()) && std::isfinite(t.v_x()) &&
+           std::isfinite(t.v_y()) && std::isfinite(t.v_angular());
+}
+
+bool finite_teleport(const TeleportBall &b)
+{
+    return std::isfinite(b.x()) && std::isfinite(b.y()) && std::isfinite(b.z()) && std::isfinite(b.vx()) &&
+           std::isfinite(b.vy()) && std::isfinite(b.vz());
 }
 
 } // namespace
@@ -120,6 +153,14 @@ ai::RadioCommand to_radio_command(const RobotCommand &cmd, const CommandContext 
     ai::RadioCommand out = ctx.previous;
     out.robot_id = static_cast<int>(cmd.id());
     out.stop = false;
+    if (!finite_command(cmd)) {
+        errors.push_back(make_error("NOT_FINITE", who + ": a value is not a finite number; the robot stops"));
+        out.vx_m_s = out.vy_m_s = out.omega_rad_s = 0.0;
+        out.dribbler_rpm = 0.0;
+        out.kick = ai::KickDevice::None;
+        out.kick_power = 0.0;
+        return out;
+    }
     if (cmd.has_move_command()) {
         const RobotMoveCommand &m = cmd.move_command();
         if (m.has_local_velocity()) {
@@ -251,6 +292,12 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     }
     const RealismConfigErForce &e = rc.custom().erforce();
     const std::string p = "config.realism_config.custom.erforce.";
+    if (!std::isfinite(e.stddev_ball_p()) || !std::isfinite(e.stddev_robot_p()) ||
+        !std::isfinite(e.stddev_robot_phi()) || !std::isfinite(e.robot_command_loss()) ||
+        !std::isfinite(e.robot_response_loss())) {
+        errors.push_back(make_error("NOT_FINITE", p + "*: a value is not a finite number; realism unchanged"));
+        return;
+    }
     skuba::sim_realism_t r = realism_;
     auto unsupported = [&](bool present, const char *field, const char *why) {
         if (present) {
@@ -263,12 +310,12 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
                                                              "noise here; stddev_robot_p is used"));
     }
     if (e.has_stddev_robot_p()) {
-        r.vision_position_sigma_m = e.stddev_robot_p();
+        r.vision_position_sigma_m = std::max<double>(0.0, e.stddev_robot_p());
     } else if (e.has_stddev_ball_p()) {
-        r.vision_position_sigma_m = e.stddev_ball_p();
+        r.vision_position_sigma_m = std::max<double>(0.0, e.stddev_ball_p());
     }
     if (e.has_stddev_robot_phi()) {
-        r.vision_angle_sigma_rad = e.stddev_robot_phi();
+        r.vision_angle_sigma_rad = std::max<double>(0.0, e.stddev_robot_phi());
     }
     // One loss probability for both directions of the radio.
     if (e.has_robot_command_loss() && e.has_robot_response_loss() &&
@@ -322,7 +369,7 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
         return std::nullopt;
     }
     SimulatorCommand cmd;
-    if (!cmd.ParseFromArray(data, static_cast<int>(len))) {
+    if (!parse_datagram(cmd, data, len)) {
         ++st.undecodable;
         return std::nullopt;
     }
@@ -337,7 +384,10 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
 
     if (cmd.has_control()) {
         const SimulatorControl &c = cmd.control();
-        if (c.has_teleport_ball()) {
+        if (c.has_teleport_ball() && !finite_teleport(c.teleport_ball())) {
+            errors.push_back(make_error("NOT_FINITE", "control.teleport_ball: a value is not a finite number; "
+                                                      "ignored"));
+        } else if (c.has_teleport_ball()) {
             const TeleportBall &b = c.teleport_ball();
             const double r = FieldGeometry{}.ball_radius_m;
             out.place_ball = true;
@@ -364,6 +414,10 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
         for (int i = 0; i < c.teleport_robot_size(); ++i) {
             const TeleportRobot &t = c.teleport_robot(i);
             const std::string where = "control.teleport_robot[" + std::to_string(i) + "]";
+            if (!finite_teleport(t)) {
+                errors.push_back(make_error("NOT_FINITE", where + ": a value is not a finite number; ignored"));
+                continue;
+            }
             const std::optional<Team> team = project_team(t.id().team());
             const unsigned id = t.id().id();
             if (!team || !t.id().has_id() || id > static_cast<unsigned>(kMaxRobotId)) {
@@ -396,7 +450,9 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
                                                                          "instead"));
             }
         }
-        if (c.has_simulation_speed()) {
+        if (c.has_simulation_speed() && !std::isfinite(c.simulation_speed())) {
+            errors.push_back(make_error("NOT_FINITE", "control.simulation_speed: not a finite number; ignored"));
+        } else if (c.has_simulation_speed()) {
             const double s = c.simulation_speed();
             if (s <= 0.0) {
                 out.run = skuba::sim_control_t::RUN_PAUSE;
@@ -460,7 +516,7 @@ std::optional<std::string> SimProtocolServer::handle_robot_control(Team team, co
         return std::nullopt;
     }
     RobotControl rc;
-    if (!rc.ParseFromArray(data, static_cast<int>(len))) {
+    if (!parse_datagram(rc, data, len)) {
         ++st.undecodable;
         return std::nullopt;
     }

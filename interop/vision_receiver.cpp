@@ -1,4 +1,5 @@
 #include "interop/vision_receiver.hpp"
+#include "interop/parse.hpp"
 
 #include <cmath>
 #include <limits>
@@ -30,6 +31,13 @@ bool finite_frame(const SSL_DetectionFrame &f)
     return std::isfinite(f.t_capture()) && std::isfinite(f.t_sent()) && std::fabs(f.t_sent()) < 1e12;
 }
 
+bool finite(const SSL_DetectionBall &b) { return std::isfinite(b.x()) && std::isfinite(b.y()) && std::isfinite(b.z()); }
+
+bool finite(const SSL_DetectionRobot &r)
+{
+    return std::isfinite(r.x()) && std::isfinite(r.y()) && std::isfinite(r.orientation());
+}
+
 } // namespace
 
 skuba::vision_detection_t from_ssl(const SSL_DetectionFrame &in)
@@ -40,7 +48,11 @@ skuba::vision_detection_t from_ssl(const SSL_DetectionFrame &in)
     m.t_sent = in.t_sent();
     m.utime = std::llround(in.t_sent() * 1e6);
     m.camera_id = static_cast<std::int32_t>(std::min<std::uint32_t>(in.camera_id(), 0x7FFFFFFF));
+    // Detections without finite coordinates are left out.
     for (const SSL_DetectionBall &b : in.balls()) {
+        if (!finite(b)) {
+            continue;
+        }
         skuba::vision_ball_t o{};
         o.confidence = b.confidence();
         o.area = static_cast<float>(b.area());
@@ -52,10 +64,14 @@ skuba::vision_detection_t from_ssl(const SSL_DetectionFrame &in)
         m.balls.push_back(o);
     }
     for (const SSL_DetectionRobot &r : in.robots_yellow()) {
-        m.robots_yellow.push_back(from_ssl(r));
+        if (finite(r)) {
+            m.robots_yellow.push_back(from_ssl(r));
+        }
     }
     for (const SSL_DetectionRobot &r : in.robots_blue()) {
-        m.robots_blue.push_back(from_ssl(r));
+        if (finite(r)) {
+            m.robots_blue.push_back(from_ssl(r));
+        }
     }
     // LCM arrays carry int16 lengths.
     constexpr std::size_t kMax = std::numeric_limits<std::int16_t>::max();
@@ -88,7 +104,13 @@ void VisionReceiver::handle_datagram(const std::uint8_t *data, std::size_t len)
         return;
     }
     SSL_WrapperPacket p;
-    if (!p.ParseFromArray(data, static_cast<int>(len)) || (p.has_detection() && !finite_frame(p.detection()))) {
+    // A field between 1 m and 100 m long and wide, or the packet is not believed.
+    auto plausible = [](const SSL_GeometryFieldSize &f) {
+        return f.field_length() >= 1000 && f.field_length() <= 100000 && f.field_width() >= 1000 &&
+               f.field_width() <= 100000;
+    };
+    if (!parse_datagram(p, data, len) || (p.has_detection() && !finite_frame(p.detection())) ||
+        (p.has_geometry() && !plausible(p.geometry().field()))) {
         ++stats_.undecodable;
         return;
     }

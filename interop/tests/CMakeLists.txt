@@ -7,3 +7,7 @@ add_test(NAME hil.ssl_sim_client
   COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_ssl_sim_client.py
           --sim $<TARGET_FILE:skuba-sim> --proto-python ${skuba_ssl_proto_PYTHON_DIR})
 set_tests_properties(hil.ssl_sim_client PROPERTIES LABELS hil TIMEOUT 180)
+
+skuba_gtest(test_interop_conversions SOURCES test_interop_conversions.cpp
+  LIBS skuba_interop skuba_sim skuba_fw_robot LABELS unit)
+skuba_gtest(test_interop_fuzz SOURCES test_interop_fuzz.cpp LIBS skuba_interop skuba_fw_robot LABELS unit)
