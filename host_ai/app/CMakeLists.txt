@@ -8,6 +8,6 @@ target_compile_features(skuba_ai_team PUBLIC cxx_std_17)
 target_compile_options(skuba_ai_team PRIVATE -Wall -Wextra -Werror)
 
 add_executable(skuba-ai skuba_ai_main.cpp)
-target_link_libraries(skuba-ai PRIVATE skuba_ai_team)
+target_link_libraries(skuba-ai PRIVATE skuba_ai_team skuba_interop)
 target_compile_options(skuba-ai PRIVATE -Wall -Wextra -Werror)
 set_target_properties(skuba-ai PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

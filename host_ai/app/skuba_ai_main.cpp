@@ -13,7 +13,10 @@
 #include <exception>
 #include <string>
 
+#include <vector>
+
 #include "bus.hpp"
+#include "interop/ssl_interfaces.hpp"
 #include "team_ai.hpp"
 
 namespace {
@@ -38,6 +41,22 @@ void usage(std::FILE *out)
                  "                            (default: halt until the referee says otherwise)\n"
                  "  --quiet                   no progress lines, only the summary\n"
                  "  --help                    this text\n");
+    std::fputs(skuba::interop::ssl_ai_usage(), out);
+}
+
+// The field of the vision's geometry packets, for the strategy and the planners.
+void use_geometry(const skuba::FieldGeometry &g, skuba::ai::GameField &f)
+{
+    f.length_m = g.length_m;
+    f.width_m = g.width_m;
+    f.defense_shape = skuba::ai::DefenseAreaShape::kRectangle;
+    f.defense_depth_m = g.defense_depth_m;
+    f.defense_width_m = g.defense_width_m;
+    f.robot_radius_m = g.robot_radius_m;
+    f.ball_radius_m = g.ball_radius_m;
+    f.goal_width_m = g.goal_width_m;
+    f.center_circle_radius_m = g.center_circle_radius_m;
+    f.penalty_mark_distance_m = g.penalty_mark_distance_m;
 }
 
 [[noreturn]] void fail(const std::string &msg)
@@ -60,10 +79,24 @@ double number(const std::string &opt, const char *text, double lo)
 
 } // namespace
 
-int main(int argc, char **argv)
+int main(int argc_in, char **argv_in)
 {
+    skuba::interop::SslAiOptions league_opt;
+    std::vector<std::string> rest;
+    try {
+        rest = skuba::interop::take_ssl_ai_options(argc_in, argv_in, league_opt);
+    } catch (const std::invalid_argument &e) {
+        fail(e.what());
+    }
+    std::vector<const char *> args;
+    for (const std::string &a : rest) {
+        args.push_back(a.c_str());
+    }
+    const int argc = static_cast<int>(args.size());
+    const char *const *argv = args.data();
     skuba::ai::TeamConfig cfg;
     std::string url = "udpm://239.255.76.67:7667?ttl=0";
+    bool url_given = false;
     double duration_s = 0.0;
     bool quiet = false;
     for (int i = 1; i < argc; ++i) {
@@ -99,6 +132,7 @@ int main(int argc, char **argv)
             }
         } else if (a == "--url") {
             url = value();
+            url_given = true;
         } else if (a == "--latency") {
             cfg.latency_s = number(a, value(), 0.0);
         } else if (a == "--rate") {
@@ -132,8 +166,28 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    // With only the league's protocols in and out, the AI's own messages stay in the process.
+    if (!url_given && league_opt.vision == skuba::interop::VisionSource::Ssl &&
+        league_opt.commands == skuba::interop::CommandSink::SimProtocol) {
+        url = "memq://";
+    }
+
     try {
         skuba::Bus bus(url);
+        const skuba::Team team_id = cfg.team == skuba::ai::Team::kBlue ? skuba::Team::Blue : skuba::Team::Yellow;
+        const std::unique_ptr<skuba::interop::SslAiInterfaces> league = skuba::interop::attach_ssl_ai_interfaces(
+            bus, league_opt, team_id, skuba::interop::RobotModel{}, cfg.kick_speed_full_power_m_s);
+        if (league && league_opt.vision == skuba::interop::VisionSource::Ssl) {
+            if (const auto g = league->wait_for_geometry(league_opt.geometry_wait_s)) {
+                use_geometry(*g, cfg.strategy.field);
+                if (!quiet) {
+                    std::printf("skuba-ai: field %.2f x %.2f m from the vision's geometry\n", g->length_m,
+                                g->width_m);
+                }
+            } else if (!quiet) {
+                std::printf("skuba-ai: no geometry packet within %.1f s; default field\n", league_opt.geometry_wait_s);
+            }
+        }
         skuba::ai::TeamAI ai(cfg, bus);
         ai.onVisionDriven();
         const char *team = cfg.team == skuba::ai::Team::kBlue ? "blue" : "yellow";
@@ -147,8 +201,14 @@ int main(int argc, char **argv)
         }
         double next_report_s = 5.0;
         while (!g_stop) {
-            bus.handleTimeout(100);
-            bus.handleReady();
+            if (league) {
+                league->poll_vision(5); // SSL-Vision -> the bus
+                bus.handleReady();
+                league->flush_commands(); // the frame's radio frames -> RobotControl
+            } else {
+                bus.handleTimeout(100);
+                bus.handleReady();
+            }
             const auto t0 = ai.firstVisionTime_s();
             const auto t1 = ai.lastVisionTime_s();
             const double elapsed_s = (t0 && t1) ? *t1 - *t0 : 0.0;
@@ -176,6 +236,9 @@ int main(int argc, char **argv)
             static_cast<unsigned long long>(c.feedback_rejected),
             static_cast<unsigned long long>(c.commands_acknowledged),
             static_cast<unsigned long long>(c.frames_lost_estimate));
+        if (league) {
+            std::fputs(league->report().c_str(), stdout);
+        }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-ai: %s\n", e.what());
         return 1;

@@ -11,3 +11,7 @@ set_tests_properties(hil.ssl_sim_client PROPERTIES LABELS hil TIMEOUT 180)
 skuba_gtest(test_interop_conversions SOURCES test_interop_conversions.cpp
   LIBS skuba_interop skuba_sim skuba_fw_robot LABELS unit)
 skuba_gtest(test_interop_fuzz SOURCES test_interop_fuzz.cpp LIBS skuba_interop skuba_fw_robot LABELS unit)
+
+# skuba-ai against skuba-sim --ssl, only league protocols between them.
+add_test(NAME hil.ssl_ai_vs_sim COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_ssl_ai_vs_sim.sh ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(hil.ssl_ai_vs_sim PROPERTIES LABELS hil TIMEOUT 120)
