@@ -157,7 +157,7 @@ ai::RadioCommand to_radio_command(const RobotCommand &cmd, const CommandContext 
         errors.push_back(make_error("NOT_FINITE", who + ": a value is not a finite number; the robot stops"));
         out.vx_m_s = out.vy_m_s = out.omega_rad_s = 0.0;
         out.dribbler_rpm = 0.0;
-        out.kick = ai::KickDevice::None;
+        out.kick = KickKind::None;
         out.kick_power = 0.0;
         return out;
     }
@@ -194,14 +194,14 @@ ai::RadioCommand to_radio_command(const RobotCommand &cmd, const CommandContext 
         out.dribbler_rpm = cmd.dribbler_speed();
     }
     // A kick is armed for this command only: fired when the ball reaches the breakbeam.
-    out.kick = ai::KickDevice::None;
+    out.kick = KickKind::None;
     out.kick_power = 0.0;
     out.kick_on_breakbeam = true;
     if (cmd.has_kick_speed() && cmd.kick_speed() > 0.0f) {
         const double angle = cmd.kick_angle();
         const bool chip = angle > 0.0;
         const double max = chip ? ctx.robot->max_chip_kick_m_s : ctx.robot->max_flat_kick_m_s;
-        out.kick = chip ? ai::KickDevice::Chip : ai::KickDevice::Straight;
+        out.kick = chip ? KickKind::Chip : KickKind::Flat;
         out.kick_power = std::clamp(cmd.kick_speed() / max, 0.0, 1.0);
         if (chip && std::fabs(angle - ctx.robot->chip_angle_deg) > 0.5) {
             errors.push_back(make_error("KICK_ANGLE_FIXED", who + ": kick_angle " + num(angle) +
@@ -260,7 +260,7 @@ void SimProtocolServer::on_vision(const skuba::vision_detection_t &m)
 
 void SimProtocolServer::on_feedback(Team team, const skuba::radio_frame_t &f)
 {
-    const std::optional<skuba::robot_feedback_t> fb = links_[static_cast<std::size_t>(team_index(team))].decodeFeedback(f);
+    const std::optional<skuba::robot_feedback_t> fb = links_[static_cast<std::size_t>(team_index(team))].decode_feedback(f);
     if (fb && fb->robot_id >= 0 && fb->robot_id < kRobotsPerTeam) {
         ball_contact_[static_cast<std::size_t>(team_index(team))][static_cast<std::size_t>(fb->robot_id)] =
             fb->ball_in_beam;

@@ -11,19 +11,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <string>
-
 #include <vector>
 
-#include "bus.hpp"
+#include "host_ai/app/team_ai.hpp"
 #include "interop/ssl_interfaces.hpp"
-#include "team_ai.hpp"
+#include "lcm_types/bus/bus.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
-extern "C" void onSignal(int) { g_stop = 1; }
+extern "C" void on_signal(int) { g_stop = 1; }
 
 void usage(std::FILE *out)
 {
@@ -42,21 +42,6 @@ void usage(std::FILE *out)
                  "  --quiet                   no progress lines, only the summary\n"
                  "  --help                    this text\n");
     std::fputs(skuba::interop::ssl_ai_usage(), out);
-}
-
-// The field of the vision's geometry packets, for the strategy and the planners.
-void use_geometry(const skuba::FieldGeometry &g, skuba::ai::GameField &f)
-{
-    f.length_m = g.length_m;
-    f.width_m = g.width_m;
-    f.defense_shape = skuba::ai::DefenseAreaShape::kRectangle;
-    f.defense_depth_m = g.defense_depth_m;
-    f.defense_width_m = g.defense_width_m;
-    f.robot_radius_m = g.robot_radius_m;
-    f.ball_radius_m = g.ball_radius_m;
-    f.goal_width_m = g.goal_width_m;
-    f.center_circle_radius_m = g.center_circle_radius_m;
-    f.penalty_mark_distance_m = g.penalty_mark_distance_m;
 }
 
 [[noreturn]] void fail(const std::string &msg)
@@ -81,6 +66,7 @@ double number(const std::string &opt, const char *text, double lo)
 
 int main(int argc_in, char **argv_in)
 {
+    // The league's options (vision and command transports) first; the rest below.
     skuba::interop::SslAiOptions league_opt;
     std::vector<std::string> rest;
     try {
@@ -113,9 +99,9 @@ int main(int argc_in, char **argv_in)
         } else if (a == "--team") {
             const std::string v = value();
             if (v == "blue") {
-                cfg.team = skuba::ai::Team::kBlue;
+                cfg.team = skuba::Team::Blue;
             } else if (v == "yellow") {
-                cfg.team = skuba::ai::Team::kYellow;
+                cfg.team = skuba::Team::Yellow;
             } else {
                 fail("--team: '" + v + "' is neither blue nor yellow");
             }
@@ -140,11 +126,11 @@ int main(int argc_in, char **argv_in)
         } else if (a == "--planner") {
             const std::string v = value();
             if (v == "auto") {
-                cfg.planner = skuba::ai::PlannerChoice::kAuto;
+                cfg.planner = skuba::ai::PlannerChoice::Auto;
             } else if (v == "subgoal") {
-                cfg.planner = skuba::ai::PlannerChoice::kSubGoal;
+                cfg.planner = skuba::ai::PlannerChoice::SubGoal;
             } else if (v == "errt") {
-                cfg.planner = skuba::ai::PlannerChoice::kErrt;
+                cfg.planner = skuba::ai::PlannerChoice::Errt;
             } else {
                 fail("--planner: '" + v + "' is not auto, subgoal or errt");
             }
@@ -161,7 +147,7 @@ int main(int argc_in, char **argv_in)
 
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
-    sa.sa_handler = onSignal;
+    sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
@@ -174,12 +160,12 @@ int main(int argc_in, char **argv_in)
 
     try {
         skuba::Bus bus(url);
-        const skuba::Team team_id = cfg.team == skuba::ai::Team::kBlue ? skuba::Team::Blue : skuba::Team::Yellow;
         const std::unique_ptr<skuba::interop::SslAiInterfaces> league = skuba::interop::attach_ssl_ai_interfaces(
-            bus, league_opt, team_id, skuba::interop::RobotModel{}, cfg.kick_speed_full_power_m_s);
+            bus, league_opt, cfg.team, skuba::interop::RobotModel{}, cfg.kick_speed_full_power_m_s);
         if (league && league_opt.vision == skuba::interop::VisionSource::Ssl) {
+            // The field of the vision's geometry packets, for the strategy and the planners.
             if (const auto g = league->wait_for_geometry(league_opt.geometry_wait_s)) {
-                use_geometry(*g, cfg.strategy.field);
+                cfg.strategy.field = *g;
                 if (!quiet) {
                     std::printf("skuba-ai: field %.2f x %.2f m from the vision's geometry\n", g->length_m,
                                 g->width_m);
@@ -189,8 +175,8 @@ int main(int argc_in, char **argv_in)
             }
         }
         skuba::ai::TeamAI ai(cfg, bus);
-        ai.onVisionDriven();
-        const char *team = cfg.team == skuba::ai::Team::kBlue ? "blue" : "yellow";
+        ai.on_vision_driven();
+        const char *team = cfg.team == skuba::Team::Blue ? "blue" : "yellow";
         if (!quiet) {
             std::printf("skuba-ai: team %s, our goal at %s, latency %.3f s, %.0f Hz, on %s\n", team,
                         cfg.side_from_referee        ? "(from the referee)"
@@ -203,11 +189,11 @@ int main(int argc_in, char **argv_in)
         while (!g_stop) {
             if (league) {
                 league->poll_vision(5); // SSL-Vision -> the bus
-                bus.handleReady();
-                league->flush_commands(); // the frame's radio frames -> RobotControl
+                bus.handle_ready();
+                league->flush_commands(); // this frame's radio frames -> RobotControl
             } else {
-                bus.handleTimeout(100);
-                bus.handleReady();
+                bus.handle_timeout(100);
+                bus.handle_ready();
             }
             const auto t0 = ai.firstVisionTime_s();
             const auto t1 = ai.lastVisionTime_s();

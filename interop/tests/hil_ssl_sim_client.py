@@ -66,7 +66,7 @@ def main():
     team = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     team.settimeout(1.0)
 
-    sim = subprocess.Popen([a.sim, "--ssl", "--url", "memq://", "--blue", "1", "--yellow", "1", "--no-referee",
+    sim = subprocess.Popen([a.sim, "--ssl", "--url", "memq://", "--blue", "1", "--yellow", "1",
                             "--ideal", "--duration", "60"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True)
     state = {"geometry": None, "robot": None}
@@ -117,6 +117,8 @@ def main():
     try:
         deadline = time.monotonic() + 20
         while (state["geometry"] is None or state["robot"] is None) and time.monotonic() < deadline:
+            if sim.poll() is not None:
+                break
             read_vision(0.5)
         g = state["geometry"]
         if not check(g is not None, "a geometry packet arrives on 224.5.23.2:10020"):

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "camera.h"
+#include "sim/camera.hpp"
 #include "common/channels.hpp"
 #include "common/constants.hpp"
-#include "drive.h"
+#include "sim/drive.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "interop/sim_protocol_client.hpp"
 #include "interop/sim_protocol_server.hpp"
@@ -19,7 +19,7 @@
 #include "interop/udp_socket.hpp"
 #include "interop/vision_publisher.hpp"
 #include "interop/vision_receiver.hpp"
-#include "kicker.h"
+#include "sim/kicker.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "skuba/sim_control_t.hpp"
 #include "ssl_simulation_control.pb.h"
@@ -139,21 +139,16 @@ TEST(SslGeometry, CalibrationOfTheSimulatedCamerasReproducesTheirImageXAndTheCar
     sim::CameraConfig cfg;
     cfg.position_sigma_m = 0.0;
     cfg.angle_sigma_rad = 0.0;
-    const sim::FieldConfig field;
-    FieldGeometry g;
-    g.length_m = field.length_m;
-    g.width_m = field.width_m;
-    g.boundary_width_m = field.boundary_width_m;
+    const FieldGeometry g;
     const std::vector<DownwardCamera> cams =
         simulator_cameras(g, cfg.cameras, cfg.overlap_margin_m, cfg.camera_height_m, cfg.image_width_px,
                           cfg.image_height_px);
     ASSERT_EQ(static_cast<int>(cams.size()), cfg.cameras);
-    sim::CameraSystem system(cfg, field, 3);
+    sim::CameraSystem system(cfg, g, 3);
     sim::VisionScene scene;
     scene.ball_present = false;
-    using SimTeam = decltype(sim::VisionScene::Robot{}.team);
-    scene.robots.push_back({SimTeam::Blue, 0, -2.1, 0.7, 0.0});
-    scene.robots.push_back({SimTeam::Yellow, 1, 1.3, -1.9, 0.0});
+    scene.robots.push_back({Team::Blue, 0, -2.1, 0.7, 0.0});
+    scene.robots.push_back({Team::Yellow, 1, 1.3, -1.9, 0.0});
     std::vector<skuba::vision_detection_t> frames;
     for (std::int64_t t = 0; t <= 50'000; t += 1000) {
         scene.time_us = t;
@@ -299,11 +294,11 @@ TEST(SslVisionOut, PublisherSendsGeometryFirstThenOneDetectionPacketPerCameraFra
     for (int i = 0; i < 3; ++i) {
         m.t_capture = 1.0 + 0.5 * i;
         bus.publish(channel::kVision, m);
-        bus.handleReady();
+        bus.handle_ready();
     }
     skuba::ground_truth_t gt{};
     bus.publish(channel::kGroundTruth, gt);
-    bus.handleReady();
+    bus.handle_ready();
     // geometry, detection, detection, geometry (1 s later), detection, tracked
     ASSERT_EQ(sent.size(), 6u);
     auto wrapper = [&](std::size_t i) {
@@ -341,7 +336,7 @@ TEST(SslVisionIn, DetectionBecomesTheSameLcmFrameAndGeometryIsKeptInMetres)
     *p.mutable_geometry() = make_geometry(g, {}, std::nullopt);
     const std::string bytes = p.SerializeAsString();
     rx.handle_datagram(reinterpret_cast<const std::uint8_t *>(bytes.data()), bytes.size());
-    bus.handleReady();
+    bus.handle_ready();
     ASSERT_EQ(got.size(), 1u);
     const skuba::vision_detection_t want = sample_frame();
     EXPECT_EQ(got[0].frame_number, want.frame_number);
@@ -399,7 +394,7 @@ struct ServerRig {
     {
         const std::string b = cmd.SerializeAsString();
         const auto reply = server->handle_control(reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
-        bus.handleReady();
+        bus.handle_ready();
         SimulatorResponse r;
         if (reply) {
             EXPECT_TRUE(r.ParseFromString(*reply));
@@ -413,7 +408,7 @@ struct ServerRig {
         const std::string b = rc.SerializeAsString();
         const auto reply =
             server->handle_robot_control(team, reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
-        bus.handleReady();
+        bus.handle_ready();
         RobotControlResponse r;
         if (reply) {
             EXPECT_TRUE(r.ParseFromString(*reply));
@@ -486,7 +481,7 @@ TEST(SimProtocolControl, UnsetTeleportFieldsKeepTheGroundTruthAndPresentFalseRem
     gt.ball_y = 0.5;
     gt.ball_z = 0.0215;
     rig.bus.publish(channel::kGroundTruth, gt);
-    rig.bus.handleReady();
+    rig.bus.handle_ready();
     SimulatorCommand cmd;
     TeleportRobot *t = cmd.mutable_control()->add_teleport_robot();
     t->mutable_id()->set_id(1);
@@ -700,7 +695,7 @@ TEST(SimProtocolRobots, GlobalVelocityIsTurnedIntoTheRobotFrameAtTheGroundTruthH
     gt.robots.push_back(s);
     gt.n_robots = 1;
     rig.bus.publish(channel::kGroundTruth, gt);
-    rig.bus.handleReady();
+    rig.bus.handle_ready();
     RobotControl rc;
     RobotCommand *c = rc.add_robot_commands();
     c->set_id(1);
@@ -727,7 +722,7 @@ TEST(SimProtocolRobots, GlobalVelocityUsesTheVisionHeadingWithoutGroundTruth)
     v.robots_yellow.push_back(r);
     v.n_robots_yellow = 1;
     rig.bus.publish(channel::kVision, v);
-    rig.bus.handleReady();
+    rig.bus.handle_ready();
     RobotControl rc;
     RobotCommand *c = rc.add_robot_commands();
     c->set_id(0);
@@ -859,7 +854,7 @@ TEST(SimProtocolRobots, BallContactComesFromTheRobotsDecodedFeedback)
     ASSERT_EQ(radio_encode_feedback(&fb, f.payload.data()), RADIO_OK);
     f.length = static_cast<std::int16_t>(f.payload.size());
     rig.bus.publish(channel::radio_feedback(Team::Blue), f);
-    rig.bus.handleReady();
+    rig.bus.handle_ready();
     const RobotControlResponse r = rig.robots(Team::Blue, local_command(3, 0.0f, 0.0f, 0.0f));
     ASSERT_EQ(r.feedback_size(), 1);
     ASSERT_TRUE(r.feedback(0).has_dribbler_ball_contact());
@@ -882,7 +877,7 @@ TEST(SimProtocolClient, TheAisRadioFrameBecomesLocalVelocityInMetresPerSecondAnd
     cmd.vy_m_s = -0.3;
     cmd.omega_rad_s = 2.0;
     cmd.dribbler_rpm = 3000;
-    cmd.kick = ai::KickDevice::Chip;
+    cmd.kick = KickKind::Chip;
     cmd.kick_power = 0.5;
     const std::optional<RobotCommand> c = robot_command_from_frame(link.encode(cmd, 0), Team::Blue, o);
     ASSERT_TRUE(c);
@@ -924,7 +919,7 @@ TEST(SimProtocolClient, ClientAndServerTogetherCarryTheAisCommandToTheSameRadioF
     cmd.vx_m_s = 0.75;
     cmd.omega_rad_s = -1.0;
     ai_bus.publish(channel::radio_command(Team::Blue), link.encode(cmd, 0));
-    ai_bus.handleReady();
+    ai_bus.handle_ready();
     const RobotControl rc = client.take_pending();
     ASSERT_EQ(rc.robot_commands_size(), 1);
     ServerRig rig;

@@ -83,7 +83,7 @@ TEST(InteropFuzz, VisionReceiverCountsRandomAndTruncatedDatagramsAndDropsOversiz
         make_geometry(FieldGeometry{}, simulator_cameras(FieldGeometry{}, 2, 0.25, 4.0, 780, 580), BallModels{});
     for (const std::string &d : corpus(11, {det.SerializeAsString(), geo.SerializeAsString()})) {
         rx.handle_datagram(bytes(d), d.size());
-        bus.handleReady();
+        bus.handle_ready();
     }
     const std::string huge(5000, '\0');
     rx.handle_datagram(bytes(huge), huge.size());
@@ -115,7 +115,7 @@ TEST(InteropFuzz, SimulationControlServerCountsRandomAndTruncatedCommands)
             EXPECT_TRUE(r.ParseFromString(*reply));
             ++answered;
         }
-        bus.handleReady();
+        bus.handle_ready();
     }
     const std::string huge(o.max_datagram_bytes + 1, '\x08');
     EXPECT_FALSE(server.handle_control(bytes(huge), huge.size(), local));
@@ -148,7 +148,7 @@ TEST(InteropFuzz, RobotControlServerCountsRandomAndTruncatedCommands)
     const Endpoint local = parse_endpoint("127.0.0.1:4000");
     for (const std::string &d : corpus(13, {rc.SerializeAsString()})) {
         server.handle_robot_control(Team::Yellow, bytes(d), d.size(), local);
-        bus.handleReady();
+        bus.handle_ready();
     }
     expect_every_datagram_counted(server.robot_stats(Team::Yellow));
     EXPECT_GT(frames, 0u);
@@ -187,7 +187,7 @@ TEST(InteropFuzz, RandomRadioFramesOnTheAisChannelAreRejectedNotSent)
         }
         f.length = static_cast<std::int16_t>(f.payload.size());
         bus.publish(channel::radio_command(Team::Blue), f);
-        bus.handleReady();
+        bus.handle_ready();
     }
     EXPECT_EQ(client.frames_rejected(), static_cast<std::uint64_t>(kRandomDatagrams));
     EXPECT_EQ(client.take_pending().robot_commands_size(), 0);

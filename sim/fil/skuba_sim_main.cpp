@@ -2,8 +2,10 @@
 //
 // Runs a world with N robots per team, every robot's firmware in the loop. Takes radio
 // frames from LCM (SKUBA_RADIO_CMD_<TEAM>), publishes vision (SKUBA_VISION), the robots'
-// radio feedback (SKUBA_RADIO_FB_<TEAM>), ground truth and referee messages, and obeys
+// radio feedback (SKUBA_RADIO_FB_<TEAM>) and ground truth (for skuba-referee), and obeys
 // SKUBA_SIM_CONTROL. Paced by the wall clock (default) or as fast as possible (--fast).
+// With --ssl it also speaks the league's protocols (interop/, docs/ssl_interop.md):
+// SSL-Vision and tracker multicast out, the simulation protocol in.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -13,30 +15,27 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "bus.hpp"
+#include "common/constants.hpp"
+#include "common/progress.hpp"
 #include "interop/ssl_interfaces.hpp"
-#include "simulation.hpp"
-#include "skuba_sim_options.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/carpet.hpp"
+#include "sim/fil/run_loop.hpp"
+#include "sim/fil/simulation.hpp"
+#include "sim/fil/skuba_sim_options.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 
-void onSignal(int) { g_stop = true; }
+void on_signal(int) { g_stop = true; }
 
 // The simulator's facts that the league's interfaces publish or convert with.
 void fill_ssl_facts(const skuba::sim::SimulationConfig &c, skuba::interop::SslSimOptions &o)
 {
-    const skuba::sim::FieldConfig &f = c.world.field;
-    o.field.length_m = f.length_m;
-    o.field.width_m = f.width_m;
-    o.field.boundary_width_m = f.boundary_width_m;
-    o.field.goal_width_m = f.goal_width_m;
-    o.field.goal_depth_m = f.goal_depth_m;
-    o.field.goal_height_m = f.goal_wall_height_m;
+    o.field = c.world.field;
     o.field.ball_radius_m = c.world.ball.radius_m;
     o.field.robot_radius_m = c.world.chassis.radius_m;
     o.field.robot_height_m = c.world.chassis.height_m;
@@ -56,9 +55,10 @@ void fill_ssl_facts(const skuba::sim::SimulationConfig &c, skuba::interop::SslSi
     o.robot.max_flat_kick_m_s = c.world.kicker.max_flat_speed_m_s;
     o.robot.max_chip_kick_m_s = c.world.kicker.max_chip_speed_m_s;
     o.robot.chip_angle_deg = c.world.kicker.chip_angle_deg;
-    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m, c.camera.angle_sigma_rad,
-                                             c.camera.latency_s,         c.camera.drop_probability,
-                                             c.radio.latency_s,          c.radio.loss_probability,
+    // As Simulation's constructor sets it up.
+    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m,      c.camera.angle_sigma_rad,
+                                             c.camera.latency_s,             c.camera.drop_probability,
+                                             c.radio.latency_s,              c.radio.loss_probability,
                                              c.radio.duplicate_probability, c.radio.reorder_probability,
                                              c.world.pwm_mode == skuba::sim::PwmMode::SwitchLevel};
 }
@@ -76,22 +76,22 @@ int main(int argc, char **argv)
         for (const std::string &a : rest) {
             args.push_back(a.c_str());
         }
-        opt = parseSimOptions(static_cast<int>(args.size()), args.data());
+        opt = parse_sim_options(static_cast<int>(args.size()), args.data());
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
     }
     if (opt.help) {
-        std::fputs(simUsage(), stdout);
+        std::fputs(sim_usage(), stdout);
         std::fputs(skuba::interop::ssl_sim_usage(), stdout);
         return 0;
     }
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     try {
         skuba::Bus bus(opt.url);
         if (!opt.log.empty()) {
-            bus.openLog(opt.log);
+            bus.open_log(opt.log);
         }
         Simulation sim(opt.config, bus);
         fill_ssl_facts(opt.config, ssl);
@@ -104,46 +104,29 @@ int main(int argc, char **argv)
                         ssl.control_port, ssl.blue_port, ssl.yellow_port);
             std::fflush(stdout);
         }
+        RunLoop loop(sim, bus, RunOptions{opt.duration_s, opt.fast});
+        skuba::ProgressLine progress("skuba-sim", opt.duration_s);
         const auto wall0 = std::chrono::steady_clock::now();
-        const int64_t slice = clocksFromSeconds(0.01);
-        int64_t next_progress = clocksFromSeconds(1.0);
-        while (!g_stop && (opt.duration_s <= 0.0 || sim.nowS() < opt.duration_s)) {
-            int64_t until = sim.nowClocks() + slice;
-            if (opt.duration_s > 0.0) {
-                until = std::min(until, clocksFromSeconds(opt.duration_s));
-            }
-            if (league) {
-                league->poll(0); // answers the simulation protocol, publishes on the bus
-            }
-            sim.runUntil(until);
-            if (sim.paused()) {
+        // The stop check comes after every slice and while paused: the simulation protocol's
+        // datagrams are answered there (what they publish is dispatched by the next slice).
+        loop.run(
+            [&] {
                 if (league) {
-                    league->poll(10);
-                } else {
-                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                    league->poll(0);
                 }
-                continue;
-            }
-            if (!opt.fast) {
-                // Real time: wait until the wall clock has caught up with simulated time.
-                const auto due = wall0 + std::chrono::microseconds(sim.nowUs());
-                std::this_thread::sleep_until(due);
-            }
-            if (opt.progress && sim.nowClocks() >= next_progress) {
-                const double wall =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-                std::fprintf(stderr, "\rskuba-sim: %7.1f s simulated, %6.1fx real time", sim.nowS(),
-                             wall > 0 ? sim.nowS() / wall : 0.0);
-                next_progress += clocksFromSeconds(1.0);
-            }
-        }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        if (opt.progress) {
-            std::fputc('\n', stderr);
-        }
+                return g_stop.load();
+            },
+                 [&] {
+                     if (opt.progress) {
+                         const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
+                         progress.update(sim.now_s(), wall.count(), "");
+                     }
+                 });
+        progress.finish();
+        const double wall = loop.wall_s();
         const SimulationStats s = sim.stats();
-        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.nowS(), wall,
-                    wall > 0 ? sim.nowS() / wall : 0.0, sim.robots().size());
+        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(), wall,
+                    wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
         std::printf("  vision frames %llu, radio frames taken %llu, to robots %llu sent / %llu lost, "
                     "to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.vision_frames),
@@ -152,15 +135,19 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_robot_lost),
                     static_cast<unsigned long long>(s.radio_to_host_sent),
                     static_cast<unsigned long long>(s.radio_to_host_lost));
-        for (const Goal &g : s.goals) {
-            std::printf("  goal for %s at %.2f s\n", g.scored_by == Team::Blue ? "blue" : "yellow", g.time_s);
+        if (s.controls_rejected > 0) {
+            std::printf("  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
+                        static_cast<unsigned long long>(s.controls_rejected));
+        }
+        if (bus.undecodable() > 0) {
+            std::printf("  undecodable LCM messages dropped: %llu\n", static_cast<unsigned long long>(bus.undecodable()));
         }
         if (league) {
             std::fputs(league->report().c_str(), stdout);
         }
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events; replay with lcm-logplayer)\n", opt.log.c_str(),
-                        static_cast<unsigned long long>(bus.loggedEvents()));
+                        static_cast<unsigned long long>(bus.logged_events()));
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-sim: %s\n", e.what());
