@@ -9,6 +9,7 @@ file(GLOB_RECURSE skuba_sources CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/firmware/*.[ch] ${PROJECT_SOURCE_DIR}/hal/*.[ch]
   ${PROJECT_SOURCE_DIR}/sim/*.[ch]pp ${PROJECT_SOURCE_DIR}/sim/*.h
   ${PROJECT_SOURCE_DIR}/host_ai/*.[ch]pp ${PROJECT_SOURCE_DIR}/host_ai/*.h
+  ${PROJECT_SOURCE_DIR}/interop/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/tests/*.[ch] ${PROJECT_SOURCE_DIR}/tests/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/bench/*.[ch] ${PROJECT_SOURCE_DIR}/bench/*.[ch]pp)
 

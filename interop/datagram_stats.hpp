@@ -18,9 +18,9 @@ struct DatagramStats {
     // "received 10, accepted 9, oversize 0, undecodable 1, refused 0, sent 9, send failed 0"
     std::string to_string() const
     {
-        return "received " + std::to_string(received) + ", accepted " + std::to_string(accepted) + ", oversize " +
-               std::to_string(oversize) + ", undecodable " + std::to_string(undecodable) + ", refused " +
-               std::to_string(refused) + ", sent " + std::to_string(sent) + ", send failed " +
+        return "received " + std::to_string(received) + ", accepted " + std::to_string(accepted) +
+               ", oversize " + std::to_string(oversize) + ", undecodable " + std::to_string(undecodable) +
+               ", refused " + std::to_string(refused) + ", sent " + std::to_string(sent) + ", send failed " +
                std::to_string(send_failed);
     }
 };

@@ -14,7 +14,8 @@ std::optional<RobotCommand> robot_command_from_frame(const skuba::radio_frame_t 
                                                      const SimProtocolClientOptions &options)
 {
     radio_command_t c;
-    if (frame.payload.empty() || radio_decode_command(frame.payload.data(), frame.payload.size(), &c) != RADIO_OK ||
+    if (frame.payload.empty() ||
+        radio_decode_command(frame.payload.data(), frame.payload.size(), &c) != RADIO_OK ||
         c.team != static_cast<std::uint8_t>(team_index(team))) {
         return std::nullopt;
     }
@@ -41,8 +42,8 @@ std::optional<RobotCommand> robot_command_from_frame(const skuba::radio_frame_t 
         const std::array<int, 4> idx = league_wheel_order(options.robot);
         std::array<float, 4> v{};
         for (int k = 0; k < 4; ++k) {
-            v[static_cast<std::size_t>(k)] = static_cast<float>(c.wheel_crad_s[idx[static_cast<std::size_t>(k)]] /
-                                                                100.0 * options.robot.wheel_radius_m);
+            v[static_cast<std::size_t>(k)] = static_cast<float>(
+                c.wheel_crad_s[idx[static_cast<std::size_t>(k)]] / 100.0 * options.robot.wheel_radius_m);
         }
         MoveWheelVelocity *w = move->mutable_wheel_velocity();
         w->set_front_right(v[0]);
@@ -57,7 +58,8 @@ std::optional<RobotCommand> robot_command_from_frame(const skuba::radio_frame_t 
     out.set_dribbler_speed(static_cast<float>(c.dribbler_rpm));
     if (c.kick_device != RADIO_KICK_NONE && c.kick_power > 0) {
         out.set_kick_speed(static_cast<float>(c.kick_power / 255.0 * options.kick_speed_full_power_m_s));
-        out.set_kick_angle(c.kick_device == RADIO_KICK_CHIP ? static_cast<float>(options.robot.chip_angle_deg) : 0.0f);
+        out.set_kick_angle(c.kick_device == RADIO_KICK_CHIP ? static_cast<float>(options.robot.chip_angle_deg)
+                                                            : 0.0f);
     }
     return out;
 }

@@ -28,8 +28,8 @@ namespace skuba::interop {
 struct SimProtocolClientOptions {
     Team team = Team::Blue;
     Endpoint simulator = parse_endpoint("127.0.0.1:10301"); // the team's RobotControl port
-    RobotModel robot;                                        // wheel geometry, chip angle
-    double kick_speed_full_power_m_s = 8.0;                  // the AI's kick power scale
+    RobotModel robot;                                       // wheel geometry, chip angle
+    double kick_speed_full_power_m_s = 8.0;                 // the AI's kick power scale
     std::size_t max_datagram_bytes = 16384;
 };
 

@@ -44,10 +44,12 @@ bool finite_command(const RobotCommand &c)
     }
     const RobotMoveCommand &m = c.move_command();
     if (m.has_local_velocity()) {
-        return ok(m.local_velocity().forward()) && ok(m.local_velocity().left()) && ok(m.local_velocity().angular());
+        return ok(m.local_velocity().forward()) && ok(m.local_velocity().left()) &&
+               ok(m.local_velocity().angular());
     }
     if (m.has_global_velocity()) {
-        return ok(m.global_velocity().x()) && ok(m.global_velocity().y()) && ok(m.global_velocity().angular());
+        return ok(m.global_velocity().x()) && ok(m.global_velocity().y()) &&
+               ok(m.global_velocity().angular());
     }
     if (m.has_wheel_velocity()) {
         const MoveWheelVelocity &w = m.wheel_velocity();
@@ -58,8 +60,8 @@ bool finite_command(const RobotCommand &c)
 
 bool finite_teleport(const TeleportRobot &t)
 {
-    return std::isfinite(t.x()) && std::isfinite(t.y()) && std::isfinite(t.orientation()) && std::isfinite(t.v_x()) &&
-           std::isfinite(t.v_y()) && std::isfinite(t.v_angular());
+    return std::isfinite(t.x()) && std::isfinite(t.y()) && std::isfinite(t.orientation()) &&
+           std::isfinite(t.v_x()) && std::isfinite(t.v_y()) && std::isfinite(t.v_angular());
 }
 
 bool finite_teleport(const TeleportBall &b)
@@ -95,9 +97,8 @@ void report_unknown_fields(const google::protobuf::Message &msg, const std::stri
         }
         if (f->is_repeated()) {
             for (int k = 0; k < r->FieldSize(msg, f); ++k) {
-                report_unknown_fields(r->GetRepeatedMessage(msg, f, k), path + "." + f->name() + "[" +
-                                                                            std::to_string(k) + "]",
-                                      errors);
+                report_unknown_fields(r->GetRepeatedMessage(msg, f, k),
+                                      path + "." + f->name() + "[" + std::to_string(k) + "]", errors);
             }
         } else {
             report_unknown_fields(r->GetMessage(msg, f), path + "." + f->name(), errors);
@@ -169,10 +170,11 @@ ai::RadioCommand to_radio_command(const RobotCommand &cmd, const CommandContext 
             out.omega_rad_s = m.local_velocity().angular();
         } else if (m.has_global_velocity()) {
             if (!ctx.heading_rad) {
-                SimulatorError e = make_error("GLOBAL_VELOCITY_NO_HEADING",
-                                              who + ": move_command.global_velocity needs the robot's heading, "
-                                                    "which neither ground truth nor vision has given yet; "
-                                                    "the robot keeps its previous command");
+                SimulatorError e =
+                    make_error("GLOBAL_VELOCITY_NO_HEADING",
+                               who + ": move_command.global_velocity needs the robot's heading, "
+                                     "which neither ground truth nor vision has given yet; "
+                                     "the robot keeps its previous command");
                 e.set_unsupported_capability(SIMULATOR_CAPABILITY_MOVE_GLOBAL_VELOCITY);
                 errors.push_back(e);
             } else {
@@ -214,7 +216,8 @@ ai::RadioCommand to_radio_command(const RobotCommand &cmd, const CommandContext 
                                                                 " m/s"));
         }
     } else if (cmd.has_kick_angle() && cmd.kick_angle() != 0.0f && !cmd.has_kick_speed()) {
-        errors.push_back(make_error("KICK_ANGLE_WITHOUT_SPEED", who + ": kick_angle without kick_speed, no kick"));
+        errors.push_back(
+            make_error("KICK_ANGLE_WITHOUT_SPEED", who + ": kick_angle without kick_speed, no kick"));
     }
     return out;
 }
@@ -228,7 +231,8 @@ SimProtocolServer::SimProtocolServer(Bus &bus, const SimProtocolOptions &options
             team[id].stop = true;
         }
     }
-    bus.subscribe<skuba::ground_truth_t>(channel::kGroundTruth, [this](const skuba::ground_truth_t &m) { on_truth(m); });
+    bus.subscribe<skuba::ground_truth_t>(channel::kGroundTruth,
+                                         [this](const skuba::ground_truth_t &m) { on_truth(m); });
     bus.subscribe<skuba::vision_detection_t>(channel::kVision,
                                              [this](const skuba::vision_detection_t &m) { on_vision(m); });
     for (const Team t : {Team::Blue, Team::Yellow}) {
@@ -248,8 +252,8 @@ void SimProtocolServer::on_vision(const skuba::vision_detection_t &m)
     auto take = [&](Team t, const std::vector<skuba::vision_robot_t> &robots) {
         for (const skuba::vision_robot_t &r : robots) {
             if (r.robot_id >= 0 && r.robot_id < kRobotsPerTeam) {
-                vision_heading_[static_cast<std::size_t>(team_index(t))][static_cast<std::size_t>(r.robot_id)] =
-                    r.orientation;
+                vision_heading_[static_cast<std::size_t>(team_index(t))]
+                               [static_cast<std::size_t>(r.robot_id)] = r.orientation;
             }
         }
     };
@@ -260,7 +264,8 @@ void SimProtocolServer::on_vision(const skuba::vision_detection_t &m)
 
 void SimProtocolServer::on_feedback(Team team, const skuba::radio_frame_t &f)
 {
-    const std::optional<skuba::robot_feedback_t> fb = links_[static_cast<std::size_t>(team_index(team))].decode_feedback(f);
+    const std::optional<skuba::robot_feedback_t> fb =
+        links_[static_cast<std::size_t>(team_index(team))].decode_feedback(f);
     if (fb && fb->robot_id >= 0 && fb->robot_id < kRobotsPerTeam) {
         ball_contact_[static_cast<std::size_t>(team_index(team))][static_cast<std::size_t>(fb->robot_id)] =
             fb->ball_in_beam;
@@ -286,7 +291,8 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     const RealismConfig &rc = config.realism_config();
     if (!rc.has_custom() || !rc.custom().has_erforce()) {
         if (rc.has_custom()) {
-            errors.push_back(make_error("UNSUPPORTED_FIELD", "config.realism_config.custom: unknown realism set"));
+            errors.push_back(
+                make_error("UNSUPPORTED_FIELD", "config.realism_config.custom: unknown realism set"));
         }
         return;
     }
@@ -295,7 +301,8 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     if (!std::isfinite(e.stddev_ball_p()) || !std::isfinite(e.stddev_robot_p()) ||
         !std::isfinite(e.stddev_robot_phi()) || !std::isfinite(e.robot_command_loss()) ||
         !std::isfinite(e.robot_response_loss())) {
-        errors.push_back(make_error("NOT_FINITE", p + "*: a value is not a finite number; realism unchanged"));
+        errors.push_back(
+            make_error("NOT_FINITE", p + "*: a value is not a finite number; realism unchanged"));
         return;
     }
     skuba::sim_realism_t r = realism_;
@@ -306,8 +313,9 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     };
     // One position noise for balls and robots.
     if (e.has_stddev_robot_p() && e.has_stddev_ball_p() && e.stddev_robot_p() != e.stddev_ball_p()) {
-        errors.push_back(make_error("UNSUPPORTED_FIELD", p + "stddev_ball_p: balls and robots share one position "
-                                                             "noise here; stddev_robot_p is used"));
+        errors.push_back(
+            make_error("UNSUPPORTED_FIELD", p + "stddev_ball_p: balls and robots share one position "
+                                                "noise here; stddev_robot_p is used"));
     }
     if (e.has_stddev_robot_p()) {
         r.vision_position_sigma_m = std::max<double>(0.0, e.stddev_robot_p());
@@ -320,8 +328,9 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     // One loss probability for both directions of the radio.
     if (e.has_robot_command_loss() && e.has_robot_response_loss() &&
         e.robot_command_loss() != e.robot_response_loss()) {
-        errors.push_back(make_error("UNSUPPORTED_FIELD", p + "robot_response_loss: both radio directions share "
-                                                             "one loss probability here; robot_command_loss is used"));
+        errors.push_back(
+            make_error("UNSUPPORTED_FIELD", p + "robot_response_loss: both radio directions share "
+                                                "one loss probability here; robot_command_loss is used"));
     }
     if (e.has_robot_command_loss()) {
         r.radio_loss_probability = std::clamp<double>(e.robot_command_loss(), 0.0, 1.0);
@@ -329,9 +338,11 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
         r.radio_loss_probability = std::clamp<double>(e.robot_response_loss(), 0.0, 1.0);
     }
     // Capture to publication is one latency here (t_sent - t_capture = delay).
-    if (e.has_vision_delay() && e.has_vision_processing_time() && e.vision_delay() != e.vision_processing_time()) {
-        errors.push_back(make_error("UNSUPPORTED_FIELD", p + "vision_processing_time: the delay and t_sent - "
-                                                             "t_capture are one latency here; vision_delay is used"));
+    if (e.has_vision_delay() && e.has_vision_processing_time() &&
+        e.vision_delay() != e.vision_processing_time()) {
+        errors.push_back(
+            make_error("UNSUPPORTED_FIELD", p + "vision_processing_time: the delay and t_sent - "
+                                                "t_capture are one latency here; vision_delay is used"));
     }
     if (e.has_vision_delay()) {
         r.vision_latency_s = std::max<double>(0.0, static_cast<double>(e.vision_delay()) * 1e-9);
@@ -341,7 +352,8 @@ void SimProtocolServer::apply_realism(const SimulatorConfig &config, std::vector
     unsupported(e.has_stddev_ball_area(), "stddev_ball_area", "the ball's blob area is constant");
     unsupported(e.has_enable_invisible_ball(), "enable_invisible_ball", "no occlusion model");
     unsupported(e.has_ball_visibility_threshold(), "ball_visibility_threshold", "no occlusion model");
-    unsupported(e.has_camera_overlap(), "camera_overlap", "the camera layout is fixed at start (skuba-sim options)");
+    unsupported(e.has_camera_overlap(), "camera_overlap",
+                "the camera layout is fixed at start (skuba-sim options)");
     unsupported(e.has_dribbler_ball_detections(), "dribbler_ball_detections", "no false ball detections");
     unsupported(e.has_camera_position_error(), "camera_position_error", "the calibration is exact");
     unsupported(e.has_missing_ball_detections(), "missing_ball_detections",
@@ -385,8 +397,9 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
     if (cmd.has_control()) {
         const SimulatorControl &c = cmd.control();
         if (c.has_teleport_ball() && !finite_teleport(c.teleport_ball())) {
-            errors.push_back(make_error("NOT_FINITE", "control.teleport_ball: a value is not a finite number; "
-                                                      "ignored"));
+            errors.push_back(make_error("NOT_FINITE",
+                                        "control.teleport_ball: a value is not a finite number; "
+                                        "ignored"));
         } else if (c.has_teleport_ball()) {
             const TeleportBall &b = c.teleport_ball();
             const double r = FieldGeometry{}.ball_radius_m;
@@ -399,30 +412,36 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
             out.ball.vz = b.has_vz() ? b.vz() : 0.0;
             changed = true;
             if (b.teleport_safely()) {
-                errors.push_back(make_error("UNSUPPORTED_FIELD", "control.teleport_ball.teleport_safely: robots are "
-                                                                 "not moved out of the way; the ball is placed"));
+                errors.push_back(make_error("UNSUPPORTED_FIELD",
+                                            "control.teleport_ball.teleport_safely: robots are "
+                                            "not moved out of the way; the ball is placed"));
             }
             if (b.roll()) {
-                errors.push_back(make_error("UNSUPPORTED_FIELD", "control.teleport_ball.roll: the ball is placed "
-                                                                 "without spin; it starts sliding"));
+                errors.push_back(make_error("UNSUPPORTED_FIELD",
+                                            "control.teleport_ball.roll: the ball is placed "
+                                            "without spin; it starts sliding"));
             }
             if (b.by_force()) {
-                errors.push_back(make_error("UNSUPPORTED_FIELD", "control.teleport_ball.by_force: the ball is "
-                                                                 "teleported instead"));
+                errors.push_back(make_error("UNSUPPORTED_FIELD",
+                                            "control.teleport_ball.by_force: the ball is "
+                                            "teleported instead"));
             }
         }
         for (int i = 0; i < c.teleport_robot_size(); ++i) {
             const TeleportRobot &t = c.teleport_robot(i);
             const std::string where = "control.teleport_robot[" + std::to_string(i) + "]";
             if (!finite_teleport(t)) {
-                errors.push_back(make_error("NOT_FINITE", where + ": a value is not a finite number; ignored"));
+                errors.push_back(
+                    make_error("NOT_FINITE", where + ": a value is not a finite number; ignored"));
                 continue;
             }
             const std::optional<Team> team = project_team(t.id().team());
             const unsigned id = t.id().id();
             if (!team || !t.id().has_id() || id > static_cast<unsigned>(kMaxRobotId)) {
-                errors.push_back(make_error("UNKNOWN_ROBOT", where + ".id: needs a team (BLUE or YELLOW) and an "
-                                                                     "id 0.." + std::to_string(kMaxRobotId)));
+                errors.push_back(make_error("UNKNOWN_ROBOT", where +
+                                                                 ".id: needs a team (BLUE or YELLOW) and an "
+                                                                 "id 0.." +
+                                                                 std::to_string(kMaxRobotId)));
                 continue;
             }
             skuba::sim_robot_placement_t p{};
@@ -451,7 +470,8 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
             }
         }
         if (c.has_simulation_speed() && !std::isfinite(c.simulation_speed())) {
-            errors.push_back(make_error("NOT_FINITE", "control.simulation_speed: not a finite number; ignored"));
+            errors.push_back(
+                make_error("NOT_FINITE", "control.simulation_speed: not a finite number; ignored"));
         } else if (c.has_simulation_speed()) {
             const double s = c.simulation_speed();
             if (s <= 0.0) {
@@ -471,8 +491,9 @@ std::optional<std::string> SimProtocolServer::handle_control(const std::uint8_t 
     if (cmd.has_config()) {
         const SimulatorConfig &c = cmd.config();
         if (c.has_geometry()) {
-            errors.push_back(make_error("UNSUPPORTED_FIELD", "config.geometry: the field is fixed when skuba-sim "
-                                                             "starts"));
+            errors.push_back(make_error("UNSUPPORTED_FIELD",
+                                        "config.geometry: the field is fixed when skuba-sim "
+                                        "starts"));
         }
         for (int i = 0; i < c.robot_specs_size(); ++i) {
             errors.push_back(make_error("UNSUPPORTED_FIELD",
@@ -526,8 +547,8 @@ std::optional<std::string> SimProtocolServer::handle_robot_control(Team team, co
     RobotControlResponse resp;
     for (const RobotCommand &cmd : rc.robot_commands()) {
         if (cmd.id() > static_cast<unsigned>(kMaxRobotId)) {
-            errors.push_back(make_error("UNKNOWN_ROBOT", "robot " + std::to_string(cmd.id()) + ": ids are 0.." +
-                                                             std::to_string(kMaxRobotId)));
+            errors.push_back(make_error("UNKNOWN_ROBOT", "robot " + std::to_string(cmd.id()) +
+                                                             ": ids are 0.." + std::to_string(kMaxRobotId)));
             continue;
         }
         const std::size_t id = cmd.id();

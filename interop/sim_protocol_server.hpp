@@ -84,7 +84,8 @@ public:
 
     // A SimulatorCommand from `from`; returns the serialised SimulatorResponse, or nullopt
     // for a datagram that is dropped (undecodable, oversize or refused).
-    std::optional<std::string> handle_control(const std::uint8_t *data, std::size_t len, const Endpoint &from);
+    std::optional<std::string> handle_control(const std::uint8_t *data, std::size_t len,
+                                              const Endpoint &from);
     // A RobotControl for `team`; returns the serialised RobotControlResponse or nullopt.
     std::optional<std::string> handle_robot_control(Team team, const std::uint8_t *data, std::size_t len,
                                                     const Endpoint &from);
@@ -98,7 +99,8 @@ private:
     void on_truth(const skuba::ground_truth_t &m);
     void on_vision(const skuba::vision_detection_t &m);
     void on_feedback(Team team, const skuba::radio_frame_t &f);
-    void apply_realism(const SimulatorConfig &config, std::vector<SimulatorError> &errors, skuba::sim_control_t &out);
+    void apply_realism(const SimulatorConfig &config, std::vector<SimulatorError> &errors,
+                       skuba::sim_control_t &out);
 
     Bus &bus_;
     SimProtocolOptions options_;

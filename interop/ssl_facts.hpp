@@ -47,18 +47,14 @@ struct RobotModel {
     double chip_angle_deg = 45.0;            // the chip kicker's fixed launch angle
 };
 
-} // namespace skuba::interop
-
-namespace skuba::interop {
-
 // The simulator's cameras (sim/camera.*, CameraConfig): `cameras` strips across the
 // field's length including the boundary, each seeing overlap_margin_m beyond its strip,
 // mapped linearly onto image_width_px x image_height_px. The calibration reproduces the
 // image x scale exactly (focal length = px per m at the carpet times the height); the
 // image y scale of the simulated cameras is the image height over the view's width in y,
 // which the single focal length of the league's model matches only for square views.
-std::vector<DownwardCamera> simulator_cameras(const FieldGeometry &field, int cameras, double overlap_margin_m,
-                                              double camera_height_m, double image_width_px,
-                                              double image_height_px);
+std::vector<DownwardCamera> simulator_cameras(const FieldGeometry &field, int cameras,
+                                              double overlap_margin_m, double camera_height_m,
+                                              double image_width_px, double image_height_px);
 
 } // namespace skuba::interop

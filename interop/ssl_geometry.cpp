@@ -12,8 +12,8 @@ namespace {
 int mm(double m) { return static_cast<int>(std::lround(m * kMmPerM)); }
 float mmf(double m) { return static_cast<float>(m * kMmPerM); }
 
-void line(SSL_GeometryFieldSize &f, const char *name, SSL_FieldShapeType type, double x1, double y1, double x2,
-          double y2, double thickness_m)
+void line(SSL_GeometryFieldSize &f, const char *name, SSL_FieldShapeType type, double x1, double y1,
+          double x2, double y2, double thickness_m)
 {
     SSL_FieldLineSegment *l = f.add_field_lines();
     l->set_name(name);
@@ -39,7 +39,8 @@ void arc(SSL_GeometryFieldSize &f, const char *name, SSL_FieldShapeType type, do
     a->set_type(type);
 }
 
-const SSL_FieldLineSegment *find_line(const SSL_GeometryFieldSize &f, SSL_FieldShapeType type, const char *name)
+const SSL_FieldLineSegment *find_line(const SSL_GeometryFieldSize &f, SSL_FieldShapeType type,
+                                      const char *name)
 {
     for (const SSL_FieldLineSegment &l : f.field_lines()) {
         if ((l.has_type() && l.type() == type) || l.name() == name) {
@@ -212,22 +213,26 @@ Pixel project(const SSL_GeometryCameraCalibration &c, double x_mm, double y_mm, 
 {
     // Rotation of the unit quaternion (q0, q1, q2 vector part, q3 scalar).
     const double qx = c.q0(), qy = c.q1(), qz = c.q2(), qw = c.q3();
-    const double r00 = 1 - 2 * (qy * qy + qz * qz), r01 = 2 * (qx * qy - qz * qw), r02 = 2 * (qx * qz + qy * qw);
-    const double r10 = 2 * (qx * qy + qz * qw), r11 = 1 - 2 * (qx * qx + qz * qz), r12 = 2 * (qy * qz - qx * qw);
-    const double r20 = 2 * (qx * qz - qy * qw), r21 = 2 * (qy * qz + qx * qw), r22 = 1 - 2 * (qx * qx + qy * qy);
+    const double r00 = 1 - 2 * (qy * qy + qz * qz), r01 = 2 * (qx * qy - qz * qw),
+                 r02 = 2 * (qx * qz + qy * qw);
+    const double r10 = 2 * (qx * qy + qz * qw), r11 = 1 - 2 * (qx * qx + qz * qz),
+                 r12 = 2 * (qy * qz - qx * qw);
+    const double r20 = 2 * (qx * qz - qy * qw), r21 = 2 * (qy * qz + qx * qw),
+                 r22 = 1 - 2 * (qx * qx + qy * qy);
     const double cx = r00 * x_mm + r01 * y_mm + r02 * z_mm + c.tx();
     const double cy = r10 * x_mm + r11 * y_mm + r12 * z_mm + c.ty();
     const double cz = r20 * x_mm + r21 * y_mm + r22 * z_mm + c.tz();
-    return Pixel{c.principal_point_x() + c.focal_length() * cx / cz, c.principal_point_y() + c.focal_length() * cy / cz};
+    return Pixel{c.principal_point_x() + c.focal_length() * cx / cz,
+                 c.principal_point_y() + c.focal_length() * cy / cz};
 }
 
 } // namespace skuba::interop
 
 namespace skuba::interop {
 
-std::vector<DownwardCamera> simulator_cameras(const FieldGeometry &field, int cameras, double overlap_margin_m,
-                                              double camera_height_m, double image_width_px,
-                                              double image_height_px)
+std::vector<DownwardCamera> simulator_cameras(const FieldGeometry &field, int cameras,
+                                              double overlap_margin_m, double camera_height_m,
+                                              double image_width_px, double image_height_px)
 {
     std::vector<DownwardCamera> out;
     const int n = cameras < 1 ? 1 : cameras;

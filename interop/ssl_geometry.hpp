@@ -33,4 +33,3 @@ struct Pixel {
 Pixel project(const SSL_GeometryCameraCalibration &calib, double x_mm, double y_mm, double z_mm);
 
 } // namespace skuba::interop
-

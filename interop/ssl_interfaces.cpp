@@ -209,8 +209,8 @@ std::string SslSimInterfaces::report() const
              " packets";
     }
     s += " (send failed " + std::to_string(v.stats().send_failed) + ")\n";
-    s += "  simulation control :" + std::to_string(options_.control_port) + ": " + server_->control_stats().to_string() +
-         "\n";
+    s += "  simulation control :" + std::to_string(options_.control_port) + ": " +
+         server_->control_stats().to_string() + "\n";
     s += "  robot control blue :" + std::to_string(options_.blue_port) + ": " +
          server_->robot_stats(Team::Blue).to_string() + "\n";
     s += "  robot control yellow :" + std::to_string(options_.yellow_port) + ": " +
@@ -299,7 +299,8 @@ SslAiInterfaces::SslAiInterfaces(Bus &bus, const SslAiOptions &options, Team tea
     if (options.commands == CommandSink::SimProtocol) {
         SimProtocolClientOptions c;
         c.team = team;
-        c.simulator = Endpoint{options.simulator_address_be, team == Team::Blue ? options.blue_port : options.yellow_port};
+        c.simulator = Endpoint{options.simulator_address_be,
+                               team == Team::Blue ? options.blue_port : options.yellow_port};
         c.robot = robot;
         c.kick_speed_full_power_m_s = kick_speed_full_power_m_s;
         client_ = std::make_unique<SimProtocolClient>(bus, c);
@@ -338,7 +339,8 @@ std::string SslAiInterfaces::report() const
     std::string s;
     if (vision_) {
         s += "  SSL-Vision in: " + std::to_string(vision_->detections()) + " detections, " +
-             std::to_string(vision_->geometry_packets()) + " geometry packets; " + vision_->stats().to_string() + "\n";
+             std::to_string(vision_->geometry_packets()) + " geometry packets; " +
+             vision_->stats().to_string() + "\n";
     }
     if (client_) {
         s += "  RobotControl out: " + client_->stats().to_string() + "; radio frames not expressible " +
@@ -353,7 +355,8 @@ std::string SslAiInterfaces::report() const
 }
 
 std::unique_ptr<SslAiInterfaces> attach_ssl_ai_interfaces(Bus &bus, const SslAiOptions &options, Team team,
-                                                          const RobotModel &robot, double kick_speed_full_power_m_s)
+                                                          const RobotModel &robot,
+                                                          double kick_speed_full_power_m_s)
 {
     if (options.vision == VisionSource::Lcm && options.commands == CommandSink::Lcm) {
         return nullptr;

@@ -26,19 +26,19 @@ namespace skuba::interop {
 // ---- skuba-sim ---------------------------------------------------------------------
 
 struct SslSimOptions {
-    bool enabled = false;                          // --ssl
+    bool enabled = false;                                      // --ssl
     Endpoint vision_group = parse_endpoint(kSslVisionGroup);   // --ssl-vision-address
     Endpoint tracker_group = parse_endpoint(kSslTrackerGroup); // --ssl-tracker-address
-    bool tracked = true;                           // --ssl-no-tracker turns it off
-    MulticastInterface interface;                  // --ssl-interface (default lo)
-    int ttl = 0;                                   // --ssl-ttl
-    std::uint16_t control_port = 10300;            // --ssl-control-port
-    std::uint16_t blue_port = 10301;               // --ssl-blue-port
-    std::uint16_t yellow_port = 10302;             // --ssl-yellow-port
-    bool allow_remote_control = false;             // --ssl-allow-remote-control
-    bool tournament_mode = false;                  // --ssl-tournament-mode
-    bool simulated_time = false;                   // --ssl-sim-time: stamp simulated seconds, not Unix time
-    double geometry_period_s = 1.0;                // --ssl-geometry-period
+    bool tracked = true;                                       // --ssl-no-tracker turns it off
+    MulticastInterface interface;                              // --ssl-interface (default lo)
+    int ttl = 0;                                               // --ssl-ttl
+    std::uint16_t control_port = 10300;                        // --ssl-control-port
+    std::uint16_t blue_port = 10301;                           // --ssl-blue-port
+    std::uint16_t yellow_port = 10302;                         // --ssl-yellow-port
+    bool allow_remote_control = false;                         // --ssl-allow-remote-control
+    bool tournament_mode = false;                              // --ssl-tournament-mode
+    bool simulated_time = false;    // --ssl-sim-time: stamp simulated seconds, not Unix time
+    double geometry_period_s = 1.0; // --ssl-geometry-period
 
     // Facts of the simulator, filled by the program from its configuration.
     FieldGeometry field;
@@ -92,14 +92,14 @@ enum class VisionSource : std::int8_t { Lcm, Ssl };
 enum class CommandSink : std::int8_t { Lcm, SimProtocol };
 
 struct SslAiOptions {
-    VisionSource vision = VisionSource::Lcm;        // --vision lcm|ssl
-    CommandSink commands = CommandSink::Lcm;        // --commands lcm|simproto
-    Endpoint vision_group = parse_endpoint(kSslVisionGroup); // --ssl-vision-address
-    MulticastInterface interface;                   // --ssl-interface
+    VisionSource vision = VisionSource::Lcm;                      // --vision lcm|ssl
+    CommandSink commands = CommandSink::Lcm;                      // --commands lcm|simproto
+    Endpoint vision_group = parse_endpoint(kSslVisionGroup);      // --ssl-vision-address
+    MulticastInterface interface;                                 // --ssl-interface
     std::uint32_t simulator_address_be = parse_ipv4("127.0.0.1"); // --simproto-host
-    std::uint16_t blue_port = 10301;                // --ssl-blue-port
-    std::uint16_t yellow_port = 10302;              // --ssl-yellow-port
-    double geometry_wait_s = 2.0;                   // --ssl-geometry-wait
+    std::uint16_t blue_port = 10301;                              // --ssl-blue-port
+    std::uint16_t yellow_port = 10302;                            // --ssl-yellow-port
+    double geometry_wait_s = 2.0;                                 // --ssl-geometry-wait
 };
 
 std::vector<std::string> take_ssl_ai_options(int argc, const char *const *argv, SslAiOptions &out);

@@ -182,7 +182,8 @@ Endpoint UdpSocket::local() const
 bool UdpSocket::send_to(const void *data, std::size_t len, const Endpoint &to)
 {
     const sockaddr_in sa = to.to_sockaddr();
-    const ssize_t n = ::sendto(fd_, data, len, MSG_NOSIGNAL, reinterpret_cast<const sockaddr *>(&sa), sizeof sa);
+    const ssize_t n =
+        ::sendto(fd_, data, len, MSG_NOSIGNAL, reinterpret_cast<const sockaddr *>(&sa), sizeof sa);
     return n == static_cast<ssize_t>(len);
 }
 

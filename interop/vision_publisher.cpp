@@ -12,7 +12,10 @@ namespace skuba::interop {
 
 namespace {
 
-::Team league_team(std::int8_t team) { return team == static_cast<std::int8_t>(Team::Yellow) ? ::YELLOW : ::BLUE; }
+::Team league_team(std::int8_t team)
+{
+    return team == static_cast<std::int8_t>(Team::Yellow) ? ::YELLOW : ::BLUE;
+}
 
 std::uint32_t non_negative(double v) { return v > 0.0 ? static_cast<std::uint32_t>(std::lround(v)) : 0u; }
 
@@ -57,7 +60,8 @@ void to_ssl(const skuba::vision_detection_t &in, double time_offset_s, SSL_Detec
     }
 }
 
-void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, double time_offset_s, TrackedFrame &out)
+void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, double time_offset_s,
+                TrackedFrame &out)
 {
     out.Clear();
     out.set_frame_number(frame_number);
@@ -90,8 +94,8 @@ std::string uuid_from_seed(std::uint64_t seed)
     std::mt19937_64 rng(seed);
     std::uint64_t hi = rng();
     std::uint64_t lo = rng();
-    hi = (hi & ~0xF000ull) | 0x4000ull;                      // version 4
-    lo = (lo & ~(0xC000ull << 48)) | (0x8000ull << 48);      // variant 10
+    hi = (hi & ~0xF000ull) | 0x4000ull;                 // version 4
+    lo = (lo & ~(0xC000ull << 48)) | (0x8000ull << 48); // variant 10
     char text[37];
     std::snprintf(text, sizeof text, "%08x-%04x-%04x-%04x-%012llx", static_cast<unsigned>(hi >> 32),
                   static_cast<unsigned>((hi >> 16) & 0xFFFF), static_cast<unsigned>(hi & 0xFFFF),

@@ -31,7 +31,10 @@ bool finite_frame(const SSL_DetectionFrame &f)
     return std::isfinite(f.t_capture()) && std::isfinite(f.t_sent()) && std::fabs(f.t_sent()) < 1e12;
 }
 
-bool finite(const SSL_DetectionBall &b) { return std::isfinite(b.x()) && std::isfinite(b.y()) && std::isfinite(b.z()); }
+bool finite(const SSL_DetectionBall &b)
+{
+    return std::isfinite(b.x()) && std::isfinite(b.y()) && std::isfinite(b.z());
+}
 
 bool finite(const SSL_DetectionRobot &r)
 {
@@ -84,7 +87,8 @@ skuba::vision_detection_t from_ssl(const SSL_DetectionFrame &in)
     return m;
 }
 
-VisionReceiver::VisionReceiver(Bus &bus, std::size_t max_datagram_bytes) : bus_(bus), max_bytes_(max_datagram_bytes)
+VisionReceiver::VisionReceiver(Bus &bus, std::size_t max_datagram_bytes)
+    : bus_(bus), max_bytes_(max_datagram_bytes)
 {
     buffer_.reserve(max_bytes_ + 1);
 }

@@ -160,8 +160,9 @@ int main(int argc_in, char **argv_in)
 
     try {
         skuba::Bus bus(url);
-        const std::unique_ptr<skuba::interop::SslAiInterfaces> league = skuba::interop::attach_ssl_ai_interfaces(
-            bus, league_opt, cfg.team, skuba::interop::RobotModel{}, cfg.kick_speed_full_power_m_s);
+        const std::unique_ptr<skuba::interop::SslAiInterfaces> league =
+            skuba::interop::attach_ssl_ai_interfaces(bus, league_opt, cfg.team, skuba::interop::RobotModel{},
+                                                     cfg.kick_speed_full_power_m_s);
         if (league && league_opt.vision == skuba::interop::VisionSource::Ssl) {
             // The field of the vision's geometry packets, for the strategy and the planners.
             if (const auto g = league->wait_for_geometry(league_opt.geometry_wait_s)) {
@@ -171,7 +172,8 @@ int main(int argc_in, char **argv_in)
                                 g->width_m);
                 }
             } else if (!quiet) {
-                std::printf("skuba-ai: no geometry packet within %.1f s; default field\n", league_opt.geometry_wait_s);
+                std::printf("skuba-ai: no geometry packet within %.1f s; default field\n",
+                            league_opt.geometry_wait_s);
             }
         }
         skuba::ai::TeamAI ai(cfg, bus);

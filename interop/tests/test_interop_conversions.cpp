@@ -7,10 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/camera.hpp"
 #include "common/channels.hpp"
 #include "common/constants.hpp"
-#include "sim/drive.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "interop/sim_protocol_client.hpp"
 #include "interop/sim_protocol_server.hpp"
@@ -19,8 +17,10 @@
 #include "interop/udp_socket.hpp"
 #include "interop/vision_publisher.hpp"
 #include "interop/vision_receiver.hpp"
-#include "sim/kicker.hpp"
 #include "lcm_types/bus/bus.hpp"
+#include "sim/camera.hpp"
+#include "sim/drive.hpp"
+#include "sim/kicker.hpp"
 #include "skuba/sim_control_t.hpp"
 #include "ssl_simulation_control.pb.h"
 #include "ssl_vision_wrapper.pb.h"
@@ -87,9 +87,10 @@ TEST(SslGeometry, DivisionBFieldIsSentInMillimetresWithTheLeaguesLineNames)
     ASSERT_NE(lps, nullptr);
     EXPECT_FLOAT_EQ(lps->p1().x(), -3500.0f); // 1 m in front of the goal at -x
     EXPECT_FLOAT_EQ(lps->p1().y(), -1000.0f);
-    for (const char *name : {"BottomTouchLine", "LeftGoalLine", "RightGoalLine", "HalfwayLine", "CenterLine",
-                             "RightPenaltyStretch", "LeftFieldLeftPenaltyStretch", "LeftFieldRightPenaltyStretch",
-                             "RightFieldLeftPenaltyStretch", "RightFieldRightPenaltyStretch"}) {
+    for (const char *name :
+         {"BottomTouchLine", "LeftGoalLine", "RightGoalLine", "HalfwayLine", "CenterLine",
+          "RightPenaltyStretch", "LeftFieldLeftPenaltyStretch", "LeftFieldRightPenaltyStretch",
+          "RightFieldLeftPenaltyStretch", "RightFieldRightPenaltyStretch"}) {
         EXPECT_NE(line(f, name), nullptr) << name;
     }
     ASSERT_EQ(f.field_arcs_size(), 1);
@@ -140,9 +141,8 @@ TEST(SslGeometry, CalibrationOfTheSimulatedCamerasReproducesTheirImageXAndTheCar
     cfg.position_sigma_m = 0.0;
     cfg.angle_sigma_rad = 0.0;
     const FieldGeometry g;
-    const std::vector<DownwardCamera> cams =
-        simulator_cameras(g, cfg.cameras, cfg.overlap_margin_m, cfg.camera_height_m, cfg.image_width_px,
-                          cfg.image_height_px);
+    const std::vector<DownwardCamera> cams = simulator_cameras(
+        g, cfg.cameras, cfg.overlap_margin_m, cfg.camera_height_m, cfg.image_width_px, cfg.image_height_px);
     ASSERT_EQ(static_cast<int>(cams.size()), cfg.cameras);
     sim::CameraSystem system(cfg, g, 3);
     sim::VisionScene scene;
@@ -382,7 +382,8 @@ struct ServerRig {
         options.robot = sim_robot();
         options.initial_realism.vision_latency_s = 0.01;
         options.initial_realism.radio_loss_probability = 0.0;
-        bus.subscribe<skuba::sim_control_t>(channel::kSimControl, [this](const auto &m) { controls.push_back(m); });
+        bus.subscribe<skuba::sim_control_t>(channel::kSimControl,
+                                            [this](const auto &m) { controls.push_back(m); });
         bus.subscribe<skuba::radio_frame_t>(channel::radio_command(Team::Blue),
                                             [this](const auto &m) { blue_frames.push_back(m); });
         bus.subscribe<skuba::radio_frame_t>(channel::radio_command(Team::Yellow),
@@ -393,7 +394,8 @@ struct ServerRig {
     SimulatorResponse control(const SimulatorCommand &cmd, const Endpoint &from)
     {
         const std::string b = cmd.SerializeAsString();
-        const auto reply = server->handle_control(reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
+        const auto reply =
+            server->handle_control(reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
         bus.handle_ready();
         SimulatorResponse r;
         if (reply) {
@@ -406,8 +408,8 @@ struct ServerRig {
     RobotControlResponse robots(Team team, const RobotControl &rc, const Endpoint &from)
     {
         const std::string b = rc.SerializeAsString();
-        const auto reply =
-            server->handle_robot_control(team, reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
+        const auto reply = server->handle_robot_control(
+            team, reinterpret_cast<const std::uint8_t *>(b.data()), b.size(), from);
         bus.handle_ready();
         RobotControlResponse r;
         if (reply) {
@@ -553,10 +555,10 @@ TEST(SimProtocolControl, EveryUnsupportedFieldIsAnsweredWithAnErrorNamingIt)
     e->set_missing_ball_detections(0.1f);
     e->set_camera_overlap(0.5f);
     const SimulatorResponse r = rig.control(cmd);
-    for (const char *field : {"teleport_ball.teleport_safely", "teleport_ball.roll", "teleport_ball.by_force",
-                              "teleport_robot[0].by_force", "teleport_robot[1].id", "config.geometry",
-                              "config.robot_specs[0]", "config.vision_port", "erforce.missing_ball_detections",
-                              "erforce.camera_overlap"}) {
+    for (const char *field :
+         {"teleport_ball.teleport_safely", "teleport_ball.roll", "teleport_ball.by_force",
+          "teleport_robot[0].by_force", "teleport_robot[1].id", "config.geometry", "config.robot_specs[0]",
+          "config.vision_port", "erforce.missing_ball_detections", "erforce.camera_overlap"}) {
         EXPECT_TRUE(names(r.errors(), field)) << field;
     }
     EXPECT_EQ(r.errors_size(), 10);
@@ -568,7 +570,8 @@ TEST(SimProtocolControl, ErForceRealismMapsNoiseLossAndDelayInSecondsOntoTheSimu
     rig.options.initial_realism.radio_duplicate_probability = 0.25;
     rig.start();
     SimulatorCommand cmd;
-    RealismConfigErForce *e = cmd.mutable_config()->mutable_realism_config()->mutable_custom()->mutable_erforce();
+    RealismConfigErForce *e =
+        cmd.mutable_config()->mutable_realism_config()->mutable_custom()->mutable_erforce();
     e->set_stddev_robot_p(0.004f);
     e->set_stddev_robot_phi(0.02f);
     e->set_robot_command_loss(0.1f);
@@ -936,9 +939,19 @@ TEST(SimProtocolClient, ClientAndServerTogetherCarryTheAisCommandToTheSameRadioF
 
 TEST(SslOptions, SimOptionsAreTakenOutAndTheRestIsLeftForTheProgram)
 {
-    const char *argv[] = {"skuba-sim", "--ssl", "--blue", "3", "--ssl-vision-address", "224.5.23.3:11000",
-                          "--ssl-interface", "eth1", "--ssl-allow-remote-control", "--ssl-tournament-mode",
-                          "--ssl-control-port", "20300", "--fast"};
+    const char *argv[] = {"skuba-sim",
+                          "--ssl",
+                          "--blue",
+                          "3",
+                          "--ssl-vision-address",
+                          "224.5.23.3:11000",
+                          "--ssl-interface",
+                          "eth1",
+                          "--ssl-allow-remote-control",
+                          "--ssl-tournament-mode",
+                          "--ssl-control-port",
+                          "20300",
+                          "--fast"};
     SslSimOptions o;
     const std::vector<std::string> rest = take_ssl_sim_options(13, argv, o);
     EXPECT_EQ(rest, (std::vector<std::string>{"skuba-sim", "--blue", "3", "--fast"}));
@@ -968,8 +981,9 @@ TEST(SslOptions, BadValuesNameTheirOption)
 
 TEST(SslOptions, AiOptionsSelectVisionAndCommandTransports)
 {
-    const char *argv[] = {"skuba-ai", "--team", "yellow", "--vision", "ssl", "--commands", "simproto",
-                          "--simproto-host", "127.0.0.2", "--ssl-yellow-port", "20302"};
+    const char *argv[] = {"skuba-ai",   "--team",   "yellow",          "--vision",  "ssl",
+                          "--commands", "simproto", "--simproto-host", "127.0.0.2", "--ssl-yellow-port",
+                          "20302"};
     SslAiOptions o;
     const std::vector<std::string> rest = take_ssl_ai_options(11, argv, o);
     EXPECT_EQ(rest, (std::vector<std::string>{"skuba-ai", "--team", "yellow"}));

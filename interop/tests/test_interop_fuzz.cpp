@@ -79,8 +79,8 @@ TEST(InteropFuzz, VisionReceiverCountsRandomAndTruncatedDatagramsAndDropsOversiz
     m.n_robots_blue = 3;
     to_ssl(m, 0.0, *det.mutable_detection());
     SSL_WrapperPacket geo;
-    *geo.mutable_geometry() =
-        make_geometry(FieldGeometry{}, simulator_cameras(FieldGeometry{}, 2, 0.25, 4.0, 780, 580), BallModels{});
+    *geo.mutable_geometry() = make_geometry(
+        FieldGeometry{}, simulator_cameras(FieldGeometry{}, 2, 0.25, 4.0, 780, 580), BallModels{});
     for (const std::string &d : corpus(11, {det.SerializeAsString(), geo.SerializeAsString()})) {
         rx.handle_datagram(bytes(d), d.size());
         bus.handle_ready();
@@ -106,7 +106,8 @@ TEST(InteropFuzz, SimulationControlServerCountsRandomAndTruncatedCommands)
     t->set_x(1.0f);
     cmd.mutable_control()->mutable_teleport_ball()->set_x(0.5f);
     cmd.mutable_control()->set_simulation_speed(1.0f);
-    cmd.mutable_config()->mutable_realism_config()->mutable_custom()->mutable_erforce()->set_stddev_robot_p(0.01f);
+    cmd.mutable_config()->mutable_realism_config()->mutable_custom()->mutable_erforce()->set_stddev_robot_p(
+        0.01f);
     const Endpoint local = parse_endpoint("127.0.0.1:4000");
     std::uint64_t answered = 0;
     for (const std::string &d : corpus(12, {cmd.SerializeAsString()})) {
@@ -132,7 +133,8 @@ TEST(InteropFuzz, RobotControlServerCountsRandomAndTruncatedCommands)
     o.robot.wheel_distance_m = 0.08;
     SimProtocolServer server(bus, o);
     std::uint64_t frames = 0;
-    bus.subscribe<skuba::radio_frame_t>(channel::radio_command(Team::Yellow), [&](const auto &) { ++frames; });
+    bus.subscribe<skuba::radio_frame_t>(channel::radio_command(Team::Yellow),
+                                        [&](const auto &) { ++frames; });
     RobotControl rc;
     for (unsigned id = 0; id < 3; ++id) {
         RobotCommand *c = rc.add_robot_commands();

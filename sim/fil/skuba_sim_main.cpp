@@ -56,10 +56,14 @@ void fill_ssl_facts(const skuba::sim::SimulationConfig &c, skuba::interop::SslSi
     o.robot.max_chip_kick_m_s = c.world.kicker.max_chip_speed_m_s;
     o.robot.chip_angle_deg = c.world.kicker.chip_angle_deg;
     // As Simulation's constructor sets it up.
-    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m,      c.camera.angle_sigma_rad,
-                                             c.camera.latency_s,             c.camera.drop_probability,
-                                             c.radio.latency_s,              c.radio.loss_probability,
-                                             c.radio.duplicate_probability, c.radio.reorder_probability,
+    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m,
+                                             c.camera.angle_sigma_rad,
+                                             c.camera.latency_s,
+                                             c.camera.drop_probability,
+                                             c.radio.latency_s,
+                                             c.radio.loss_probability,
+                                             c.radio.duplicate_probability,
+                                             c.radio.reorder_probability,
                                              c.world.pwm_mode == skuba::sim::PwmMode::SwitchLevel};
 }
 
@@ -98,10 +102,11 @@ int main(int argc, char **argv)
         const std::unique_ptr<skuba::interop::SslSimInterfaces> league =
             skuba::interop::attach_ssl_sim_interfaces(bus, ssl);
         if (league) {
-            std::printf("skuba-sim: league interfaces on: SSL-Vision %s, tracker %s, simulation protocol on UDP "
-                        "%u (control), %u (blue), %u (yellow)\n",
-                        ssl.vision_group.to_string().c_str(), ssl.tracker_group.to_string().c_str(),
-                        ssl.control_port, ssl.blue_port, ssl.yellow_port);
+            std::printf(
+                "skuba-sim: league interfaces on: SSL-Vision %s, tracker %s, simulation protocol on UDP "
+                "%u (control), %u (blue), %u (yellow)\n",
+                ssl.vision_group.to_string().c_str(), ssl.tracker_group.to_string().c_str(), ssl.control_port,
+                ssl.blue_port, ssl.yellow_port);
             std::fflush(stdout);
         }
         RunLoop loop(sim, bus, RunOptions{opt.duration_s, opt.fast});
@@ -116,17 +121,17 @@ int main(int argc, char **argv)
                 }
                 return g_stop.load();
             },
-                 [&] {
-                     if (opt.progress) {
-                         const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
-                         progress.update(sim.now_s(), wall.count(), "");
-                     }
-                 });
+            [&] {
+                if (opt.progress) {
+                    const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
+                    progress.update(sim.now_s(), wall.count(), "");
+                }
+            });
         progress.finish();
         const double wall = loop.wall_s();
         const SimulationStats s = sim.stats();
-        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(), wall,
-                    wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
+        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(),
+                    wall, wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
         std::printf("  vision frames %llu, radio frames taken %llu, to robots %llu sent / %llu lost, "
                     "to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.vision_frames),
@@ -136,11 +141,13 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_host_sent),
                     static_cast<unsigned long long>(s.radio_to_host_lost));
         if (s.controls_rejected > 0) {
-            std::printf("  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
-                        static_cast<unsigned long long>(s.controls_rejected));
+            std::printf(
+                "  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
+                static_cast<unsigned long long>(s.controls_rejected));
         }
         if (bus.undecodable() > 0) {
-            std::printf("  undecodable LCM messages dropped: %llu\n", static_cast<unsigned long long>(bus.undecodable()));
+            std::printf("  undecodable LCM messages dropped: %llu\n",
+                        static_cast<unsigned long long>(bus.undecodable()));
         }
         if (league) {
             std::fputs(league->report().c_str(), stdout);
