@@ -177,6 +177,7 @@ def main():
               "an unsupported simulation speed is answered with a SimulatorError naming simulation_speed")
         # Malformed and truncated datagrams are dropped without an answer; the next valid
         # command is still answered (datagrams are handled in order).
+        team.sendto(b"\x0a" * 20000, BLUE)  # above the 16 KiB limit: dropped unread
         ctl.sendto(b"\xff\xff\xff\xff garbage", CONTROL)
         ctl.sendto(cmd.SerializeToString()[:-1], CONTROL)
         cmd = control.SimulatorCommand()
@@ -193,6 +194,8 @@ def main():
             sim.kill()
             out, _ = sim.communicate()
         print(out)
+    check(any("robot control blue" in l and "oversize 1," in l for l in out.splitlines()),
+          "skuba-sim reports the oversize RobotControl datagram in its statistics")
     check("simulation control :10300: received 5, accepted 3, oversize 0, undecodable 2" in out,
           "skuba-sim reports the two undecodable control datagrams in its statistics")
 
