@@ -208,7 +208,8 @@ std::string SslSimInterfaces::report() const
         s += "; tracker " + options_.tracker_group.to_string() + ": " + std::to_string(v.tracked_packets()) +
              " packets";
     }
-    s += " (send failed " + std::to_string(v.stats().send_failed) + ")\n";
+    s += " (send failed " + std::to_string(v.stats().send_failed) + ", repeated frames dropped " +
+         std::to_string(v.repeated_frames()) + ")\n";
     s += "  simulation control :" + std::to_string(options_.control_port) + ": " +
          server_->control_stats().to_string() + "\n";
     s += "  robot control blue :" + std::to_string(options_.blue_port) + ": " +

@@ -135,6 +135,13 @@ void VisionPublisher::send(const Endpoint &to, const std::string &bytes)
 void VisionPublisher::on_vision(const skuba::vision_detection_t &m)
 {
     ++stats_.received;
+    const auto last = last_frame_.find(m.camera_id);
+    if (last != last_frame_.end() && m.frame_number <= last->second) {
+        ++repeated_;
+        ++stats_.refused;
+        return;
+    }
+    last_frame_[m.camera_id] = m.frame_number;
     SSL_WrapperPacket p;
     if (!next_geometry_s_ || m.t_capture >= *next_geometry_s_) {
         *p.mutable_geometry() = make_geometry(options_.field, options_.cameras, options_.ball_models);

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,9 @@ public:
     std::uint64_t detection_packets() const { return detections_; }
     std::uint64_t geometry_packets() const { return geometries_; }
     std::uint64_t tracked_packets() const { return tracked_; }
+    // Frames whose number did not increase for their camera: dropped (e.g. the packets of
+    // this publisher coming back onto the bus through an SSL-Vision receiver).
+    std::uint64_t repeated_frames() const { return repeated_; }
 
 private:
     void on_vision(const skuba::vision_detection_t &m);
@@ -77,6 +81,8 @@ private:
     std::string uuid_;
     std::optional<double> next_geometry_s_;
     std::uint32_t tracked_frame_ = 0;
+    std::map<std::int32_t, std::int32_t> last_frame_; // camera id -> frame number
+    std::uint64_t repeated_ = 0;
     DatagramStats stats_;
     std::uint64_t detections_ = 0;
     std::uint64_t geometries_ = 0;

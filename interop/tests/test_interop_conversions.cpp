@@ -293,6 +293,7 @@ TEST(SslVisionOut, PublisherSendsGeometryFirstThenOneDetectionPacketPerCameraFra
     skuba::vision_detection_t m = sample_frame();
     for (int i = 0; i < 3; ++i) {
         m.t_capture = 1.0 + 0.5 * i;
+        m.frame_number = i;
         bus.publish(channel::kVision, m);
         bus.handle_ready();
     }
@@ -318,6 +319,31 @@ TEST(SslVisionOut, PublisherSendsGeometryFirstThenOneDetectionPacketPerCameraFra
     EXPECT_EQ(t.uuid(), uuid_from_seed(o.tracker_uuid_seed));
     EXPECT_TRUE(t.has_tracked_frame());
     EXPECT_EQ(pub.stats().sent, 6u);
+}
+
+TEST(SslVisionOut, AFrameNumberThatDoesNotIncreaseForItsCameraIsNotSentAgain)
+{
+    Bus bus("memq://");
+    VisionPublisherOptions o;
+    o.tracked = false;
+    int detections = 0;
+    VisionPublisher pub(bus, o, [&](const Endpoint &, const std::string &b) {
+        SSL_WrapperPacket p;
+        detections += p.ParseFromString(b) && p.has_detection() ? 1 : 0;
+        return true;
+    });
+    skuba::vision_detection_t m = sample_frame();
+    for (const int frame : {5, 6, 6, 4, 7}) {
+        m.frame_number = frame;
+        bus.publish(channel::kVision, m);
+        bus.handle_ready();
+    }
+    m.camera_id = 0; // another camera counts on its own
+    m.frame_number = 1;
+    bus.publish(channel::kVision, m);
+    bus.handle_ready();
+    EXPECT_EQ(detections, 4);
+    EXPECT_EQ(pub.repeated_frames(), 2u);
 }
 
 // ---- vision in ---------------------------------------------------------------------
