@@ -22,6 +22,7 @@
 #include "interop/ssl_interfaces.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "sim/carpet.hpp"
+#include "sim/fil/replay.hpp"
 #include "sim/fil/run_loop.hpp"
 #include "sim/fil/simulation.hpp"
 #include "sim/fil/skuba_sim_options.hpp"
@@ -81,6 +82,10 @@ int main(int argc, char **argv)
             args.push_back(a.c_str());
         }
         opt = parse_sim_options(static_cast<int>(args.size()), args.data());
+        if (ssl.enabled && !opt.replay.empty()) {
+            throw std::invalid_argument(
+                "--ssl and --replay do not go together: a replay takes nothing from outside");
+        }
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
@@ -93,11 +98,23 @@ int main(int argc, char **argv)
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     try {
+        ReplayLog recorded;
+        if (!opt.replay.empty()) {
+            // The recorded run's configuration and inputs; nothing from outside.
+            recorded = read_replay_log(opt.replay);
+            opt.config = Simulation::config_from(recorded.config);
+            opt.url = "memq://";
+            opt.fast = true;
+            opt.duration_s = skuba::us_to_s(recorded.end_us);
+        }
         skuba::Bus bus(opt.url);
         if (!opt.log.empty()) {
             bus.open_log(opt.log);
         }
         Simulation sim(opt.config, bus);
+        if (!opt.replay.empty()) {
+            sim.replay(std::move(recorded.inputs));
+        }
         fill_ssl_facts(opt.config, ssl);
         const std::unique_ptr<skuba::interop::SslSimInterfaces> league =
             skuba::interop::attach_ssl_sim_interfaces(bus, ssl);
@@ -124,7 +141,7 @@ int main(int argc, char **argv)
             [&] {
                 if (opt.progress) {
                     const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
-                    progress.update(sim.now_s(), wall.count(), "");
+                    progress.update(sim.now_s(), sim.now_s(), wall.count(), "");
                 }
             });
         progress.finish();
@@ -140,6 +157,9 @@ int main(int argc, char **argv)
                     static_cast<unsigned long long>(s.radio_to_robot_lost),
                     static_cast<unsigned long long>(s.radio_to_host_sent),
                     static_cast<unsigned long long>(s.radio_to_host_lost));
+        if (!opt.replay.empty()) {
+            std::printf("  replayed %s: %zu inputs not reached\n", opt.replay.c_str(), sim.replay_pending());
+        }
         if (s.controls_rejected > 0) {
             std::printf(
                 "  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
