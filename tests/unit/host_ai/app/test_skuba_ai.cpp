@@ -51,7 +51,8 @@ TEST(SkubaAiProgram, HelpListsEveryOptionAndExitsWith0)
     const ProgramRun r = run_ai("--help");
     EXPECT_EQ(r.exit_code, 0);
     for (const char *opt : {"--team", "--side", "--url", "--latency", "--planner", "--rate", "--duration",
-                            "--force-start", "--quiet", "--help"}) {
+                            "--force-start", "--quiet", "--help", "--vision", "--commands",
+                            "--ssl-vision-address", "--ssl-interface", "--simproto-host"}) {
         EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
     }
     EXPECT_NE(r.out.find("udpm://239.255.76.67:7667?ttl=0"), std::string::npos);
@@ -71,6 +72,10 @@ TEST(SkubaAiProgram, BadOptionsNameTheProblemAndExitWith2)
         {"--duration", "--duration needs a value"},
         {"--rate 0", "--rate: '0'"},
         {"--frobnicate", "unknown option '--frobnicate'"},
+        {"--vision camera", "--vision: 'camera'"},
+        {"--commands radio", "--commands: 'radio'"},
+        {"--ssl-blue-port 0", "--ssl-blue-port: '0'"},
+        {"--simproto-host nowhere", "--simproto-host: 'nowhere'"},
     };
     for (const auto &c : cases) {
         const ProgramRun r = run_ai(c.args);
