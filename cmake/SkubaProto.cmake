@@ -1,6 +1,7 @@
 # Protocol buffers from Debian's protoc and libprotobuf (tools/setup-debian.sh installs them).
 #
-# skuba_proto_library(<name> PROTOS <files.proto> [DEPS <other proto libraries>])
+# skuba_proto_library(<name> PROTOS <files.proto> [DEPS <other skuba_proto_library targets>]
+#                     [IMPORT_DIRS <dirs of imported .proto files>] [LIBS <their generated code>])
 #   C++: a static library <name> with the generated *.pb.cc; include the headers by file
 #        name ("ssl_vision_wrapper.pb.h").
 #   Python: <name>_python generates *_pb2.py into the directory in the target property
@@ -13,11 +14,14 @@ find_package(Protobuf REQUIRED)
 find_program(SKUBA_PROTOC protoc HINTS /usr/bin REQUIRED)
 
 function(skuba_proto_library name)
-  cmake_parse_arguments(A "" "" "PROTOS;DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "PROTOS;DEPS;IMPORT_DIRS;LIBS" ${ARGN})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}_gen)
   set(cpp_out ${out}/cpp)
   set(py_out ${out}/python)
   set(import_dirs -I ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(dir IN LISTS A_IMPORT_DIRS)
+    list(APPEND import_dirs -I ${dir})
+  endforeach()
   foreach(dep IN LISTS A_DEPS)
     get_target_property(dep_dir ${dep} SKUBA_PROTO_SOURCE_DIR)
     list(APPEND import_dirs -I ${dep_dir})
@@ -50,7 +54,7 @@ function(skuba_proto_library name)
     VERBATIM)
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC ${cpp_out})
-  target_link_libraries(${name} PUBLIC protobuf::libprotobuf ${A_DEPS})
+  target_link_libraries(${name} PUBLIC protobuf::libprotobuf ${A_DEPS} ${A_LIBS})
   set_target_properties(${name} PROPERTIES SKUBA_PROTO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
     POSITION_INDEPENDENT_CODE ON)
   add_custom_target(${name}_python ALL DEPENDS ${pys})

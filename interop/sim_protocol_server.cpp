@@ -27,10 +27,10 @@ std::string num(double v)
 
 std::optional<Team> project_team(int league)
 {
-    if (league == ::BLUE) {
+    if (league == ssl_gc::BLUE) {
         return Team::Blue;
     }
-    if (league == ::YELLOW) {
+    if (league == ssl_gc::YELLOW) {
         return Team::Yellow;
     }
     return std::nullopt;
@@ -570,7 +570,7 @@ std::optional<std::string> SimProtocolServer::handle_robot_control(Team team, co
         bus_.publish(channel::radio_command(team), links_[ti].encode(radio, utime_));
         RobotFeedback *fb = resp.add_feedback();
         fb->mutable_id()->set_id(static_cast<std::uint32_t>(id));
-        fb->mutable_id()->set_team(team == Team::Blue ? ::BLUE : ::YELLOW);
+        fb->mutable_id()->set_team(team == Team::Blue ? ssl_gc::BLUE : ssl_gc::YELLOW);
         if (ball_contact_[ti][id]) {
             fb->set_dribbler_ball_contact(*ball_contact_[ti][id]);
         }

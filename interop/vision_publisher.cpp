@@ -12,9 +12,9 @@ namespace skuba::interop {
 
 namespace {
 
-::Team league_team(std::int8_t team)
+ssl_gc::Team league_team(std::int8_t team)
 {
-    return team == static_cast<std::int8_t>(Team::Yellow) ? ::YELLOW : ::BLUE;
+    return team == static_cast<std::int8_t>(Team::Yellow) ? ssl_gc::YELLOW : ssl_gc::BLUE;
 }
 
 std::uint32_t non_negative(double v) { return v > 0.0 ? static_cast<std::uint32_t>(std::lround(v)) : 0u; }
@@ -61,12 +61,12 @@ void to_ssl(const skuba::vision_detection_t &in, double time_offset_s, SSL_Detec
 }
 
 void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, double time_offset_s,
-                TrackedFrame &out)
+                ssl_gc::TrackedFrame &out)
 {
     out.Clear();
     out.set_frame_number(frame_number);
     out.set_timestamp(us_to_s(in.utime) + time_offset_s);
-    TrackedBall *b = out.add_balls();
+    ssl_gc::TrackedBall *b = out.add_balls();
     b->mutable_pos()->set_x(static_cast<float>(in.ball_x));
     b->mutable_pos()->set_y(static_cast<float>(in.ball_y));
     b->mutable_pos()->set_z(static_cast<float>(in.ball_z));
@@ -75,7 +75,7 @@ void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, dou
     b->mutable_vel()->set_z(static_cast<float>(in.ball_vz));
     b->set_visibility(1.0f);
     for (const skuba::sim_robot_state_t &r : in.robots) {
-        TrackedRobot *t = out.add_robots();
+        ssl_gc::TrackedRobot *t = out.add_robots();
         t->mutable_robot_id()->set_id(r.robot_id > 0 ? static_cast<std::uint32_t>(r.robot_id) : 0u);
         t->mutable_robot_id()->set_team(league_team(r.team));
         t->mutable_pos()->set_x(static_cast<float>(r.x));
@@ -86,7 +86,7 @@ void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, dou
         t->set_vel_angular(static_cast<float>(r.omega));
         t->set_visibility(1.0f);
     }
-    out.add_capabilities(CAPABILITY_DETECT_FLYING_BALLS);
+    out.add_capabilities(ssl_gc::CAPABILITY_DETECT_FLYING_BALLS);
 }
 
 std::string uuid_from_seed(std::uint64_t seed)
@@ -161,7 +161,7 @@ void VisionPublisher::on_vision(const skuba::vision_detection_t &m)
 void VisionPublisher::on_truth(const skuba::ground_truth_t &m)
 {
     ++stats_.received;
-    TrackerWrapperPacket p;
+    ssl_gc::TrackerWrapperPacket p;
     p.set_uuid(uuid_);
     p.set_source_name(options_.tracker_source_name);
     to_tracked(m, tracked_frame_++, options_.time_offset_s, *p.mutable_tracked_frame());

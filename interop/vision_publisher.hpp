@@ -3,7 +3,7 @@
 //       -> SSL_WrapperPacket with a detection frame, 224.5.23.2:10020
 //   every geometry_period_s of capture time (and before the first frame)
 //       -> SSL_WrapperPacket with the geometry (field, camera calibration, ball models)
-//   ground_truth_t (channel::kGroundTruth) -> TrackerWrapperPacket, 224.5.23.2:10010
+//   ground_truth_t (channel::kGroundTruth) -> ssl_gc::TrackerWrapperPacket, 224.5.23.2:10010
 // Units: vision_detection_t is already in mm and rad (the league's vision units); the
 // tracked packets are in m, m/s and rad like ground_truth_t. Times: simulated seconds
 // plus time_offset_s.
@@ -23,8 +23,8 @@
 #include "lcm_types/bus/bus.hpp"
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/vision_detection_t.hpp"
+#include "ssl_gc_tracked.pb.h"
 #include "ssl_vision_detection.pb.h"
-#include "ssl_vision_wrapper_tracked.pb.h"
 
 namespace skuba::interop {
 
@@ -46,9 +46,9 @@ struct VisionPublisherOptions {
 
 // vision_detection_t -> SSL_DetectionFrame (same units; times + time_offset_s).
 void to_ssl(const skuba::vision_detection_t &in, double time_offset_s, SSL_DetectionFrame &out);
-// ground_truth_t -> TrackedFrame (m, m/s, rad; the project's Blue/Yellow -> BLUE/YELLOW).
+// ground_truth_t -> ssl_gc::TrackedFrame (m, m/s, rad; the project's Blue/Yellow -> BLUE/YELLOW).
 void to_tracked(const skuba::ground_truth_t &in, std::uint32_t frame_number, double time_offset_s,
-                TrackedFrame &out);
+                ssl_gc::TrackedFrame &out);
 // A version-4 UUID from a seed ("xxxxxxxx-xxxx-4xxx-yxxx-xxxxxxxxxxxx").
 std::string uuid_from_seed(std::uint64_t seed);
 

@@ -8,7 +8,7 @@ in the detections that it moved as commanded, and that the simulator answers an
 unsupported field with a SimulatorError naming it. No LCM between them (skuba-sim runs on
 memq://). Needs root for `unshare -n` (as tools/check-lcm-spy.sh).
 
-    hil_ssl_sim_client.py --sim build/native/bin/skuba-sim --proto-python DIR
+    hil_ssl_sim_client.py --sim build/native/bin/skuba-sim --proto-python DIR[:DIR...]
 """
 import argparse
 import os
@@ -48,7 +48,8 @@ def main():
     subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
     subprocess.run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], check=True)
 
-    sys.path.insert(0, a.proto_python)
+    for d in a.proto_python.split(os.pathsep):  # interop/proto's and interop/gc/proto's modules
+        sys.path.insert(0, d)
     import ssl_gc_common_pb2 as common
     import ssl_simulation_control_pb2 as control
     import ssl_simulation_robot_control_pb2 as robot_control

@@ -254,7 +254,7 @@ TEST(SslVisionOut, TrackedFrameIsInMetresWithTheLeaguesTeamNumbers)
     r.robot_id = 2;
     gt.robots.push_back(r);
     gt.n_robots = 2;
-    TrackedFrame t;
+    ssl_gc::TrackedFrame t;
     to_tracked(gt, 7, 100.0, t);
     EXPECT_EQ(t.frame_number(), 7u);
     EXPECT_DOUBLE_EQ(t.timestamp(), 102.5);
@@ -263,9 +263,9 @@ TEST(SslVisionOut, TrackedFrameIsInMetresWithTheLeaguesTeamNumbers)
     EXPECT_FLOAT_EQ(t.balls(0).pos().z(), 0.0215f);
     EXPECT_FLOAT_EQ(t.balls(0).vel().x(), 3.0f);
     ASSERT_EQ(t.robots_size(), 2);
-    EXPECT_EQ(t.robots(0).robot_id().team(), ::YELLOW);
+    EXPECT_EQ(t.robots(0).robot_id().team(), ssl_gc::YELLOW);
     EXPECT_EQ(t.robots(0).robot_id().id(), 4u);
-    EXPECT_EQ(t.robots(1).robot_id().team(), ::BLUE);
+    EXPECT_EQ(t.robots(1).robot_id().team(), ssl_gc::BLUE);
     EXPECT_FLOAT_EQ(t.robots(0).pos().y(), 2.0f);
     EXPECT_FLOAT_EQ(t.robots(0).vel_angular(), -1.5f);
 }
@@ -314,7 +314,7 @@ TEST(SslVisionOut, PublisherSendsGeometryFirstThenOneDetectionPacketPerCameraFra
     EXPECT_TRUE(wrapper(3).has_geometry());
     EXPECT_TRUE(wrapper(4).has_detection());
     EXPECT_EQ(sent[5].first, parse_endpoint("224.5.23.2:10010"));
-    TrackerWrapperPacket t;
+    ssl_gc::TrackerWrapperPacket t;
     ASSERT_TRUE(t.ParseFromString(sent[5].second));
     EXPECT_EQ(t.uuid(), uuid_from_seed(o.tracker_uuid_seed));
     EXPECT_TRUE(t.has_tracked_frame());
@@ -470,7 +470,7 @@ TEST(SimProtocolControl, TeleportRobotBecomesAPlacementInMetresWithTheProjectsTe
     SimulatorCommand cmd;
     TeleportRobot *t = cmd.mutable_control()->add_teleport_robot();
     t->mutable_id()->set_id(3);
-    t->mutable_id()->set_team(::YELLOW);
+    t->mutable_id()->set_team(ssl_gc::YELLOW);
     t->set_x(1.25f);
     t->set_y(-0.5f);
     t->set_orientation(1.0f);
@@ -513,11 +513,11 @@ TEST(SimProtocolControl, UnsetTeleportFieldsKeepTheGroundTruthAndPresentFalseRem
     SimulatorCommand cmd;
     TeleportRobot *t = cmd.mutable_control()->add_teleport_robot();
     t->mutable_id()->set_id(1);
-    t->mutable_id()->set_team(::BLUE);
+    t->mutable_id()->set_team(ssl_gc::BLUE);
     t->set_y(-2.0f);
     TeleportRobot *gone = cmd.mutable_control()->add_teleport_robot();
     gone->mutable_id()->set_id(2);
-    gone->mutable_id()->set_team(::BLUE);
+    gone->mutable_id()->set_team(ssl_gc::BLUE);
     gone->set_present(false);
     cmd.mutable_control()->mutable_teleport_ball()->set_vx(2.0f);
     EXPECT_EQ(rig.control(cmd).errors_size(), 0);
@@ -565,7 +565,7 @@ TEST(SimProtocolControl, EveryUnsupportedFieldIsAnsweredWithAnErrorNamingIt)
     b->set_by_force(true);
     TeleportRobot *t = cmd.mutable_control()->add_teleport_robot();
     t->mutable_id()->set_id(0);
-    t->mutable_id()->set_team(::BLUE);
+    t->mutable_id()->set_team(ssl_gc::BLUE);
     t->set_by_force(true);
     TeleportRobot *bad = cmd.mutable_control()->add_teleport_robot();
     bad->mutable_id()->set_id(0); // no team
@@ -688,7 +688,7 @@ TEST(SimProtocolRobots, LocalVelocityInMetresPerSecondBecomesTheRadioFrameInMill
     EXPECT_EQ(r.errors_size(), 0);
     ASSERT_EQ(r.feedback_size(), 1);
     EXPECT_EQ(r.feedback(0).id().id(), 2u);
-    EXPECT_EQ(r.feedback(0).id().team(), ::BLUE);
+    EXPECT_EQ(r.feedback(0).id().team(), ssl_gc::BLUE);
     ASSERT_EQ(rig.blue_frames.size(), 1u);
     EXPECT_TRUE(rig.yellow_frames.empty());
     const radio_command_t c = decode(rig.blue_frames[0]);

@@ -102,7 +102,7 @@ TEST(InteropFuzz, SimulationControlServerCountsRandomAndTruncatedCommands)
     SimulatorCommand cmd;
     TeleportRobot *t = cmd.mutable_control()->add_teleport_robot();
     t->mutable_id()->set_id(1);
-    t->mutable_id()->set_team(::BLUE);
+    t->mutable_id()->set_team(ssl_gc::BLUE);
     t->set_x(1.0f);
     cmd.mutable_control()->mutable_teleport_ball()->set_x(0.5f);
     cmd.mutable_control()->set_simulation_speed(1.0f);
@@ -164,7 +164,7 @@ TEST(InteropFuzz, SimulationProtocolClientCountsRandomAndTruncatedResponses)
     RobotControlResponse r;
     RobotFeedback *f = r.add_feedback();
     f->mutable_id()->set_id(3);
-    f->mutable_id()->set_team(::BLUE);
+    f->mutable_id()->set_team(ssl_gc::BLUE);
     f->set_dribbler_ball_contact(true);
     SimulatorError *e = r.add_errors();
     e->set_code("X");
