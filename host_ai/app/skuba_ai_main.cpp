@@ -12,11 +12,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host_ai/app/team_ai.hpp"
 #include "host_ai/calibration/body_gain.hpp"
+#include "interop/ssl_interfaces.hpp"
 #include "lcm_types/bus/bus.hpp"
 
 namespace {
@@ -46,6 +49,7 @@ void usage(std::FILE *out)
                  "  --quiet                   no progress lines, only the summary\n"
                  "  --calibration FILE        apply a skuba-calibrate body-velocity correction to every command\n"
                  "  --help                    this text\n");
+    std::fputs(skuba::interop::ssl_ai_usage(), out);
 }
 
 [[noreturn]] void fail(const std::string &msg)
@@ -68,10 +72,25 @@ double number(const std::string &opt, const char *text, double lo)
 
 } // namespace
 
-int main(int argc, char **argv)
+int main(int argc_in, char **argv_in)
 {
+    // The league's options (vision and command transports) first; the rest below.
+    skuba::interop::SslAiOptions league_opt;
+    std::vector<std::string> rest;
+    try {
+        rest = skuba::interop::take_ssl_ai_options(argc_in, argv_in, league_opt);
+    } catch (const std::invalid_argument &e) {
+        fail(e.what());
+    }
+    std::vector<const char *> args;
+    for (const std::string &a : rest) {
+        args.push_back(a.c_str());
+    }
+    const int argc = static_cast<int>(args.size());
+    const char *const *argv = args.data();
     skuba::ai::TeamConfig cfg;
     std::string url = "udpm://239.255.76.67:7667?ttl=0";
+    bool url_given = false;
     double duration_s = 0.0;
     bool quiet = false;
     for (int i = 1; i < argc; ++i) {
@@ -107,6 +126,7 @@ int main(int argc, char **argv)
             }
         } else if (a == "--url") {
             url = value();
+            url_given = true;
         } else if (a == "--latency") {
             cfg.latency_s = number(a, value(), 0.0);
         } else if (a == "--fixed-latency") {
@@ -158,8 +178,30 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    // With only the league's protocols in and out, the AI's own messages stay in the process.
+    if (!url_given && league_opt.vision == skuba::interop::VisionSource::Ssl &&
+        league_opt.commands == skuba::interop::CommandSink::SimProtocol) {
+        url = "memq://";
+    }
+
     try {
         skuba::Bus bus(url);
+        const std::unique_ptr<skuba::interop::SslAiInterfaces> league =
+            skuba::interop::attach_ssl_ai_interfaces(bus, league_opt, cfg.team, skuba::interop::RobotModel{},
+                                                     cfg.kick_speed_full_power_m_s);
+        if (league && league_opt.vision == skuba::interop::VisionSource::Ssl) {
+            // The field of the vision's geometry packets, for the strategy and the planners.
+            if (const auto g = league->wait_for_geometry(league_opt.geometry_wait_s)) {
+                cfg.strategy.field = *g;
+                if (!quiet) {
+                    std::printf("skuba-ai: field %.2f x %.2f m from the vision's geometry\n", g->length_m,
+                                g->width_m);
+                }
+            } else if (!quiet) {
+                std::printf("skuba-ai: no geometry packet within %.1f s; default field\n",
+                            league_opt.geometry_wait_s);
+            }
+        }
         skuba::ai::TeamAI ai(cfg, bus);
         ai.on_vision_driven();
         const char *team = cfg.team == skuba::Team::Blue ? "blue" : "yellow";
@@ -174,10 +216,16 @@ int main(int argc, char **argv)
         }
         double next_report_s = 5.0;
         while (!g_stop) {
-            bus.handle_timeout(100);
-            bus.handle_ready();
-            const auto t0 = ai.firstVisionTime_s();
-            const auto t1 = ai.lastVisionTime_s();
+            if (league) {
+                league->poll_vision(5); // SSL-Vision -> the bus
+                bus.handle_ready();
+                league->flush_commands(); // this frame's radio frames -> RobotControl
+            } else {
+                bus.handle_timeout(100);
+                bus.handle_ready();
+            }
+            const auto t0 = ai.first_vision_time_s();
+            const auto t1 = ai.last_vision_time_s();
             const double elapsed_s = (t0 && t1) ? *t1 - *t0 : 0.0;
             if (!quiet && elapsed_s >= next_report_s) {
                 const auto &c = ai.counters();
@@ -216,6 +264,9 @@ int main(int argc, char **argv)
                     team, c.latency_s, c.actuation_latency_s, c.latency_converged ? "learnt" : "default",
                     c.robot_response_s, c.ball_roll_decel_m_s2, c.ball_slide_decel_m_s2,
                     static_cast<unsigned long long>(c.chips_tracked));
+        if (league) {
+            std::fputs(league->report().c_str(), stdout);
+        }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-ai: %s\n", e.what());
         return 1;

@@ -610,8 +610,8 @@ void TeamAI::set_vision_driven(bool on) { impl_->vision_driven = on; }
 bool TeamAI::vision_driven() const { return impl_->vision_driven; }
 const TeamCounters &TeamAI::counters() const { return impl_->counters; }
 const TeamConfig &TeamAI::config() const { return impl_->cfg; }
-std::optional<double> TeamAI::firstVisionTime_s() const { return impl_->first_vision_s; }
-std::optional<double> TeamAI::lastVisionTime_s() const { return impl_->last_vision_s; }
+std::optional<double> TeamAI::first_vision_time_s() const { return impl_->first_vision_s; }
+std::optional<double> TeamAI::last_vision_time_s() const { return impl_->last_vision_s; }
 std::string TeamAI::command_channel() const { return impl_->cmd_channel; }
 std::string TeamAI::debug_channel() const { return impl_->debug_channel; }
 

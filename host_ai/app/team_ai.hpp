@@ -133,8 +133,8 @@ public:
     const TeamCounters &counters() const;
     const TeamConfig &config() const;
     // Capture times of the first and newest vision message (nullopt before the first).
-    std::optional<double> firstVisionTime_s() const;
-    std::optional<double> lastVisionTime_s() const;
+    std::optional<double> first_vision_time_s() const;
+    std::optional<double> last_vision_time_s() const;
     // The channels this team uses.
     std::string command_channel() const;
     std::string debug_channel() const;

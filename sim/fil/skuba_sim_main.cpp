@@ -4,6 +4,8 @@
 // frames from LCM (SKUBA_RADIO_CMD_<TEAM>), publishes vision (SKUBA_VISION), the robots'
 // radio feedback (SKUBA_RADIO_FB_<TEAM>) and ground truth (for skuba-referee), and obeys
 // SKUBA_SIM_CONTROL. Paced by the wall clock (default) or as fast as possible (--fast).
+// With --ssl it also speaks the league's protocols (interop/, docs/ssl_interop.md):
+// SSL-Vision and tracker multicast out, the simulation protocol in.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -13,10 +15,13 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "lcm_types/bus/bus.hpp"
-#include "common/progress.hpp"
 #include "common/constants.hpp"
+#include "common/progress.hpp"
+#include "interop/ssl_interfaces.hpp"
+#include "lcm_types/bus/bus.hpp"
+#include "sim/carpet.hpp"
 #include "sim/fil/replay.hpp"
 #include "sim/fil/run_loop.hpp"
 #include "sim/fil/simulation.hpp"
@@ -28,20 +33,66 @@ std::atomic<bool> g_stop{false};
 
 void on_signal(int) { g_stop = true; }
 
+// The simulator's facts that the league's interfaces publish or convert with.
+void fill_ssl_facts(const skuba::sim::SimulationConfig &c, skuba::interop::SslSimOptions &o)
+{
+    o.field = c.world.field;
+    o.field.ball_radius_m = c.world.ball.radius_m;
+    o.field.robot_radius_m = c.world.chassis.radius_m;
+    o.field.robot_height_m = c.world.chassis.height_m;
+    o.cameras = skuba::interop::simulator_cameras(o.field, c.camera.cameras, c.camera.overlap_margin_m,
+                                                  c.camera.camera_height_m, c.camera.image_width_px,
+                                                  c.camera.image_height_px);
+    const skuba::sim::Carpet &carpet = skuba::sim::kCarpets[static_cast<std::size_t>(c.world.carpet)];
+    skuba::interop::BallModels ball;
+    ball.acc_slide_m_s2 = -carpet.ball_sliding_mu * skuba::sim::kGravity_m_s2;
+    ball.acc_roll_m_s2 = -carpet.ball_rolling_decel_m_s2;
+    o.ball_models = ball;
+    for (std::size_t i = 0; i < 4; ++i) {
+        o.robot.wheel_angle_rad[i] = c.world.chassis.wheel_angle_deg[i] * skuba::kPi / 180.0;
+    }
+    o.robot.wheel_distance_m = c.world.chassis.wheel_distance_m;
+    o.robot.wheel_radius_m = c.world.chassis.wheel_radius_m;
+    o.robot.max_flat_kick_m_s = c.world.kicker.max_flat_speed_m_s;
+    o.robot.max_chip_kick_m_s = c.world.kicker.max_chip_speed_m_s;
+    o.robot.chip_angle_deg = c.world.kicker.chip_angle_deg;
+    // As Simulation's constructor sets it up.
+    o.initial_realism = skuba::sim_realism_t{c.camera.position_sigma_m,
+                                             c.camera.angle_sigma_rad,
+                                             c.camera.latency_s,
+                                             c.camera.drop_probability,
+                                             c.radio.latency_s,
+                                             c.radio.loss_probability,
+                                             c.radio.duplicate_probability,
+                                             c.radio.reorder_probability,
+                                             c.world.pwm_mode == skuba::sim::PwmMode::SwitchLevel};
+}
+
 } // namespace
 
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
     SimOptions opt;
+    skuba::interop::SslSimOptions ssl;
     try {
-        opt = parse_sim_options(argc, argv);
+        const std::vector<std::string> rest = skuba::interop::take_ssl_sim_options(argc, argv, ssl);
+        std::vector<const char *> args;
+        for (const std::string &a : rest) {
+            args.push_back(a.c_str());
+        }
+        opt = parse_sim_options(static_cast<int>(args.size()), args.data());
+        if (ssl.enabled && !opt.replay.empty()) {
+            throw std::invalid_argument(
+                "--ssl and --replay do not go together: a replay takes nothing from outside");
+        }
     } catch (const std::invalid_argument &e) {
         std::fprintf(stderr, "skuba-sim: %s\n(skuba-sim --help lists the options)\n", e.what());
         return 2;
     }
     if (opt.help) {
         std::fputs(sim_usage(), stdout);
+        std::fputs(skuba::interop::ssl_sim_usage(), stdout);
         return 0;
     }
     std::signal(SIGINT, on_signal);
@@ -64,21 +115,40 @@ int main(int argc, char **argv)
         if (!opt.replay.empty()) {
             sim.replay(std::move(recorded.inputs));
         }
+        fill_ssl_facts(opt.config, ssl);
+        const std::unique_ptr<skuba::interop::SslSimInterfaces> league =
+            skuba::interop::attach_ssl_sim_interfaces(bus, ssl);
+        if (league) {
+            std::printf(
+                "skuba-sim: league interfaces on: SSL-Vision %s, tracker %s, simulation protocol on UDP "
+                "%u (control), %u (blue), %u (yellow)\n",
+                ssl.vision_group.to_string().c_str(), ssl.tracker_group.to_string().c_str(), ssl.control_port,
+                ssl.blue_port, ssl.yellow_port);
+            std::fflush(stdout);
+        }
         RunLoop loop(sim, bus, RunOptions{opt.duration_s, opt.fast});
         skuba::ProgressLine progress("skuba-sim", opt.duration_s);
         const auto wall0 = std::chrono::steady_clock::now();
-        loop.run([] { return g_stop.load(); },
-                 [&] {
-                     if (opt.progress) {
-                         const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
-                         progress.update(sim.now_s(), sim.now_s(), wall.count(), "");
-                     }
-                 });
+        // The stop check comes after every slice and while paused: the simulation protocol's
+        // datagrams are answered there (what they publish is dispatched by the next slice).
+        loop.run(
+            [&] {
+                if (league) {
+                    league->poll(0);
+                }
+                return g_stop.load();
+            },
+            [&] {
+                if (opt.progress) {
+                    const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall0;
+                    progress.update(sim.now_s(), sim.now_s(), wall.count(), "");
+                }
+            });
         progress.finish();
         const double wall = loop.wall_s();
         const SimulationStats s = sim.stats();
-        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(), wall,
-                    wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
+        std::printf("skuba-sim: %.2f s simulated in %.2f s (%.1fx real time), %zu robots\n", sim.now_s(),
+                    wall, wall > 0 ? sim.now_s() / wall : 0.0, sim.robots().size());
         std::printf("  vision frames %llu, radio frames taken %llu, to robots %llu sent / %llu lost, "
                     "to host %llu sent / %llu lost\n",
                     static_cast<unsigned long long>(s.vision_frames),
@@ -91,11 +161,16 @@ int main(int argc, char **argv)
             std::printf("  replayed %s: %zu inputs not reached\n", opt.replay.c_str(), sim.replay_pending());
         }
         if (s.controls_rejected > 0) {
-            std::printf("  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
-                        static_cast<unsigned long long>(s.controls_rejected));
+            std::printf(
+                "  sim control refused: %llu parts (unknown robots, non-finite or off-surface values)\n",
+                static_cast<unsigned long long>(s.controls_rejected));
         }
         if (bus.undecodable() > 0) {
-            std::printf("  undecodable LCM messages dropped: %llu\n", static_cast<unsigned long long>(bus.undecodable()));
+            std::printf("  undecodable LCM messages dropped: %llu\n",
+                        static_cast<unsigned long long>(bus.undecodable()));
+        }
+        if (league) {
+            std::fputs(league->report().c_str(), stdout);
         }
         if (!opt.log.empty()) {
             std::printf("  LCM log: %s (%llu events; replay with lcm-logplayer)\n", opt.log.c_str(),

@@ -541,9 +541,9 @@ TEST(TeamAI, VisionDrivenModeRunsOneFramePerPeriodOfCaptureTime)
     }
     EXPECT_EQ(ai.counters().vision_frames, 120u);
     EXPECT_EQ(ai.counters().frames, 30u);
-    ASSERT_TRUE(ai.firstVisionTime_s().has_value());
-    EXPECT_DOUBLE_EQ(*ai.firstVisionTime_s(), 0.0);
-    EXPECT_DOUBLE_EQ(*ai.lastVisionTime_s(), 59 * kFrameS);
+    ASSERT_TRUE(ai.first_vision_time_s().has_value());
+    EXPECT_DOUBLE_EQ(*ai.first_vision_time_s(), 0.0);
+    EXPECT_DOUBLE_EQ(*ai.last_vision_time_s(), 59 * kFrameS);
 }
 
 TEST(TeamAI, VisionDrivenModeRunsOneFramePerCaptureWhenCapturesAreQuantisedTo1ms)
