@@ -1,0 +1,25 @@
+# Tests of the field viewer, the match report and their log reader (docs/viewer.md).
+add_executable(make_test_log make_test_log.cpp)
+target_link_libraries(make_test_log PRIVATE skuba_common skuba_lcm_cpp)
+target_compile_options(make_test_log PRIVATE -Wall -Wextra -Werror)
+
+skuba_gtest(test_viewer_log SOURCES test_viewer_log.cpp LIBS skuba_viewer LABELS unit)
+
+find_program(SKUBA_CHROMIUM chromium HINTS /usr/bin)
+find_program(SKUBA_TEST_PYTHON python3 HINTS /usr/bin NO_DEFAULT_PATH)
+if(SKUBA_CHROMIUM AND SKUBA_TEST_PYTHON)
+  # A real browser against skuba-view replaying the test log: positions at seeked times,
+  # seeks back and forth, frame steps, a screenshot with the team colours in place.
+  add_test(NAME viewer.browser_replay
+    COMMAND ${SKUBA_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer_browser.py
+            --view $<TARGET_FILE:skuba-view> --make-log $<TARGET_FILE:make_test_log>
+            --chromium ${SKUBA_CHROMIUM} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
+  set_tests_properties(viewer.browser_replay PROPERTIES LABELS "unit;browser" TIMEOUT 180)
+endif()
+if(SKUBA_TEST_PYTHON)
+  add_test(NAME viewer.report
+    COMMAND ${SKUBA_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py
+            --report ${PROJECT_BINARY_DIR}/bin/skuba-report --make-log $<TARGET_FILE:make_test_log>
+            --out ${CMAKE_CURRENT_BINARY_DIR}/report)
+  set_tests_properties(viewer.report PROPERTIES LABELS unit TIMEOUT 180)
+endif()
