@@ -126,6 +126,13 @@ int main(int argc, char **argv)
                 r.x = p.x;
                 r.y = p.y;
                 r.theta = skuba::wrap_angle(p.theta);
+                const auto ahead = robots_at(t + 1e-3); // the paths are straight lines: exact
+                for (const auto &q : ahead) {
+                    if (q.team == p.team && q.id == p.id) {
+                        r.vx = (q.x - p.x) / 1e-3;
+                        r.vy = (q.y - p.y) / 1e-3;
+                    }
+                }
                 r.battery_v = 16.0f;
                 r.capacitor_v = 200.0f;
                 gt.robots.push_back(r);
