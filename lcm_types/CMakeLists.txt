@@ -1,7 +1,8 @@
 # LCM message types of the project, generated with lcm-gen for C, C++, Java and Python.
 #   skuba_lcm_c     C library (the simulator's and tools' C code)
 #   skuba_lcm_cpp   header-only C++ types
-#   skuba_lcm_java  ${SKUBA_LCM_JAR}: the types for lcm-spy (tools/lcm-spy.sh)
+#   skuba_lcm_java  ${SKUBA_LCM_JAR}: the types for lcm-spy (tools/lcm-spy.sh), with the
+#                   "Skuba field" lcm-spy plugin of spy/ (docs/viewer.md)
 #   python          ${SKUBA_LCM_PYTHON_DIR}/skuba: put the directory on PYTHONPATH
 # Each .lcm file holds one struct named like the file (checked below).
 find_program(LCM_GEN lcm-gen REQUIRED)
@@ -55,13 +56,14 @@ add_dependencies(skuba_lcm_cpp skuba_lcm_cpp_headers)
 
 set(SKUBA_LCM_JAR ${CMAKE_CURRENT_BINARY_DIR}/skuba_lcm_types.jar CACHE INTERNAL "")
 set(SKUBA_LCM_PYTHON_DIR ${gen}/python CACHE INTERNAL "")
+file(GLOB spy_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spy/skuba/spy/*.java)
 add_custom_command(
   OUTPUT ${SKUBA_LCM_JAR}
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/classes
-  COMMAND ${Java_JAVAC_EXECUTABLE} --release 8 -cp ${LCM_JAR}
-          -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_sources}
+  COMMAND ${Java_JAVAC_EXECUTABLE} --release 8 -Xlint:-options -cp ${LCM_JAR}
+          -d ${CMAKE_CURRENT_BINARY_DIR}/classes ${java_sources} ${spy_sources}
   COMMAND ${Java_JAR_EXECUTABLE} cf ${SKUBA_LCM_JAR} -C ${CMAKE_CURRENT_BINARY_DIR}/classes .
-  DEPENDS ${java_sources}
+  DEPENDS ${java_sources} ${spy_sources}
   COMMENT "javac: skuba_lcm_types.jar"
   VERBATIM)
 add_custom_target(skuba_lcm_java ALL DEPENDS ${SKUBA_LCM_JAR})

@@ -3,7 +3,12 @@
 # is decoded. Debian's lcm-spy wrapper passes -Xincgc, which Java 17 rejects; this runs
 # the same class directly.
 #
-#   tools/lcm-spy.sh [--build DIR] [lcm-spy options]   e.g. --lcm-url='udpm://239.255.76.67:7667?ttl=0'
+#   tools/lcm-spy.sh [--build DIR] [--field CHANNEL]... [lcm-spy options]
+#                                    e.g. --lcm-url='udpm://239.255.76.67:7667?ttl=0'
+#
+# The jar carries the "Skuba field" plugin: right-click a SKUBA_VISION, SKUBA_GROUND_TRUTH or
+# SKUBA_AI_DEBUG_* channel for the field view; --field CHANNEL opens it as soon as the channel
+# appears (docs/viewer.md).
 #
 # To browse a log: lcm-logplayer-gui LOG (or lcm-logplayer LOG) in another terminal.
 set -euo pipefail
@@ -28,4 +33,8 @@ jchart=/usr/share/java/jchart2d.jar
 for jar in "$LCM_JAR" "$jchart"; do
   [ -f "$jar" ] || { echo "lcm-spy.sh: $jar missing (tools/setup-debian.sh installs it)" >&2; exit 1; }
 done
-exec java -cp "$LCM_JAR:$jchart:$SKUBA_LCM_JAR" lcm.spy.Spy "$@"
+main=lcm.spy.Spy
+for a in "$@"; do
+  if [ "$a" = "--field" ]; then main=skuba.spy.FieldLauncher; fi
+done
+exec java -cp "$LCM_JAR:$jchart:$SKUBA_LCM_JAR" "$main" "$@"

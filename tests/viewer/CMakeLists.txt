@@ -23,3 +23,13 @@ if(SKUBA_TEST_PYTHON)
             --out ${CMAKE_CURRENT_BINARY_DIR}/report)
   set_tests_properties(viewer.report PROPERTIES LABELS unit TIMEOUT 180)
 endif()
+
+# The lcm-spy plugin under Xvfb (tools/check-lcm-spy.sh; root for its network namespace,
+# skipped otherwise): its field views open from lcm-spy's menu and show both teams.
+find_program(SKUBA_XVFB Xvfb)
+if(SKUBA_XVFB)
+  add_test(NAME viewer.lcm_spy_plugin
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/check-lcm-spy.sh ${CMAKE_CURRENT_BINARY_DIR}/lcm-spy-check.png)
+  set_tests_properties(viewer.lcm_spy_plugin PROPERTIES LABELS "unit;gui" TIMEOUT 180 SKIP_RETURN_CODE 77
+    RUN_SERIAL ON)
+endif()
