@@ -15,6 +15,18 @@ if(SKUBA_CHROMIUM AND SKUBA_TEST_PYTHON)
             --view $<TARGET_FILE:skuba-view> --make-log $<TARGET_FILE:make_test_log>
             --chromium ${SKUBA_CHROMIUM} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
   set_tests_properties(viewer.browser_replay PROPERTIES LABELS "unit;browser" TIMEOUT 180)
+  # Live: skuba-view on udpm:// in a private network namespace while lcm-logplayer replays
+  # the log onto the bus (root; skipped otherwise).
+  find_program(SKUBA_LCM_LOGPLAYER lcm-logplayer)
+  if(SKUBA_LCM_LOGPLAYER)
+    add_test(NAME viewer.browser_live
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh ${SKUBA_TEST_PYTHON}
+              ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer_browser.py
+              --view $<TARGET_FILE:skuba-view> --make-log $<TARGET_FILE:make_test_log>
+              --chromium ${SKUBA_CHROMIUM} --out ${CMAKE_CURRENT_BINARY_DIR}/browser_live
+              --live udpm://239.255.76.67:7667?ttl=0 --logplayer ${SKUBA_LCM_LOGPLAYER})
+    set_tests_properties(viewer.browser_live PROPERTIES LABELS "unit;browser" TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endif()
 endif()
 if(SKUBA_TEST_PYTHON)
   add_test(NAME viewer.report

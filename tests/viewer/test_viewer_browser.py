@@ -5,6 +5,9 @@ forwards, by the slider, by frame steps and by playing), count hostile commands 
 stopping, and its screenshot must show each team's colour where its robots are.
 
   test_viewer_browser.py --view BIN --make-log BIN --chromium BIN --out DIR [--figure PNG]
+  test_viewer_browser.py ... --live URL --logplayer BIN
+      live mode instead: skuba-view on the LCM bus at URL while lcm-logplayer replays the
+      log onto it; every drawn frame must be one moment of the known paths.
 """
 import argparse
 import json
@@ -76,6 +79,50 @@ def check_state(state, t_expected, label):
           f"{label}: ball {b} != ({bx}, {by}, {bz})")
 
 
+def live_test(args, log):
+    view = subprocess.Popen([args.view, "--lcm-url", args.live, "--port", "0"], stdout=subprocess.PIPE, text=True)
+    player = browser = None
+    try:
+        m = re.search(r"http://127\.0\.0\.1:(\d+)/", view.stdout.readline())
+        if not m:
+            raise RuntimeError("skuba-view did not say where it serves")
+        player = subprocess.Popen(["sh", "-c", f'while "{args.logplayer}" --lcm-url="{args.live}" "{log}"; do :; done'],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        browser = Browser(args.chromium)
+        browser.navigate(f"http://127.0.0.1:{m.group(1)}/")
+        seen = 0
+        deadline = time.monotonic() + 60
+        last_t = None
+        while seen < 20 and time.monotonic() < deadline:
+            try:
+                st = json.loads(browser.evaluate("document.getElementById('state').textContent"))
+            except (json.JSONDecodeError, RuntimeError):
+                st = {}
+            if st.get("mode") == "live" and st.get("source") == "ground_truth" and st["t"] != last_t:
+                last_t = st["t"]
+                b0 = next(r for r in st["robots"] if (r["team"], r["id"]) == ("blue", 0))
+                t = round((b0["x"] + 3.0) / TRUTH_PERIOD_S) * TRUTH_PERIOD_S  # blue 0 runs x = -3 + t
+                check_state(dict(st, t=t), t, f"live frame {seen}")
+                seen += 1
+            time.sleep(0.1)
+        check(seen >= 20, f"live: only {seen} frames drawn from the bus")
+        check(view.poll() is None, "skuba-view exited")
+    finally:
+        if browser:
+            browser.close()
+        if player:
+            os.kill(player.pid, 15)
+            player.wait()
+        view.terminate()
+        out, _ = view.communicate(timeout=10)
+        print(out.strip())
+    if failures:
+        print(f"{len(failures)} failure(s)")
+        return 1
+    print("viewer live test: all checks passed")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--view", required=True)
@@ -83,10 +130,14 @@ def main():
     ap.add_argument("--chromium", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--figure", help="also save the screenshot here (docs/figures/viewer.png)")
+    ap.add_argument("--live", metavar="URL", help="test live mode on this LCM URL")
+    ap.add_argument("--logplayer", default="lcm-logplayer")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     log = os.path.join(args.out, "viewer_test.lcmlog")
     subprocess.run([args.make_log, log], check=True, stdout=subprocess.DEVNULL)
+    if args.live:
+        return live_test(args, log)
 
     view = subprocess.Popen([args.view, "--log", log, "--port", "0"], stdout=subprocess.PIPE, text=True)
     browser = None

@@ -14,7 +14,7 @@ export class View {
     this.scale = 50; // px per m
     this.cx = 0; this.cy = 0; // field point at the canvas centre
     this.fitted = true;
-    this.geometry = null;
+    this.geometry = null; // from the server's hello
   }
   fit() {
     const g = this.geometry; if (!g) return;

@@ -8,13 +8,7 @@ const params = new URLSearchParams(location.search);
 const canvas = $('field');
 const ctx = canvas.getContext('2d');
 const view = new View(canvas);
-const DEFAULT_GEOMETRY = { // common/field_geometry.hpp, until the server's hello arrives
-  length_m: 9, width_m: 6, line_width_m: 0.01, boundary_width_m: 0.3, goal_width_m: 1, goal_depth_m: 0.18,
-  goal_height_m: 0.16, defense_shape: 'rectangle', defense_depth_m: 1, defense_width_m: 2,
-  defense_radius_m: 0.8, defense_stretch_m: 0.35, center_circle_radius_m: 0.5, penalty_mark_distance_m: 6,
-  robot_radius_m: 0.09, ball_radius_m: 0.0215,
-};
-view.geometry = DEFAULT_GEOMETRY;
+// The field comes from the server's hello (common/field_geometry.hpp), before anything is drawn.
 
 let store = new Map(); // key -> {ch, type, utime, d}
 let player = { mode: 'connecting', t: 0, duration: 0, playing: false, speed: 1, utime: 0 };
@@ -40,7 +34,7 @@ function connect() {
 export function send(cmd) { if (ws && ws.readyState === WebSocket.OPEN) ws.send(cmd); }
 
 function onHello(m) {
-  if (m.geometry) view.geometry = { ...DEFAULT_GEOMETRY, ...m.geometry };
+  if (m.geometry) view.geometry = m.geometry;
   if (view.fitted) view.fit();
   player.mode = m.mode;
   player.duration = m.duration ?? 0;
@@ -113,6 +107,7 @@ function draw() {
   resize();
   const g = view.geometry;
   ctx.fillStyle = '#101418'; ctx.fillRect(0, 0, canvas.clientWidth, canvas.clientHeight);
+  if (!g) return; // not connected yet
   drawField(ctx, view, g);
   const ref = store.get('SKUBA_REFEREE')?.d;
   if (ref && ref.has_designated_position) drawDesignated(ctx, view, ref.designated_x_mm / 1000, ref.designated_y_mm / 1000);
