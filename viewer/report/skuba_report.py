@@ -53,13 +53,20 @@ def read_log(path, stats):
         buf = f.read()
     pos, n = 0, len(buf)
     sync = struct.pack(">I", SYNC)
+    in_bad = False  # one damaged stretch counts once, however many false sync words it holds
+
+    def bad(pos):
+        nonlocal in_bad
+        if not in_bad:
+            stats["bad_regions"] += 1
+        in_bad = True
+        return buf.find(sync, pos + 1)
+
     while pos + 28 <= n:
         if buf[pos:pos + 4] != sync:
-            nxt = buf.find(sync, pos + 1)
-            stats["bad_regions"] += 1
-            if nxt < 0:
+            pos = bad(pos)
+            if pos < 0:
                 break
-            pos = nxt
             continue
         _, utime, clen, dlen = struct.unpack_from(">qqii", buf, pos + 4)
         end = pos + 28 + clen + dlen
@@ -67,18 +74,18 @@ def read_log(path, stats):
             if end > n and 0 < clen <= 255 and dlen >= 0:
                 stats["truncated"] += 1
                 break
-            stats["bad_regions"] += 1
-            nxt = buf.find(sync, pos + 1)
-            if nxt < 0:
+            pos = bad(pos)
+            if pos < 0:
                 break
-            pos = nxt
             continue
-        try:
-            channel = buf[pos + 28:pos + 28 + clen].decode("ascii")
-        except UnicodeDecodeError:
-            stats["bad_regions"] += 1
-            pos += 1
+        channel = buf[pos + 28:pos + 28 + clen]
+        if any(c < 0x20 or c >= 0x7F for c in channel):
+            pos = bad(pos)
+            if pos < 0:
+                break
             continue
+        in_bad = False
+        channel = channel.decode("ascii")
         yield utime, channel, buf[pos + 28 + clen:end]
         pos = end
 
@@ -222,25 +229,30 @@ class Report:
         except NoData:
             ok = False
         if ok:
-            fig.suptitle(title)
             fig.savefig(os.path.join(self.out, name + ".png"), bbox_inches="tight")
-            self.sections.append((title, f'<img src="{name}.png" alt="{html.escape(title)}">'))
+            self.sections.append((title, f'<img src="{name}.png" alt="{html.escape(title)}">', True))
         else:
-            self.sections.append((title, f'<p class="nodata">no data ({html.escape(needs)})</p>'))
+            self.sections.append((title, f'<p class="nodata">no data ({html.escape(needs)})</p>', True))
         plt.close(fig)
 
     def text(self, title, body_html):
-        self.sections.append((title, body_html))
+        self.sections.append((title, body_html, False))
 
     def write(self, title, source):
         parts = [f"<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>{html.escape(title)}</title>",
-                 "<style>body{font:14px system-ui,sans-serif;max-width:1000px;margin:auto;padding:1em}"
-                 "img{max-width:100%}table{border-collapse:collapse}td,th{padding:2px 8px;text-align:left}"
-                 ".nodata{color:#888;font-style:italic}h2{border-bottom:1px solid #ccc}</style></head><body>",
+                 "<style>body{font:13px system-ui,sans-serif;max-width:1400px;margin:auto;padding:0 1em}"
+                 "img{width:100%}table{border-collapse:collapse}td,th{padding:1px 8px;text-align:left;"
+                 "vertical-align:top}.nodata{color:#888;font-style:italic}h2{font-size:15px;margin:.6em 0 .2em;"
+                 "border-bottom:1px solid #ccc}.plots{display:grid;grid-template-columns:1fr 1fr;gap:0 1.5em}"
+                 "</style></head><body>",
                  f"<h1>{html.escape(title)}</h1><p>{html.escape(source)}</p>"]
-        for t, body in self.sections:
-            parts.append(f"<h2>{html.escape(t)}</h2>{body}")
-        parts.append("</body></html>")
+        plots = []
+        for t, body, is_plot in self.sections:
+            if is_plot:
+                plots.append(f"<section><h2>{html.escape(t)}</h2>{body}</section>")
+            else:
+                parts.append(f"<h2>{html.escape(t)}</h2>{body}")
+        parts.append('<div class="plots">' + "".join(plots) + "</div></body></html>")
         with open(os.path.join(self.out, "index.html"), "w") as f:
             f.write("\n".join(parts))
 
