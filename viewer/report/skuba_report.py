@@ -245,7 +245,7 @@ class Report:
                  "vertical-align:top}.nodata{color:#888;font-style:italic}h2{font-size:15px;margin:.6em 0 .2em;"
                  "border-bottom:1px solid #ccc}.plots{display:grid;grid-template-columns:1fr 1fr;gap:0 1.5em}"
                  "</style></head><body>",
-                 f"<h1>{html.escape(title)}</h1><p>{html.escape(source)}</p>"]
+                 f"<h1>{html.escape(title)}</h1><p>{html.escape(os.path.basename(source))}</p>"]
         plots = []
         for t, body, is_plot in self.sections:
             if is_plot:

@@ -38,7 +38,7 @@ function onHello(m) {
   if (view.fitted) view.fit();
   player.mode = m.mode;
   player.duration = m.duration ?? 0;
-  $('source').textContent = `${m.mode}: ${m.source}`;
+  $('source').textContent = `${m.mode}: ${String(m.source).split('/').pop()}`;
   $('source').title = m.source;
   $('log-controls').hidden = m.mode !== 'log';
   $('slider').max = String(player.duration);
