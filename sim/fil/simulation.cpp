@@ -1,9 +1,11 @@
-#include "simulation.hpp"
+#include "sim/fil/simulation.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
+#include "common/channels.hpp"
+#include "common/constants.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 
@@ -12,27 +14,12 @@ namespace skuba::sim {
 namespace {
 
 constexpr int64_t kClocksPerUs = kClockHz / 1'000'000;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDefenseDepthM = 1.0; // Division B defence area (the AI's field geometry)
-constexpr double kDefenseWidthM = 2.0;
-
-int teamIndex(Team t) { return static_cast<int>(t); }
+constexpr std::size_t kMaxRadioPayloadBytes = 64; // radio_frame_t.lcm: 0..64 bytes on air
 
 } // namespace
 
-std::string Simulation::radioCommandChannel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_CMD_BLUE" : "SKUBA_RADIO_CMD_YELLOW";
-}
-
-std::string Simulation::radioFeedbackChannel(Team t)
-{
-    return t == Team::Blue ? "SKUBA_RADIO_FB_BLUE" : "SKUBA_RADIO_FB_YELLOW";
-}
-
 Simulation::Simulation(const SimulationConfig &config, Bus &bus)
-    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world)),
-      next_kickoff_(config.game.first_kickoff)
+    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world))
 {
     if (cfg_.robots_blue < 0 || cfg_.robots_blue > 16 || cfg_.robots_yellow < 0 || cfg_.robots_yellow > 16) {
         throw std::invalid_argument("Simulation: 0..16 robots per team");
@@ -47,35 +34,31 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
-    rebuildSensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
+    rebuild_sensors(skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
                                         cfg_.camera.latency_s, cfg_.camera.drop_probability,
                                         cfg_.radio.latency_s, cfg_.radio.loss_probability,
                                         cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
                                         cfg_.world.pwm_mode == PwmMode::SwitchLevel});
 
-    referee_.stage = skuba::referee_t::STAGE_NORMAL_FIRST_HALF;
-    referee_.command = skuba::referee_t::COMMAND_HALT;
-    referee_.yellow.name = "yellow";
-    referee_.blue.name = "blue";
-    referee_.blue_team_on_positive_half = cfg_.game.blue_on_positive_half;
-    placeForKickoff();
-    if (cfg_.game.enabled) {
-        setCommand(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    }
+    place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
         bus_.subscribe<skuba::radio_frame_t>(
-            radioCommandChannel(team), [this, team](const skuba::radio_frame_t &f) {
+            channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
                 ++stats_.commands_received;
+                if (f.length < 0 || static_cast<std::size_t>(f.length) != f.payload.size() ||
+                    f.payload.size() > kMaxRadioPayloadBytes) {
+                    ++stats_.commands_rejected; // no radio carries it
+                    return;
+                }
                 FirmwareRobot *r = robot(team, f.robot_id);
                 if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
                     return; // no such robot on the field: the frame goes nowhere
                 }
-                links_[r->index()]->to_robot.send(nowUs(), f.payload);
+                links_[r->index()]->to_robot.send(now_us(), f.payload);
             });
     }
-    bus_.subscribe<skuba::sim_control_t>("SKUBA_SIM_CONTROL",
+    bus_.subscribe<skuba::sim_control_t>(channel::kSimControl,
                                          [this](const skuba::sim_control_t &m) { control(m); });
 
     // Physics steps divide the firmware tick, so every tick latches sensors of exactly its
@@ -83,19 +66,19 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     if (cfg_.physics_steps_per_tick < 1 || cfg_.physics_steps_per_tick > 8) {
         throw std::invalid_argument("Simulation: 1..8 physics steps per firmware tick");
     }
-    const int64_t physics = clocksPerPeriod(HAL_TICK_HZ) / cfg_.physics_steps_per_tick;
-    scheduler_.add("physics", physics, physics, [this](int64_t t) { physicsStep(t); });
+    const int64_t physics = clocks_per_period(HAL_TICK_HZ) / cfg_.physics_steps_per_tick;
+    scheduler_.add("physics", physics, physics, [this](int64_t t) { physics_step(t); });
     // The boards start ticking once the FPGAs have sampled the sensors (after the first
     // physics step), as the firmware boots after the bitstream's ADC sequencer runs.
-    scheduler_.add("main boards", clocksPerPeriod(HAL_TICK_HZ), clocksPerPeriod(HAL_TICK_HZ),
-                   [this](int64_t t) { mainBoards(t); });
-    scheduler_.add("kicker boards", clocksPerPeriod(KICKER_HAL_TICK_HZ), clocksPerPeriod(KICKER_HAL_TICK_HZ),
-                   [this](int64_t t) { kickerBoards(t); });
+    scheduler_.add("main boards", clocks_per_period(HAL_TICK_HZ), clocks_per_period(HAL_TICK_HZ),
+                   [this](int64_t t) { main_boards(t); });
+    scheduler_.add("kicker boards", clocks_per_period(KICKER_HAL_TICK_HZ), clocks_per_period(KICKER_HAL_TICK_HZ),
+                   [this](int64_t t) { kicker_boards(t); });
     scheduler_.add("truth", static_cast<int64_t>(kClockHz / cfg_.ground_truth_hz), 0,
-                   [this](int64_t) { publishTruth(); });
+                   [this](int64_t) { publish_truth(); });
 }
 
-void Simulation::rebuildSensors(const skuba::sim_realism_t &r)
+void Simulation::rebuild_sensors(const skuba::sim_realism_t &r)
 {
     // Rebuilt sensors draw from fresh streams of the run seed: a realism change is part
     // of the run's inputs, so the run stays reproducible.
@@ -116,7 +99,7 @@ void Simulation::rebuildSensors(const skuba::sim_realism_t &r)
     links_.clear();
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         const RobotPlant &p = world_->robot(i);
-        links_.push_back(std::make_unique<RadioLink>(radio, seed, teamIndex(p.team()), p.id()));
+        links_.push_back(std::make_unique<RadioLink>(radio, seed, team_index(p.team()), p.id()));
     }
     world_->set_pwm_mode(r.switch_level_pwm ? PwmMode::SwitchLevel : PwmMode::Averaged);
     ++radio_seed_salt_;
@@ -133,59 +116,56 @@ FirmwareRobot *Simulation::robot(Team team, int id)
     return nullptr;
 }
 
-size_t Simulation::addTask(std::string name, std::int64_t period_clocks, Scheduler::Task task)
+size_t Simulation::add_task(std::string name, std::int64_t period_clocks, Scheduler::Task task)
 {
     return scheduler_.add(std::move(name), period_clocks, 0, std::move(task));
 }
 
-void Simulation::runUntil(std::int64_t until_clocks)
+void Simulation::run_until(std::int64_t until_clocks)
 {
     if (paused_) {
-        bus_.handleReady();
+        bus_.handle_ready();
         return;
     }
     if (step_end_clocks_ >= 0 && until_clocks > step_end_clocks_) {
         until_clocks = step_end_clocks_;
     }
-    scheduler_.runUntil(until_clocks);
+    scheduler_.run_until(until_clocks);
     if (step_end_clocks_ >= 0 && scheduler_.now() >= step_end_clocks_) {
         paused_ = true;
         step_end_clocks_ = -1;
     }
 }
 
-void Simulation::advance(double seconds) { runUntil(scheduler_.now() + clocksFromSeconds(seconds)); }
+void Simulation::advance(double seconds) { run_until(scheduler_.now() + clocks_from_seconds(seconds)); }
 
-void Simulation::physicsStep(std::int64_t now_clocks)
+void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
     const int64_t start_us = world_->time_us();
     world_->step_to(end_us);
     for (auto &r : robots_) {
-        r.afterPhysicsStep(start_us, end_us);
+        r.after_physics_step(start_us, end_us);
     }
-    bus_.setTime(end_us);
+    bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
-        bus_.publish("SKUBA_VISION", frame);
+        bus_.publish(channel::kVision, frame);
         ++stats_.vision_frames;
-    }
-    if (cfg_.game.enabled) {
-        gameController();
     }
 }
 
-void Simulation::mainBoards(std::int64_t now_clocks)
+void Simulation::main_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    bus_.setTime(now_us);
-    bus_.handleReady();
+    bus_.set_time(now_us);
+    bus_.handle_ready();
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         for (const RadioDelivery &d : link.to_robot.receive(now_us)) {
-            r.radioReceive(d.payload);
+            r.radio_receive(d.payload);
         }
-        r.mainBoardTick(now_us);
-        std::vector<uint8_t> tx = r.radioTransmit();
+        r.main_board_tick(now_us);
+        std::vector<uint8_t> tx = r.radio_transmit();
         if (!tx.empty()) {
             link.to_host.send(now_us, std::move(tx));
         }
@@ -199,23 +179,23 @@ void Simulation::mainBoards(std::int64_t now_clocks)
             f.sequence = static_cast<int32_t>(d.sequence);
             f.payload = d.payload;
             f.length = static_cast<int16_t>(f.payload.size());
-            bus_.publish(radioFeedbackChannel(p.team()), f);
+            bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
 }
 
-void Simulation::kickerBoards(std::int64_t now_clocks)
+void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
     for (auto &r : robots_) {
-        r.kickerBoardTick(now_us);
+        r.kicker_board_tick(now_us);
     }
 }
 
-void Simulation::publishTruth()
+void Simulation::publish_truth()
 {
-    bus_.setTime(nowUs());
-    bus_.publish("SKUBA_GROUND_TRUTH", world_->ground_truth());
+    bus_.set_time(now_us());
+    bus_.publish(channel::kGroundTruth, world_->ground_truth());
 }
 
 SimulationStats Simulation::stats() const
@@ -250,9 +230,9 @@ void Simulation::control(const skuba::sim_control_t &m)
         break;
     }
     for (const auto &p : m.robots) {
-        const Team team = p.team == 0 ? Team::Blue : Team::Yellow;
-        FirmwareRobot *r = robot(team, p.robot_id);
-        if (r == nullptr) {
+        FirmwareRobot *r = (p.team == 0 || p.team == 1) ? robot(static_cast<Team>(p.team), p.robot_id) : nullptr;
+        if (r == nullptr || !placement_valid(p)) {
+            ++stats_.controls_rejected; // no such robot, or a pose no robot can take
             continue;
         }
         world_->set_robot_present(r->index(), p.present);
@@ -261,99 +241,88 @@ void Simulation::control(const skuba::sim_control_t &m)
         }
     }
     if (m.place_ball) {
-        world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        if (ball_placement_valid(m.ball)) {
+            world_->place_ball({m.ball.x, m.ball.y, m.ball.z}, {m.ball.vx, m.ball.vy, m.ball.vz});
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
     if (m.carpet >= 0 && m.carpet <= 2) {
         world_->set_carpet(m.carpet);
+    } else if (m.carpet != skuba::sim_control_t::CARPET_KEEP) {
+        ++stats_.controls_rejected;
     }
     if (m.set_realism) {
-        rebuildSensors(m.realism);
+        if (realism_valid(m.realism)) {
+            rebuild_sensors(m.realism);
+        } else {
+            ++stats_.controls_rejected;
+        }
     }
 }
 
-// ---- A small game controller: kick-offs, goals, scores ------------------------------
+// ---- What SKUBA_SIM_CONTROL may ask for: finite values on the playing surface -------
 
-void Simulation::setCommand(int8_t command)
+namespace {
+
+bool finite_in(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
+
+constexpr double kMaxPlacedSpeed_m_s = 20.0;    // beyond any robot or kick
+constexpr double kMaxPlacedOmega_rad_s = 100.0;
+constexpr double kMaxBallHeight_m = 5.0;
+
+} // namespace
+
+bool Simulation::on_surface(double x_m, double y_m) const
 {
-    referee_.command = command;
-    ++referee_.command_counter;
-    referee_.command_timestamp = nowUs();
-    command_since_s_ = nowS();
-    publishReferee();
+    const FieldGeometry &f = world_->config().field;
+    return finite_in(x_m, f.half_length_m() + f.boundary_width_m) && finite_in(y_m, f.half_width_m() + f.boundary_width_m);
 }
 
-void Simulation::publishReferee()
+bool Simulation::placement_valid(const skuba::sim_robot_placement_t &p) const
 {
-    referee_.utime = nowUs();
-    referee_.packet_timestamp = nowUs();
-    last_referee_us_ = nowUs();
-    bus_.setTime(nowUs());
-    bus_.publish("SKUBA_REFEREE", referee_);
+    if (!p.present) {
+        return true; // taken off the field: the pose is not used
+    }
+    return on_surface(p.x, p.y) && finite_in(p.theta, 1e3) && finite_in(p.vx, kMaxPlacedSpeed_m_s) &&
+           finite_in(p.vy, kMaxPlacedSpeed_m_s) && finite_in(p.omega, kMaxPlacedOmega_rad_s);
 }
 
-void Simulation::placeForKickoff()
+bool Simulation::ball_placement_valid(const skuba::sim_ball_placement_t &b) const
 {
-    // Ball on the centre mark; each team in its own half in a fixed formation.
+    return on_surface(b.x, b.y) && std::isfinite(b.z) && b.z >= 0.0 && b.z <= kMaxBallHeight_m &&
+           finite_in(b.vx, kMaxPlacedSpeed_m_s) && finite_in(b.vy, kMaxPlacedSpeed_m_s) &&
+           finite_in(b.vz, kMaxPlacedSpeed_m_s);
+}
+
+bool Simulation::realism_valid(const skuba::sim_realism_t &r)
+{
+    auto probability = [](double p) { return std::isfinite(p) && p >= 0.0 && p <= 1.0; };
+    auto nonneg = [](double v, double hi) { return std::isfinite(v) && v >= 0.0 && v <= hi; };
+    return nonneg(r.vision_position_sigma_m, 1.0) && nonneg(r.vision_angle_sigma_rad, kPi) &&
+           nonneg(r.vision_latency_s, 1.0) && probability(r.vision_drop_probability) &&
+           nonneg(r.radio_latency_s, 1.0) && probability(r.radio_loss_probability) &&
+           probability(r.radio_duplicate_probability) && probability(r.radio_reorder_probability);
+}
+
+// The robots enter the field once, before the match: each team in its own half in a
+// fixed formation, the ball on the centre mark. (During a match only SKUBA_SIM_CONTROL
+// moves anything; the referee never does.)
+void Simulation::place_initial_formation()
+{
     world_->place_ball({0.0, 0.0, world_->config().ball.radius_m});
-    const double half_len = world_->config().field.length_m / 2.0;
+    const double half_len = world_->config().field.half_length_m();
     const Pose2d spots[6] = {{-half_len + 0.3, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {-1.5, 1.2, 0.0},
                              {-1.5, -1.2, 0.0},           {-2.5, 0.8, 0.0}, {-2.5, -0.8, 0.0}};
     for (auto &r : robots_) {
         const RobotPlant &p = world_->robot(r.index());
-        const bool positive_half = (p.team() == Team::Blue) == cfg_.game.blue_on_positive_half;
+        const bool positive_half = (p.team() == Team::Blue) == cfg_.blue_on_positive_half;
         Pose2d pose = spots[p.id() % 6];
         pose.x_m -= 0.4 * (p.id() / 6);
         if (positive_half) {
             pose = Pose2d{-pose.x_m, -pose.y_m, kPi};
         }
         world_->place_robot(r.index(), pose);
-    }
-}
-
-void Simulation::gameController()
-{
-    const double t = nowS();
-    const auto &fc = world_->config().field;
-    const BallState ball = world_->ball_state();
-    const int8_t c = referee_.command;
-    const bool kickoff_prep = c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE ||
-                              c == skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW;
-    if (kickoff_prep && t - command_since_s_ >= cfg_.game.ready_s) {
-        setCommand(skuba::referee_t::COMMAND_NORMAL_START);
-    } else if (c == skuba::referee_t::COMMAND_STOP && t - command_since_s_ >= cfg_.game.after_goal_s) {
-        placeForKickoff();
-        setCommand(next_kickoff_ == Team::Blue ? skuba::referee_t::COMMAND_PREPARE_KICKOFF_BLUE
-                                               : skuba::referee_t::COMMAND_PREPARE_KICKOFF_YELLOW);
-    } else if (c == skuba::referee_t::COMMAND_NORMAL_START || c == skuba::referee_t::COMMAND_FORCE_START) {
-        const double bx = ball.position_m.x();
-        const bool in_mouth = std::abs(ball.position_m.y()) < fc.goal_width_m / 2.0;
-        const double line = fc.length_m / 2.0 + world_->config().ball.radius_m;
-        if (in_mouth && std::abs(bx) > line) {
-            // The team defending the other goal scored.
-            const bool positive_goal = bx > 0.0;
-            const Team scorer =
-                (positive_goal != cfg_.game.blue_on_positive_half) ? Team::Blue : Team::Yellow;
-            stats_.goals.push_back(Goal{t, scorer});
-            (scorer == Team::Blue ? referee_.blue : referee_.yellow).score += 1;
-            next_kickoff_ = scorer == Team::Blue ? Team::Yellow : Team::Blue;
-            setCommand(skuba::referee_t::COMMAND_STOP);
-        } else if (std::abs(bx) > fc.length_m / 2.0 + 0.05 ||
-                   std::abs(ball.position_m.y()) > fc.width_m / 2.0 + 0.05) {
-            // Out of play: the controller puts the ball back at the nearest point inside,
-            // 0.2 m from the lines and out of the defence areas (1 m x 2 m), where no
-            // attacker may go.
-            double x = std::clamp(bx, -fc.length_m / 2.0 + 0.2, fc.length_m / 2.0 - 0.2);
-            const double y = std::clamp(ball.position_m.y(), -fc.width_m / 2.0 + 0.2, fc.width_m / 2.0 - 0.2);
-            const double defense_front = fc.length_m / 2.0 - kDefenseDepthM - 0.2;
-            if (std::abs(y) < kDefenseWidthM / 2.0 + 0.2 && std::abs(x) > defense_front) {
-                x = std::copysign(defense_front, x);
-            }
-            world_->place_ball({x, y, world_->config().ball.radius_m});
-            setCommand(skuba::referee_t::COMMAND_FORCE_START);
-        }
-    }
-    if (nowUs() - last_referee_us_ >= 100'000) {
-        publishReferee(); // 10 Hz, like the SSL game controller
     }
 }
 
