@@ -96,6 +96,26 @@ SKUBA_VIEW_MEMBER(distance_m)
 SKUBA_VIEW_MEMBER(description)
 SKUBA_VIEW_MEMBER(text)
 SKUBA_VIEW_MEMBER(origin)
+SKUBA_VIEW_MEMBER(victim_bot)
+SKUBA_VIEW_MEMBER(has_location)
+SKUBA_VIEW_MEMBER(location_x)
+SKUBA_VIEW_MEMBER(location_y)
+SKUBA_VIEW_MEMBER(has_kick_location)
+SKUBA_VIEW_MEMBER(kick_location_x)
+SKUBA_VIEW_MEMBER(kick_location_y)
+SKUBA_VIEW_MEMBER(has_end_location)
+SKUBA_VIEW_MEMBER(end_location_x)
+SKUBA_VIEW_MEMBER(end_location_y)
+SKUBA_VIEW_MEMBER(speed_diff)
+SKUBA_VIEW_MEMBER(distance)
+SKUBA_VIEW_MEMBER(duration)
+SKUBA_VIEW_MEMBER(max_ball_height)
+SKUBA_VIEW_MEMBER(precision)
+SKUBA_VIEW_MEMBER(kicking_team)
+SKUBA_VIEW_MEMBER(chipped)
+SKUBA_VIEW_MEMBER(num_robots_allowed)
+SKUBA_VIEW_MEMBER(num_robots_on_field)
+SKUBA_VIEW_MEMBER(message)
 
 template <class S> void put_struct(JsonWriter &w, const S &s)
 {
@@ -122,6 +142,26 @@ template <class S> void put_struct(JsonWriter &w, const S &s)
     SKUBA_VIEW_OPT(w, s, description);
     SKUBA_VIEW_OPT(w, s, text);
     SKUBA_VIEW_OPT(w, s, origin);
+    SKUBA_VIEW_OPT(w, s, victim_bot);
+    SKUBA_VIEW_OPT(w, s, has_location);
+    SKUBA_VIEW_OPT(w, s, location_x);
+    SKUBA_VIEW_OPT(w, s, location_y);
+    SKUBA_VIEW_OPT(w, s, has_kick_location);
+    SKUBA_VIEW_OPT(w, s, kick_location_x);
+    SKUBA_VIEW_OPT(w, s, kick_location_y);
+    SKUBA_VIEW_OPT(w, s, has_end_location);
+    SKUBA_VIEW_OPT(w, s, end_location_x);
+    SKUBA_VIEW_OPT(w, s, end_location_y);
+    SKUBA_VIEW_OPT(w, s, speed_diff);
+    SKUBA_VIEW_OPT(w, s, distance);
+    SKUBA_VIEW_OPT(w, s, duration);
+    SKUBA_VIEW_OPT(w, s, max_ball_height);
+    SKUBA_VIEW_OPT(w, s, precision);
+    SKUBA_VIEW_OPT(w, s, kicking_team);
+    SKUBA_VIEW_OPT(w, s, chipped);
+    SKUBA_VIEW_OPT(w, s, num_robots_allowed);
+    SKUBA_VIEW_OPT(w, s, num_robots_on_field);
+    SKUBA_VIEW_OPT(w, s, message);
     w.end_object();
 }
 
@@ -145,6 +185,7 @@ SKUBA_VIEW_MEMBER(ball_placement_failures)
 SKUBA_VIEW_MEMBER(can_place_ball)
 SKUBA_VIEW_MEMBER(bot_substitution_intent)
 SKUBA_VIEW_MEMBER(on_positive_half)
+SKUBA_VIEW_MEMBER(ball_placement_failures_reached)
 
 template <class Team> void put_team(JsonWriter &w, const Team &t)
 {
@@ -165,6 +206,7 @@ template <class Team> void put_team(JsonWriter &w, const Team &t)
     SKUBA_VIEW_OPT(w, t, can_place_ball);
     SKUBA_VIEW_OPT(w, t, bot_substitution_intent);
     SKUBA_VIEW_OPT(w, t, on_positive_half);
+    SKUBA_VIEW_OPT(w, t, ball_placement_failures_reached);
     w.end_object();
 }
 

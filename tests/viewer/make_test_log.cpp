@@ -19,6 +19,7 @@
 #include "common/channels.hpp"
 #include "common/constants.hpp"
 #include "skuba/ai_debug_t.hpp"
+#include "skuba/game_event_t.hpp"
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
@@ -85,6 +86,40 @@ private:
     lcm::LogFile log_;
     std::int64_t n_ = 0;
 };
+
+// The game events of the test log: (time s, type, team, robot, x, y).
+struct EventSpec {
+    double t;
+    std::int16_t type;
+    std::int8_t team, bot;
+    double x, y;
+};
+const std::vector<EventSpec> &events()
+{
+    static const std::vector<EventSpec> e = {
+        {3.0, skuba::game_event_t::TYPE_GOAL, 0, 0, 4.5, 0.1},
+        {3.9, skuba::game_event_t::TYPE_BALL_LEFT_FIELD_TOUCH_LINE, 1, 3, 0.9, 3.0},
+        {4.5, skuba::game_event_t::TYPE_BOT_CRASH_UNIQUE, 1, 0, -0.5, -1.0},
+    };
+    return e;
+}
+
+skuba::game_event_t make_event(const EventSpec &s)
+{
+    skuba::game_event_t g{};
+    g.utime = kStartUs + static_cast<std::int64_t>(std::llround(s.t * 1e6));
+    g.type = s.type;
+    g.origin = "auto-referee";
+    g.by_team = s.team;
+    g.by_bot = s.bot;
+    g.victim_bot = -1;
+    g.has_location = true;
+    g.location_x = s.x;
+    g.location_y = s.y;
+    g.kicking_team = -1;
+    g.message = "test";
+    return g;
+}
 
 } // namespace
 
@@ -233,6 +268,22 @@ int main(int argc, char **argv)
                 r.has_designated_position = t >= 4.0 && t < 5.0;
                 r.designated_x_mm = 500.0;
                 r.designated_y_mm = -250.0;
+                r.has_next_command = t >= 4.0 && t < 5.0;
+                r.next_command = skuba::referee_t::COMMAND_DIRECT_FREE_BLUE;
+                r.current_action_time_remaining_us = r.has_next_command ? static_cast<std::int64_t>((5.0 - t) * 30e6) : 0;
+                r.status_message = t >= 4.0 && t < 5.0 ? "ball left the field" : "";
+                if (t >= 4.0) {
+                    r.yellow.yellow_card_times_us = {static_cast<std::int64_t>((124.0 - t) * 1e6)};
+                    r.yellow.n_yellow_card_times = 1;
+                    r.yellow.foul_counter = 1;
+                }
+                r.blue.max_allowed_bots = r.yellow.max_allowed_bots = 6;
+                for (const auto &e : events()) { // the events since the game last ran: after 3.9 s
+                    if (e.t <= t && e.t >= 3.9) {
+                        r.game_events.push_back(make_event(e));
+                    }
+                }
+                r.n_game_events = static_cast<std::int16_t>(r.game_events.size());
                 w.put(skuba::channel::kReferee, u, r);
             }
             if (step % 10 == 5) { // feedback at 10 Hz per robot; yellow 3 reports BATTERY_LOW after 5 s
@@ -272,6 +323,11 @@ int main(int argc, char **argv)
                     }
                 }
             }
+            for (const auto &e : events()) {
+                if (std::llround(e.t * 100) == step) {
+                    w.put(skuba::channel::kGameEvents, u, make_event(e));
+                }
+            }
             if (step == 150) { // hostile: unknown type, bytes that do not decode
                 w.raw("SKUBA_UNKNOWN", u, std::vector<std::uint8_t>(40, 0x17));
                 std::vector<std::uint8_t> bad(20, 0);
@@ -302,9 +358,11 @@ int main(int argc, char **argv)
           << " \"score\": {\"blue\": 1, \"yellow\": 0},"
           << " \"goals\": [{\"t_s\": 3.0, \"team\": \"blue\", \"robot_id\": 0}],"
           << " \"possession\": {\"blue\": 0.6, \"yellow\": 0.4},"
-          << " \"fouls\": {\"blue\": {\"crash\": 1}, \"yellow\": {\"too_fast_in_stop\": 2, \"crash\": 1}},"
-          << " \"cards\": {\"blue\": {\"yellow\": 0, \"red\": 0}, \"yellow\": {\"yellow\": 1, \"red\": 0}},"
-          << " \"placements\": {\"blue\": {\"attempted\": 1, \"succeeded\": 1, \"mean_s\": 1.0}},"
+          << " \"fouls\": {\"BOT_CRASH_UNIQUE\": {\"blue\": 0, \"yellow\": 1},"
+          << " \"BOT_TOO_FAST_IN_STOP\": {\"blue\": 1, \"yellow\": 2}},"
+          << " \"cards\": [{\"t_s\": 4.0, \"team\": \"yellow\", \"color\": \"yellow\", \"reason\": \"fouls\"}],"
+          << " \"placements\": {\"blue\": {\"attempted\": 1, \"succeeded\": 1, \"failed\": 0, \"mean_time_s\": 1.0},"
+          << " \"yellow\": {\"attempted\": 0, \"succeeded\": 0, \"failed\": 0, \"mean_time_s\": null}},"
           << " \"stalled_s\": 0.0}\n";
     }
     std::printf("make_test_log: %s (garbage at byte %ld)\n", path.c_str(), garbage_at);

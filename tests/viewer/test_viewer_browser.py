@@ -25,6 +25,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cdp import Browser  # noqa: E402
 
 TRUTH_PERIOD_S = 0.01  # make_test_log: ground truth every 10 ms
+EVENT_TIMES_S = [3.0, 3.9, 4.5]  # make_test_log's game events
 
 
 # The paths make_test_log.cpp writes (t in s from the log's start).
@@ -199,8 +200,11 @@ def main():
                             f"{button_id} to {t_expected}")
 
         # Seeks forwards, backwards, into the chip (ball in the air), between two samples.
-        for t in [2.0, 1.0, 4.5, 0.337, 5.99]:
-            check_state(seek_by_slider(t), t, f"seek {t}")
+        for t in [2.0, 1.0, 4.5, 0.337, 5.99, 3.95]:
+            st = seek_by_slider(t)
+            check_state(st, t, f"seek {t}")
+            want = sum(1 for e in EVENT_TIMES_S if e <= t)
+            check(st.get("events") == want, f"seek {t}: {st.get('events')} game events listed, log has {want}")
         st = seek_by_slider(0.337)
         check_state(click("step-fwd", 0.34), 0.34, "step forward")
         check_state(click("step-back", 0.33), 0.33, "step back")

@@ -110,11 +110,19 @@ class Match:
         self.vision_robots = collections.defaultdict(list)  # (team, id) -> [(t, x, y)]
         self.referee = []      # (t, msg)
         self.events = []       # (t, dict)
+        self.event_keys = set()
         self.feedback = []     # (t, team, id, ack, faults, battery)
         self.radio_cmd = collections.defaultdict(list)  # (team, id) -> [(t_us, seq)]
         self.radio_fb = collections.Counter()           # (team, id) -> frames
         self.channels = collections.Counter()
         self.stats = collections.Counter()
+
+    def add_event(self, t, e):
+        """Each event once: the referee message repeats the events since the game last ran."""
+        key = (e.get("utime"), e.get("type"), e.get("by_team"), e.get("by_bot"))
+        if key[0] is None or key not in self.event_keys:
+            self.event_keys.add(key)
+            self.events.append((self.t(e["utime"]) if isinstance(e.get("utime"), int) else t, e))
 
     def t(self, utime):
         return (utime - self.t0) * 1e-6
@@ -163,12 +171,12 @@ def load(path):
         elif name == "referee_t":
             m.referee.append((t, msg))
             for e in getattr(msg, "game_events", []) or []:
-                m.events.append((t, event_dict(e)))
+                m.add_event(t, event_dict(e))
         elif name == "robot_feedback_t":
             m.feedback.append((t, team_name(msg.team), msg.robot_id, msg.ack_sequence, msg.fault_flags,
                                msg.battery_v, utime))
         elif name == "game_event_t" or channel == CH_EVENTS:
-            m.events.append((t, event_dict(msg)))
+            m.add_event(t, event_dict(msg))
     if m.t0 is None:
         m.t0 = 0
     return m
@@ -183,8 +191,20 @@ def event_dict(e):
     return out
 
 
+def event_names():
+    cls = getattr(skuba, "game_event_t", None)
+    return {v: k[5:] for k, v in vars(cls).items() if k.startswith("TYPE_")} if cls else {}
+
+
+EVENT_NAMES = event_names()
+
+
 def event_type(e):
-    for k in ("type_name", "type", "kind", "name"):
+    if "type_name" in e:
+        return str(e["type_name"])
+    if "type" in e:
+        return EVENT_NAMES.get(e["type"], str(e["type"]))
+    for k in ("kind", "name"):
         if k in e:
             return str(e[k])
     return "event"
@@ -448,15 +468,18 @@ def plot_distance_speed(m):
 
 
 def foul_counts(m, summary):
-    """{team: {type: n}} from the summary's "fouls", else from the game events."""
+    """{team: {type: n}} from the summary's "fouls" ({type: {team: n}}, the referee's schema,
+    or {team: {type: n}}), else from the game events."""
     fouls = (summary or {}).get("fouls")
     out = collections.defaultdict(collections.Counter)
     if isinstance(fouls, dict):
-        for team, per in fouls.items():
+        team_major = all(k in TEAMS or k == "none" for k in fouls)
+        for outer, per in fouls.items():
             if isinstance(per, dict):
-                for k, v in per.items():
-                    if isinstance(v, (int, float)):
-                        out[team][k] += v
+                for inner, v in per.items():
+                    if isinstance(v, (int, float)) and v:
+                        team, kind = (outer, inner) if team_major else (inner, outer)
+                        out[team][kind] += v
         if out:
             return out, "summary"
     for _, e in m.events:

@@ -142,10 +142,15 @@ function draw() {
   }
   // panels
   renderReferee($('referee').querySelector('.body'), ref);
-  const events = [];
-  for (const m of store.values()) if (m.ch === 'SKUBA_GAME_EVENT') events.push(m.d);
-  for (const e of ref?.game_events || []) events.push(e);
-  renderEvents($('events').querySelector('.body'), events);
+  // Game events: every one on their channel up to now, and those the referee message lists
+  // (since the game last ran), each once, newest first.
+  const events = new Map();
+  const eventKey = (e) => JSON.stringify([e.utime, e.type, e.by_team, e.by_bot]);
+  for (const m of store.values()) if (m.ch === 'SKUBA_GAME_EVENT' && m.d) events.set(eventKey(m.d), m.d);
+  for (const e of ref?.game_events || []) events.set(eventKey(e), e);
+  const eventList = [...events.values()].sort((a, b) => (b.utime ?? 0) - (a.utime ?? 0));
+  state.events = eventList.length;
+  renderEvents($('events').querySelector('.body'), eventList);
   renderFeedback($('feedback').querySelector('.body'), byType('robot_feedback_t').map((m) => m.d));
   renderAi($('ai').querySelector('.body'), dbgs);
   renderStats($('stats').querySelector('.body'), stats, tr.source);

@@ -12,6 +12,21 @@ const STAGES = {
   9: 'EXTRA_SECOND_HALF_PRE', 10: 'EXTRA_SECOND_HALF', 11: 'PENALTY_SHOOTOUT_BREAK', 12: 'PENALTY_SHOOTOUT',
   13: 'POST_GAME',
 };
+// lcm_types/game_event_t.lcm TYPE_* (the league's GameEvent.Type numbering)
+const EVENT_TYPES = {
+  0: 'UNKNOWN', 2: 'NO_PROGRESS_IN_GAME', 3: 'PLACEMENT_FAILED', 5: 'PLACEMENT_SUCCEEDED',
+  6: 'BALL_LEFT_FIELD_TOUCH_LINE', 7: 'BALL_LEFT_FIELD_GOAL_LINE', 8: 'GOAL', 11: 'AIMLESS_KICK',
+  13: 'KEEPER_HELD_BALL', 14: 'ATTACKER_DOUBLE_TOUCHED_BALL', 15: 'ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA',
+  17: 'BOT_DRIBBLED_BALL_TOO_FAR', 18: 'BOT_KICKED_BALL_TOO_FAST', 19: 'ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA',
+  20: 'BOT_INTERFERED_PLACEMENT', 21: 'BOT_CRASH_DRAWN', 22: 'BOT_CRASH_UNIQUE', 24: 'BOT_PUSHED_BOT',
+  26: 'BOT_HELD_BALL_DELIBERATELY', 27: 'BOT_TIPPED_OVER', 28: 'BOT_TOO_FAST_IN_STOP',
+  29: 'DEFENDER_TOO_CLOSE_TO_KICK_POINT', 31: 'DEFENDER_IN_DEFENSE_AREA', 32: 'MULTIPLE_CARDS',
+  34: 'MULTIPLE_FOULS', 35: 'UNSPORTING_BEHAVIOR_MINOR', 36: 'UNSPORTING_BEHAVIOR_MAJOR', 37: 'BOT_SUBSTITUTION',
+  38: 'TOO_MANY_ROBOTS', 39: 'POSSIBLE_GOAL', 41: 'BOUNDARY_CROSSING', 42: 'INVALID_GOAL',
+  43: 'PENALTY_KICK_FAILED', 44: 'CHALLENGE_FLAG', 45: 'EMERGENCY_STOP', 46: 'CHALLENGE_FLAG_HANDLED',
+  47: 'BOT_DROPPED_PARTS', 48: 'EXCESSIVE_BOT_SUBSTITUTION',
+};
+export const eventTypeName = (t) => (typeof t === 'number' ? EVENT_TYPES[t] ?? `type ${t}` : String(t));
 // docs/radio_protocol.md, fault bits
 export const FAULTS = ['COMMAND_TIMEOUT', 'BATTERY_LOW', 'OVERCURRENT', 'HALL', 'ENCODER', 'WHEEL_STALL',
   'TICK_OVERRUN', 'WATCHDOG', 'KICKER_LINK', 'KICKER', 'DRIBBLER'];
@@ -33,7 +48,7 @@ export function faultNames(flags) {
 const KNOWN_REFEREE = new Set(['utime', 'stage', 'stage_time_left_us', 'command', 'command_counter',
   'command_timestamp', 'yellow', 'blue', 'has_designated_position', 'designated_x_mm', 'designated_y_mm',
   'blue_team_on_positive_half', 'next_command', 'has_next_command', 'current_action_time_remaining_us',
-  'action_time_remaining_us', 'game_events']);
+  'action_time_remaining_us', 'game_events', 'n_game_events', 'status_message']);
 
 function teamCell(t, cls) {
   if (!t) return '<td>–</td>';
@@ -61,7 +76,8 @@ export function renderReferee(el, ref) {
     `<div class="score"><span class="blue">${b.score ?? 0}</span> : <span class="yellow">${y.score ?? 0}</span></div>` +
     `<div>${esc(stageName(ref.stage))} · ${mmss(ref.stage_time_left_us)} left</div>` +
     `<div><b>${esc(commandName(ref.command))}</b> <span class="dim">#${ref.command_counter}</span></div>` + next +
-    (action !== undefined ? `<div>action time left ${mmss(action)}</div>` : '') +
+    (action !== undefined && ref.has_next_command !== false ? `<div>action time left ${mmss(action)}</div>` : '') +
+    (ref.status_message ? `<div class="warn">${esc(ref.status_message)}</div>` : '') +
     (ref.has_designated_position
       ? `<div>designated (${(ref.designated_x_mm / 1000).toFixed(2)}, ${(ref.designated_y_mm / 1000).toFixed(2)}) m</div>`
       : '') +
@@ -71,18 +87,21 @@ export function renderReferee(el, ref) {
 
 function eventText(e) {
   if (typeof e !== 'object' || e === null) return esc(String(e));
-  const type = e.type_name ?? e.type ?? e.kind ?? e.name ?? 'event';
+  const type = e.type_name ?? (e.type !== undefined ? eventTypeName(e.type) : (e.kind ?? e.name ?? 'event'));
   const team = e.by_team ?? e.team;
   const teamName = team === 0 ? 'blue' : team === 1 ? 'yellow' : (typeof team === 'string' ? team : '');
   const robot = e.robot_id ?? e.by_bot;
-  const x = e.x_m ?? (e.x_mm !== undefined ? e.x_mm / 1000 : e.x);
-  const y = e.y_m ?? (e.y_mm !== undefined ? e.y_mm / 1000 : e.y);
+  const located = e.has_location !== false;
+  const x = located ? (e.location_x ?? e.x_m ?? (e.x_mm !== undefined ? e.x_mm / 1000 : e.x)) : undefined;
+  const y = located ? (e.location_y ?? e.y_m ?? (e.y_mm !== undefined ? e.y_mm / 1000 : e.y)) : undefined;
   const t = e.t_s ?? (e.utime !== undefined ? e.utime / 1e6 : undefined);
   return `${t !== undefined ? `<span class="dim">${Number(t).toFixed(1)} s</span> ` : ''}<b>${esc(type)}</b>` +
     `${teamName ? ` <span class="${esc(teamName)}">${esc(teamName)}</span>` : ''}` +
     `${robot !== undefined && robot >= 0 ? ` #${robot}` : ''}` +
     `${x !== undefined && x !== null ? ` at (${Number(x).toFixed(2)}, ${Number(y).toFixed(2)})` : ''}` +
-    `${e.description || e.text ? ` – ${esc(e.description || e.text)}` : ''}`;
+    `${e.victim_bot !== undefined && e.victim_bot >= 0 ? ` on #${e.victim_bot}` : ''}` +
+    `${e.message || e.text ? ` – ${esc(e.message || e.text)}` : ''}` +
+    `${e.description ? ` <span class="dim">${esc(e.description)}</span>` : ''}`;
 }
 
 export function renderEvents(el, events) {
