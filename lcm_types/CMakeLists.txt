@@ -51,6 +51,10 @@ set_target_properties(skuba_lcm_c PROPERTIES C_STANDARD 11)
 add_library(skuba_lcm_cpp INTERFACE)
 target_include_directories(skuba_lcm_cpp INTERFACE ${gen}/cpp)
 target_link_libraries(skuba_lcm_cpp INTERFACE PkgConfig::LCM)
+# lcm_coretypes.h decodes float and double members through int32_t* and int64_t* (type
+# punning): with strict aliasing GCC may read the member before the decode wrote it (seen:
+# robot_feedback_t's floats decoded as 0 at -O2). Every user of the C++ types gets the flag.
+target_compile_options(skuba_lcm_cpp INTERFACE -fno-strict-aliasing)
 add_custom_target(skuba_lcm_cpp_headers DEPENDS ${cpp_headers} ${py_sources})
 add_dependencies(skuba_lcm_cpp skuba_lcm_cpp_headers)
 

@@ -12,6 +12,7 @@
 
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/referee_t.hpp"
+#include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 #include "viewer/decode.hpp"
 #include "viewer/log_index.hpp"
@@ -183,6 +184,23 @@ TEST(ViewerDecode, GroundTruthDecodesToMetresAndVisionMillimetresBecomeMetres)
     ASSERT_TRUE(d.ok);
     EXPECT_NE(d.json.find("\"blue\":[{\"id\":7,\"x\":1.5,"), std::string::npos) << d.json;
     EXPECT_EQ(skuba::viewer::state_key("SKUBA_VISION", b.data(), b.size()), "SKUBA_VISION#3");
+}
+
+// lcm_coretypes.h decodes floats through an int32_t pointer; without -fno-strict-aliasing
+// (lcm_types/CMakeLists.txt) GCC at -O2 returned 0 V here.
+TEST(ViewerDecode, RobotFeedbackFloatsSurviveTheDecode)
+{
+    skuba::robot_feedback_t f{};
+    f.robot_id = 4;
+    f.battery_v = 15.5f;
+    f.capacitor_v = 212.25f;
+    f.vx = -1.5f;
+    auto b = encode(f);
+    auto d = skuba::viewer::decode_message("SKUBA_FEEDBACK_BLUE", b.data(), b.size());
+    ASSERT_TRUE(d.ok);
+    EXPECT_NE(d.json.find("\"vx\":-1.5,"), std::string::npos) << d.json;
+    EXPECT_NE(d.json.find("\"battery_v\":15.5,\"capacitor_v\":212.25,"), std::string::npos) << d.json;
+    EXPECT_EQ(skuba::viewer::state_key("SKUBA_FEEDBACK_BLUE", b.data(), b.size()), "SKUBA_FEEDBACK_BLUE#4");
 }
 
 TEST(ViewerDecode, HostileBytesNeverDecodeToAMessageNorCrash)

@@ -38,6 +38,7 @@ function onHello(m) {
   if (view.fitted) view.fit();
   player.mode = m.mode;
   player.duration = m.duration ?? 0;
+  player.firstUtime = m.first_utime ?? 0;
   $('source').textContent = `${m.mode}: ${String(m.source).split('/').pop()}`;
   $('source').title = m.source;
   $('log-controls').hidden = m.mode !== 'log';
@@ -150,7 +151,7 @@ function draw() {
   for (const e of ref?.game_events || []) events.set(eventKey(e), e);
   const eventList = [...events.values()].sort((a, b) => (b.utime ?? 0) - (a.utime ?? 0));
   state.events = eventList.length;
-  renderEvents($('events').querySelector('.body'), eventList);
+  renderEvents($('events').querySelector('.body'), eventList, player.firstUtime || 0);
   renderFeedback($('feedback').querySelector('.body'), byType('robot_feedback_t').map((m) => m.d));
   renderAi($('ai').querySelector('.body'), dbgs);
   renderStats($('stats').querySelector('.body'), stats, tr.source);

@@ -53,8 +53,8 @@ const KNOWN_REFEREE = new Set(['utime', 'stage', 'stage_time_left_us', 'command'
 function teamCell(t, cls) {
   if (!t) return '<td>–</td>';
   const cards = [];
-  for (let i = 0; i < (t.yellow_cards || 0); ++i) cards.push('🟨');
-  for (let i = 0; i < (t.red_cards || 0); ++i) cards.push('🟥');
+  for (let i = 0; i < (t.yellow_cards || 0); ++i) cards.push('<span class="card ycard" title="yellow card"></span>');
+  for (let i = 0; i < (t.red_cards || 0); ++i) cards.push('<span class="card rcard" title="red card"></span>');
   const times = (t.yellow_card_times_us || []).map(mmss).join(' ');
   const fouls = t.foul_counter ?? t.fouls;
   return `<td class="${cls}">${esc(t.name || cls)}<br>${cards.join('') || 'no cards'}${times ? ` (${times})` : ''}` +
@@ -85,7 +85,7 @@ export function renderReferee(el, ref) {
     `<table><tr>${teamCell(b, 'blue')}${teamCell(y, 'yellow')}</tr></table>` + extra;
 }
 
-function eventText(e) {
+function eventText(e, t0) {
   if (typeof e !== 'object' || e === null) return esc(String(e));
   const type = e.type_name ?? (e.type !== undefined ? eventTypeName(e.type) : (e.kind ?? e.name ?? 'event'));
   const team = e.by_team ?? e.team;
@@ -94,7 +94,7 @@ function eventText(e) {
   const located = e.has_location !== false;
   const x = located ? (e.location_x ?? e.x_m ?? (e.x_mm !== undefined ? e.x_mm / 1000 : e.x)) : undefined;
   const y = located ? (e.location_y ?? e.y_m ?? (e.y_mm !== undefined ? e.y_mm / 1000 : e.y)) : undefined;
-  const t = e.t_s ?? (e.utime !== undefined ? e.utime / 1e6 : undefined);
+  const t = e.t_s ?? (e.utime !== undefined ? (e.utime - t0) / 1e6 : undefined);
   return `${t !== undefined ? `<span class="dim">${Number(t).toFixed(1)} s</span> ` : ''}<b>${esc(type)}</b>` +
     `${teamName ? ` <span class="${esc(teamName)}">${esc(teamName)}</span>` : ''}` +
     `${robot !== undefined && robot >= 0 ? ` #${robot}` : ''}` +
@@ -104,8 +104,9 @@ function eventText(e) {
     `${e.description ? ` <span class="dim">${esc(e.description)}</span>` : ''}`;
 }
 
-export function renderEvents(el, events) {
-  el.innerHTML = events.length ? events.map((e) => `<li>${eventText(e)}</li>`).join('') : '<li class="dim">none</li>';
+// t0: the log's first time stamp (us), so that times read as in the time slider.
+export function renderEvents(el, events, t0 = 0) {
+  el.innerHTML = events.length ? events.map((e) => `<li>${eventText(e, t0)}</li>`).join('') : '<li class="dim">none</li>';
 }
 
 export function renderFeedback(el, feedback) {
