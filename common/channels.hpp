@@ -7,6 +7,9 @@
 
 namespace skuba::channel {
 
+// The bus between processes on one host (multicast on loopback, nothing leaves the machine).
+inline constexpr const char *kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
+
 inline constexpr const char *kVision = "SKUBA_VISION";             // vision_detection_t
 inline constexpr const char *kGroundTruth = "SKUBA_GROUND_TRUTH";  // ground_truth_t
 inline constexpr const char *kSimControl = "SKUBA_SIM_CONTROL";    // sim_control_t

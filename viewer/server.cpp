@@ -39,6 +39,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxCommandBytes = 256;
 constexpr double kMinSpeed = 1.0 / 64.0;
 constexpr double kMaxSpeed = 64.0;
+constexpr int kMaxQueuedLive = 20000; // live messages waiting for the io thread
 
 struct Message {
     std::string channel;
@@ -85,6 +86,9 @@ struct Hub {
         w.field("unknown_type", static_cast<std::int64_t>(stats.unknown_type));
         w.field("bad_commands", static_cast<std::int64_t>(stats.bad_commands));
         w.field("bad_http", static_cast<std::int64_t>(stats.bad_http));
+        if (!log) {
+            w.field("live_dropped", static_cast<std::int64_t>(stats.live_dropped));
+        }
         if (log) {
             w.field("log_events", static_cast<std::int64_t>(log->size()));
             w.field("log_bad_regions", static_cast<std::int64_t>(log->bad_regions()));
@@ -620,6 +624,11 @@ public:
 private:
     static void on_message(const lcm::ReceiveBuffer *rbuf, const std::string &channel, LiveSource *self)
     {
+        if (self->queued_.load() >= kMaxQueuedLive) {
+            self->dropped_.fetch_add(1);
+            return;
+        }
+        self->queued_.fetch_add(1);
         std::string bytes(static_cast<const char *>(rbuf->data), rbuf->data_size);
         const std::int64_t utime = rbuf->recv_utime;
         net::post(self->ioc_, [self, channel, bytes = std::move(bytes), utime] {
@@ -629,6 +638,8 @@ private:
 
     void deliver(const std::string &channel, const std::string &bytes, std::int64_t recv_utime)
     {
+        queued_.fetch_sub(1);
+        hub_.stats.live_dropped = dropped_.load();
         auto m = hub_.decode(channel, bytes.data(), bytes.size(), recv_utime);
         if (!m) {
             return;
@@ -657,6 +668,8 @@ private:
     Hub &hub_;
     lcm::LCM lcm_;
     std::atomic<bool> stop_{false};
+    std::atomic<int> queued_{0};
+    std::atomic<std::uint64_t> dropped_{0};
     std::thread thread_;
 };
 

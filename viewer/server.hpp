@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "common/channels.hpp"
+
 namespace skuba::viewer {
 
 struct ServerOptions {
@@ -14,7 +16,7 @@ struct ServerOptions {
     int port = 8765;                  // 0: any free port (printed on start)
     std::string web_root;             // the page's files
     std::string log_path;             // replay this log; empty: live from lcm_url
-    std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+    std::string lcm_url = channel::kDefaultUrl;
     double flush_period_s = 0.02;     // frames to the page at most this often
     bool quiet = false;
 };
@@ -28,6 +30,7 @@ struct ServerStats {
     std::uint64_t bad_http = 0;        // HTTP requests refused
     std::uint64_t log_bad_regions = 0; // bytes in the log skipped to the next event
     std::uint64_t log_truncated = 0;   // an event cut short at the end of the log
+    std::uint64_t live_dropped = 0;    // live messages dropped as the page's thread fell behind
 };
 
 // Runs until SIGINT or SIGTERM; returns the exit code. Throws std::runtime_error when the log

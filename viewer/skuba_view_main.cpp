@@ -19,12 +19,13 @@ void usage(std::FILE *out)
     std::fprintf(out,
                  "usage: skuba-view [options]\n"
                  "  --log FILE        replay an LCM log (default: live from the bus)\n"
-                 "  --lcm-url URL     LCM URL for live mode (default udpm://239.255.76.67:7667?ttl=0)\n"
+                 "  --lcm-url URL     LCM URL for live mode (default %s)\n"
                  "  --address ADDR    address to listen on (default 127.0.0.1: this machine only)\n"
                  "  --port N          TCP port, 0..65535; 0 picks a free one (default 8765)\n"
                  "  --web-root DIR    the page's files (default: share/skuba/viewer next to bin/)\n"
                  "  --quiet           no summary at exit\n"
-                 "  --help            this text\n");
+                 "  --help            this text\n",
+                 skuba::channel::kDefaultUrl);
 }
 
 [[noreturn]] void fail(const std::string &msg)

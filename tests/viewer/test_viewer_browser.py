@@ -250,8 +250,13 @@ def main():
         h, w = img.shape[0], img.shape[1]
         colours = {"blue": (0x1F, 0x5E, 0xFF), "yellow": (0xFF, 0xD0, 0x00)}
         rad_px = 0.09 * st["view"]["scale"]
+        v = st["view"]
         for r in st["robots"]:
-            cx, cy = r["px"] + st["view"]["left"], r["py"] + st["view"]["top"]
+            # where the field position must land: canvas centre + (field - view centre) * scale, y up
+            cx = v["left"] + v["width"] / 2 + (r["x"] - v["cx"]) * v["scale"]
+            cy = v["top"] + v["height"] / 2 - (r["y"] - v["cy"]) * v["scale"]
+            check(abs(cx - (r["px"] + v["left"])) < 0.5 and abs(cy - (r["py"] + v["top"])) < 0.5,
+                  f"screenshot: {r['team']} {r['id']} drawn at ({r['px']}, {r['py']}), expected ({cx}, {cy})")
             hits = {"blue": 0, "yellow": 0}
             n = 0
             for i in range(-6, 7):
