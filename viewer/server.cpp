@@ -500,7 +500,9 @@ private:
         if (websocket::is_upgrade(req_)) {
             stream_.expires_never();
             auto ws = std::make_shared<WsSession>(stream_.release_socket(), hub_);
-            hub_.sessions.push_back(ws);
+            auto &list = hub_.sessions;
+            list.erase(std::remove_if(list.begin(), list.end(), [](const auto &w) { return w.expired(); }), list.end());
+            list.push_back(ws);
             ws->start(std::move(req_));
             return;
         }
