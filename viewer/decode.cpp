@@ -14,7 +14,6 @@
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
-#include "skuba/sim_control_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 #include "viewer/json_writer.hpp"
 #if __has_include("skuba/game_event_t.hpp")

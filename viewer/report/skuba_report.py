@@ -19,6 +19,7 @@ import struct
 import sys
 
 import matplotlib
+import matplotlib.colors
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -320,41 +321,55 @@ def ball_track(m):
 
 def plot_timeline(m, summary):
     def fn(fig):
-        ax = fig.add_subplot(111)
-        drew = False
+        goals = [g for g in ((summary or {}).get("goals") or []) if isinstance(g, dict) and "t_s" in g]
+        types = sorted({event_type(e) for _, e in m.events})
+        if not m.referee and not goals and not types:
+            return False
+        fig.set_size_inches(9, 3.2 + 0.18 * len(types))
+        gs = fig.add_gridspec(3, 1, height_ratios=[2, 0.5, max(1.0, 0.25 * len(types))], hspace=0.15)
+        ax_score = fig.add_subplot(gs[0])
+        ax_cmd = fig.add_subplot(gs[1], sharex=ax_score)
+        ax_ev = fig.add_subplot(gs[2], sharex=ax_score)
+        end = max([t for t, _ in m.referee] + [t for t, _ in m.events] + [g["t_s"] for g in goals] + [1.0])
         if m.referee:
             ts = [t for t, _ in m.referee]
             for team in TEAMS:
-                ax.step(ts, [getattr(r, team).score for _, r in m.referee], where="post",
-                        color=TEAM_COLOURS[team], label=f"{team} score", lw=2)
-            # commands as coloured bands along the bottom
-            prev = None
-            for t, r in m.referee:
-                if r.command != prev:
-                    ax.axvline(t, color="#bbb", lw=0.5, zorder=0)
-                    ax.text(t, 0.5, COMMANDS.get(r.command, str(r.command)), rotation=90, fontsize=6,
-                            va="center", ha="right", color="#555", transform=ax.get_xaxis_transform())
-                    prev = r.command
-            drew = True
-        goals = (summary or {}).get("goals") or []
+                ax_score.step(ts, [getattr(r, team).score for _, r in m.referee], where="post",
+                              color=TEAM_COLOURS[team], label=f"{team} score", lw=2)
+            # the command as a band: one colour per command, a legend of those that occur
+            spans = collections.defaultdict(list)
+            start, prev = m.referee[0][0], m.referee[0][1].command
+            for t, r in m.referee[1:] + [(end, None)]:
+                if r is None or r.command != prev:
+                    spans[prev].append((start, t - start))
+                    start, prev = t, (r.command if r is not None else None)
+            cmap = plt.get_cmap("tab20")
+            for i, (cmd, bars) in enumerate(sorted(spans.items())):
+                ax_cmd.broken_barh(bars, (0, 1), color=cmap(i % 20), label=COMMANDS.get(cmd, str(cmd)))
+            ax_cmd.legend(fontsize=6, ncol=2, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+            top = max(max(r.blue.score, r.yellow.score) for _, r in m.referee)
+            ax_score.set_ylim(-0.2, top + 0.6)
+            ax_score.set_yticks(range(0, top + 1))
         for g in goals:
-            if isinstance(g, dict) and "t_s" in g:
-                team = g.get("team", "")
-                ax.plot([g["t_s"]], [0.15], marker="*", ms=14, color=TEAM_COLOURS.get(team, "k"), ls="none")
-                drew = True
-        types = sorted({event_type(e) for _, e in m.events})
+            ax_score.plot([g["t_s"]], [0.1], marker="*", ms=12, color=TEAM_COLOURS.get(g.get("team"), "k"), ls="none")
+        ax_cmd.set_yticks([])
+        ax_cmd.set_ylabel("command", fontsize=8, rotation=0, ha="right", va="center")
         for i, et in enumerate(types):
             pts = [(t, event_team(e)) for t, e in m.events if event_type(e) == et]
-            ax.scatter([p[0] for p in pts], [-1.2 - 0.35 * i] * len(pts),
-                       c=[TEAM_COLOURS.get(p[1], "#444") for p in pts], s=18, marker="|")
-            ax.text(0, -1.2 - 0.35 * i, et + " ", fontsize=7, ha="right", va="center")
-            drew = True
-        if not drew:
-            return False
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("goals")
-        ax.legend(loc="upper left", fontsize=8)
-        ax.grid(alpha=0.3)
+            ax_ev.scatter([p[0] for p in pts], [i] * len(pts), c=[TEAM_COLOURS.get(p[1], "#444") for p in pts],
+                          s=30, marker="|")
+        ax_ev.set_yticks(range(len(types)))
+        ax_ev.set_yticklabels([t.replace("_", " ").lower() for t in types], fontsize=6)
+        ax_ev.set_ylim(-0.5, max(0.5, len(types) - 0.5))
+        ax_ev.set_xlabel("time (s)")
+        ax_ev.grid(alpha=0.3, axis="x")
+        if not types:
+            ax_ev.text(0.5, 0.5, "no game events", ha="center", va="center", transform=ax_ev.transAxes)
+        ax_score.set_ylabel("goals")
+        ax_score.legend(loc="upper left", fontsize=8)
+        ax_score.grid(alpha=0.3)
+        plt.setp(ax_score.get_xticklabels(), visible=False)
+        plt.setp(ax_cmd.get_xticklabels(), visible=False)
         return True
     return fn
 
@@ -371,8 +386,9 @@ def plot_heatmap(m):
         h, xe, ye = np.histogram2d(ball[:, 1], ball[:, 2], bins=[60, 40], range=[[-hl - b, hl + b], [-hw - b, hw + b]])
         dt = np.median(np.diff(ball[:, 0])) if len(ball) > 1 else 1.0
         h = np.ma.masked_equal(h * dt, 0)
-        im = ax.imshow(h.T, origin="lower", extent=[xe[0], xe[-1], ye[0], ye[-1]], cmap="inferno", alpha=0.85,
-                       zorder=2)
+        norm = matplotlib.colors.LogNorm(vmin=max(dt, h.min()), vmax=max(h.max(), dt * 1.01))
+        im = ax.imshow(h.T, origin="lower", extent=[xe[0], xe[-1], ye[0], ye[-1]], cmap="YlOrRd", norm=norm,
+                       alpha=0.9, zorder=2)
         fig.colorbar(im, ax=ax, label=f"time the ball spent there (s, {src})")
         return True
     return fn
