@@ -241,7 +241,7 @@ class Report:
         self.out = out
         self.sections = []
 
-    def figure(self, name, title, fn, needs):
+    def figure(self, name, title, fn, needs, wide=False):
         """fn(fig) draws and returns True, or returns False / raises NoData when there is nothing."""
         fig = plt.figure(figsize=(9, 5.2), dpi=100)
         ok = False
@@ -251,7 +251,7 @@ class Report:
             ok = False
         if ok:
             fig.savefig(os.path.join(self.out, name + ".png"), bbox_inches="tight")
-            self.sections.append((title, f'<img src="{name}.png" alt="{html.escape(title)}">', True))
+            self.sections.append((title, f'<img src="{name}.png" alt="{html.escape(title)}">', "wide" if wide else True))
         else:
             self.sections.append((title, f'<p class="nodata">no data ({html.escape(needs)})</p>', True))
         plt.close(fig)
@@ -265,12 +265,14 @@ class Report:
                  "img{width:100%}table{border-collapse:collapse}td,th{padding:1px 8px;text-align:left;"
                  "vertical-align:top}.nodata{color:#888;font-style:italic}h2{font-size:15px;margin:.6em 0 .2em;"
                  "border-bottom:1px solid #ccc}.plots{display:grid;grid-template-columns:1fr 1fr;gap:0 1.5em}"
+                 ".wide{grid-column:1/-1}.wide img{width:auto;max-width:100%}"
                  "</style></head><body>",
                  f"<h1>{html.escape(title)}</h1><p>{html.escape(os.path.basename(source))}</p>"]
         plots = []
         for t, body, is_plot in self.sections:
             if is_plot:
-                plots.append(f"<section><h2>{html.escape(t)}</h2>{body}</section>")
+                cls = ' class="wide"' if is_plot == "wide" else ""
+                plots.append(f"<section{cls}><h2>{html.escape(t)}</h2>{body}</section>")
             else:
                 parts.append(f"<h2>{html.escape(t)}</h2>{body}")
         parts.append('<div class="plots">' + "".join(plots) + "</div></body></html>")
@@ -665,7 +667,7 @@ def main(argv=None):
     r = Report(a.out)
     r.text("Summary", summary_table(m, summary, a.log))
     r.figure("timeline", "Score, commands and game events", plot_timeline(m, summary),
-             f"{CH_REFEREE}, {CH_EVENTS} or the summary's goals")
+             f"{CH_REFEREE}, {CH_EVENTS} or the summary's goals", wide=True)
     r.figure("ball_heatmap", "Where the ball was", plot_heatmap(m), f"{CH_TRUTH} or {CH_VISION}")
     r.figure("tracks", "Each robot's track", plot_tracks(m), f"{CH_TRUTH} or {CH_VISION}")
     r.figure("possession", "Possession over time", plot_possession(m, summary),
