@@ -27,21 +27,25 @@ namespace {
 // ---- members that a message type may or may not have ------------------------------------
 // referee_t is growing (issue 9: next command, card times, foul counters, game events, ...);
 // whatever of these a build's generated types have is sent, the rest is left out.
-#define SKUBA_VIEW_MEMBER(name)                                                                \
-    template <class T, class = void> struct has_##name : std::false_type {};                   \
-    template <class T> struct has_##name<T, std::void_t<decltype(std::declval<const T &>().name)>> \
-        : std::true_type {};
+#define SKUBA_VIEW_MEMBER(name)                                                                              \
+    template <class T, class = void> struct has_##name : std::false_type {                                   \
+    };                                                                                                       \
+    template <class T>                                                                                       \
+    struct has_##name<T, std::void_t<decltype(std::declval<const T &>().name)>> : std::true_type {           \
+    };
 
-#define SKUBA_VIEW_OPT(w, m, name)                                                             \
-    do {                                                                                       \
-        if constexpr (has_##name<std::decay_t<decltype(m)>>::value) {                          \
-            (w).key(#name);                                                                    \
-            put((w), (m).name);                                                                \
-        }                                                                                      \
+#define SKUBA_VIEW_OPT(w, m, name)                                                                           \
+    do {                                                                                                     \
+        if constexpr (has_##name<std::decay_t<decltype(m)>>::value) {                                        \
+            (w).key(#name);                                                                                  \
+            put((w), (m).name);                                                                              \
+        }                                                                                                    \
     } while (0)
 
-template <class T> struct is_vector : std::false_type {};
-template <class T, class A> struct is_vector<std::vector<T, A>> : std::true_type {};
+template <class T> struct is_vector : std::false_type {
+};
+template <class T, class A> struct is_vector<std::vector<T, A>> : std::true_type {
+};
 
 template <class S> void put_struct(JsonWriter &w, const S &s);
 
@@ -163,7 +167,6 @@ template <class S> void put_struct(JsonWriter &w, const S &s)
     SKUBA_VIEW_OPT(w, s, message);
     w.end_object();
 }
-
 
 // Referee members beyond today's referee_t (names after the league's Referee message).
 SKUBA_VIEW_MEMBER(next_command)
@@ -446,8 +449,9 @@ std::string state_key(const std::string &channel, const void *data, std::size_t 
     const std::int64_t fp = fingerprint(data, len);
     // vision_detection_t: hash(8) utime(8) frame_number(4) t_capture(8) t_sent(8) camera_id(4)
     if (len >= 40 && fp == skuba::vision_detection_t::getHash()) {
-        const auto cam = static_cast<std::int32_t>((std::uint32_t{p[36]} << 24) | (std::uint32_t{p[37]} << 16) |
-                                                   (std::uint32_t{p[38]} << 8) | std::uint32_t{p[39]});
+        const auto cam =
+            static_cast<std::int32_t>((std::uint32_t{p[36]} << 24) | (std::uint32_t{p[37]} << 16) |
+                                      (std::uint32_t{p[38]} << 8) | std::uint32_t{p[39]});
         return channel + "#" + std::to_string(cam);
     }
     // robot_feedback_t and radio_frame_t: hash(8) utime(8) team(1) robot_id(1): one state per robot

@@ -12,7 +12,7 @@ namespace skuba::viewer {
 namespace {
 
 constexpr std::uint32_t kSync = 0xEDA1DA01u;
-constexpr std::int32_t kMaxChannelLength = 255;          // LCM's own limit is below this
+constexpr std::int32_t kMaxChannelLength = 255;           // LCM's own limit is below this
 constexpr std::int32_t kMaxDataLength = 64 * 1024 * 1024; // no project message comes near it
 constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
 

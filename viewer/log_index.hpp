@@ -31,9 +31,9 @@ public:
     explicit LogIndex(const std::string &path);
 
     struct Entry {
-        std::int64_t utime;   // event timestamp, us
-        std::int64_t offset;  // file offset of the event's sync word
-        std::uint32_t key;    // index into keys()
+        std::int64_t utime;  // event timestamp, us
+        std::int64_t offset; // file offset of the event's sync word
+        std::uint32_t key;   // index into keys()
     };
 
     const std::vector<Entry> &entries() const { return entries_; }

@@ -63,7 +63,8 @@ struct Hub {
     bool log_mode() const { return static_cast<bool>(log); }
 
     // Decodes one message; nullopt (and counted) when it is of no known type or bad.
-    std::optional<Message> decode(const std::string &channel, const void *data, std::size_t len, std::int64_t utime)
+    std::optional<Message> decode(const std::string &channel, const void *data, std::size_t len,
+                                  std::int64_t utime)
     {
         ++stats.messages;
         Decoded d = decode_message(channel, data, len);
@@ -117,8 +118,7 @@ bool parse_number(const std::string &text, double &out)
 // ---- WebSocket session: one page --------------------------------------------------------
 class WsSession : public std::enable_shared_from_this<WsSession> {
 public:
-    WsSession(tcp::socket socket, Hub &hub)
-        : ws_(std::move(socket)), hub_(hub), timer_(ws_.get_executor())
+    WsSession(tcp::socket socket, Hub &hub) : ws_(std::move(socket)), hub_(hub), timer_(ws_.get_executor())
     {
         if (hub_.log_mode()) {
             t_ = hub_.log->first_utime();
@@ -129,17 +129,15 @@ public:
     void start(http::request<http::string_body> req)
     {
         beast::error_code ignored;
-        beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ignored); // small frames: no Nagle delay
+        beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true),
+                                                         ignored); // small frames: no Nagle delay
         ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
         ws_.read_message_max(kMaxCommandBytes * 4);
         ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
     }
 
     // Live mode: a message for this page.
-    void offer(const std::string &key, const Message &m)
-    {
-        pending_[key] = m;
-    }
+    void offer(const std::string &key, const Message &m) { pending_[key] = m; }
 
     void flush()
     {
@@ -440,12 +438,18 @@ std::string content_type(const std::string &path)
         const std::string e(ext);
         return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
     };
-    if (ends(".html")) return "text/html; charset=utf-8";
-    if (ends(".js")) return "text/javascript; charset=utf-8";
-    if (ends(".css")) return "text/css; charset=utf-8";
-    if (ends(".png")) return "image/png";
-    if (ends(".svg")) return "image/svg+xml";
-    if (ends(".json")) return "application/json";
+    if (ends(".html"))
+        return "text/html; charset=utf-8";
+    if (ends(".js"))
+        return "text/javascript; charset=utf-8";
+    if (ends(".css"))
+        return "text/css; charset=utf-8";
+    if (ends(".png"))
+        return "image/png";
+    if (ends(".svg"))
+        return "image/svg+xml";
+    if (ends(".json"))
+        return "application/json";
     return "";
 }
 
@@ -455,8 +459,8 @@ bool safe_path(const std::string &p)
         return false;
     }
     for (char c : p) {
-        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '/' ||
-                        c == '.' || c == '-' || c == '_';
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                        c == '/' || c == '.' || c == '-' || c == '_';
         if (!ok) {
             return false;
         }
@@ -478,9 +482,9 @@ private:
         parser_->header_limit(16 * 1024);
         parser_->body_limit(16 * 1024);
         stream_.expires_after(std::chrono::seconds(30));
-        http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-            self->on_read(ec);
-        });
+        http::async_read(
+            stream_, buffer_, *parser_,
+            [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
     }
 
     void on_read(beast::error_code ec)
@@ -501,7 +505,8 @@ private:
             stream_.expires_never();
             auto ws = std::make_shared<WsSession>(stream_.release_socket(), hub_);
             auto &list = hub_.sessions;
-            list.erase(std::remove_if(list.begin(), list.end(), [](const auto &w) { return w.expired(); }), list.end());
+            list.erase(std::remove_if(list.begin(), list.end(), [](const auto &w) { return w.expired(); }),
+                       list.end());
             list.push_back(ws);
             ws->start(std::move(req_));
             return;
@@ -633,9 +638,8 @@ private:
         self->queued_.fetch_add(1);
         std::string bytes(static_cast<const char *>(rbuf->data), rbuf->data_size);
         const std::int64_t utime = rbuf->recv_utime;
-        net::post(self->ioc_, [self, channel, bytes = std::move(bytes), utime] {
-            self->deliver(channel, bytes, utime);
-        });
+        net::post(self->ioc_,
+                  [self, channel, bytes = std::move(bytes), utime] { self->deliver(channel, bytes, utime); });
     }
 
     void deliver(const std::string &channel, const std::string &bytes, std::int64_t recv_utime)
@@ -695,10 +699,11 @@ int run_server(const ServerOptions &options)
     }
     std::shared_ptr<Listener> listener;
     try {
-        listener = std::make_shared<Listener>(ioc, tcp::endpoint(addr, static_cast<unsigned short>(options.port)), hub);
+        listener = std::make_shared<Listener>(
+            ioc, tcp::endpoint(addr, static_cast<unsigned short>(options.port)), hub);
     } catch (const boost::system::system_error &e) {
-        throw std::runtime_error("cannot listen on " + options.address + ":" + std::to_string(options.port) + ": " +
-                                 e.code().message());
+        throw std::runtime_error("cannot listen on " + options.address + ":" + std::to_string(options.port) +
+                                 ": " + e.code().message());
     }
     listener->accept();
     std::unique_ptr<LiveSource> live;
@@ -713,20 +718,22 @@ int run_server(const ServerOptions &options)
     std::printf("skuba-view: serving http://%s:%d/ (%s)\n", options.address.c_str(), listener->port(),
                 hub.log ? ("log " + options.log_path).c_str() : ("live " + options.lcm_url).c_str());
     if (hub.log && !options.quiet) {
-        std::printf("skuba-view: %zu events, %.1f s, %zu channels; %llu bad regions skipped\n", hub.log->size(),
-                    1e-6 * static_cast<double>(hub.log->last_utime() - hub.log->first_utime()), hub.log->keys().size(),
-                    static_cast<unsigned long long>(hub.log->bad_regions()));
+        std::printf("skuba-view: %zu events, %.1f s, %zu channels; %llu bad regions skipped\n",
+                    hub.log->size(),
+                    1e-6 * static_cast<double>(hub.log->last_utime() - hub.log->first_utime()),
+                    hub.log->keys().size(), static_cast<unsigned long long>(hub.log->bad_regions()));
     }
     std::fflush(stdout);
     ioc.run();
     live.reset();
     if (!options.quiet) {
         const auto &s = hub.stats;
-        std::printf("skuba-view: %llu messages, %llu undecodable, %llu of unknown type, %llu bad commands, "
-                    "%llu bad HTTP requests\n",
-                    static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.undecodable),
-                    static_cast<unsigned long long>(s.unknown_type), static_cast<unsigned long long>(s.bad_commands),
-                    static_cast<unsigned long long>(s.bad_http));
+        std::printf(
+            "skuba-view: %llu messages, %llu undecodable, %llu of unknown type, %llu bad commands, "
+            "%llu bad HTTP requests\n",
+            static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.undecodable),
+            static_cast<unsigned long long>(s.unknown_type), static_cast<unsigned long long>(s.bad_commands),
+            static_cast<unsigned long long>(s.bad_http));
     }
     return 0;
 }

@@ -13,11 +13,11 @@ namespace skuba::viewer {
 
 struct ServerOptions {
     std::string address = "127.0.0.1";
-    int port = 8765;                  // 0: any free port (printed on start)
-    std::string web_root;             // the page's files
-    std::string log_path;             // replay this log; empty: live from lcm_url
+    int port = 8765;      // 0: any free port (printed on start)
+    std::string web_root; // the page's files
+    std::string log_path; // replay this log; empty: live from lcm_url
     std::string lcm_url = channel::kDefaultUrl;
-    double flush_period_s = 0.02;     // frames to the page at most this often
+    double flush_period_s = 0.02; // frames to the page at most this often
     bool quiet = false;
 };
 

@@ -244,7 +244,8 @@ int main(int argc, char **argv)
                         d.robots.push_back(r);
                     }
                     d.n_robots = static_cast<std::int16_t>(d.robots.size());
-                    w.put(skuba::channel::ai_debug(team == 0 ? skuba::Team::Blue : skuba::Team::Yellow), u, d);
+                    w.put(skuba::channel::ai_debug(team == 0 ? skuba::Team::Blue : skuba::Team::Yellow), u,
+                          d);
                 }
             }
             if (step % 10 == 0) { // referee at 10 Hz; a goal for blue at 3 s, a card at 4 s
@@ -270,7 +271,8 @@ int main(int argc, char **argv)
                 r.designated_y_mm = -250.0;
                 r.has_next_command = t >= 4.0 && t < 5.0;
                 r.next_command = skuba::referee_t::COMMAND_DIRECT_FREE_BLUE;
-                r.current_action_time_remaining_us = r.has_next_command ? static_cast<std::int64_t>((5.0 - t) * 30e6) : 0;
+                r.current_action_time_remaining_us =
+                    r.has_next_command ? static_cast<std::int64_t>((5.0 - t) * 30e6) : 0;
                 r.status_message = t >= 4.0 && t < 5.0 ? "ball left the field" : "";
                 if (t >= 4.0) {
                     r.yellow.yellow_card_times_us = {static_cast<std::int64_t>((124.0 - t) * 1e6)};
@@ -333,7 +335,8 @@ int main(int argc, char **argv)
                 std::vector<std::uint8_t> bad(20, 0);
                 const std::int64_t h = skuba::ground_truth_t::getHash();
                 for (int i = 0; i < 8; ++i) {
-                    bad[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(h) >> (56 - 8 * i));
+                    bad[static_cast<std::size_t>(i)] =
+                        static_cast<std::uint8_t>(static_cast<std::uint64_t>(h) >> (56 - 8 * i));
                 }
                 w.raw(skuba::channel::kGroundTruth + std::string("_BAD"), u, bad);
             }
@@ -360,8 +363,10 @@ int main(int argc, char **argv)
           << " \"possession\": {\"blue\": 0.6, \"yellow\": 0.4},"
           << " \"fouls\": {\"BOT_CRASH_UNIQUE\": {\"blue\": 0, \"yellow\": 1},"
           << " \"BOT_TOO_FAST_IN_STOP\": {\"blue\": 1, \"yellow\": 2}},"
-          << " \"cards\": [{\"t_s\": 4.0, \"team\": \"yellow\", \"color\": \"yellow\", \"reason\": \"fouls\"}],"
-          << " \"placements\": {\"blue\": {\"attempted\": 1, \"succeeded\": 1, \"failed\": 0, \"mean_time_s\": 1.0},"
+          << " \"cards\": [{\"t_s\": 4.0, \"team\": \"yellow\", \"color\": \"yellow\", \"reason\": "
+             "\"fouls\"}],"
+          << " \"placements\": {\"blue\": {\"attempted\": 1, \"succeeded\": 1, \"failed\": 0, "
+             "\"mean_time_s\": 1.0},"
           << " \"yellow\": {\"attempted\": 0, \"succeeded\": 0, \"failed\": 0, \"mean_time_s\": null}},"
           << " \"stalled_s\": 0.0}\n";
     }

@@ -218,7 +218,8 @@ TEST(ViewerDecode, HostileBytesNeverDecodeToAMessageNorCrash)
         std::vector<std::uint8_t> b = good;
         // flip a few bytes after the fingerprint, or cut the message short
         for (int k = 0; k < 3; ++k) {
-            b[8 + static_cast<std::size_t>(byte(rng)) % (b.size() - 8)] = static_cast<std::uint8_t>(byte(rng));
+            b[8 + static_cast<std::size_t>(byte(rng)) % (b.size() - 8)] =
+                static_cast<std::uint8_t>(byte(rng));
         }
         if (trial % 3 == 0) {
             b.resize(static_cast<std::size_t>(byte(rng)) % b.size());
