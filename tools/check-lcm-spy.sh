@@ -19,6 +19,10 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 77
 fi
 if [ "${SKUBA_IN_NETNS:-}" != 1 ]; then
+  if ! unshare -n true 2>/dev/null; then
+    echo "check-lcm-spy: cannot make a network namespace here (unshare -n); skipped" >&2
+    exit 77
+  fi
   exec env SKUBA_IN_NETNS=1 unshare -n "$0" "$out"
 fi
 ip link set lo up

@@ -7,4 +7,8 @@ if [ "$(id -u)" -ne 0 ]; then
   echo "in_netns.sh: needs root (unshare -n); skipped" >&2
   exit 77
 fi
+if ! unshare -n true 2>/dev/null; then
+  echo "in_netns.sh: cannot make a network namespace here (unshare -n: a container without CAP_SYS_ADMIN?); skipped" >&2
+  exit 77
+fi
 exec unshare -n /bin/sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec "$@"' in_netns "$@"
