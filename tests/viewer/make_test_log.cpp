@@ -312,8 +312,14 @@ int main(int argc, char **argv)
                     c.robot_id = static_cast<std::int8_t>(p.id);
                     c.direction = skuba::radio_frame_t::DIR_HOST_TO_ROBOT;
                     c.sequence = seq[p.team][p.id]++;
-                    c.payload.assign(24, 0x55);
-                    c.length = 24;
+                    c.payload.assign(22, 0x55); // the header of docs/radio_protocol.md, the rest filler
+                    c.payload[0] = 0xA5;
+                    c.payload[1] = 0x5A;
+                    c.payload[2] = 22;
+                    c.payload[3] = 1;
+                    c.payload[4] = 1;
+                    c.payload[6] = static_cast<std::uint8_t>(c.sequence & 0xff);
+                    c.length = 22;
                     w.put(skuba::channel::radio_command(team), u, c);
                     if (c.sequence % 10 != 9) {
                         skuba::radio_frame_t f = c;

@@ -143,8 +143,12 @@ def load(path):
         m.channels[channel] += 1
         fp = data[:8]
         t = m.t(utime)
-        if fp == radio_fp and len(data) >= 23:  # fast path: the radio is most of the log
-            _, team, rid, direction, seq = struct.unpack_from(">qbbbi", data, 8)
+        if fp == radio_fp and len(data) >= 25:  # fast path: the radio is most of the log
+            _, team, rid, direction, seq, length = struct.unpack_from(">qbbbih", data, 8)
+            # the per-robot sequence number is byte 6 of the on-air frame (docs/radio_protocol.md);
+            # the radio_frame_t sequence counts the whole channel's frames
+            if 7 <= length <= len(data) - 25 and data[25] == 0xA5 and data[26] == 0x5A:
+                seq = data[31]
             if direction == 0:
                 m.radio_cmd[(team_name(team), rid)].append((utime, seq))
             else:
@@ -528,7 +532,7 @@ def plot_fouls(m, summary):
 
 def radio_figures(m):
     """Per robot: command frames sent, feedback frames back, and latencies (s) from a command
-    to the first feedback that acknowledges its sequence number."""
+    to the first feedback that acknowledges its sequence number (the frame's byte 6, 8 bits)."""
     rows = []
     lat = collections.defaultdict(list)
     by_robot = collections.defaultdict(list)
@@ -568,6 +572,8 @@ def plot_radio(m):
         if any(len(d) for d in data):
             ax2.boxplot([d if len(d) else [np.nan] for d in data], labels=labels, showfliers=False)
             ax2.set_ylabel("command to acknowledging feedback (ms)")
+            ax2.ticklabel_format(axis="y", useOffset=False)
+            ax2.set_ylim(bottom=0)
         else:
             ax2.text(0.5, 0.5, "no acknowledged commands\n(needs robot_feedback_t)", ha="center", transform=ax2.transAxes)
         ax2.tick_params(axis="x", labelsize=7, rotation=90)
