@@ -51,6 +51,13 @@ def main():
     page = check_page(full, PLOTS)
     check("no data" not in page, "report with summary: a plot says no data")
     check("blue 1 : 0 yellow" in page, "report: the score of the last referee message is missing")
+    # make_test_log: every 10th feedback frame lost; feedback acknowledges the command sent 40 ms before
+    for robot in ("blue 0", "blue 1", "yellow 0", "yellow 3"):
+        row = re.search(rf"<tr><td>{robot}</td><td>(\d+)</td><td>(\d+)</td><td>([\d.]+) %</td><td>([\d.]+) ms", page)
+        check(row is not None, f"report: no radio row for {robot}")
+        if row:
+            check(abs(float(row.group(3)) - 10.0) < 0.5, f"report: {robot} misses {row.group(3)} % of feedback, log 10 %")
+            check(float(row.group(4)) == 40.0, f"report: {robot} latency {row.group(4)} ms, log 40 ms")
 
     bare = os.path.join(a.out, "log_only")
     r = subprocess.run([a.report, log, "--out", bare], capture_output=True, text=True)
@@ -67,7 +74,7 @@ def main():
     r = subprocess.run([a.report, junk_log, junk_summary, "--out", empty], capture_output=True, text=True)
     check(r.returncode == 0, f"report on junk: exit {r.returncode}: {r.stderr}")
     page = open(os.path.join(empty, "index.html")).read()
-    check(page.count("no data") == len(PLOTS), f"junk: {page.count('no data')} 'no data' of {len(PLOTS)}")
+    check(page.count("no data") == len(PLOTS) + 1, f"junk: {page.count('no data')} 'no data', want one per plot and the radio table")
 
     r = subprocess.run([a.report, os.path.join(a.out, "nonexistent.lcmlog"), "--out", empty], capture_output=True)
     check(r.returncode == 1, f"missing log: exit {r.returncode}, want 1")

@@ -556,6 +556,21 @@ def radio_figures(m):
     return rows, lat
 
 
+def radio_table(m):
+    rows, lat = radio_figures(m)
+    if not rows:
+        return '<p class="nodata">no data (SKUBA_RADIO_CMD_*, SKUBA_RADIO_FB_*)</p>'
+    rows.sort(key=lambda r: (TEAMS.index(r[0][0]) if r[0][0] in TEAMS else 9, r[0][1]))
+    out = ["<table><tr><th>robot</th><th>command frames</th><th>feedback frames</th><th>feedback missing</th>"
+           "<th>median latency</th><th>acknowledged</th></tr>"]
+    for k, sent, back in rows:
+        missing = 100.0 * (1 - min(back, sent) / sent) if sent else 0.0
+        med = f"{1e3 * float(np.median(lat[k])):.1f} ms" if lat.get(k) else "–"
+        out.append(f"<tr><td>{html.escape(k[0])} {k[1]}</td><td>{sent}</td><td>{back}</td><td>{missing:.1f} %</td>"
+                   f"<td>{med}</td><td>{len(lat.get(k, []))}</td></tr>")
+    return "".join(out) + "</table>"
+
+
 def plot_radio(m):
     def fn(fig):
         rows, lat = radio_figures(m)
@@ -681,6 +696,7 @@ def main(argv=None):
     r.figure("distance_speed", "Distance and speed per robot", plot_distance_speed(m), f"{CH_TRUTH} or {CH_VISION}")
     r.figure("fouls", "Fouls by type", plot_fouls(m, summary), f"the summary's fouls or {CH_EVENTS}")
     r.figure("radio", "Radio loss and latency", plot_radio(m), "SKUBA_RADIO_CMD_*, SKUBA_RADIO_FB_*, SKUBA_FEEDBACK_*")
+    r.text("Radio per robot", radio_table(m))
     r.figure("faults", "Firmware faults", plot_faults(m), f"SKUBA_FEEDBACK_* or {CH_TRUTH}")
     r.write(a.title, a.log)
     print(f"skuba-report: {os.path.join(a.out, 'index.html')}")
