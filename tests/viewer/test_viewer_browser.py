@@ -276,6 +276,32 @@ def main():
             check(n > 0 and hits[r["team"]] >= 0.5 * n and hits[other] == 0,
                   f"screenshot: {r['team']} {r['id']} at px ({cx:.0f}, {cy:.0f}): {hits} of {n} samples")
         print(f"screenshot: {shot}")
+
+        # Zoom about the cursor keeps the field point under it; drag pans; double-click refits.
+        fitted = st["view"]
+        px, py = fitted["left"] + 300, fitted["top"] + 200
+        fx = fitted["cx"] + (300 - fitted["width"] / 2) / fitted["scale"]
+        fy = fitted["cy"] - (200 - fitted["height"] / 2) / fitted["scale"]
+        before = state()["frame"]
+        browser.evaluate(f"document.getElementById('field').dispatchEvent(new WheelEvent('wheel', "
+                         f"{{deltaY: -300, clientX: {px}, clientY: {py}, bubbles: true, cancelable: true}}))")
+        z = wait_for(lambda s: s["frame"] > before, "zoom")["view"]
+        check(z["scale"] > 1.5 * fitted["scale"], f"zoom: scale {fitted['scale']} -> {z['scale']}")
+        gx = z["cx"] + (300 - z["width"] / 2) / z["scale"]
+        gy = z["cy"] - (200 - z["height"] / 2) / z["scale"]
+        check(abs(gx - fx) < 1e-6 and abs(gy - fy) < 1e-6, f"zoom moved the point under the cursor: {fx, fy} -> {gx, gy}")
+        before = state()["frame"]
+        browser.evaluate(f"(() => {{ const c = document.getElementById('field');"
+                         f" c.dispatchEvent(new MouseEvent('mousedown', {{clientX: {px}, clientY: {py}, bubbles: true}}));"
+                         f" window.dispatchEvent(new MouseEvent('mousemove', {{clientX: {px + 100}, clientY: {py + 50}}}));"
+                         f" window.dispatchEvent(new MouseEvent('mouseup', {{}})); }})()")
+        d = wait_for(lambda s: s["frame"] > before, "pan")["view"]
+        check(abs((z["cx"] - d["cx"]) - 100 / z["scale"]) < 1e-6 and abs((d["cy"] - z["cy"]) - 50 / z["scale"]) < 1e-6,
+              f"pan by (100, 50) px moved the view centre by ({z['cx'] - d['cx']}, {d['cy'] - z['cy']}) m")
+        before = state()["frame"]
+        browser.evaluate("document.getElementById('field').dispatchEvent(new MouseEvent('dblclick', {bubbles: true}))")
+        f2 = wait_for(lambda s: s["frame"] > before, "fit")["view"]
+        check(abs(f2["scale"] - fitted["scale"]) < 1e-9 and f2["cx"] == 0 and f2["cy"] == 0, f"fit: {f2} != {fitted}")
     finally:
         if browser:
             browser.close()
