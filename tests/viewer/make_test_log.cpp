@@ -325,7 +325,13 @@ int main(int argc, char **argv)
                         skuba::radio_frame_t f = c;
                         f.utime = u + 4000;
                         f.direction = skuba::radio_frame_t::DIR_ROBOT_TO_HOST;
-                        f.payload.assign(29, 0xAA);
+                        f.payload.assign(29, 0xAA); // header, then filler: byte 6 acknowledges c
+                        f.payload[0] = 0xA5;
+                        f.payload[1] = 0x5A;
+                        f.payload[2] = 29;
+                        f.payload[3] = 1;
+                        f.payload[4] = 2;
+                        f.payload[6] = static_cast<std::uint8_t>(c.sequence & 0xff);
                         f.length = 29;
                         w.put(skuba::channel::radio_feedback(team), u, f);
                     }

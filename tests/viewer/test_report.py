@@ -51,13 +51,14 @@ def main():
     page = check_page(full, PLOTS)
     check("no data" not in page, "report with summary: a plot says no data")
     check("blue 1 : 0 yellow" in page, "report: the score of the last referee message is missing")
-    # make_test_log: every 10th feedback frame lost; feedback acknowledges the command sent 40 ms before
+    # make_test_log: every 10th feedback frame lost; each feedback frame acknowledges the command
+    # sent 4 ms before it
     for robot in ("blue 0", "blue 1", "yellow 0", "yellow 3"):
         row = re.search(rf"<tr><td>{robot}</td><td>(\d+)</td><td>(\d+)</td><td>([\d.]+) %</td><td>([\d.]+) ms", page)
         check(row is not None, f"report: no radio row for {robot}")
         if row:
             check(abs(float(row.group(3)) - 10.0) < 0.5, f"report: {robot} misses {row.group(3)} % of feedback, log 10 %")
-            check(float(row.group(4)) == 40.0, f"report: {robot} latency {row.group(4)} ms, log 40 ms")
+            check(float(row.group(4)) == 4.0, f"report: {robot} latency {row.group(4)} ms, log 4 ms")
 
     bare = os.path.join(a.out, "log_only")
     r = subprocess.run([a.report, log, "--out", bare], capture_output=True, text=True)

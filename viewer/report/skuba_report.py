@@ -115,6 +115,7 @@ class Match:
         self.feedback = []     # (t, team, id, ack, faults, battery)
         self.radio_cmd = collections.defaultdict(list)  # (team, id) -> [(t_us, seq)]
         self.radio_fb = collections.Counter()           # (team, id) -> frames
+        self.radio_ack = collections.defaultdict(list)  # (team, id) -> [(t_us, acknowledged seq)]
         self.channels = collections.Counter()
         self.stats = collections.Counter()
 
@@ -133,26 +134,49 @@ def team_name(i):
     return TEAMS[i] if i in (0, 1) else str(i)
 
 
+def radio(m, utime, data, radio_fp):
+    """Counts one radio_frame_t: (time, sequence) per robot for commands, (time, acknowledged
+    sequence) for feedback. The per-robot sequence is byte 6 of the on-air frame (a command's
+    sequence, a feedback frame's ack sequence; docs/radio_protocol.md); the radio_frame_t
+    sequence, which counts the whole channel's frames, stands in when the payload is no frame."""
+    if len(data) < 25 or data[:8] != radio_fp:
+        return False
+    frame_utime, team, rid, direction, seq, length = struct.unpack_from(">qbbbih", data, 8)
+    if 7 <= length <= len(data) - 25 and data[25] == 0xA5 and data[26] == 0x5A:
+        seq = data[31]
+    key = (team_name(team), rid)
+    if direction == 0:
+        m.radio_cmd[key].append((frame_utime, seq))
+    else:
+        m.radio_fb[key] += 1
+        m.radio_ack[key].append((frame_utime, seq))
+    return True
+
+
 def load(path):
     m = Match()
     types = type_table()
     radio_fp = skuba.radio_frame_t._get_packed_fingerprint()
+    input_cls = getattr(skuba, "sim_input_t", None)
+    input_fp = input_cls._get_packed_fingerprint() if input_cls else None
     for utime, channel, data in read_log(path, m.stats):
         if m.t0 is None:
             m.t0 = utime
         m.channels[channel] += 1
         fp = data[:8]
         t = m.t(utime)
-        if fp == radio_fp and len(data) >= 25:  # fast path: the radio is most of the log
-            _, team, rid, direction, seq, length = struct.unpack_from(">qbbbih", data, 8)
-            # the per-robot sequence number is byte 6 of the on-air frame (docs/radio_protocol.md);
-            # the radio_frame_t sequence counts the whole channel's frames
-            if 7 <= length <= len(data) - 25 and data[25] == 0xA5 and data[26] == 0x5A:
-                seq = data[31]
-            if direction == 0:
-                m.radio_cmd[(team_name(team), rid)].append((utime, seq))
-            else:
-                m.radio_fb[(team_name(team), rid)] += 1
+        if fp == input_fp:  # the simulator's input records: the AIs' radio commands of a compact log
+            try:
+                rec = skuba.sim_input_t.decode(data)
+            except Exception:  # noqa: BLE001
+                m.stats["undecodable"] += 1
+                continue
+            if rec.channel.startswith("SKUBA_RADIO_CMD_"):
+                radio(m, rec.utime, bytes(rec.data), radio_fp)
+            continue
+        if fp == radio_fp:  # fast path: the radio is most of the log
+            if not radio(m, utime, data, radio_fp):
+                m.stats["undecodable"] += 1
             continue
         cls = types.get(fp)
         if cls is None:
@@ -536,8 +560,12 @@ def radio_figures(m):
     rows = []
     lat = collections.defaultdict(list)
     by_robot = collections.defaultdict(list)
-    for t, team, rid, ack, _, _, utime in m.feedback:
-        by_robot[(team, rid)].append((utime, ack))
+    if m.radio_ack:  # the feedback frames themselves (full and compact logs)
+        for k, acks in m.radio_ack.items():
+            by_robot[k] = list(acks)
+    else:  # decoded feedback only
+        for t, team, rid, ack, _, _, utime in m.feedback:
+            by_robot[(team, rid)].append((utime, ack))
     for k, cmds in m.radio_cmd.items():
         sent = len(cmds)
         back = m.radio_fb.get(k, 0)
