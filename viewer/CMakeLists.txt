@@ -5,7 +5,7 @@ find_package(Boost 1.74 REQUIRED)
 
 add_library(skuba_viewer STATIC log_index.cpp decode.cpp)
 target_include_directories(skuba_viewer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(skuba_viewer PUBLIC skuba_common skuba_lcm_cpp)
+target_link_libraries(skuba_viewer PUBLIC skuba_common skuba_lcm_cpp PRIVATE skuba_fw_robot)
 target_compile_options(skuba_viewer PRIVATE -Wall -Wextra -Werror)
 
 add_executable(skuba-view skuba_view_main.cpp server.cpp)

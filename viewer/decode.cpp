@@ -16,6 +16,9 @@
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 #include "viewer/json_writer.hpp"
+extern "C" {
+#include "robot/radio.h"
+}
 #if __has_include("skuba/game_event_t.hpp")
 #include "skuba/game_event_t.hpp"
 #define SKUBA_VIEW_HAS_GAME_EVENT 1
@@ -369,6 +372,19 @@ std::string radio_json(const skuba::radio_frame_t &m)
     w.field("direction", static_cast<std::int64_t>(m.direction));
     w.field("sequence", static_cast<std::int64_t>(m.sequence));
     w.field("length", static_cast<std::int64_t>(m.payload.size()));
+    // A feedback frame's content, by the firmware's own decoder (compact logs carry no
+    // robot_feedback_t; docs/radio_protocol.md).
+    radio_feedback_t fb{};
+    if (m.direction == skuba::radio_frame_t::DIR_ROBOT_TO_HOST &&
+        radio_decode_feedback(m.payload.data(), m.payload.size(), &fb) == RADIO_OK) {
+        w.key("feedback").begin_object();
+        w.field("ack_sequence", static_cast<std::int64_t>(fb.ack_sequence));
+        w.field("battery_v", 1e-3 * fb.battery_mv)
+            .field("capacitor_v", static_cast<std::int64_t>(fb.capacitor_v));
+        w.field("ball_in_beam", (fb.status & RADIO_STATUS_BALL) != 0);
+        w.field("fault_flags", static_cast<std::int64_t>(fb.fault_flags));
+        w.end_object();
+    }
     w.end_object();
     return w.take();
 }

@@ -87,16 +87,23 @@ LogIndex::LogIndex(const std::string &path) : file_(std::fopen(path.c_str(), "rb
                          [](const Entry &a, const Entry &b) { return a.utime < b.utime; });
     }
     per_key_.assign(keys_.size(), {});
-    bool has_truth = false;
-    for (const auto &k : keys_) {
-        has_truth = has_truth || k == channel::kGroundTruth;
-    }
     for (std::size_t i = 0; i < entries_.size(); ++i) {
-        const auto k = entries_[i].key;
-        per_key_[k].push_back(static_cast<std::uint32_t>(i));
-        const std::string &name = keys_[k];
-        const bool frame = has_truth ? name == channel::kGroundTruth : name.rfind(channel::kVision, 0) == 0;
-        if (frame) {
+        per_key_[entries_[i].key].push_back(static_cast<std::uint32_t>(i));
+    }
+    // Frames: the ground truth's samples, unless the log thins them (a compact match log
+    // keeps ground truth at 10 Hz) below half the rate of the busiest camera: then vision's.
+    std::size_t truth = 0, camera = 0;
+    for (std::size_t k = 0; k < keys_.size(); ++k) {
+        if (keys_[k] == channel::kGroundTruth) {
+            truth = per_key_[k].size();
+        } else if (keys_[k].rfind(std::string(channel::kVision) + "#", 0) == 0) {
+            camera = std::max(camera, per_key_[k].size());
+        }
+    }
+    truth_frames_ = truth > 0 && 2 * truth >= camera;
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+        const std::string &name = keys_[entries_[i].key];
+        if (truth_frames_ ? name == channel::kGroundTruth : name.rfind(channel::kVision, 0) == 0) {
             frame_entries_.push_back(static_cast<std::uint32_t>(i));
         }
     }

@@ -49,9 +49,11 @@ public:
     // For every key, the index of its latest entry with utime <= t (keys without one are left out).
     std::vector<std::size_t> latest_at(std::int64_t utime) const;
     // Index of the first entry after/before t on the channel that defines frames (ground
-    // truth if the log has it, else vision); -1 if none.
+    // truth if the log has it at half the busiest camera's rate or more, else vision); -1 if none.
     long next_frame(std::int64_t utime) const;
     long previous_frame(std::int64_t utime) const;
+    // Whether frames (and so the page's tracks) are the ground truth's samples.
+    bool truth_frames() const { return truth_frames_; }
 
     // Reads entry i; false (and counted in read_failures()) when it no longer reads.
     bool read(std::size_t i, LogEvent &out);
@@ -77,6 +79,7 @@ private:
     std::unordered_map<std::string, std::uint32_t> key_ids_;
     std::vector<std::vector<std::uint32_t>> per_key_; // entry indices of each key, by time
     std::vector<std::uint32_t> frame_entries_;        // entries of the frame-defining channel
+    bool truth_frames_ = false;
     std::uint64_t bad_regions_ = 0;
     std::uint64_t truncated_ = 0;
     std::uint64_t out_of_order_ = 0;

@@ -213,6 +213,7 @@ private:
         if (hub_.log_mode()) {
             w.field("duration", 1e-6 * static_cast<double>(hub_.log->last_utime() - hub_.log->first_utime()));
             w.field("first_utime", hub_.log->first_utime());
+            w.field("tracks", hub_.log->truth_frames() ? "ground_truth" : "vision");
         }
         w.key("geometry").raw(geometry_json());
         w.end_object();

@@ -3,7 +3,7 @@ add_executable(make_test_log make_test_log.cpp)
 target_link_libraries(make_test_log PRIVATE skuba_common skuba_lcm_cpp)
 target_compile_options(make_test_log PRIVATE -Wall -Wextra -Werror)
 
-skuba_gtest(test_viewer_log SOURCES test_viewer_log.cpp LIBS skuba_viewer LABELS unit)
+skuba_gtest(test_viewer_log SOURCES test_viewer_log.cpp LIBS skuba_viewer skuba_fw_robot LABELS unit)
 
 find_program(SKUBA_CHROMIUM chromium HINTS /usr/bin)
 find_program(SKUBA_TEST_PYTHON python3 HINTS /usr/bin NO_DEFAULT_PATH)

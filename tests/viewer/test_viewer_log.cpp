@@ -11,10 +11,15 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "skuba/ground_truth_t.hpp"
+#include "skuba/radio_frame_t.hpp"
 #include "skuba/referee_t.hpp"
 #include "skuba/robot_feedback_t.hpp"
 #include "skuba/vision_detection_t.hpp"
 #include "viewer/decode.hpp"
+
+extern "C" {
+#include "robot/radio.h"
+}
 #include "viewer/log_index.hpp"
 
 namespace {
@@ -104,6 +109,7 @@ TEST(ViewerLogIndex, StateAtAMomentIsTheLatestMessageOfEachChannelAndCameraAtOrB
     EXPECT_EQ(idx.entries()[static_cast<std::size_t>(idx.next_frame(3'345'000))].utime, 3'350'000);
     EXPECT_EQ(idx.entries()[static_cast<std::size_t>(idx.previous_frame(3'345'000))].utime, 3'340'000);
     EXPECT_EQ(idx.next_frame(idx.last_utime()), -1);
+    EXPECT_TRUE(idx.truth_frames());
     std::remove(path.c_str());
 }
 
@@ -201,6 +207,32 @@ TEST(ViewerDecode, RobotFeedbackFloatsSurviveTheDecode)
     EXPECT_NE(d.json.find("\"vx\":-1.5,"), std::string::npos) << d.json;
     EXPECT_NE(d.json.find("\"battery_v\":15.5,\"capacitor_v\":212.25,"), std::string::npos) << d.json;
     EXPECT_EQ(skuba::viewer::state_key("SKUBA_FEEDBACK_BLUE", b.data(), b.size()), "SKUBA_FEEDBACK_BLUE#4");
+}
+
+TEST(ViewerDecode, AFeedbackFrameOnTheRadioChannelCarriesItsDecodedContent)
+{
+    radio_feedback_t fb{};
+    fb.team = 1;
+    fb.robot_id = 2;
+    fb.ack_sequence = 77;
+    fb.battery_mv = 15250;
+    fb.capacitor_v = 190;
+    fb.status = RADIO_STATUS_BALL;
+    fb.fault_flags = RADIO_FAULT_BATTERY_LOW;
+    skuba::radio_frame_t f{};
+    f.team = 1;
+    f.robot_id = 2;
+    f.direction = skuba::radio_frame_t::DIR_ROBOT_TO_HOST;
+    f.payload.resize(RADIO_FEEDBACK_BYTES);
+    ASSERT_EQ(radio_encode_feedback(&fb, f.payload.data()), RADIO_OK);
+    f.length = static_cast<std::int16_t>(f.payload.size());
+    auto b = encode(f);
+    auto d = skuba::viewer::decode_message("SKUBA_RADIO_FB_YELLOW", b.data(), b.size());
+    ASSERT_TRUE(d.ok);
+    EXPECT_NE(d.json.find("\"feedback\":{\"ack_sequence\":77,\"battery_v\":15.25,\"capacitor_v\":190,"
+                          "\"ball_in_beam\":true,\"fault_flags\":2}"),
+              std::string::npos)
+        << d.json;
 }
 
 TEST(ViewerDecode, HostileBytesNeverDecodeToAMessageNorCrash)

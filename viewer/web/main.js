@@ -39,6 +39,7 @@ function onHello(m) {
   player.mode = m.mode;
   player.duration = m.duration ?? 0;
   player.firstUtime = m.first_utime ?? 0;
+  player.tracks = m.tracks ?? 'ground_truth'; // a log whose ground truth is thinned: vision
   $('source').textContent = `${m.mode}: ${String(m.source).split('/').pop()}`;
   $('source').title = m.source;
   $('log-controls').hidden = m.mode !== 'log';
@@ -66,7 +67,8 @@ function tracks() {
   // Ground truth when the log or bus has it, else vision merged over the cameras (mean of
   // the latest detection of each camera).
   const truth = store.get('SKUBA_GROUND_TRUTH');
-  if (truth && truth.type === 'ground_truth_t') {
+  const hasVision = byType('vision_detection_t').length > 0;
+  if (truth && truth.type === 'ground_truth_t' && (player.tracks !== 'vision' || !hasVision)) {
     const d = truth.d;
     return { source: 'ground_truth', robots: d.robots.map((r) => ({ ...r, team: r.team === 0 ? 'blue' : 'yellow' })),
              ball: d.ball };
@@ -152,7 +154,13 @@ function draw() {
   const eventList = [...events.values()].sort((a, b) => (b.utime ?? 0) - (a.utime ?? 0));
   state.events = eventList.length;
   renderEvents($('events').querySelector('.body'), eventList, player.firstUtime || 0);
-  renderFeedback($('feedback').querySelector('.body'), byType('robot_feedback_t').map((m) => m.d));
+  // Decoded feedback; for robots without it (compact logs), the feedback frames' content.
+  const feedback = new Map();
+  for (const m of byType('radio_frame_t')) {
+    if (m.d.feedback) feedback.set(`${m.d.team}/${m.d.id}`, { team: m.d.team, id: m.d.id, ...m.d.feedback });
+  }
+  for (const m of byType('robot_feedback_t')) feedback.set(`${m.d.team}/${m.d.id}`, m.d);
+  renderFeedback($('feedback').querySelector('.body'), [...feedback.values()]);
   renderAi($('ai').querySelector('.body'), dbgs);
   renderStats($('stats').querySelector('.body'), stats, tr.source);
   // controls
