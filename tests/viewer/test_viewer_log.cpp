@@ -50,8 +50,9 @@ void write_event(lcm::LogFile &log, const std::string &ch, std::int64_t utime, s
     ASSERT_EQ(log.writeEvent(&ev), 0);
 }
 
-// Ground truth every 10 ms with the ball at x = t (s -> m); two cameras at 20 ms.
-std::string write_log(const std::string &name, int n)
+// Ground truth every 10 ms (or every truth_every-th of them) with the ball at x = t (s -> m);
+// two cameras at 20 ms.
+std::string write_log(const std::string &name, int n, int truth_every = 1)
 {
     const std::string path = temp_path(name);
     lcm::LogFile log(path, "w");
@@ -59,7 +60,9 @@ std::string write_log(const std::string &name, int n)
         skuba::ground_truth_t gt{};
         gt.utime = 1'000'000 + i * 10'000;
         gt.ball_x = i * 0.01;
-        write_event(log, "SKUBA_GROUND_TRUTH", gt.utime, encode(gt));
+        if (i % truth_every == 0) {
+            write_event(log, "SKUBA_GROUND_TRUTH", gt.utime, encode(gt));
+        }
         if (i % 2 == 0) {
             for (int cam = 0; cam < 2; ++cam) {
                 skuba::vision_detection_t v{};
@@ -110,6 +113,17 @@ TEST(ViewerLogIndex, StateAtAMomentIsTheLatestMessageOfEachChannelAndCameraAtOrB
     EXPECT_EQ(idx.entries()[static_cast<std::size_t>(idx.previous_frame(3'345'000))].utime, 3'340'000);
     EXPECT_EQ(idx.next_frame(idx.last_utime()), -1);
     EXPECT_TRUE(idx.truth_frames());
+    std::remove(path.c_str());
+}
+
+TEST(ViewerLogIndex, ALogWithThinnedGroundTruthStepsByVisionFrames)
+{
+    // ground truth at 10 Hz, cameras at 50 Hz (a compact match log's shape)
+    const std::string path = write_log("thinned", 500, 10);
+    LogIndex idx(path);
+    EXPECT_FALSE(idx.truth_frames());
+    EXPECT_EQ(idx.entries()[static_cast<std::size_t>(idx.next_frame(2'000'000))].utime, 2'020'000);
+    EXPECT_EQ(idx.entries()[static_cast<std::size_t>(idx.previous_frame(2'000'000))].utime, 1'980'000);
     std::remove(path.c_str());
 }
 
