@@ -180,9 +180,12 @@ const slider = $('slider');
 slider.addEventListener('input', () => { sliderBusy = true; send(`seek ${slider.value}`); });
 slider.addEventListener('change', () => { sliderBusy = false; send(`seek ${slider.value}`); });
 $('fit').onclick = () => { view.fit(); draw(); };
+// A clicked button gives the focus back, so that space does not press it again.
+for (const b of document.querySelectorAll('button')) b.addEventListener('click', () => b.blur());
 for (const id of ['show-tracks', 'show-raw', 'show-ai-blue', 'show-ai-yellow']) $(id).onchange = () => draw();
 window.addEventListener('keydown', (e) => {
-  if (e.target.tagName === 'INPUT' && e.target.type !== 'checkbox' && e.target.type !== 'range') return;
+  // the slider and the speed menu keep their own keys
+  if ((e.target.tagName === 'INPUT' && e.target.type !== 'checkbox') || e.target.tagName === 'SELECT') return;
   if (e.key === ' ') { send(player.playing ? 'pause' : 'play'); e.preventDefault(); }
   else if (e.key === '.' || e.key === 'ArrowRight') send('step 1');
   else if (e.key === ',' || e.key === 'ArrowLeft') send('step -1');
