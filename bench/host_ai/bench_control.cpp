@@ -2,6 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -71,7 +74,7 @@ void BM_Trajectory1DProfile(benchmark::State &st)
 }
 BENCHMARK(BM_Trajectory1DProfile);
 
-// One full Trajectory_2D: alpha bisection, both axis profiles, rotation fit.
+// One full Trajectory_2D: split search, both axis profiles, rotation fit.
 void BM_Trajectory2D(benchmark::State &st)
 {
     const auto v = cases_2d(st.range(0) != 0);
@@ -81,12 +84,12 @@ void BM_Trajectory2D(benchmark::State &st)
     for (auto _ : st) {
         const Case2D &c = v[i++ & 1023];
         const Trajectory2D tr = trajectory_2d(c.start, c.goal, kLimits);
-        fallbacks += tr.sync == SyncStatus::FallbackReducedFinalVelocity;
+        fallbacks += tr.sync != SyncStatus::Synchronised;
         iterations += tr.iterations;
         benchmark::DoNotOptimize(tr);
     }
-    st.counters["bisection_steps"] = benchmark::Counter(iterations / static_cast<double>(st.iterations()));
-    st.counters["fallback_share"] =
+    st.counters["search_steps"] = benchmark::Counter(iterations / static_cast<double>(st.iterations()));
+    st.counters["not_equal_min_times_share"] =
         benchmark::Counter(static_cast<double>(fallbacks) / static_cast<double>(st.iterations()));
 }
 BENCHMARK(BM_Trajectory2D)->Arg(0)->Arg(1)->ArgName("nonzero_final_vel");
@@ -189,6 +192,36 @@ void BM_ErrtPathLengthRatio(benchmark::State &st)
 }
 BENCHMARK(BM_ErrtPathLengthRatio)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// Deterministic driver for instruction counts (valgrind --tool=callgrind): every case of
+// the benchmark set `reps` times through one non-inlined function, so that
+//   valgrind --tool=callgrind --toggle-collect='*run_2d_cases*' bench_ai_control --count-2d 1 20
+// gives the instructions of 1024 * reps calls.
+[[gnu::noinline]] double run_2d_cases(const std::vector<Case2D> &cases, int reps)
+{
+    double sum = 0.0;
+    for (int r = 0; r < reps; ++r) {
+        for (const Case2D &c : cases)
+            sum += trajectory_2d(c.start, c.goal, kLimits).total_time_s;
+    }
+    return sum;
+}
+
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv)
+{
+    if (argc >= 3 && std::string(argv[1]) == "--count-2d") {
+        const bool nonzero = std::atoi(argv[2]) != 0;
+        const int reps = argc >= 4 ? std::max(1, std::atoi(argv[3])) : 10;
+        const auto cases = cases_2d(nonzero);
+        const double sum = run_2d_cases(cases, reps);
+        std::printf("calls %d checksum %.9g\n", reps * static_cast<int>(cases.size()), sum);
+        return 0;
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv))
+        return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
