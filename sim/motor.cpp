@@ -5,6 +5,10 @@
 #include <limits>
 
 #include "sim/commutation_table.hpp"
+
+extern "C" {
+#include "motor/pwm_gate.h"
+}
 #include "common/constants.hpp"
 
 namespace skuba::sim {
@@ -15,6 +19,9 @@ constexpr double kClockS = 1.0 / static_cast<double>(HAL_FPGA_CLOCK_HZ);
 constexpr double kPwmPeriodS = static_cast<double>(HAL_PWM_PERIOD_CLOCKS) * kClockS;
 constexpr double kCurrentEpsA = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Encoder lines (B << 1) | A at position 0, 1, 2, 3 mod 4: A leads B going forward.
+constexpr std::uint8_t kEncoderLineState[4] = {0u, 1u, 3u, 2u};
+constexpr std::int64_t kMaxEncoderSteps = 1 << 20;
 
 double rpm_per_v_to_si(double rpm_per_v) { return rpm_per_v * kTwoPi / 60.0; }
 
@@ -65,6 +72,7 @@ BldcMotor::BldcMotor(const MotorParams &params, PwmMode mode)
       // Two phases in series on their flat tops give the line back-EMF speed / kn.
       phase_ke_v_s_(0.5 / params.speed_constant_rad_s_per_v)
 {
+    set_command(command_);
     set_angle_rad(0.0);
 }
 
@@ -72,6 +80,9 @@ void BldcMotor::set_command(const PowerStageCommand &command)
 {
     command_ = command;
     command_.duty_clocks = std::min<std::uint16_t>(command.duty_clocks, HAL_PWM_PERIOD_CLOCKS);
+    const PwmLegSchedule s = pwm_leg_schedule(command_.duty_clocks, command_.deadtime_clocks);
+    pwm_bounds_s_ = {static_cast<double>(s.high_begin) * kClockS, static_cast<double>(s.high_end) * kClockS,
+                     static_cast<double>(s.low_begin) * kClockS, static_cast<double>(s.low_end) * kClockS};
 }
 
 void BldcMotor::set_angle_rad(double angle)
@@ -80,6 +91,33 @@ void BldcMotor::set_angle_rad(double angle)
     const double theta_e = wrap_two_pi(params_.pole_pairs * angle + params_.hall_offset_rad);
     sector_ = std::min(5, static_cast<int>(theta_e / kSectorRad));
     sector_angle_rad_ = std::clamp(theta_e - sector_ * kSectorRad, 0.0, kSectorRad);
+    // A teleport: the decoder restarts at the lines' new position, its count preset to it.
+    encoder_lines_ = encoder_line_position();
+    quadrature_init(&quadrature_, kEncoderLineState[static_cast<std::size_t>(encoder_lines_ & 3)]);
+    encoder_preset_ = static_cast<std::uint16_t>(static_cast<std::uint64_t>(encoder_lines_) & 0xFFFFu);
+}
+
+std::int64_t BldcMotor::encoder_line_position() const
+{
+    if (params_.encoder_counts_per_rev <= 0) {
+        return 0;
+    }
+    return static_cast<std::int64_t>(std::floor(angle_rad_ / kTwoPi * params_.encoder_counts_per_rev));
+}
+
+// The encoder lines step through every state between the last position and the new one
+// (the FPGA samples them at 30 MHz: no step is ever skipped); the decoder counts them.
+void BldcMotor::update_encoder_lines()
+{
+    const std::int64_t target = encoder_line_position();
+    if (target - encoder_lines_ > kMaxEncoderSteps || encoder_lines_ - target > kMaxEncoderSteps) {
+        set_angle_rad(angle_rad_); // no physical speed moves this far in one call
+        return;
+    }
+    while (encoder_lines_ != target) {
+        encoder_lines_ += encoder_lines_ < target ? 1 : -1;
+        quadrature_step(&quadrature_, kEncoderLineState[static_cast<std::size_t>(encoder_lines_ & 3)]);
+    }
 }
 
 double BldcMotor::electrical_angle_rad() const { return sector_ * kSectorRad + sector_angle_rad_; }
@@ -92,12 +130,7 @@ std::uint8_t BldcMotor::hall() const
 
 std::uint16_t BldcMotor::encoder_count() const
 {
-    if (params_.encoder_counts_per_rev <= 0) {
-        return 0;
-    }
-    const double counts = std::floor(angle_rad_ / kTwoPi * params_.encoder_counts_per_rev);
-    const auto c = static_cast<std::int64_t>(counts);
-    return static_cast<std::uint16_t>(static_cast<std::uint64_t>(c) & 0xFFFFu);
+    return static_cast<std::uint16_t>(encoder_preset_ + quadrature_.count);
 }
 
 double BldcMotor::back_emf_shape(int phase, double theta_e) const
@@ -158,6 +191,247 @@ double BldcMotor::friction_torque_nm() const
     return params_.friction_torque_nm * s + params_.viscous_friction_nm_s * speed_rad_s_;
 }
 
+// ---- advance(): the circuit over one call, interval by interval
+//
+// Between events the terminal conditions are fixed and the circuit is linear: each
+// interval takes the power stage's legs (power_stage), adds the freewheel diodes of
+// undriven phases that still carry current (conduct), solves the steady state the
+// currents head to (solve_steady_state), cuts the interval at a diode's current zero
+// (diode_turn_off_time), integrates the exact RL solution (integrate) and moves the
+// rotor across a hall edge if one ends the interval (move_rotor).
+
+struct BldcMotor::Terminals {
+    bool driven[3] = {false, false, false};
+    double v[3] = {0.0, 0.0, 0.0};               // terminal voltages against ground
+    double supply_fraction[3] = {0.0, 0.0, 0.0}; // share of the phase current drawn from the supply
+    double t_pwm_edge = kInf;                     // switch level: time to the next PWM edge
+};
+
+PwmLegSchedule pwm_leg_schedule(std::uint16_t duty_clocks, std::uint16_t deadtime_clocks)
+{
+    commutation_t c{};
+    c.level[0] = PHASE_HIGH;
+    c.level[1] = PHASE_LOW;
+    c.level[2] = PHASE_FLOAT;
+    c.high_phase = PHASE_A;
+    c.low_phase = PHASE_B;
+    c.float_phase = PHASE_C;
+    c.valid = true;
+    const pwm_gate_average_t a = pwm_gate_average(&c, duty_clocks, deadtime_clocks);
+    const auto period = static_cast<std::uint16_t>(HAL_PWM_PERIOD_CLOCKS);
+    const auto duty = std::min<std::uint16_t>(duty_clocks, period);
+    const std::uint16_t hi = a.high_on_clocks[0];
+    const std::uint16_t lo = a.low_on_clocks[0];
+    PwmLegSchedule s{};
+    s.high_end = hi == 0 ? std::min<std::uint16_t>(duty, static_cast<std::uint16_t>(period - lo)) : duty;
+    s.high_begin = static_cast<std::uint16_t>(s.high_end - hi);
+    s.low_end = period;
+    s.low_begin = static_cast<std::uint16_t>(period - lo);
+    return s;
+}
+
+// Coasting with no current and no driven leg: only the rotor angle moves, up to the
+// next hall edge at most. Returns the time covered.
+double BldcMotor::coast(double h, double t)
+{
+    const double t_edge = time_to_next_edge();
+    const double hh = std::min(h, t_edge);
+    angle_rad_ += speed_rad_s_ * hh;
+    if (t_edge <= h) {
+        cross_edge();
+        hall_edges_.push_back({t + hh, hall()});
+    } else {
+        sector_angle_rad_ =
+            std::clamp(sector_angle_rad_ + params_.pole_pairs * speed_rad_s_ * hh, 0.0, kSectorRad);
+    }
+    return hh;
+}
+
+// Switch level: the PWM'd leg's state at pwm_time_s_ (1 high switch on, -1 low switch
+// on, 0 dead) and the time to its next edge (infinite at 0 % and 100 %).
+int BldcMotor::pwm_leg_state(double *t_to_edge) const
+{
+    *t_to_edge = kInf;
+    if (pwm_bounds_s_[1] - pwm_bounds_s_[0] >= kPwmPeriodS) {
+        return 1;
+    }
+    if (pwm_bounds_s_[3] - pwm_bounds_s_[2] >= kPwmPeriodS) {
+        return -1;
+    }
+    static constexpr int kStates[4] = {0, 1, 0, -1};
+    for (int k = 0; k < 4; ++k) {
+        if (pwm_time_s_ < pwm_bounds_s_[static_cast<std::size_t>(k)]) {
+            *t_to_edge = pwm_bounds_s_[static_cast<std::size_t>(k)] - pwm_time_s_;
+            return kStates[k];
+        }
+    }
+    return -1;
+}
+
+// The legs the power stage drives now: the commutation step's low leg at ground, its
+// high leg at duty x supply (averaged) or switched (switch level).
+BldcMotor::Terminals BldcMotor::power_stage(double supply_v) const
+{
+    Terminals terms;
+    const bool active = supply_connected_ && command_.drive != HAL_DRIVE_OFF;
+    const CommutationStep step = active ? commutation(hall(), command_.drive) : CommutationStep{kNoPhase, kNoPhase};
+    if (step.high == kNoPhase || step.low == kNoPhase) {
+        return terms;
+    }
+    terms.driven[step.low] = true;
+    terms.v[step.low] = 0.0;
+    if (mode_ == PwmMode::Averaged) {
+        const double duty = static_cast<double>(command_.duty_clocks) / HAL_PWM_PERIOD_CLOCKS;
+        terms.driven[step.high] = true;
+        terms.v[step.high] = duty * supply_v;
+        terms.supply_fraction[step.high] = duty;
+        return terms;
+    }
+    const int leg = pwm_leg_state(&terms.t_pwm_edge);
+    if (leg == 1) {
+        terms.driven[step.high] = true;
+        terms.v[step.high] = supply_v;
+        terms.supply_fraction[step.high] = 1.0;
+    } else if (leg == -1) {
+        terms.driven[step.high] = true;
+        terms.v[step.high] = 0.0;
+    }
+    return terms;
+}
+
+// Which phases conduct: the driven ones and any undriven one whose current still flows
+// through a freewheel diode (into the motor from ground, out of it back to the supply).
+// Returns their number.
+int BldcMotor::conduct(Terminals &terms, bool conducting[3], double supply_v)
+{
+    const double vd = params_.diode_drop_v;
+    int n = 0;
+    for (int x = 0; x < 3; ++x) {
+        conducting[x] = terms.driven[x] || std::fabs(current_a_[x]) > kCurrentEpsA;
+        if (!terms.driven[x] && conducting[x]) {
+            if (current_a_[x] > 0.0) {
+                terms.v[x] = -vd;
+            } else {
+                terms.v[x] = supply_v + vd;
+                terms.supply_fraction[x] = 1.0;
+            }
+        }
+        if (!conducting[x]) {
+            current_a_[x] = 0.0;
+        }
+        n += conducting[x] ? 1 : 0;
+    }
+    return n;
+}
+
+// The currents the conducting phases head to (star point from the three terminal
+// equations, or the one loop of two phases). A single conducting phase is an open loop.
+void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
+                                   double i_inf[3])
+{
+    const double r = phase_resistance_ohm_;
+    const double *v = terms.v;
+    if (n == 3) {
+        const double vn = (v[0] + v[1] + v[2] - e[0] - e[1] - e[2]) / 3.0;
+        for (int x = 0; x < 3; ++x) {
+            i_inf[x] = (v[x] - vn - e[x]) / r;
+        }
+    } else if (n == 2) {
+        int p = -1;
+        int q = -1;
+        for (int x = 0; x < 3; ++x) {
+            if (conducting[x]) {
+                (p < 0 ? p : q) = x;
+            }
+        }
+        const double loop = 0.5 * (current_a_[p] - current_a_[q]);
+        current_a_[p] = loop;
+        current_a_[q] = -loop;
+        i_inf[p] = (v[p] - v[q] - e[p] + e[q]) / (2.0 * r);
+        i_inf[q] = -i_inf[p];
+    } else {
+        current_a_ = {0.0, 0.0, 0.0};
+        n = 0;
+    }
+}
+
+// The earliest time a freewheeling phase's current, heading through zero, reaches it
+// (its diode turns off); infinite if none does.
+double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
+                                      int *zero_phase) const
+{
+    const double tau = phase_inductance_h_ / phase_resistance_ohm_;
+    double t_zero = kInf;
+    *zero_phase = -1;
+    for (int x = 0; x < 3; ++x) {
+        if (conducting[x] && !terms.driven[x] && current_a_[x] * i_inf[x] < 0.0) {
+            const double tz = tau * std::log((current_a_[x] - i_inf[x]) / -i_inf[x]);
+            if (tz < t_zero) {
+                t_zero = tz;
+                *zero_phase = x;
+            }
+        }
+    }
+    return t_zero;
+}
+
+// The exact RL solution over h: the currents and the integrals of torque and supply current.
+void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
+                          const double supply_fraction[3], double &torque_integral, double &supply_charge)
+{
+    const double tau = phase_inductance_h_ / phase_resistance_ohm_;
+    const double decay = std::exp(-h / tau);
+    for (int x = 0; x < 3; ++x) {
+        if (!conducting[x]) {
+            continue;
+        }
+        const double i0 = current_a_[x];
+        const double integral = i_inf[x] * h + (i0 - i_inf[x]) * tau * (1.0 - decay);
+        torque_integral += phase_ke_v_s_ * shape[x] * integral;
+        supply_charge += supply_fraction[x] * integral;
+        current_a_[x] = i_inf[x] + (i0 - i_inf[x]) * decay;
+    }
+}
+
+// A diode turned off: its phase stops conducting; the other two keep one loop current.
+void BldcMotor::end_diode_conduction(int n, int zero_phase)
+{
+    if (n == 2) {
+        current_a_ = {0.0, 0.0, 0.0};
+        return;
+    }
+    current_a_[zero_phase] = 0.0;
+    int p = -1;
+    int q = -1;
+    for (int x = 0; x < 3; ++x) {
+        if (x != zero_phase) {
+            (p < 0 ? p : q) = x;
+        }
+    }
+    const double loop = 0.5 * (current_a_[p] - current_a_[q]);
+    current_a_[p] = loop;
+    current_a_[q] = -loop;
+}
+
+// The rotor turns by speed x h; a hall edge at the interval's end changes the sector.
+void BldcMotor::move_rotor(double h, double t, bool edge_event)
+{
+    angle_rad_ += speed_rad_s_ * h;
+    if (edge_event) {
+        cross_edge();
+        hall_edges_.push_back({t + h, hall()});
+    } else {
+        sector_angle_rad_ =
+            std::clamp(sector_angle_rad_ + params_.pole_pairs * speed_rad_s_ * h, 0.0, kSectorRad);
+    }
+    if (mode_ == PwmMode::SwitchLevel) {
+        pwm_time_s_ += h;
+        if (pwm_time_s_ >= kPwmPeriodS - 1e-15) {
+            pwm_time_s_ = 0.0;
+        }
+    }
+}
+
 MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
 {
     MotorStepResult result;
@@ -165,101 +439,24 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
     if (dt_s <= 0.0) {
         return result;
     }
-    const double r = phase_resistance_ohm_;
-    const double tau = phase_inductance_h_ / phase_resistance_ohm_;
     const double we = params_.pole_pairs * speed_rad_s_;
-    const double duty = static_cast<double>(command_.duty_clocks) / HAL_PWM_PERIOD_CLOCKS;
-    const double vd = params_.diode_drop_v;
     double torque_integral = 0.0;
     double supply_charge = 0.0;
     double t = 0.0;
 
     for (int guard = 0; t < dt_s && guard < 1000000; ++guard) {
         double h = dt_s - t;
-        bool driven[3] = {false, false, false};
-        double v[3] = {0.0, 0.0, 0.0};
-        double supply_fraction[3] = {0.0, 0.0, 0.0};
-
         const bool active = supply_connected_ && command_.drive != HAL_DRIVE_OFF;
         if (!active && current_a_[0] == 0.0 && current_a_[1] == 0.0 && current_a_[2] == 0.0) {
-            // Coasting with no current: only the rotor angle moves.
-            const double t_edge = time_to_next_edge();
-            const double hh = std::min(h, t_edge);
-            angle_rad_ += speed_rad_s_ * hh;
-            if (t_edge <= h) {
-                cross_edge();
-                hall_edges_.push_back({t + hh, hall()});
-            } else {
-                sector_angle_rad_ = std::clamp(sector_angle_rad_ + we * hh, 0.0, kSectorRad);
-            }
-            t += hh;
+            t += coast(h, t);
             continue;
         }
-        const CommutationStep step =
-            active ? commutation(hall(), command_.drive) : CommutationStep{kNoPhase, kNoPhase};
-        double t_pwm_edge = kInf;
-        if (step.high != kNoPhase && step.low != kNoPhase) {
-            driven[step.low] = true;
-            v[step.low] = 0.0;
-            if (mode_ == PwmMode::Averaged) {
-                driven[step.high] = true;
-                v[step.high] = duty * supply_v;
-                supply_fraction[step.high] = duty;
-            } else {
-                // Edge-aligned PWM of the high leg: [0,td) dead, [td,ton) high side on,
-                // [ton, ton+td) dead, [ton+td, T) low side on. 0 % and 100 % have no edges.
-                const double ton = duty * kPwmPeriodS;
-                const double td = command_.deadtime_clocks * kClockS;
-                int leg = 0; // 1 high on, -1 low on, 0 dead
-                if (command_.duty_clocks >= HAL_PWM_PERIOD_CLOCKS) {
-                    leg = 1;
-                } else if (command_.duty_clocks == 0) {
-                    leg = -1;
-                } else {
-                    const double bounds[4] = {td, std::max(ton, td), std::max(ton, td) + td, kPwmPeriodS};
-                    const int states[4] = {0, 1, 0, -1};
-                    for (int k = 0; k < 4; ++k) {
-                        const double end = std::min(bounds[k], kPwmPeriodS);
-                        if (pwm_time_s_ < end) {
-                            leg = states[k];
-                            t_pwm_edge = end - pwm_time_s_;
-                            break;
-                        }
-                    }
-                }
-                if (leg == 1) {
-                    driven[step.high] = true;
-                    v[step.high] = supply_v;
-                    supply_fraction[step.high] = 1.0;
-                } else if (leg == -1) {
-                    driven[step.high] = true;
-                    v[step.high] = 0.0;
-                }
-            }
-        }
-
+        Terminals terms = power_stage(supply_v);
         bool conducting[3];
-        int n = 0;
-        for (int x = 0; x < 3; ++x) {
-            conducting[x] = driven[x] || std::fabs(current_a_[x]) > kCurrentEpsA;
-            if (!driven[x] && conducting[x]) {
-                // Freewheel diode: current into the motor comes from ground, current out
-                // of the motor flows back to the supply.
-                if (current_a_[x] > 0.0) {
-                    v[x] = -vd;
-                } else {
-                    v[x] = supply_v + vd;
-                    supply_fraction[x] = 1.0;
-                }
-            }
-            if (!conducting[x]) {
-                current_a_[x] = 0.0;
-            }
-            n += conducting[x] ? 1 : 0;
-        }
+        int n = conduct(terms, conducting, supply_v);
 
         const double t_edge = time_to_next_edge();
-        h = std::min({h, t_edge, t_pwm_edge});
+        h = std::min({h, t_edge, terms.t_pwm_edge});
 
         const double theta_mid = electrical_angle_rad() + 0.5 * we * h;
         double shape[3];
@@ -268,47 +465,16 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
             shape[x] = back_emf_shape(x, theta_mid);
             e[x] = phase_ke_v_s_ * speed_rad_s_ * shape[x];
         }
-
         double i_inf[3] = {0.0, 0.0, 0.0};
-        if (n == 3) {
-            const double vn = (v[0] + v[1] + v[2] - e[0] - e[1] - e[2]) / 3.0;
+        solve_steady_state(terms, conducting, n, e, i_inf);
+        if (n == 0) {
             for (int x = 0; x < 3; ++x) {
-                i_inf[x] = (v[x] - vn - e[x]) / r;
+                conducting[x] = false;
             }
-        } else if (n == 2) {
-            int p = -1;
-            int q = -1;
-            for (int x = 0; x < 3; ++x) {
-                if (conducting[x]) {
-                    (p < 0 ? p : q) = x;
-                }
-            }
-            const double loop = 0.5 * (current_a_[p] - current_a_[q]);
-            current_a_[p] = loop;
-            current_a_[q] = -loop;
-            i_inf[p] = (v[p] - v[q] - e[p] + e[q]) / (2.0 * r);
-            i_inf[q] = -i_inf[p];
-        } else {
-            // A single conducting phase cannot carry current: the loop is open.
-            current_a_ = {0.0, 0.0, 0.0};
-            for (bool &c : conducting) {
-                c = false;
-            }
-            n = 0;
         }
 
-        // A freewheeling phase whose current heads through zero: its diode turns off.
-        double t_zero = kInf;
         int zero_phase = -1;
-        for (int x = 0; x < 3; ++x) {
-            if (conducting[x] && !driven[x] && current_a_[x] * i_inf[x] < 0.0) {
-                const double tz = tau * std::log((current_a_[x] - i_inf[x]) / -i_inf[x]);
-                if (tz < t_zero) {
-                    t_zero = tz;
-                    zero_phase = x;
-                }
-            }
-        }
+        const double t_zero = diode_turn_off_time(terms, conducting, i_inf, &zero_phase);
         bool zero_event = false;
         if (t_zero < h) {
             h = std::max(t_zero, 0.0);
@@ -316,50 +482,14 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
         }
         const bool edge_event = !zero_event && t_edge <= h;
 
-        const double decay = std::exp(-h / tau);
-        for (int x = 0; x < 3; ++x) {
-            if (!conducting[x]) {
-                continue;
-            }
-            const double i0 = current_a_[x];
-            const double integral = i_inf[x] * h + (i0 - i_inf[x]) * tau * (1.0 - decay);
-            torque_integral += phase_ke_v_s_ * shape[x] * integral;
-            supply_charge += supply_fraction[x] * integral;
-            current_a_[x] = i_inf[x] + (i0 - i_inf[x]) * decay;
-        }
+        integrate(h, conducting, i_inf, shape, terms.supply_fraction, torque_integral, supply_charge);
         if (zero_event) {
-            if (n == 2) {
-                current_a_ = {0.0, 0.0, 0.0};
-            } else {
-                current_a_[zero_phase] = 0.0;
-                int p = -1;
-                int q = -1;
-                for (int x = 0; x < 3; ++x) {
-                    if (x != zero_phase) {
-                        (p < 0 ? p : q) = x;
-                    }
-                }
-                const double loop = 0.5 * (current_a_[p] - current_a_[q]);
-                current_a_[p] = loop;
-                current_a_[q] = -loop;
-            }
+            end_diode_conduction(n, zero_phase);
         }
-
-        angle_rad_ += speed_rad_s_ * h;
-        if (edge_event) {
-            cross_edge();
-            hall_edges_.push_back({t + h, hall()});
-        } else {
-            sector_angle_rad_ = std::clamp(sector_angle_rad_ + we * h, 0.0, kSectorRad);
-        }
-        if (mode_ == PwmMode::SwitchLevel) {
-            pwm_time_s_ += h;
-            if (pwm_time_s_ >= kPwmPeriodS - 1e-15) {
-                pwm_time_s_ = 0.0;
-            }
-        }
+        move_rotor(h, t, edge_event);
         t += h;
     }
+    update_encoder_lines();
 
     result.torque_nm = torque_integral / dt_s;
     result.torque_current_a = result.torque_nm * params_.speed_constant_rad_s_per_v;

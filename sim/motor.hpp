@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "motor/quadrature.h"
 #include "skuba/hal.h"
 
 namespace skuba::sim {
@@ -60,6 +61,20 @@ struct HallEdge {
     double time_s;
     std::uint8_t hall;
 };
+
+// Where the switches of a PWM'd (PHASE_HIGH) leg are on within one PWM period, in clocks
+// from the counter's wrap, in the steady state of the FPGA's gate logic: the firmware's
+// reference model (firmware/motor/pwm_gate.h, pwm_gate_average) gives how long each switch
+// is on; both turn off at once on their PWM edge (the high switch at the duty, the low
+// switch at the wrap), so each interval ends there. Outside both the leg is dead (both
+// switches off, the current in a body diode). high_begin <= high_end <= low_begin.
+struct PwmLegSchedule {
+    std::uint16_t high_begin;
+    std::uint16_t high_end;
+    std::uint16_t low_begin;
+    std::uint16_t low_end;
+};
+PwmLegSchedule pwm_leg_schedule(std::uint16_t duty_clocks, std::uint16_t deadtime_clocks);
 
 class BldcMotor {
 public:
@@ -112,9 +127,25 @@ public:
 
 private:
     struct Terminals; // per-interval terminal conditions
+    struct Interval;  // one interval of the piecewise-linear circuit
     double back_emf_shape(int phase, double theta_e) const;
     double time_to_next_edge() const;
     void cross_edge();
+    // The parts of advance(), in order of use within one interval.
+    double coast(double h, double t);
+    Terminals power_stage(double supply_v) const;
+    int pwm_leg_state(double *t_to_edge) const;
+    int conduct(Terminals &terms, bool conducting[3], double supply_v);
+    void solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
+                            double i_inf[3]);
+    double diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
+                               int *zero_phase) const;
+    void integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
+                   const double supply_fraction[3], double &torque_integral, double &supply_charge);
+    void end_diode_conduction(int n, int zero_phase);
+    void move_rotor(double h, double t, bool edge_event);
+    void update_encoder_lines();
+    std::int64_t encoder_line_position() const;
 
     MotorParams params_;
     PwmMode mode_;
@@ -131,6 +162,13 @@ private:
     int sector_ = 0;                // 0..5
     double sector_angle_rad_ = 0.0; // electrical angle inside the sector, 0..pi/3
     double pwm_time_s_ = 0.0;       // position inside the PWM period (switch level)
+    std::array<double, 4> pwm_bounds_s_{}; // ends of dead, high, dead, low (pwm_leg_schedule)
+    // Encoder: the lines' position in counts (from the angle) and the FPGA's decoder
+    // (firmware/motor/quadrature.h) fed every line transition; a teleport (set_angle_rad)
+    // presets the decoder's count to the new position.
+    std::int64_t encoder_lines_ = 0;
+    quadrature_t quadrature_{};
+    std::uint16_t encoder_preset_ = 0;
     std::vector<HallEdge> hall_edges_;
     std::uint8_t hall_stuck_low_ = 0;
     std::uint8_t hall_stuck_high_ = 0;

@@ -44,15 +44,48 @@ std::uint16_t adc_counts(double value, double sigma, std::mt19937_64 &rng)
     return static_cast<std::uint16_t>(std::clamp(c, 0.0, static_cast<double>(HAL_ADC_MAX)));
 }
 
+// The world's ball body as the plants touch it.
+class OdeBall final : public BallBody {
+public:
+    void attach(dBodyID body) { body_ = body; }
+    BallState state() const override
+    {
+        const dReal *p = dBodyGetPosition(body_);
+        const dReal *v = dBodyGetLinearVel(body_);
+        const dReal *w = dBodyGetAngularVel(body_);
+        BallState s;
+        s.position_m = {p[0], p[1], p[2]};
+        s.velocity_m_s = {v[0], v[1], v[2]};
+        s.spin_rad_s = {w[0], w[1], w[2]};
+        return s;
+    }
+    void launch(const Eigen::Vector3d &v, double min_z_m) override
+    {
+        dBodySetLinearVel(body_, v.x(), v.y(), v.z());
+        dBodySetAngularVel(body_, 0.0, 0.0, 0.0);
+        const dReal *p = dBodyGetPosition(body_);
+        if (min_z_m > -std::numeric_limits<double>::infinity()) {
+            dBodySetPosition(body_, p[0], p[1], std::max(p[2], min_z_m));
+        }
+    }
+    void add_force_at(const Eigen::Vector3d &f, const Eigen::Vector3d &at) override
+    {
+        dBodyAddForceAtPos(body_, f.x(), f.y(), f.z(), at.x(), at.y(), at.z());
+    }
+
+private:
+    dBodyID body_ = nullptr;
+};
+
 } // namespace
 
 // ---------------------------------------------------------------- RobotPlant
 RobotPlant::RobotPlant(const WorldConfig &config, Team team, int id)
-    : team_(team), id_(id), motors_{BldcMotor(config.wheel_motor, config.pwm_mode),
-                                    BldcMotor(config.wheel_motor, config.pwm_mode),
-                                    BldcMotor(config.wheel_motor, config.pwm_mode),
-                                    BldcMotor(config.wheel_motor, config.pwm_mode),
-                                    BldcMotor(config.dribbler_motor, config.pwm_mode)},
+    : cfg_(config), team_(team), id_(id), motors_{BldcMotor(config.wheel_motor, config.pwm_mode),
+                                                  BldcMotor(config.wheel_motor, config.pwm_mode),
+                                                  BldcMotor(config.wheel_motor, config.pwm_mode),
+                                                  BldcMotor(config.wheel_motor, config.pwm_mode),
+                                                  BldcMotor(config.dribbler_motor, config.pwm_mode)},
       battery_(config.battery), dribbler_fuse_(config.dribbler_fuse), kicker_(config.kicker),
       sensor_rng_(make_rng(config.seed, stream::kRobotSensorBase +
                                             static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id)))
@@ -94,6 +127,208 @@ void RobotPlant::request_kick(KickKind type, double pulse_s)
     kick_pulse_s_ = pulse_s;
 }
 
+void RobotPlant::set_pwm_mode(PwmMode mode)
+{
+    cfg_.pwm_mode = mode;
+    for (BldcMotor &m : motors_) {
+        m.set_pwm_mode(mode);
+    }
+}
+
+void RobotPlant::set_wheels_rolling(const std::array<double, HAL_WHEEL_COUNT> &wheel_speed_rad_s)
+{
+    for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
+        wheel_speed_rad_s_[w] = wheel_speed_rad_s[w];
+        motors_[w].set_speed_rad_s(wheel_speed_rad_s[w] * cfg_.chassis.gear_ratio);
+    }
+    traction_ = TractionOutput{};
+}
+
+Eigen::Vector3d RobotPlant::ball_in_robot(const RobotState &s, const BallBody &ball) const
+{
+    const Eigen::Vector3d bp = ball.state().position_m;
+    const double dx = bp.x() - s.pose.x_m;
+    const double dy = bp.y() - s.pose.y_m;
+    const double c = std::cos(s.pose.theta_rad);
+    const double sn = std::sin(s.pose.theta_rad);
+    return {c * dx + sn * dy, -sn * dx + c * dy, bp.z()};
+}
+
+bool RobotPlant::ball_at_front(const Eigen::Vector3d &b, double gap_m) const
+{
+    const double clearance = b.x() - cfg_.chassis.front_flat_m - cfg_.ball.radius_m;
+    return b.z() < 2.5 * cfg_.ball.radius_m && std::fabs(b.y()) < cfg_.dribbler.half_width_m &&
+           clearance > -0.5 * cfg_.ball.radius_m && clearance < gap_m;
+}
+
+bool RobotPlant::breakbeam_sees(const Eigen::Vector3d &b) const
+{
+    const double beam_x = cfg_.chassis.front_flat_m + cfg_.dribbler.beam_offset_m;
+    return b.z() < 2.5 * cfg_.ball.radius_m && std::fabs(b.y()) < cfg_.dribbler.half_width_m &&
+           std::fabs(b.x() - beam_x) < cfg_.ball.radius_m;
+}
+
+ChassisLoad RobotPlant::step(const RobotState &s, bool on_field, const Carpet &carpet,
+                             const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball,
+                             double h)
+{
+    ChassisLoad load;
+    const double vbat = battery_.terminal_v();
+    double supply_a = kQuiescentCurrentA;
+    supply_a += step_wheels(s, on_field, carpet, wheel_dirs, h, vbat, load);
+    supply_a += step_dribbler(s, on_field, ball, h, vbat, load);
+    fire_pending_kick(s, on_field, ball);
+    supply_a += kicker_.update(h, vbat);
+    battery_.update(supply_a, h);
+    return load;
+}
+
+// Wheels: motor electrics over the step at the present speed, then traction. Returns the
+// wheel motors' supply current.
+double RobotPlant::step_wheels(const RobotState &s, bool on_field, const Carpet &cp,
+                               const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h,
+                               double vbat, ChassisLoad &load)
+{
+    const ChassisParams &ch = cfg_.chassis;
+    double supply_a = 0.0;
+    TractionInput in;
+    in.velocity_m_s = {s.velocity.vx_m_s, s.velocity.vy_m_s};
+    in.omega_rad_s = s.velocity.omega_rad_s;
+    in.heading_rad = s.pose.theta_rad;
+    in.wheel_inertia_kg_m2 =
+        ch.wheel_inertia_kg_m2 + cfg_.wheel_motor.rotor_inertia_kg_m2 * ch.gear_ratio * ch.gear_ratio;
+    in.mu = cp.wheel_mu;
+    in.rolling_resistance = cp.wheel_rolling_resistance;
+    in.dt_s = h;
+    for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
+        BldcMotor &m = motors_[w];
+        m.set_speed_rad_s(wheel_speed_rad_s_[w] * ch.gear_ratio);
+        const MotorStepResult r = m.advance(h, vbat);
+        motor_current_a_[w] = r.torque_current_a;
+        motor_supply_a_[w] = r.supply_current_a;
+        supply_a += r.supply_current_a;
+        in.wheel_speed_rad_s[w] = wheel_speed_rad_s_[w];
+        in.drive_torque_nm[w] = (r.torque_nm - m.friction_torque_nm()) * ch.gear_ratio;
+        in.normal_force_n[w] = ch.mass_kg * kGravity_m_s2 / 4.0;
+    }
+    if (on_field) {
+        traction_ = solve_traction(ch, wheel_dirs, in);
+        for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
+            wheel_speed_rad_s_[w] = traction_.wheel_speed_rad_s[w];
+            motors_[w].set_speed_rad_s(wheel_speed_rad_s_[w] * ch.gear_ratio);
+        }
+        load.traction = true;
+        load.force_n = traction_.force_field_n;
+        load.torque_nm = traction_.torque_nm;
+    }
+    return supply_a;
+}
+
+// The dribbler: its motor behind the fuse, the bar's friction on the ball while they
+// touch, and the bar's rotation. Returns the dribbler motor's supply current.
+double RobotPlant::step_dribbler(const RobotState &s, bool on_field, BallBody &ball, double h, double vbat,
+                                 ChassisLoad &load)
+{
+    const DribblerParams &d = cfg_.dribbler;
+    BldcMotor &m = motors_[HAL_MOTOR_DRIBBLER];
+    const MotorStepResult r = m.advance(h, vbat);
+    motor_current_a_[HAL_MOTOR_DRIBBLER] = r.torque_current_a;
+    motor_supply_a_[HAL_MOTOR_DRIBBLER] = r.supply_current_a;
+    dribbler_fuse_.update(std::fabs(r.supply_current_a), h);
+    m.set_supply_connected(!dribbler_fuse_.blown());
+
+    const double bar_w = m.speed_rad_s() / d.gear_ratio;
+    double force = 0.0;
+    if (on_field && ball_at_front(ball_in_robot(s, ball), d.contact_gap_m)) {
+        // The bar touches the ball above and behind its centre (45 deg) and drives its
+        // surface down and back: backspin, pulling the ball to the robot.
+        const double c = std::cos(s.pose.theta_rad);
+        const double sn = std::sin(s.pose.theta_rad);
+        const Eigen::Vector3d fwd(c, sn, 0.0);
+        const Eigen::Vector3d up(0.0, 0.0, 1.0);
+        const double k = std::sqrt(0.5);
+        const BallState b = ball.state();
+        const Eigen::Vector3d arm = cfg_.ball.radius_m * (-k * fwd + k * up);
+        const Eigen::Vector3d contact = b.position_m + arm;
+        const Eigen::Vector3d tangent = (-k * fwd - k * up);
+        const Eigen::Vector3d v_ball = b.velocity_m_s + b.spin_rad_s.cross(arm);
+        const Eigen::Vector3d rel(contact.x() - s.pose.x_m, contact.y() - s.pose.y_m, 0.0);
+        const Eigen::Vector3d v_robot = Eigen::Vector3d(s.velocity.vx_m_s, s.velocity.vy_m_s, 0.0) +
+                                        Eigen::Vector3d(0, 0, s.velocity.omega_rad_s).cross(rel);
+        const double slip = bar_w * d.bar_radius_m - (v_ball - v_robot).dot(tangent);
+        const double limit = d.bar_mu * d.normal_force_n;
+        force = std::clamp(d.slip_damping_n_s_m * slip, -limit, limit);
+        const Eigen::Vector3d f = force * tangent;
+        ball.add_force_at(f, contact);
+        load.dribbler_contact = true;
+        load.dribbler_force_n = {-f.x(), -f.y()};
+        load.dribbler_point_m = {contact.x(), contact.y()};
+    }
+    dribbler_force_n_ = force;
+
+    // Bar + rotor: drive torque, ball load, friction as a non-reversing impulse.
+    if (dribbler_jammed_) {
+        m.set_speed_rad_s(0.0);
+        return r.supply_current_a;
+    }
+    const MotorParams &mp = cfg_.dribbler_motor;
+    const double inertia = mp.rotor_inertia_kg_m2 * d.gear_ratio * d.gear_ratio + d.bar_inertia_kg_m2;
+    const double w_free = bar_w + h * (r.torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
+    const double dw_f = h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
+                        d.gear_ratio / inertia;
+    const double w_new = std::fabs(w_free) <= dw_f ? 0.0 : w_free - std::copysign(dw_f, w_free);
+    m.set_speed_rad_s(w_new * d.gear_ratio);
+    return r.supply_current_a;
+}
+
+// A kick requested since the last step: the kicker fires; a ball in front of the plate
+// leaves with the kick's speed on top of the robot's velocity (flat, or at the chip angle).
+void RobotPlant::fire_pending_kick(const RobotState &s, bool on_field, BallBody &ball)
+{
+    if (!kick_pending_) {
+        return;
+    }
+    kick_pending_ = false;
+    const bool hit = on_field && ball_at_front(ball_in_robot(s, ball), cfg_.dribbler.contact_gap_m + 0.01);
+    last_kick_ = kicker_.fire(kick_type_, kick_pulse_s_);
+    last_kick_hit_ = hit;
+    if (!hit) {
+        return;
+    }
+    const double c = std::cos(s.pose.theta_rad);
+    const double sn = std::sin(s.pose.theta_rad);
+    double horizontal = last_kick_.ball_speed_m_s;
+    double vertical = 0.0;
+    if (kick_type_ == KickKind::Chip) {
+        const double a = cfg_.kicker.chip_angle_deg * kPi / 180.0;
+        horizontal = last_kick_.ball_speed_m_s * std::cos(a);
+        vertical = last_kick_.ball_speed_m_s * std::sin(a);
+    }
+    // A chipped ball is lifted clear of the carpet contact.
+    ball.launch({s.velocity.vx_m_s + horizontal * c, s.velocity.vy_m_s + horizontal * sn, vertical},
+                vertical > 0.0 ? cfg_.ball.radius_m + 0.001 : -std::numeric_limits<double>::infinity());
+}
+
+void RobotPlant::refresh_sensors(const Eigen::Vector3d &ball_in_robot_m, bool on_field)
+{
+    RobotSensors &out = sensors_;
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        out.hall[m] = motors_[m].hall();
+    }
+    for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
+        out.encoder[w] = motors_[w].encoder_count();
+    }
+    for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
+        const double counts = HAL_ADC_CURRENT_ZERO + motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
+        out.adc[HAL_ADC_CURRENT_0 + m] = adc_counts(counts, cfg_.current_noise_sigma_counts, sensor_rng_);
+    }
+    out.adc[HAL_ADC_BATTERY] = adc_counts(battery_.terminal_v() * 1000.0 / HAL_ADC_BATTERY_MV_PER_COUNT,
+                                          cfg_.battery_noise_sigma_counts, sensor_rng_);
+    out.battery_v = battery_.terminal_v();
+    out.capacitor_v = kicker_.capacitor_v();
+    out.breakbeam = on_field && breakbeam_sees(ball_in_robot_m);
+}
+
 // ---------------------------------------------------------------- World::Impl
 struct World::Impl {
     struct RobotBody {
@@ -129,6 +364,7 @@ struct World::Impl {
     std::vector<Box2d> wall_boxes; // footprints of `walls`, same order
     ode::BodyPtr ball_body;
     ode::GeomPtr ball_geom;
+    OdeBall ball;
     std::vector<std::unique_ptr<RobotBody>> bodies;
     std::vector<std::unique_ptr<RobotPlant>> plants;
 
@@ -251,6 +487,7 @@ struct World::Impl {
         dGeomSetCategoryBits(ball_geom.get(), kCatBall);
         dGeomSetCollideBits(ball_geom.get(), kCatFloor | kCatWall | kCatRobot);
         dBodySetPosition(ball_body.get(), 0, 0, b.radius_m);
+        ball.attach(ball_body.get());
     }
 
     std::size_t add_robot(Team team, int id, const Pose2d &pose)
@@ -285,18 +522,17 @@ struct World::Impl {
         set_yaw(b, pose.theta_rad);
         dBodySetLinearVel(b, v.vx_m_s, v.vy_m_s, 0.0);
         dBodySetAngularVel(b, 0.0, 0.0, v.omega_rad_s);
-        RobotPlant &plant = *plants[i];
         const ChassisParams &p = cfg.chassis;
         const double c = std::cos(pose.theta_rad);
         const double s = std::sin(pose.theta_rad);
+        std::array<double, HAL_WHEEL_COUNT> rolling{};
         for (int w = 0; w < 4; ++w) {
             const Eigen::Vector2d u = wheel_drive_direction(p, w);
             const Eigen::Vector2d uf(c * u.x() - s * u.y(), s * u.x() + c * u.y());
             const double rim = uf.x() * v.vx_m_s + uf.y() * v.vy_m_s + p.wheel_distance_m * v.omega_rad_s;
-            plant.wheel_speed_rad_s_[static_cast<std::size_t>(w)] = rim / p.wheel_radius_m;
-            plant.motors_[static_cast<unsigned>(w)].set_speed_rad_s(rim / p.wheel_radius_m * p.gear_ratio);
+            rolling[static_cast<std::size_t>(w)] = rim / p.wheel_radius_m;
         }
-        plant.traction_ = TractionOutput{};
+        plants[i]->set_wheels_rolling(rolling);
         refresh_sensors(i);
     }
 
@@ -340,176 +576,25 @@ struct World::Impl {
         return {c * dx + sn * dy, -sn * dx + c * dy, bp[2]};
     }
 
-    bool ball_at_front(std::size_t i, const RobotState &s, double gap_m) const
-    {
-        const Eigen::Vector3d b = ball_in_robot(s);
-        const double clearance = b.x() - cfg.chassis.front_flat_m - cfg.ball.radius_m;
-        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m &&
-               std::fabs(b.y()) < cfg.dribbler.half_width_m && clearance > -0.5 * cfg.ball.radius_m &&
-               clearance < gap_m;
-    }
-
-    bool breakbeam(std::size_t i) const
-    {
-        const Eigen::Vector3d b = ball_in_robot(i);
-        const double beam_x = cfg.chassis.front_flat_m + cfg.dribbler.beam_offset_m;
-        return bodies[i]->present && b.z() < 2.5 * cfg.ball.radius_m &&
-               std::fabs(b.y()) < cfg.dribbler.half_width_m && std::fabs(b.x() - beam_x) < cfg.ball.radius_m;
-    }
-
+    // The plant's step, then its loads on the chassis body (traction first, then the bar's
+    // reaction: the order ODE accumulates them in).
     void step_robot(std::size_t i, double h)
     {
-        RobotPlant &p = *plants[i];
         RobotBody &rb = *bodies[i];
-        const ChassisParams &ch = cfg.chassis;
-        const Carpet &cp = kCarpets[static_cast<std::size_t>(carpet)];
-        const double vbat = p.battery_.terminal_v();
-        const RobotState s = state(i);
-        double supply_a = kQuiescentCurrentA;
-
-        // Wheels: motor electrics over the step at the present speed, then traction.
-        TractionInput in;
-        in.velocity_m_s = {s.velocity.vx_m_s, s.velocity.vy_m_s};
-        in.omega_rad_s = s.velocity.omega_rad_s;
-        in.heading_rad = s.pose.theta_rad;
-        in.wheel_inertia_kg_m2 =
-            ch.wheel_inertia_kg_m2 + cfg.wheel_motor.rotor_inertia_kg_m2 * ch.gear_ratio * ch.gear_ratio;
-        in.mu = cp.wheel_mu;
-        in.rolling_resistance = cp.wheel_rolling_resistance;
-        in.dt_s = h;
-        for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
-            BldcMotor &m = p.motors_[w];
-            m.set_speed_rad_s(p.wheel_speed_rad_s_[w] * ch.gear_ratio);
-            const MotorStepResult r = m.advance(h, vbat);
-            p.motor_current_a_[w] = r.torque_current_a;
-            p.motor_supply_a_[w] = r.supply_current_a;
-            supply_a += r.supply_current_a;
-            in.wheel_speed_rad_s[w] = p.wheel_speed_rad_s_[w];
-            in.drive_torque_nm[w] = (r.torque_nm - m.friction_torque_nm()) * ch.gear_ratio;
-            in.normal_force_n[w] = ch.mass_kg * kGravity_m_s2 / 4.0;
+        const ChassisLoad load = plants[i]->step(state(i), rb.present, kCarpets[static_cast<std::size_t>(carpet)],
+                                                 wheel_dirs, ball, h);
+        dBodyID body = rb.body.get();
+        if (load.traction) {
+            dBodyAddForce(body, load.force_n.x(), load.force_n.y(), 0.0);
+            dBodyAddTorque(body, 0.0, 0.0, load.torque_nm);
         }
-        if (rb.present) {
-            p.traction_ = solve_traction(ch, wheel_dirs, in);
-            for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
-                p.wheel_speed_rad_s_[w] = p.traction_.wheel_speed_rad_s[w];
-                p.motors_[w].set_speed_rad_s(p.wheel_speed_rad_s_[w] * ch.gear_ratio);
-            }
-            dBodyAddForce(rb.body.get(), p.traction_.force_field_n.x(), p.traction_.force_field_n.y(), 0.0);
-            dBodyAddTorque(rb.body.get(), 0.0, 0.0, p.traction_.torque_nm);
+        if (load.dribbler_contact) {
+            dBodyAddForceAtPos(body, load.dribbler_force_n.x(), load.dribbler_force_n.y(), 0.0,
+                               load.dribbler_point_m.x(), load.dribbler_point_m.y(), 0.0);
         }
-
-        step_dribbler(i, h, vbat, s);
-        supply_a += p.motor_supply_a_[HAL_MOTOR_DRIBBLER];
-
-        // Kicker.
-        if (p.kick_pending_) {
-            p.kick_pending_ = false;
-            const bool hit = ball_at_front(i, s, cfg.dribbler.contact_gap_m + 0.01);
-            p.last_kick_ = p.kicker_.fire(p.kick_type_, p.kick_pulse_s_);
-            p.last_kick_hit_ = hit;
-            if (hit) {
-                const double c = std::cos(s.pose.theta_rad);
-                const double sn = std::sin(s.pose.theta_rad);
-                double horizontal = p.last_kick_.ball_speed_m_s;
-                double vertical = 0.0;
-                if (p.kick_type_ == KickKind::Chip) {
-                    const double a = cfg.kicker.chip_angle_deg * kPi / 180.0;
-                    horizontal = p.last_kick_.ball_speed_m_s * std::cos(a);
-                    vertical = p.last_kick_.ball_speed_m_s * std::sin(a);
-                }
-                dBodySetLinearVel(ball_body.get(), s.velocity.vx_m_s + horizontal * c,
-                                  s.velocity.vy_m_s + horizontal * sn, vertical);
-                dBodySetAngularVel(ball_body.get(), 0.0, 0.0, 0.0);
-                if (vertical > 0.0) { // lift it clear of the carpet contact
-                    const dReal *bp = dBodyGetPosition(ball_body.get());
-                    dBodySetPosition(ball_body.get(), bp[0], bp[1],
-                                     std::max(bp[2], cfg.ball.radius_m + 0.001));
-                }
-            }
-        }
-        supply_a += p.kicker_.update(h, vbat);
-        p.battery_.update(supply_a, h);
     }
 
-    void step_dribbler(std::size_t i, double h, double vbat, const RobotState &s)
-    {
-        RobotPlant &p = *plants[i];
-        const DribblerParams &d = cfg.dribbler;
-        BldcMotor &m = p.motors_[HAL_MOTOR_DRIBBLER];
-        const MotorStepResult r = m.advance(h, vbat);
-        p.motor_current_a_[HAL_MOTOR_DRIBBLER] = r.torque_current_a;
-        p.motor_supply_a_[HAL_MOTOR_DRIBBLER] = r.supply_current_a;
-        p.dribbler_fuse_.update(std::fabs(r.supply_current_a), h);
-        m.set_supply_connected(!p.dribbler_fuse_.blown());
-
-        const double bar_w = m.speed_rad_s() / d.gear_ratio;
-        double force = 0.0;
-        if (ball_at_front(i, s, d.contact_gap_m)) {
-            // The bar touches the ball above and behind its centre (45 deg) and drives its
-            // surface down and back: backspin, pulling the ball to the robot.
-            const double c = std::cos(s.pose.theta_rad);
-            const double sn = std::sin(s.pose.theta_rad);
-            const Eigen::Vector3d fwd(c, sn, 0.0);
-            const Eigen::Vector3d up(0.0, 0.0, 1.0);
-            const double k = std::sqrt(0.5);
-            const dReal *bp = dBodyGetPosition(ball_body.get());
-            const dReal *bv = dBodyGetLinearVel(ball_body.get());
-            const dReal *bw = dBodyGetAngularVel(ball_body.get());
-            const Eigen::Vector3d centre(bp[0], bp[1], bp[2]);
-            const Eigen::Vector3d arm = cfg.ball.radius_m * (-k * fwd + k * up);
-            const Eigen::Vector3d contact = centre + arm;
-            const Eigen::Vector3d tangent = (-k * fwd - k * up);
-            const Eigen::Vector3d v_ball =
-                Eigen::Vector3d(bv[0], bv[1], bv[2]) + Eigen::Vector3d(bw[0], bw[1], bw[2]).cross(arm);
-            const Eigen::Vector3d rel(contact.x() - s.pose.x_m, contact.y() - s.pose.y_m, 0.0);
-            const Eigen::Vector3d v_robot = Eigen::Vector3d(s.velocity.vx_m_s, s.velocity.vy_m_s, 0.0) +
-                                            Eigen::Vector3d(0, 0, s.velocity.omega_rad_s).cross(rel);
-            const double slip = bar_w * d.bar_radius_m - (v_ball - v_robot).dot(tangent);
-            const double limit = d.bar_mu * d.normal_force_n;
-            force = std::clamp(d.slip_damping_n_s_m * slip, -limit, limit);
-            const Eigen::Vector3d f = force * tangent;
-            dBodyAddForceAtPos(ball_body.get(), f.x(), f.y(), f.z(), contact.x(), contact.y(), contact.z());
-            dBodyAddForceAtPos(bodies[i]->body.get(), -f.x(), -f.y(), 0.0, contact.x(), contact.y(), 0.0);
-        }
-        p.dribbler_force_n_ = force;
-
-        // Bar + rotor: drive torque, ball load, friction as a non-reversing impulse.
-        if (p.dribbler_jammed_) {
-            m.set_speed_rad_s(0.0);
-            return;
-        }
-        const MotorParams &mp = cfg.dribbler_motor;
-        const double inertia = mp.rotor_inertia_kg_m2 * d.gear_ratio * d.gear_ratio + d.bar_inertia_kg_m2;
-        const double w_free = bar_w + h * (r.torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
-        const double dw_f =
-            h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
-            d.gear_ratio / inertia;
-        const double w_new = std::fabs(w_free) <= dw_f ? 0.0 : w_free - std::copysign(dw_f, w_free);
-        m.set_speed_rad_s(w_new * d.gear_ratio);
-    }
-
-    void refresh_sensors(std::size_t i)
-    {
-        RobotPlant &p = *plants[i];
-        RobotSensors &out = p.sensors_;
-        for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-            out.hall[m] = p.motors_[m].hall();
-        }
-        for (unsigned w = 0; w < HAL_WHEEL_COUNT; ++w) {
-            out.encoder[w] = p.motors_[w].encoder_count();
-        }
-        for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-            const double counts =
-                HAL_ADC_CURRENT_ZERO + p.motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
-            out.adc[HAL_ADC_CURRENT_0 + m] =
-                adc_counts(counts, cfg.current_noise_sigma_counts, p.sensor_rng_);
-        }
-        out.adc[HAL_ADC_BATTERY] = adc_counts(p.battery_.terminal_v() * 1000.0 / HAL_ADC_BATTERY_MV_PER_COUNT,
-                                              cfg.battery_noise_sigma_counts, p.sensor_rng_);
-        out.battery_v = p.battery_.terminal_v();
-        out.capacitor_v = p.kicker_.capacitor_v();
-        out.breakbeam = breakbeam(i);
-    }
+    void refresh_sensors(std::size_t i) { plants[i]->refresh_sensors(ball_in_robot(i), bodies[i]->present); }
 
     void collide(dGeomID a, dGeomID b)
     {
@@ -701,9 +786,7 @@ void World::set_pwm_mode(PwmMode mode)
 {
     impl_->cfg.pwm_mode = mode;
     for (auto &p : impl_->plants) {
-        for (BldcMotor &m : p->motors_) {
-            m.set_pwm_mode(mode);
-        }
+        p->set_pwm_mode(mode);
     }
 }
 

@@ -108,6 +108,27 @@ struct RobotSensors {
     double battery_v = 0.0;
 };
 
+// The ball as a robot's plant touches it (the world's rigid body behind it).
+class BallBody {
+public:
+    virtual ~BallBody() = default;
+    virtual BallState state() const = 0;
+    // A kick: the ball leaves with this velocity and no spin, lifted to at least min_z_m.
+    virtual void launch(const Eigen::Vector3d &velocity_m_s, double min_z_m) = 0;
+    virtual void add_force_at(const Eigen::Vector3d &force_n, const Eigen::Vector3d &point_m) = 0;
+};
+
+// What one plant step asks of the chassis body: the wheels' traction (force and torque
+// at the centre) and, while the bar touches the ball, the bar's reaction at its contact.
+struct ChassisLoad {
+    bool traction = false;
+    Eigen::Vector2d force_n = Eigen::Vector2d::Zero();
+    double torque_nm = 0.0;
+    bool dribbler_contact = false;
+    Eigen::Vector2d dribbler_force_n = Eigen::Vector2d::Zero();
+    Eigen::Vector2d dribbler_point_m = Eigen::Vector2d::Zero();
+};
+
 // Everything the world knows about one robot besides its rigid body.
 class RobotPlant {
 public:
@@ -126,6 +147,24 @@ public:
     void request_kick(KickKind type, double pulse_s);
     // Scenario: the dribbler bar jammed against an obstacle (rotor held at 0).
     void set_dribbler_jammed(bool jammed) { dribbler_jammed_ = jammed; }
+    void set_pwm_mode(PwmMode mode);
+
+    // ---- stepping, by the world ----
+    // One physics step of h_s from the chassis state s (at the step's start): motors,
+    // traction on the carpet (on_field: the robot touches the carpet), the dribbler bar
+    // against the ball, a pending kick, the kicker's charger and the battery. Forces on
+    // the ball are applied through `ball`; those on the chassis are returned.
+    ChassisLoad step(const RobotState &s, bool on_field, const Carpet &carpet,
+                     const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball, double h_s);
+    // Teleport: every wheel rolls at these speeds, no slip.
+    void set_wheels_rolling(const std::array<double, HAL_WHEEL_COUNT> &wheel_speed_rad_s);
+    // Latches the sensors (halls, encoders, ADC with noise, breakbeam from the ball in
+    // the robot's frame, on_field as above).
+    void refresh_sensors(const Eigen::Vector3d &ball_in_robot_m, bool on_field);
+
+    // Ball centre (robot frame: x forward, z up) in reach of the front flat, within gap_m.
+    bool ball_at_front(const Eigen::Vector3d &ball_in_robot_m, double gap_m) const;
+    bool breakbeam_sees(const Eigen::Vector3d &ball_in_robot_m) const;
 
     // ---- outputs ----
     const RobotSensors &sensors() const { return sensors_; }
@@ -151,8 +190,16 @@ public:
     bool last_kick_hit_ball() const { return last_kick_hit_; }
 
 private:
-    friend class World;
+    // The parts of step().
+    double step_wheels(const RobotState &s, bool on_field, const Carpet &carpet,
+                       const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h, double vbat,
+                       ChassisLoad &load);
+    double step_dribbler(const RobotState &s, bool on_field, BallBody &ball, double h, double vbat,
+                         ChassisLoad &load);
+    void fire_pending_kick(const RobotState &s, bool on_field, BallBody &ball);
+    Eigen::Vector3d ball_in_robot(const RobotState &s, const BallBody &ball) const;
 
+    WorldConfig cfg_;
     Team team_;
     int id_;
     std::array<BldcMotor, HAL_MOTOR_COUNT> motors_;

@@ -10,6 +10,11 @@
 #include "sim/motor.hpp"
 #include "common/constants.hpp"
 
+extern "C" {
+#include "motor/pwm_gate.h"
+#include "motor/quadrature.h"
+}
+
 namespace skuba::sim {
 namespace {
 
@@ -320,6 +325,80 @@ TEST(SimMotor, SwitchLevelDeadtimeLowersStallCurrentByTheLostVoltSeconds)
     const double v_eff = v * (duty * period - td) / period - 0.7 * 2.0 * td / period;
     EXPECT_NEAR(i_sw, v_eff / 1.2, 0.02 * v_eff / 1.2);
     EXPECT_LT(i_sw, i_avg);
+}
+
+// The FPGA's gate logic clock by clock (firmware/motor/pwm_gate.c) for the PWM'd leg of
+// a fixed commutation step, in its second period (steady state): which switch is on at
+// each clock.
+std::vector<int> gate_clocks(std::uint16_t duty, std::uint16_t deadtime)
+{
+    pwm_gate_t g;
+    pwm_gate_init(&g);
+    const commutation_t c = commutation_lookup(5, MOTOR_DRIVE_FORWARD); // A high, B low
+    std::vector<int> on(HAL_PWM_PERIOD_CLOCKS);
+    for (unsigned k = 0; k < 2u * HAL_PWM_PERIOD_CLOCKS; ++k) {
+        const std::uint8_t gates = pwm_gate_step(&g, &c, duty, static_cast<std::uint16_t>(k % HAL_PWM_PERIOD_CLOCKS),
+                                                 deadtime);
+        if (k >= HAL_PWM_PERIOD_CLOCKS) {
+            on[k - HAL_PWM_PERIOD_CLOCKS] =
+                (gates & PWM_GATE_HIGH(c.high_phase)) ? 1 : ((gates & PWM_GATE_LOW(c.high_phase)) ? -1 : 0);
+        }
+    }
+    return on;
+}
+
+TEST(SimMotor, SwitchLevelScheduleIsTheFpgaGateModelForEveryDutyIncludingBelowTheDeadtime)
+{
+    for (std::uint16_t deadtime : {0, 1, 15, 60, 255}) {
+        for (std::uint16_t duty = 0; duty <= HAL_PWM_PERIOD_CLOCKS; ++duty) {
+            const std::vector<int> fpga = gate_clocks(duty, deadtime);
+            const PwmLegSchedule s = pwm_leg_schedule(duty, deadtime);
+            int mismatches = 0;
+            for (std::uint16_t k = 0; k < HAL_PWM_PERIOD_CLOCKS; ++k) {
+                const int sim = (k >= s.high_begin && k < s.high_end) ? 1
+                                : (k >= s.low_begin && k < s.low_end) ? -1
+                                                                      : 0;
+                mismatches += sim != fpga[k] ? 1 : 0;
+            }
+            ASSERT_EQ(mismatches, 0) << "duty " << duty << " clocks, dead-time " << deadtime << " clocks";
+        }
+    }
+}
+
+// Duty 1490 of 1500 clocks with 60 clocks (2 us) of dead-time: the 10-clock low pulse is
+// swallowed and the high switch, off for only 10 clocks, turns on again 50 clocks after
+// the wrap: 1440 clocks high per period (pwm_gate.h), not 1430.
+TEST(SimMotor, SwitchLevelStallCurrentFollowsTheGateModelWhenTheGapIsShorterThanTheDeadtime)
+{
+    const double v = 12.0;
+    BldcMotor sw(ec45_flat_30w(), PwmMode::SwitchLevel);
+    PowerStageCommand c;
+    c.drive = HAL_DRIVE_FORWARD;
+    c.duty_clocks = 1490;
+    c.deadtime_clocks = 60;
+    sw.set_angle_rad(0.1);
+    sw.set_command(c);
+    sw.advance(0.01, v);
+    const double i_sw = sw.advance(0.001, v).torque_current_a; // 20 whole PWM periods
+    // High side on 1440 clocks; the other 60 the positive current freewheels in the low diode.
+    const double v_eff = v * 1440.0 / 1500.0 - 0.7 * 60.0 / 1500.0;
+    EXPECT_NEAR(i_sw, v_eff / 1.2, 0.002 * v_eff / 1.2);
+}
+
+TEST(SimMotor, EncoderIsTheFpgaQuadratureDecoderFedEveryLineStep)
+{
+    BldcMotor m(ec45_flat_30w());
+    m.set_angle_rad(1e-9);
+    PowerStageCommand c;
+    c.drive = HAL_DRIVE_OFF;
+    m.set_command(c);
+    // 400 rad/s for 10 ms: 916.7 counts, decoded one line step at a time.
+    m.set_speed_rad_s(400.0);
+    m.advance(0.01, 12.0);
+    EXPECT_EQ(m.encoder_count(), static_cast<std::uint16_t>(std::floor(4.0 / kTwoPi * 1440.0)));
+    m.set_speed_rad_s(-400.0);
+    m.advance(0.02, 12.0); // back through zero: the 16-bit count wraps
+    EXPECT_EQ(m.encoder_count(), static_cast<std::uint16_t>(65536 - 917)); // floor(-916.7)
 }
 
 TEST(SimMotor, CommutationTableEnergisesTwoDistinctPhasesForEveryValidHall)
