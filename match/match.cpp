@@ -81,6 +81,8 @@ const char *match_usage()
            "  --realtime             pace by the wall clock (default: as fast as possible)\n"
            "  --url URL              LCM URL (default memq://: one deterministic process)\n"
            "  --ideal                no vision noise, no radio loss\n"
+           "  --threads N            threads for the robots' firmware and plants, 1..64 (default 1);\n"
+           "                         the match is bit-identical for every N\n"
            "  --help\n";
 }
 
@@ -120,6 +122,8 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.referee.need_winner = true;
         } else if (a == "--until-goals") {
             o.until_goals = static_cast<int>(cli::integer(a, args.value(), 1, 1000));
+        } else if (a == "--threads") {
+            o.sim.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
         } else if (a == "--seed") {
             o.sim.world.seed = static_cast<std::uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
         } else if (a == "--carpet") {

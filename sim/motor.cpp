@@ -23,6 +23,27 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint8_t kEncoderLineState[4] = {0u, 1u, 3u, 2u};
 constexpr std::int64_t kMaxEncoderSteps = 1 << 20;
 
+// The firmware's commutation model (commutation_lookup) for every hall state and drive,
+// evaluated once: the power stage asks for it at every interval of every motor.
+struct CommutationCache {
+    CommutationStep step[8][3];
+    CommutationCache()
+    {
+        for (unsigned h = 0; h < 8; ++h) {
+            for (unsigned d = 0; d < 3; ++d) {
+                step[h][d] = commutation(static_cast<std::uint8_t>(h), static_cast<hal_drive_t>(d));
+            }
+        }
+    }
+};
+const CommutationCache kCommutation;
+
+CommutationStep cached_commutation(std::uint8_t hall, hal_drive_t drive)
+{
+    const auto d = static_cast<unsigned>(drive);
+    return d < 3u ? kCommutation.step[hall & 7u][d] : commutation(hall, drive);
+}
+
 double rpm_per_v_to_si(double rpm_per_v) { return rpm_per_v * kTwoPi / 60.0; }
 
 double wrap_two_pi(double a)
@@ -72,7 +93,6 @@ BldcMotor::BldcMotor(const MotorParams &params, PwmMode mode)
       // Two phases in series on their flat tops give the line back-EMF speed / kn.
       phase_ke_v_s_(0.5 / params.speed_constant_rad_s_per_v)
 {
-    set_command(command_);
     set_angle_rad(0.0);
 }
 
@@ -80,9 +100,22 @@ void BldcMotor::set_command(const PowerStageCommand &command)
 {
     command_ = command;
     command_.duty_clocks = std::min<std::uint16_t>(command.duty_clocks, HAL_PWM_PERIOD_CLOCKS);
+}
+
+// Switch level: the PWM'd leg's schedule for the present duty and dead-time, recomputed
+// only when they change (the firmware writes them every tick, mostly unchanged).
+void BldcMotor::refresh_pwm_schedule()
+{
+    if (pwm_schedule_valid_ && pwm_schedule_duty_ == command_.duty_clocks &&
+        pwm_schedule_deadtime_ == command_.deadtime_clocks) {
+        return;
+    }
     const PwmLegSchedule s = pwm_leg_schedule(command_.duty_clocks, command_.deadtime_clocks);
     pwm_bounds_s_ = {static_cast<double>(s.high_begin) * kClockS, static_cast<double>(s.high_end) * kClockS,
                      static_cast<double>(s.low_begin) * kClockS, static_cast<double>(s.low_end) * kClockS};
+    pwm_schedule_duty_ = command_.duty_clocks;
+    pwm_schedule_deadtime_ = command_.deadtime_clocks;
+    pwm_schedule_valid_ = true;
 }
 
 void BldcMotor::set_angle_rad(double angle)
@@ -114,8 +147,9 @@ void BldcMotor::update_encoder_lines()
         set_angle_rad(angle_rad_); // no physical speed moves this far in one call
         return;
     }
-    while (encoder_lines_ != target) {
-        encoder_lines_ += encoder_lines_ < target ? 1 : -1;
+    const std::int64_t dir = target > encoder_lines_ ? 1 : -1;
+    for (std::int64_t n = (target - encoder_lines_) * dir; n > 0; --n) {
+        encoder_lines_ += dir;
         quadrature_step(&quadrature_, kEncoderLineState[static_cast<std::size_t>(encoder_lines_ & 3)]);
     }
 }
@@ -274,7 +308,8 @@ BldcMotor::Terminals BldcMotor::power_stage(double supply_v) const
 {
     Terminals terms;
     const bool active = supply_connected_ && command_.drive != HAL_DRIVE_OFF;
-    const CommutationStep step = active ? commutation(hall(), command_.drive) : CommutationStep{kNoPhase, kNoPhase};
+    const CommutationStep step =
+        active ? cached_commutation(hall(), command_.drive) : CommutationStep{kNoPhase, kNoPhase};
     if (step.high == kNoPhase || step.low == kNoPhase) {
         return terms;
     }
@@ -443,6 +478,9 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
     double torque_integral = 0.0;
     double supply_charge = 0.0;
     double t = 0.0;
+    if (mode_ == PwmMode::SwitchLevel) {
+        refresh_pwm_schedule();
+    }
 
     for (int guard = 0; t < dt_s && guard < 1000000; ++guard) {
         double h = dt_s - t;

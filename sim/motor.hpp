@@ -145,6 +145,7 @@ private:
     void end_diode_conduction(int n, int zero_phase);
     void move_rotor(double h, double t, bool edge_event);
     void update_encoder_lines();
+    void refresh_pwm_schedule();
     std::int64_t encoder_line_position() const;
 
     MotorParams params_;
@@ -163,6 +164,9 @@ private:
     double sector_angle_rad_ = 0.0; // electrical angle inside the sector, 0..pi/3
     double pwm_time_s_ = 0.0;       // position inside the PWM period (switch level)
     std::array<double, 4> pwm_bounds_s_{}; // ends of dead, high, dead, low (pwm_leg_schedule)
+    bool pwm_schedule_valid_ = false;
+    std::uint16_t pwm_schedule_duty_ = 0;
+    std::uint16_t pwm_schedule_deadtime_ = 0;
     // Encoder: the lines' position in counts (from the angle) and the FPGA's decoder
     // (firmware/motor/quadrature.h) fed every line transition; a teleport (set_angle_rad)
     // presets the decoder's count to the new position.

@@ -41,4 +41,27 @@ inline double uniform01(std::mt19937_64 &rng)
 // to keep the stream stateless).
 double standard_normal(std::mt19937_64 &rng);
 
+// Standard normals from one stream by Box-Muller, both values of each pair used (half
+// the generator draws and transcendental calls of standard_normal per value): for the
+// noise drawn every physics step.
+class NormalStream {
+public:
+    explicit NormalStream(std::mt19937_64 rng) : rng_(rng) {}
+    double next()
+    {
+        if (has_spare_) {
+            has_spare_ = false;
+            return spare_;
+        }
+        return next_pair();
+    }
+
+private:
+    double next_pair();
+
+    std::mt19937_64 rng_;
+    double spare_ = 0.0;
+    bool has_spare_ = false;
+};
+
 } // namespace skuba::sim

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -38,9 +39,9 @@ void set_yaw(dBodyID body, double theta)
     dBodySetQuaternion(body, q);
 }
 
-std::uint16_t adc_counts(double value, double sigma, std::mt19937_64 &rng)
+std::uint16_t adc_counts(double value, double sigma, NormalStream &noise)
 {
-    const double c = std::round(value + sigma * standard_normal(rng));
+    const double c = std::round(value + sigma * noise.next());
     return static_cast<std::uint16_t>(std::clamp(c, 0.0, static_cast<double>(HAL_ADC_MAX)));
 }
 
@@ -87,7 +88,7 @@ RobotPlant::RobotPlant(const WorldConfig &config, Team team, int id)
                                                   BldcMotor(config.wheel_motor, config.pwm_mode),
                                                   BldcMotor(config.dribbler_motor, config.pwm_mode)},
       battery_(config.battery), dribbler_fuse_(config.dribbler_fuse), kicker_(config.kicker),
-      sensor_rng_(make_rng(config.seed, stream::kRobotSensorBase +
+      sensor_noise_(make_rng(config.seed, stream::kRobotSensorBase +
                                             static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id)))
 {
 }
@@ -172,25 +173,37 @@ ChassisLoad RobotPlant::step(const RobotState &s, bool on_field, const Carpet &c
                              const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball,
                              double h)
 {
-    ChassisLoad load;
-    const double vbat = battery_.terminal_v();
-    double supply_a = kQuiescentCurrentA;
-    supply_a += step_wheels(s, on_field, carpet, wheel_dirs, h, vbat, load);
-    supply_a += step_dribbler(s, on_field, ball, h, vbat, load);
-    fire_pending_kick(s, on_field, ball);
-    supply_a += kicker_.update(h, vbat);
-    battery_.update(supply_a, h);
-    return load;
+    step_motors(s, on_field, carpet, wheel_dirs, h);
+    return step_ball_and_power(s, on_field, ball, h);
 }
 
-// Wheels: motor electrics over the step at the present speed, then traction. Returns the
-// wheel motors' supply current.
-double RobotPlant::step_wheels(const RobotState &s, bool on_field, const Carpet &cp,
-                               const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h,
-                               double vbat, ChassisLoad &load)
+void RobotPlant::step_motors(const RobotState &s, bool on_field, const Carpet &carpet,
+                             const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h)
+{
+    pending_ = PendingStep{};
+    pending_.vbat = battery_.terminal_v();
+    pending_.supply_a = kQuiescentCurrentA;
+    step_wheels(s, on_field, carpet, wheel_dirs, h, pending_.vbat, pending_.supply_a, pending_.load);
+    step_dribbler_motor(h, pending_.vbat);
+}
+
+ChassisLoad RobotPlant::step_ball_and_power(const RobotState &s, bool on_field, BallBody &ball, double h)
+{
+    step_dribbler_bar(s, on_field, ball, h, pending_.load);
+    pending_.supply_a += motor_supply_a_[HAL_MOTOR_DRIBBLER];
+    fire_pending_kick(s, on_field, ball);
+    pending_.supply_a += kicker_.update(h, pending_.vbat);
+    battery_.update(pending_.supply_a, h);
+    return pending_.load;
+}
+
+// Wheels: motor electrics over the step at the present speed, then traction. Adds the
+// wheel motors' supply current to supply_a.
+void RobotPlant::step_wheels(const RobotState &s, bool on_field, const Carpet &cp,
+                             const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h, double vbat,
+                             double &supply_a, ChassisLoad &load)
 {
     const ChassisParams &ch = cfg_.chassis;
-    double supply_a = 0.0;
     TractionInput in;
     in.velocity_m_s = {s.velocity.vx_m_s, s.velocity.vy_m_s};
     in.omega_rad_s = s.velocity.omega_rad_s;
@@ -221,22 +234,25 @@ double RobotPlant::step_wheels(const RobotState &s, bool on_field, const Carpet 
         load.force_n = traction_.force_field_n;
         load.torque_nm = traction_.torque_nm;
     }
-    return supply_a;
 }
 
-// The dribbler: its motor behind the fuse, the bar's friction on the ball while they
-// touch, and the bar's rotation. Returns the dribbler motor's supply current.
-double RobotPlant::step_dribbler(const RobotState &s, bool on_field, BallBody &ball, double h, double vbat,
-                                 ChassisLoad &load)
+// The dribbler motor behind its fuse, over the step at the bar's present speed.
+void RobotPlant::step_dribbler_motor(double h, double vbat)
 {
-    const DribblerParams &d = cfg_.dribbler;
     BldcMotor &m = motors_[HAL_MOTOR_DRIBBLER];
     const MotorStepResult r = m.advance(h, vbat);
     motor_current_a_[HAL_MOTOR_DRIBBLER] = r.torque_current_a;
     motor_supply_a_[HAL_MOTOR_DRIBBLER] = r.supply_current_a;
+    pending_.dribbler_torque_nm = r.torque_nm;
     dribbler_fuse_.update(std::fabs(r.supply_current_a), h);
     m.set_supply_connected(!dribbler_fuse_.blown());
+}
 
+// The bar's friction on the ball while they touch, and the bar's rotation.
+void RobotPlant::step_dribbler_bar(const RobotState &s, bool on_field, BallBody &ball, double h, ChassisLoad &load)
+{
+    const DribblerParams &d = cfg_.dribbler;
+    BldcMotor &m = motors_[HAL_MOTOR_DRIBBLER];
     const double bar_w = m.speed_rad_s() / d.gear_ratio;
     double force = 0.0;
     if (on_field && ball_at_front(ball_in_robot(s, ball), d.contact_gap_m)) {
@@ -269,16 +285,15 @@ double RobotPlant::step_dribbler(const RobotState &s, bool on_field, BallBody &b
     // Bar + rotor: drive torque, ball load, friction as a non-reversing impulse.
     if (dribbler_jammed_) {
         m.set_speed_rad_s(0.0);
-        return r.supply_current_a;
+        return;
     }
     const MotorParams &mp = cfg_.dribbler_motor;
     const double inertia = mp.rotor_inertia_kg_m2 * d.gear_ratio * d.gear_ratio + d.bar_inertia_kg_m2;
-    const double w_free = bar_w + h * (r.torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
+    const double w_free = bar_w + h * (pending_.dribbler_torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
     const double dw_f = h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
                         d.gear_ratio / inertia;
     const double w_new = std::fabs(w_free) <= dw_f ? 0.0 : w_free - std::copysign(dw_f, w_free);
     m.set_speed_rad_s(w_new * d.gear_ratio);
-    return r.supply_current_a;
 }
 
 // A kick requested since the last step: the kicker fires; a ball in front of the plate
@@ -320,10 +335,10 @@ void RobotPlant::refresh_sensors(const Eigen::Vector3d &ball_in_robot_m, bool on
     }
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
         const double counts = HAL_ADC_CURRENT_ZERO + motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
-        out.adc[HAL_ADC_CURRENT_0 + m] = adc_counts(counts, cfg_.current_noise_sigma_counts, sensor_rng_);
+        out.adc[HAL_ADC_CURRENT_0 + m] = adc_counts(counts, cfg_.current_noise_sigma_counts, sensor_noise_);
     }
     out.adc[HAL_ADC_BATTERY] = adc_counts(battery_.terminal_v() * 1000.0 / HAL_ADC_BATTERY_MV_PER_COUNT,
-                                          cfg_.battery_noise_sigma_counts, sensor_rng_);
+                                          cfg_.battery_noise_sigma_counts, sensor_noise_);
     out.battery_v = battery_.terminal_v();
     out.capacitor_v = kicker_.capacitor_v();
     out.breakbeam = on_field && breakbeam_sees(ball_in_robot_m);
@@ -337,6 +352,9 @@ struct World::Impl {
         ode::GeomPtr geom;
         ode::JointPtr plane;
         bool present = true;
+        // The yaw last set on the body (it only turns in dWorldQuickStep, after which the
+        // planar fix-up reads and resets it): the heading without an atan2 per query.
+        double heading_rad = 0.0;
     };
 
     WorldConfig cfg;
@@ -369,6 +387,8 @@ struct World::Impl {
     std::vector<std::unique_ptr<RobotPlant>> plants;
 
     std::array<Eigen::Vector2d, 4> wheel_dirs;
+    std::vector<RobotState> states; // of the step being taken, per robot
+    ThreadPool *pool = nullptr;
     int carpet = 1;
     std::int64_t time_us = 0;
     bool ball_on_floor = false;
@@ -520,6 +540,7 @@ struct World::Impl {
         dBodyID b = bodies.at(i)->body.get();
         dBodySetPosition(b, pose.x_m, pose.y_m, 0.0);
         set_yaw(b, pose.theta_rad);
+        bodies.at(i)->heading_rad = heading_of(b); // wrapped to (-pi, pi]
         dBodySetLinearVel(b, v.vx_m_s, v.vy_m_s, 0.0);
         dBodySetAngularVel(b, 0.0, 0.0, v.omega_rad_s);
         const ChassisParams &p = cfg.chassis;
@@ -559,7 +580,7 @@ struct World::Impl {
         const dReal *pos = dBodyGetPosition(rb.body.get());
         const dReal *vel = dBodyGetLinearVel(rb.body.get());
         const dReal *w = dBodyGetAngularVel(rb.body.get());
-        s.pose = {pos[0], pos[1], heading_of(rb.body.get())};
+        s.pose = {pos[0], pos[1], rb.heading_rad};
         s.velocity = {vel[0], vel[1], w[2]};
         return s;
     }
@@ -576,21 +597,40 @@ struct World::Impl {
         return {c * dx + sn * dy, -sn * dx + c * dy, bp[2]};
     }
 
-    // The plant's step, then its loads on the chassis body (traction first, then the bar's
-    // reaction: the order ODE accumulates them in).
-    void step_robot(std::size_t i, double h)
+    // The plants' steps: motors and traction of every robot (in parallel when a pool is
+    // set: each touches only its own plant), then in robot order what touches the ball
+    // (dribbler contact, kick) and each robot's loads on its chassis body (traction first,
+    // then the bar's reaction: the order ODE accumulates them in).
+    void step_robots(double h)
     {
-        RobotBody &rb = *bodies[i];
-        const ChassisLoad load = plants[i]->step(state(i), rb.present, kCarpets[static_cast<std::size_t>(carpet)],
-                                                 wheel_dirs, ball, h);
-        dBodyID body = rb.body.get();
-        if (load.traction) {
-            dBodyAddForce(body, load.force_n.x(), load.force_n.y(), 0.0);
-            dBodyAddTorque(body, 0.0, 0.0, load.torque_nm);
+        const Carpet &cp = kCarpets[static_cast<std::size_t>(carpet)];
+        states.resize(plants.size());
+        for_each_robot([&](std::size_t i) {
+            states[i] = state(i);
+            plants[i]->step_motors(states[i], bodies[i]->present, cp, wheel_dirs, h);
+        });
+        for (std::size_t i = 0; i < plants.size(); ++i) {
+            const ChassisLoad load = plants[i]->step_ball_and_power(states[i], bodies[i]->present, ball, h);
+            dBodyID body = bodies[i]->body.get();
+            if (load.traction) {
+                dBodyAddForce(body, load.force_n.x(), load.force_n.y(), 0.0);
+                dBodyAddTorque(body, 0.0, 0.0, load.torque_nm);
+            }
+            if (load.dribbler_contact) {
+                dBodyAddForceAtPos(body, load.dribbler_force_n.x(), load.dribbler_force_n.y(), 0.0,
+                                   load.dribbler_point_m.x(), load.dribbler_point_m.y(), 0.0);
+            }
         }
-        if (load.dribbler_contact) {
-            dBodyAddForceAtPos(body, load.dribbler_force_n.x(), load.dribbler_force_n.y(), 0.0,
-                               load.dribbler_point_m.x(), load.dribbler_point_m.y(), 0.0);
+    }
+
+    void for_each_robot(const std::function<void(std::size_t)> &fn)
+    {
+        if (pool != nullptr) {
+            pool->parallel_for(plants.size(), fn);
+        } else {
+            for (std::size_t i = 0; i < plants.size(); ++i) {
+                fn(i);
+            }
         }
     }
 
@@ -711,9 +751,7 @@ struct World::Impl {
     void step(std::int64_t h_us)
     {
         const double h = static_cast<double>(h_us) * 1e-6;
-        for (std::size_t i = 0; i < plants.size(); ++i) {
-            step_robot(i, h);
-        }
+        step_robots(h);
         broadphase();
         apply_ball_rolling_resistance(h);
         // QuickStep reorders constraints with ODE's one global random generator: seed it
@@ -732,11 +770,10 @@ struct World::Impl {
             dBodySetLinearVel(b, vel[0], vel[1], 0.0);
             dBodySetAngularVel(b, 0.0, 0.0, w[2]);
             set_yaw(b, theta);
+            bodies[i]->heading_rad = theta;
         }
         time_us += h_us;
-        for (std::size_t i = 0; i < plants.size(); ++i) {
-            refresh_sensors(i);
-        }
+        for_each_robot([this](std::size_t i) { refresh_sensors(i); });
     }
 };
 
@@ -780,6 +817,8 @@ BallState World::ball_state() const
     s.spin_rad_s = {w[0], w[1], w[2]};
     return s;
 }
+
+void World::set_thread_pool(ThreadPool *pool) { impl_->pool = pool; }
 
 void World::set_carpet(int index) { impl_->carpet = std::clamp(index, 0, 2); }
 void World::set_pwm_mode(PwmMode mode)

@@ -21,6 +21,7 @@
 #include "sim/motor.hpp"
 #include "sim/power.hpp"
 #include "sim/random.hpp"
+#include "sim/thread_pool.hpp"
 #include "skuba/ground_truth_t.hpp"
 #include "skuba/hal.h"
 
@@ -156,6 +157,11 @@ public:
     // the ball are applied through `ball`; those on the chassis are returned.
     ChassisLoad step(const RobotState &s, bool on_field, const Carpet &carpet,
                      const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball, double h_s);
+    // The same in two parts: step_motors touches only this plant (robots may take it in
+    // parallel); step_ball_and_power touches the ball (robots take it in order).
+    void step_motors(const RobotState &s, bool on_field, const Carpet &carpet,
+                     const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h_s);
+    ChassisLoad step_ball_and_power(const RobotState &s, bool on_field, BallBody &ball, double h_s);
     // Teleport: every wheel rolls at these speeds, no slip.
     void set_wheels_rolling(const std::array<double, HAL_WHEEL_COUNT> &wheel_speed_rad_s);
     // Latches the sensors (halls, encoders, ADC with noise, breakbeam from the ball in
@@ -191,11 +197,11 @@ public:
 
 private:
     // The parts of step().
-    double step_wheels(const RobotState &s, bool on_field, const Carpet &carpet,
-                       const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h, double vbat,
-                       ChassisLoad &load);
-    double step_dribbler(const RobotState &s, bool on_field, BallBody &ball, double h, double vbat,
-                         ChassisLoad &load);
+    void step_wheels(const RobotState &s, bool on_field, const Carpet &carpet,
+                     const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h, double vbat,
+                     double &supply_a, ChassisLoad &load);
+    void step_dribbler_motor(double h, double vbat);
+    void step_dribbler_bar(const RobotState &s, bool on_field, BallBody &ball, double h, ChassisLoad &load);
     void fire_pending_kick(const RobotState &s, bool on_field, BallBody &ball);
     Eigen::Vector3d ball_in_robot(const RobotState &s, const BallBody &ball) const;
 
@@ -217,8 +223,16 @@ private:
     double kick_pulse_s_ = 0.0;
     KickResult last_kick_;
     bool last_kick_hit_ = false;
+    // Between step_motors and step_ball_and_power.
+    struct PendingStep {
+        double vbat = 0.0;
+        double supply_a = 0.0;
+        double dribbler_torque_nm = 0.0;
+        ChassisLoad load;
+    };
+    PendingStep pending_;
     RobotSensors sensors_;
-    std::mt19937_64 sensor_rng_;
+    NormalStream sensor_noise_; // ADC noise
 };
 
 // Detections the cameras can see (true positions).
@@ -260,6 +274,10 @@ public:
                     const Eigen::Vector3d &velocity_m_s = Eigen::Vector3d::Zero(),
                     const Eigen::Vector3d &spin_rad_s = Eigen::Vector3d::Zero());
     BallState ball_state() const;
+
+    // Robots' plants step in parallel on this pool (not owned; nullptr: serially). The
+    // results are the same for every pool size.
+    void set_thread_pool(ThreadPool *pool);
 
     void set_carpet(int index); // 0..2
     // Averaged (default) or switch-level inverter model for every motor (sim_realism_t's

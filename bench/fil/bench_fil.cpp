@@ -1,29 +1,50 @@
 // A 6-versus-6 match world with all twelve robots' firmware in the loop, robots driving
 // changing commands over the radio model, cameras on, as fast as possible on one core.
-// Prints the real-time factor (simulated seconds per wall-clock second).
+// Prints the real-time factor (simulated seconds per wall-clock second) and simulated
+// seconds per CPU-second (all threads). Under callgrind, collect only the measured part:
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*bench_measured_run*' bench_fil 1
+// (bench/fil/bench_report.sh does that and prints instructions per simulated second).
 //
 //   bench_fil [simulated seconds, default 20] [physics steps per firmware tick, default 1]
+//             [--threads N, default 1]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <ctime>
 
 #include "common/channels.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "sim/fil/simulation.hpp"
 
+// The measured part, by name for callgrind's --toggle-collect.
+__attribute__((noinline)) void bench_measured_run(skuba::sim::Simulation &sim, double seconds)
+{
+    sim.advance(seconds);
+}
+
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
     using skuba::Team;
     using skuba::FieldGeometry;
-    const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
     SimulationConfig cfg; // default realism: vision noise, drops, latency; radio latency
     cfg.radio.loss_probability = 0.01;
     cfg.camera.drop_probability = 0.01;
-    if (argc > 2) {
-        cfg.physics_steps_per_tick = std::atoi(argv[2]);
+    double seconds = 20.0;
+    int positional = 0;
+    for (int k = 1; k < argc; ++k) {
+        if (std::strcmp(argv[k], "--threads") == 0 && k + 1 < argc) {
+            cfg.threads = std::atoi(argv[++k]);
+        } else if (positional == 0) {
+            seconds = std::atof(argv[k]);
+            ++positional;
+        } else {
+            cfg.physics_steps_per_tick = std::atoi(argv[k]);
+            ++positional;
+        }
     }
     skuba::Bus bus("memq://");
     Simulation sim(cfg, bus);
@@ -48,14 +69,17 @@ int main(int argc, char **argv)
     });
     sim.advance(0.5); // boot, first commands
     const auto t0 = std::chrono::steady_clock::now();
-    sim.advance(seconds);
+    const std::clock_t c0 = std::clock();
+    bench_measured_run(sim, seconds);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const SimulationStats s = sim.stats();
-    std::printf("simulated: %.1f s, 12 robots with firmware, %d physics steps per 600 Hz tick\n", seconds,
-                cfg.physics_steps_per_tick);
+    std::printf("simulated: %.1f s, 12 robots with firmware, %d physics steps per 600 Hz tick, %d threads\n",
+                seconds, cfg.physics_steps_per_tick, cfg.threads);
     std::printf("vision frames: %llu, radio frames to robots: %llu\n",
                 static_cast<unsigned long long>(s.vision_frames),
                 static_cast<unsigned long long>(s.radio_to_robot_sent));
     std::printf("real_time_factor: %.1f\n", seconds / wall);
+    std::printf("sim_s_per_cpu_s: %.1f\n", cpu > 0.0 ? seconds / cpu : 0.0);
     return 0;
 }

@@ -50,25 +50,37 @@ hal_drive_t hal_sim_drive(const skuba_hal_t *hal, unsigned motor)
     return hal->out.drive[motor];
 }
 
+/* The queue is a power-of-two ring: indices wrap with a mask, and bytes move in at most
+ * two contiguous runs. */
+#define HAL_SIM_QUEUE_MASK (HAL_SIM_QUEUE_BYTES - 1u)
+_Static_assert((HAL_SIM_QUEUE_BYTES & HAL_SIM_QUEUE_MASK) == 0u, "queue size must be a power of two");
+
 size_t hal_sim_queue_push(hal_sim_queue_t *q, const uint8_t *buf, size_t len)
 {
-    size_t n = 0;
-    while (n < len && q->count < HAL_SIM_QUEUE_BYTES) {
-        q->data[(q->head + q->count) % HAL_SIM_QUEUE_BYTES] = buf[n++];
-        ++q->count;
+    const size_t room = HAL_SIM_QUEUE_BYTES - q->count;
+    const size_t n = len < room ? len : room;
+    const size_t tail = (q->head + q->count) & HAL_SIM_QUEUE_MASK;
+    const size_t first = n < HAL_SIM_QUEUE_BYTES - tail ? n : HAL_SIM_QUEUE_BYTES - tail;
+    if (n > 0u) {
+        memcpy(&q->data[tail], buf, first);
+        memcpy(&q->data[0], buf + first, n - first);
     }
+    q->count = (uint16_t)(q->count + n);
     q->overruns += (uint32_t)(len - n);
     return n;
 }
 
 size_t hal_sim_queue_pop(hal_sim_queue_t *q, uint8_t *buf, size_t cap)
 {
-    size_t n = 0;
-    while (n < cap && q->count > 0u) {
-        buf[n++] = q->data[q->head];
-        q->head = (uint16_t)((q->head + 1u) % HAL_SIM_QUEUE_BYTES);
-        --q->count;
+    const size_t n = cap < q->count ? cap : q->count;
+    if (n == 0u) {
+        return 0u;
     }
+    const size_t first = n < HAL_SIM_QUEUE_BYTES - q->head ? n : HAL_SIM_QUEUE_BYTES - q->head;
+    memcpy(buf, &q->data[q->head], first);
+    memcpy(buf + first, &q->data[0], n - first);
+    q->head = (uint16_t)((q->head + n) & HAL_SIM_QUEUE_MASK);
+    q->count = (uint16_t)(q->count - n);
     return n;
 }
 

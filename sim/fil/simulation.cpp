@@ -19,8 +19,15 @@ constexpr std::size_t kMaxRadioPayloadBytes = 64; // radio_frame_t.lcm: 0..64 by
 } // namespace
 
 Simulation::Simulation(const SimulationConfig &config, Bus &bus)
-    : cfg_(config), bus_(bus), world_(std::make_unique<World>(config.world))
+    : cfg_(config), bus_(bus), pool_(std::make_unique<ThreadPool>(config.threads)),
+      world_(std::make_unique<World>(config.world))
 {
+    if (cfg_.threads < 1 || cfg_.threads > 64) {
+        throw std::invalid_argument("Simulation: 1..64 threads");
+    }
+    if (pool_->threads() > 1) {
+        world_->set_thread_pool(pool_.get());
+    }
     if (cfg_.robots_blue < 0 || cfg_.robots_blue > 16 || cfg_.robots_yellow < 0 || cfg_.robots_yellow > 16) {
         throw std::invalid_argument("Simulation: 0..16 robots per team");
     }
@@ -163,9 +170,7 @@ void Simulation::physics_step(std::int64_t now_clocks)
         start_us = *cut;
     }
     world_->step_to(end_us);
-    for (auto &r : robots_) {
-        r.after_physics_step(start_us, end_us);
-    }
+    for_each_robot([&](FirmwareRobot &r) { r.after_physics_step(start_us, end_us); });
     bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
         bus_.publish(channel::kVision, frame);
@@ -179,12 +184,16 @@ void Simulation::main_boards(std::int64_t now_clocks)
     bus_.set_time(now_us);
     bus_.handle_ready();
     apply_replay_inputs();
+    // In robot order: the radio deliveries; in parallel: the firmware ticks (each touches
+    // only its own robot); in robot order again: what the robots send, onto the bus.
     for (auto &r : robots_) {
-        RadioLink &link = *links_[r.index()];
-        for (const RadioDelivery &d : link.to_robot.receive(now_us)) {
+        for (const RadioDelivery &d : links_[r.index()]->to_robot.receive(now_us)) {
             r.radio_receive(d.payload);
         }
-        r.main_board_tick(now_us);
+    }
+    for_each_robot([now_us](FirmwareRobot &r) { r.main_board_tick(now_us); });
+    for (auto &r : robots_) {
+        RadioLink &link = *links_[r.index()];
         std::vector<uint8_t> tx = r.radio_transmit();
         if (!tx.empty()) {
             link.to_host.send(now_us, std::move(tx));
@@ -202,6 +211,11 @@ void Simulation::main_boards(std::int64_t now_clocks)
             bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
+}
+
+void Simulation::for_each_robot(const std::function<void(FirmwareRobot &)> &fn)
+{
+    pool_->parallel_for(robots_.size(), [&](std::size_t i) { fn(robots_[i]); });
 }
 
 void Simulation::consume_radio(Team team, const skuba::radio_frame_t &f)
@@ -325,9 +339,7 @@ SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
 void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    for (auto &r : robots_) {
-        r.kicker_board_tick(now_us);
-    }
+    for_each_robot([now_us](FirmwareRobot &r) { r.kicker_board_tick(now_us); });
 }
 
 void Simulation::publish_truth()

@@ -33,6 +33,7 @@
 #include "skuba/sim_config_t.hpp"
 #include "skuba/sim_control_t.hpp"
 #include "skuba/sim_input_t.hpp"
+#include "sim/thread_pool.hpp"
 #include "sim/world.hpp"
 
 namespace skuba::sim {
@@ -49,6 +50,9 @@ struct SimulationConfig {
     bool record_inputs = true;
     double ground_truth_hz = 60.0;
     int physics_steps_per_tick = 1; // ODE steps per 600 Hz firmware tick: 1 = 1667 us steps
+    // Threads for the robots' firmware ticks, FPGA models and motor plants between physics
+    // steps (1: all on the caller). Every value gives bit-identical results.
+    int threads = 1;
     // Optional: edits each robot's firmware configuration (robot_config_default for its
     // team and id, in cfg.team / cfg.robot_id) before the robot boots, e.g. a test that
     // switches the dribbler's current limiter off.
@@ -106,6 +110,8 @@ private:
     void physics_step(std::int64_t now_clocks);
     void main_boards(std::int64_t now_clocks);
     void kicker_boards(std::int64_t now_clocks);
+    // fn on every robot, on the pool (each call touches only its robot).
+    void for_each_robot(const std::function<void(FirmwareRobot &)> &fn);
     void publish_truth();
     void place_initial_formation();
     void consume_radio(Team team, const skuba::radio_frame_t &f);
@@ -120,6 +126,7 @@ private:
 
     SimulationConfig cfg_;
     Bus &bus_;
+    std::unique_ptr<ThreadPool> pool_; // before world_: outlives it
     std::unique_ptr<World> world_;
     std::unique_ptr<CameraSystem> cameras_;
     std::vector<FirmwareRobot> robots_;

@@ -24,6 +24,8 @@ const char *sim_usage()
            "  --blue-side SIDE       left (blue starts in the -x half, default) or right\n"
            "  --ideal                no vision noise, no radio loss (deterministic sensors)\n"
            "  --physics-per-tick N   ODE steps per 600 Hz firmware tick, 1..8 (default 1: 1667 us)\n"
+           "  --threads N            threads for the robots' firmware and plants, 1..64 (default 1);\n"
+           "                         the run is bit-identical for every N\n"
            "  --help\n";
 }
 
@@ -67,6 +69,8 @@ SimOptions parse_sim_options(int argc, const char *const *argv)
             o.config.radio.loss_probability = 0.0;
         } else if (a == "--physics-per-tick") {
             o.config.physics_steps_per_tick = static_cast<int>(cli::integer(a, args.value(), 1, 8));
+        } else if (a == "--threads") {
+            o.config.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
         } else {
             args.unknown();
         }

@@ -11,6 +11,8 @@ skuba_gtest(test_hil_kicker SOURCES test_hil_kicker.cpp hil_rig.hpp hil_fixture.
   LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_determinism SOURCES test_hil_determinism.cpp hil_rig.hpp hil_fixture.hpp
   LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_threads SOURCES test_hil_threads.cpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 900)
 skuba_gtest(test_hil_match SOURCES test_hil_match.cpp LIBS skuba_match LABELS hil TIMEOUT 900)
 skuba_gtest(test_hil_sim_control SOURCES test_hil_sim_control.cpp LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_replay SOURCES test_hil_replay.cpp LIBS skuba_match LABELS hil TIMEOUT 600)
