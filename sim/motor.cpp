@@ -140,7 +140,7 @@ std::int64_t BldcMotor::encoder_line_position() const
 
 // The encoder lines step through every state between the last position and the new one
 // (the FPGA samples them at 30 MHz: no step is ever skipped); the decoder counts them.
-void BldcMotor::update_encoder_lines()
+inline void BldcMotor::update_encoder_lines()
 {
     const std::int64_t target = encoder_line_position();
     if (target - encoder_lines_ > kMaxEncoderSteps || encoder_lines_ - target > kMaxEncoderSteps) {
@@ -167,7 +167,7 @@ std::uint16_t BldcMotor::encoder_count() const
     return static_cast<std::uint16_t>(encoder_preset_ + quadrature_.count);
 }
 
-double BldcMotor::back_emf_shape(int phase, double theta_e) const
+inline double BldcMotor::back_emf_shape(int phase, double theta_e) const
 {
     // theta_e is within [0, 2 pi] (+ half a sector at most): no fmod needed.
     double x = theta_e - phase * (kTwoPi / 3.0);
@@ -196,7 +196,7 @@ double BldcMotor::torque_nm() const
 
 double BldcMotor::torque_current_a() const { return torque_nm() * params_.speed_constant_rad_s_per_v; }
 
-double BldcMotor::time_to_next_edge() const
+inline double BldcMotor::time_to_next_edge() const
 {
     const double we = params_.pole_pairs * speed_rad_s_;
     if (we > 0.0) {
@@ -208,7 +208,7 @@ double BldcMotor::time_to_next_edge() const
     return kInf;
 }
 
-void BldcMotor::cross_edge()
+inline void BldcMotor::cross_edge()
 {
     if (speed_rad_s_ >= 0.0) {
         sector_ = (sector_ + 1) % 6;
@@ -226,6 +226,8 @@ double BldcMotor::friction_torque_nm() const
 }
 
 // ---- advance(): the circuit over one call, interval by interval
+//
+// The parts are inline: they are used only here, once per interval.
 //
 // Between events the terminal conditions are fixed and the circuit is linear: each
 // interval takes the power stage's legs (power_stage), adds the freewheel diodes of
@@ -266,7 +268,7 @@ PwmLegSchedule pwm_leg_schedule(std::uint16_t duty_clocks, std::uint16_t deadtim
 
 // Coasting with no current and no driven leg: only the rotor angle moves, up to the
 // next hall edge at most. Returns the time covered.
-double BldcMotor::coast(double h, double t)
+inline double BldcMotor::coast(double h, double t)
 {
     const double t_edge = time_to_next_edge();
     const double hh = std::min(h, t_edge);
@@ -283,7 +285,7 @@ double BldcMotor::coast(double h, double t)
 
 // Switch level: the PWM'd leg's state at pwm_time_s_ (1 high switch on, -1 low switch
 // on, 0 dead) and the time to its next edge (infinite at 0 % and 100 %).
-int BldcMotor::pwm_leg_state(double *t_to_edge) const
+inline int BldcMotor::pwm_leg_state(double *t_to_edge) const
 {
     *t_to_edge = kInf;
     if (pwm_bounds_s_[1] - pwm_bounds_s_[0] >= kPwmPeriodS) {
@@ -304,7 +306,7 @@ int BldcMotor::pwm_leg_state(double *t_to_edge) const
 
 // The legs the power stage drives now: the commutation step's low leg at ground, its
 // high leg at duty x supply (averaged) or switched (switch level).
-BldcMotor::Terminals BldcMotor::power_stage(double supply_v) const
+inline BldcMotor::Terminals BldcMotor::power_stage(double supply_v) const
 {
     Terminals terms;
     const bool active = supply_connected_ && command_.drive != HAL_DRIVE_OFF;
@@ -337,7 +339,7 @@ BldcMotor::Terminals BldcMotor::power_stage(double supply_v) const
 // Which phases conduct: the driven ones and any undriven one whose current still flows
 // through a freewheel diode (into the motor from ground, out of it back to the supply).
 // Returns their number.
-int BldcMotor::conduct(Terminals &terms, bool conducting[3], double supply_v)
+inline int BldcMotor::conduct(Terminals &terms, bool conducting[3], double supply_v)
 {
     const double vd = params_.diode_drop_v;
     int n = 0;
@@ -361,7 +363,7 @@ int BldcMotor::conduct(Terminals &terms, bool conducting[3], double supply_v)
 
 // The currents the conducting phases head to (star point from the three terminal
 // equations, or the one loop of two phases). A single conducting phase is an open loop.
-void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
+inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
                                    double i_inf[3])
 {
     const double r = phase_resistance_ohm_;
@@ -392,7 +394,7 @@ void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting
 
 // The earliest time a freewheeling phase's current, heading through zero, reaches it
 // (its diode turns off); infinite if none does.
-double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
+inline double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
                                       int *zero_phase) const
 {
     const double tau = phase_inductance_h_ / phase_resistance_ohm_;
@@ -411,7 +413,7 @@ double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conduct
 }
 
 // The exact RL solution over h: the currents and the integrals of torque and supply current.
-void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
+inline void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
                           const double supply_fraction[3], double &torque_integral, double &supply_charge)
 {
     const double tau = phase_inductance_h_ / phase_resistance_ohm_;
@@ -429,7 +431,7 @@ void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf
 }
 
 // A diode turned off: its phase stops conducting; the other two keep one loop current.
-void BldcMotor::end_diode_conduction(int n, int zero_phase)
+inline void BldcMotor::end_diode_conduction(int n, int zero_phase)
 {
     if (n == 2) {
         current_a_ = {0.0, 0.0, 0.0};
@@ -449,7 +451,7 @@ void BldcMotor::end_diode_conduction(int n, int zero_phase)
 }
 
 // The rotor turns by speed x h; a hall edge at the interval's end changes the sector.
-void BldcMotor::move_rotor(double h, double t, bool edge_event)
+inline void BldcMotor::move_rotor(double h, double t, bool edge_event)
 {
     angle_rad_ += speed_rad_s_ * h;
     if (edge_event) {
