@@ -240,7 +240,7 @@ struct BldcMotor::Terminals {
     bool driven[3] = {false, false, false};
     double v[3] = {0.0, 0.0, 0.0};               // terminal voltages against ground
     double supply_fraction[3] = {0.0, 0.0, 0.0}; // share of the phase current drawn from the supply
-    double t_pwm_edge = kInf;                     // switch level: time to the next PWM edge
+    double t_pwm_edge = kInf;                    // switch level: time to the next PWM edge
 };
 
 PwmLegSchedule pwm_leg_schedule(std::uint16_t duty_clocks, std::uint16_t deadtime_clocks)
@@ -363,8 +363,8 @@ inline int BldcMotor::conduct(Terminals &terms, bool conducting[3], double suppl
 
 // The currents the conducting phases head to (star point from the three terminal
 // equations, or the one loop of two phases). A single conducting phase is an open loop.
-inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
-                                   double i_inf[3])
+inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n,
+                                          const double e[3], double i_inf[3])
 {
     const double r = phase_resistance_ohm_;
     const double *v = terms.v;
@@ -394,8 +394,8 @@ inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool con
 
 // The earliest time a freewheeling phase's current, heading through zero, reaches it
 // (its diode turns off); infinite if none does.
-inline double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
-                                      int *zero_phase) const
+inline double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool conducting[3],
+                                             const double i_inf[3], int *zero_phase) const
 {
     const double tau = phase_inductance_h_ / phase_resistance_ohm_;
     double t_zero = kInf;
@@ -413,8 +413,9 @@ inline double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool 
 }
 
 // The exact RL solution over h: the currents and the integrals of torque and supply current.
-inline void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
-                          const double supply_fraction[3], double &torque_integral, double &supply_charge)
+inline void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3],
+                                 const double shape[3], const double supply_fraction[3],
+                                 double &torque_integral, double &supply_charge)
 {
     const double tau = phase_inductance_h_ / phase_resistance_ohm_;
     const double decay = std::exp(-h / tau);

@@ -159,10 +159,10 @@ private:
 
     std::array<double, 3> current_a_{};
     double speed_rad_s_ = 0.0;
-    double angle_rad_ = 0.0;        // mechanical, unbounded
-    int sector_ = 0;                // 0..5
-    double sector_angle_rad_ = 0.0; // electrical angle inside the sector, 0..pi/3
-    double pwm_time_s_ = 0.0;       // position inside the PWM period (switch level)
+    double angle_rad_ = 0.0;               // mechanical, unbounded
+    int sector_ = 0;                       // 0..5
+    double sector_angle_rad_ = 0.0;        // electrical angle inside the sector, 0..pi/3
+    double pwm_time_s_ = 0.0;              // position inside the PWM period (switch level)
     std::array<double, 4> pwm_bounds_s_{}; // ends of dead, high, dead, low (pwm_leg_schedule)
     bool pwm_schedule_valid_ = false;
     std::uint16_t pwm_schedule_duty_ = 0;

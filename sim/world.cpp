@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
-#include "sim/ode_handles.hpp"
 #include "common/constants.hpp"
+#include "sim/ode_handles.hpp"
 
 namespace skuba::sim {
 namespace {
@@ -89,7 +89,7 @@ RobotPlant::RobotPlant(const WorldConfig &config, Team team, int id)
                                                   BldcMotor(config.dribbler_motor, config.pwm_mode)},
       battery_(config.battery), dribbler_fuse_(config.dribbler_fuse), kicker_(config.kicker),
       sensor_noise_(make_rng(config.seed, stream::kRobotSensorBase +
-                                            static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id)))
+                                              static_cast<std::uint64_t>(static_cast<int>(team) * 16 + id)))
 {
 }
 
@@ -200,8 +200,8 @@ ChassisLoad RobotPlant::step_ball_and_power(const RobotState &s, bool on_field, 
 // Wheels: motor electrics over the step at the present speed, then traction. Adds the
 // wheel motors' supply current to supply_a.
 void RobotPlant::step_wheels(const RobotState &s, bool on_field, const Carpet &cp,
-                             const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h, double vbat,
-                             double &supply_a, ChassisLoad &load)
+                             const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, double h,
+                             double vbat, double &supply_a, ChassisLoad &load)
 {
     const ChassisParams &ch = cfg_.chassis;
     TractionInput in;
@@ -249,7 +249,8 @@ void RobotPlant::step_dribbler_motor(double h, double vbat)
 }
 
 // The bar's friction on the ball while they touch, and the bar's rotation.
-void RobotPlant::step_dribbler_bar(const RobotState &s, bool on_field, BallBody &ball, double h, ChassisLoad &load)
+void RobotPlant::step_dribbler_bar(const RobotState &s, bool on_field, BallBody &ball, double h,
+                                   ChassisLoad &load)
 {
     const DribblerParams &d = cfg_.dribbler;
     BldcMotor &m = motors_[HAL_MOTOR_DRIBBLER];
@@ -289,9 +290,11 @@ void RobotPlant::step_dribbler_bar(const RobotState &s, bool on_field, BallBody 
     }
     const MotorParams &mp = cfg_.dribbler_motor;
     const double inertia = mp.rotor_inertia_kg_m2 * d.gear_ratio * d.gear_ratio + d.bar_inertia_kg_m2;
-    const double w_free = bar_w + h * (pending_.dribbler_torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
-    const double dw_f = h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
-                        d.gear_ratio / inertia;
+    const double w_free =
+        bar_w + h * (pending_.dribbler_torque_nm * d.gear_ratio - force * d.bar_radius_m) / inertia;
+    const double dw_f =
+        h * (mp.friction_torque_nm + mp.viscous_friction_nm_s * std::fabs(w_free * d.gear_ratio)) *
+        d.gear_ratio / inertia;
     const double w_new = std::fabs(w_free) <= dw_f ? 0.0 : w_free - std::copysign(dw_f, w_free);
     m.set_speed_rad_s(w_new * d.gear_ratio);
 }
@@ -334,7 +337,8 @@ void RobotPlant::refresh_sensors(const Eigen::Vector3d &ball_in_robot_m, bool on
         out.encoder[w] = motors_[w].encoder_count();
     }
     for (unsigned m = 0; m < HAL_MOTOR_COUNT; ++m) {
-        const double counts = HAL_ADC_CURRENT_ZERO + motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
+        const double counts =
+            HAL_ADC_CURRENT_ZERO + motor_current_a_[m] * 1000.0 / HAL_ADC_CURRENT_MA_PER_COUNT;
         out.adc[HAL_ADC_CURRENT_0 + m] = adc_counts(counts, cfg_.current_noise_sigma_counts, sensor_noise_);
     }
     out.adc[HAL_ADC_BATTERY] = adc_counts(battery_.terminal_v() * 1000.0 / HAL_ADC_BATTERY_MV_PER_COUNT,

@@ -156,7 +156,8 @@ public:
     // against the ball, a pending kick, the kicker's charger and the battery. Forces on
     // the ball are applied through `ball`; those on the chassis are returned.
     ChassisLoad step(const RobotState &s, bool on_field, const Carpet &carpet,
-                     const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball, double h_s);
+                     const std::array<Eigen::Vector2d, HAL_WHEEL_COUNT> &wheel_dirs, BallBody &ball,
+                     double h_s);
     // The same in two parts: step_motors touches only this plant (robots may take it in
     // parallel); step_ball_and_power touches the ball (robots take it in order).
     void step_motors(const RobotState &s, bool on_field, const Carpet &carpet,

@@ -6,9 +6,9 @@
 #include <set>
 #include <vector>
 
+#include "common/constants.hpp"
 #include "sim/commutation_table.hpp"
 #include "sim/motor.hpp"
-#include "common/constants.hpp"
 
 extern "C" {
 #include "motor/pwm_gate.h"
@@ -337,8 +337,8 @@ std::vector<int> gate_clocks(std::uint16_t duty, std::uint16_t deadtime)
     const commutation_t c = commutation_lookup(5, MOTOR_DRIVE_FORWARD); // A high, B low
     std::vector<int> on(HAL_PWM_PERIOD_CLOCKS);
     for (unsigned k = 0; k < 2u * HAL_PWM_PERIOD_CLOCKS; ++k) {
-        const std::uint8_t gates = pwm_gate_step(&g, &c, duty, static_cast<std::uint16_t>(k % HAL_PWM_PERIOD_CLOCKS),
-                                                 deadtime);
+        const std::uint8_t gates =
+            pwm_gate_step(&g, &c, duty, static_cast<std::uint16_t>(k % HAL_PWM_PERIOD_CLOCKS), deadtime);
         if (k >= HAL_PWM_PERIOD_CLOCKS) {
             on[k - HAL_PWM_PERIOD_CLOCKS] =
                 (gates & PWM_GATE_HIGH(c.high_phase)) ? 1 : ((gates & PWM_GATE_LOW(c.high_phase)) ? -1 : 0);
