@@ -48,7 +48,12 @@ FirmwareRobot::FirmwareRobot(World &world, std::size_t index, std::int64_t now_u
 void FirmwareRobot::after_physics_step(std::int64_t start_us, std::int64_t end_us)
 {
     RobotPlant &plant = world_.robot(index_);
-    const RobotSensors &s = plant.sensors();
+    RobotSensors faulted;
+    if (sensor_fault_) {
+        faulted = plant.sensors();
+        sensor_fault_(faulted);
+    }
+    const RobotSensors &s = sensor_fault_ ? faulted : plant.sensors();
     // Encoder counts and ADC results as they are; the hall registers come from the
     // capture core's model below.
     write_sensors_to_hal(s, &hal_);
@@ -84,7 +89,8 @@ void FirmwareRobot::after_physics_step(std::int64_t start_us, std::int64_t end_u
     hal_sim_set_time(&hal_, firmware_time(end_us));
 }
 
-std::optional<std::int64_t> FirmwareRobot::watchdog_deadline_in(std::int64_t start_us, std::int64_t end_us) const
+std::optional<std::int64_t> FirmwareRobot::watchdog_deadline_in(std::int64_t start_us,
+                                                                std::int64_t end_us) const
 {
     if (hal_.watchdog_expired || hal_.watchdog_timeout_us == 0u) {
         return std::nullopt;
@@ -142,9 +148,13 @@ void FirmwareRobot::kicker_board_tick(std::int64_t now_us)
     // carries a 14-byte frame in 0.3 ms).
     std::uint8_t buf[HAL_SIM_QUEUE_BYTES];
     std::size_t n = hal_sim_queue_pop(&hal_.kicker_tx, buf, sizeof buf);
-    hal_sim_queue_push(&kicker_hal_.link_rx, buf, n);
+    if (!kicker_link_cut_) {
+        hal_sim_queue_push(&kicker_hal_.link_rx, buf, n);
+    }
     n = hal_sim_queue_pop(&kicker_hal_.link_tx, buf, sizeof buf);
-    hal_sim_queue_push(&hal_.kicker_rx, buf, n);
+    if (!kicker_link_cut_) {
+        hal_sim_queue_push(&hal_.kicker_rx, buf, n);
+    }
 
     kicker_hal_sim_set_time(&kicker_hal_, firmware_time(now_us));
     kicker_hal_sim_tick(&kicker_hal_);

@@ -14,8 +14,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -67,6 +67,17 @@ public:
     // Optional: called after every main-board tick with exactly what robot_step saw and
     // returned (tests/pil/robot/record_robot_trace.cpp records the inputs). The byte
     // pointers of the inputs are valid during the call only.
+    // Fault injection (tests/hil/test_hil_fault_matrix.cpp, bench/soak): `fault` (if set)
+    // edits a copy of the plant's sensor values after every physics step before the FPGA
+    // registers and the kicker board's ADC see them (a frozen encoder, a current-sensor
+    // offset, a battery dip, a capacitor reading); the plant itself is unchanged. Hall
+    // lines are faulted in the motor model (Motor::set_hall_fault), not here.
+    using SensorFault = std::function<void(RobotSensors &)>;
+    void set_sensor_fault(SensorFault fault) { sensor_fault_ = std::move(fault); }
+    // Fault injection: while cut, the bytes between the main board and the kicker board
+    // are dropped in both directions (a broken cable).
+    void set_kicker_link_cut(bool cut) { kicker_link_cut_ = cut; }
+
     using TickRecorder = std::function<void(const robot_inputs_t &, const robot_outputs_t &)>;
     void set_tick_recorder(TickRecorder recorder) { recorder_ = std::move(recorder); }
 
@@ -90,6 +101,8 @@ private:
     std::array<std::uint32_t, 2> pulses_seen_{};
     std::uint64_t ticks_ = 0;
     bool halted_ = false;
+    bool kicker_link_cut_ = false;
+    SensorFault sensor_fault_;
     TickRecorder recorder_;
 };
 

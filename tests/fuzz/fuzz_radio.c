@@ -9,7 +9,11 @@
  *     for this robot (garbage, broken frames, frames for any other robot or team) never
  *     changes the robot's receiver state (latest command, validity, timestamp);
  *   - a frame accepted by another robot's parser is never accepted by this robot's;
- *   - feedback frames the host accepts re-encode to the same bytes.
+ *   - feedback frames the host accepts re-encode to the same bytes;
+ *   - telemetry (protocol v2): a whole-buffer decode that succeeds re-encodes to the same
+ *     bytes, and every telemetry frame the host parser counts decodes only if it re-encodes
+ *     to its own bytes (the host's path: radio_parser_feed_feedback, then
+ *     radio_decode_telemetry on the parser's buffer).
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -38,6 +42,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (radio_decode_feedback(data, size, &fb) == RADIO_OK) {
         uint8_t f[RADIO_FEEDBACK_BYTES];
         CHECK(radio_encode_feedback(&fb, f) == RADIO_OK);
+        CHECK(size == sizeof f && memcmp(f, data, sizeof f) == 0);
+    }
+
+    radio_telemetry_t tm;
+    if (radio_decode_telemetry(data, size, &tm) == RADIO_OK) {
+        uint8_t f[RADIO_TELEMETRY_BYTES];
+        CHECK(radio_encode_telemetry(&tm, f) == RADIO_OK);
         CHECK(size == sizeof f && memcmp(f, data, sizeof f) == 0);
     }
 
@@ -79,11 +90,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
 
         radio_feedback_t hf;
+        const uint32_t telemetry_before = host.telemetry;
         if (radio_parser_feed_feedback(&host, data[i], &hf)) {
             CHECK(hf.team == RADIO_TEAM_BLUE);
             uint8_t f[RADIO_FEEDBACK_BYTES];
             CHECK(radio_encode_feedback(&hf, f) == RADIO_OK);
             CHECK(host.framer.frame_len == sizeof f && memcmp(f, host.framer.buf, sizeof f) == 0);
+        } else if (host.telemetry != telemetry_before) {
+            CHECK(host.telemetry == telemetry_before + 1u);
+            radio_telemetry_t ht;
+            if (radio_decode_telemetry(host.framer.buf, host.framer.frame_len, &ht) == RADIO_OK) {
+                uint8_t f[RADIO_TELEMETRY_BYTES];
+                CHECK(radio_encode_telemetry(&ht, f) == RADIO_OK);
+                CHECK(host.framer.frame_len == sizeof f && memcmp(f, host.framer.buf, sizeof f) == 0);
+            }
         }
     }
     radio_counters_t k;

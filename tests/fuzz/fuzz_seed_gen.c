@@ -59,7 +59,7 @@ static radio_command_t command(uint8_t id, uint8_t mode, int16_t v)
 static int radio_seeds(const char *dir)
 {
     int err = 0;
-    uint8_t stream[4 * RADIO_COMMAND_BYTES + RADIO_FEEDBACK_BYTES + 8];
+    uint8_t stream[4 * RADIO_COMMAND_BYTES + RADIO_FEEDBACK_BYTES + RADIO_TELEMETRY_BYTES + 8];
     size_t sl = 0;
     for (uint8_t mode = 0; mode < 4; ++mode) {
         const uint8_t ids[2] = {5u, 9u};
@@ -95,6 +95,22 @@ static int radio_seeds(const char *dir)
     err |= write_file(dir, "feedback_robot5", f, sizeof f);
     memcpy(&stream[sl], f, sizeof f);
     sl += sizeof f;
+    radio_telemetry_t tm;
+    memset(&tm, 0, sizeof tm);
+    tm.robot_id = 5;
+    tm.motor_faults[1] = 1u;
+    tm.kicker_faults = 2u;
+    tm.radio_rejected = 3u;
+    tm.radio_timeouts = 1u;
+    tm.kicker_link_losses = 1u;
+    tm.radio_repeated = 7u;
+    uint8_t t[RADIO_TELEMETRY_BYTES];
+    if (radio_encode_telemetry(&tm, t) != RADIO_OK) {
+        return 1;
+    }
+    err |= write_file(dir, "telemetry_robot5", t, sizeof t);
+    memcpy(&stream[sl], t, sizeof t);
+    sl += sizeof t;
     const uint8_t junk[8] = {RADIO_SYNC0, RADIO_SYNC1, 22, 1, 1, 0xA5, 0x00, 0xFF};
     memcpy(&stream[sl], junk, sizeof junk);
     sl += sizeof junk;

@@ -14,3 +14,5 @@ skuba_gtest(test_hil_determinism SOURCES test_hil_determinism.cpp hil_rig.hpp hi
 skuba_gtest(test_hil_match SOURCES test_hil_match.cpp LIBS skuba_match LABELS hil TIMEOUT 900)
 skuba_gtest(test_hil_sim_control SOURCES test_hil_sim_control.cpp LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_replay SOURCES test_hil_replay.cpp LIBS skuba_match LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_fault_matrix SOURCES test_hil_fault_matrix.cpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
