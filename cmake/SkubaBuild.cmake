@@ -10,7 +10,7 @@ target_compile_options(skuba_fw_flags INTERFACE $<$<COMPILE_LANGUAGE:C>:
   -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla
   -Wundef -Wdouble-promotion -Wcast-align -Wpointer-arith -Wswitch-enum>)
 if(SKUBA_SOFTCORE)
-  # Stack usage per function and the call graph, read by tools/stack_report.py.
+  # Stack usage per function and the call graph, read by tools/fw_image_check.py (stack bound per entry point).
   target_compile_options(skuba_fw_flags INTERFACE $<$<COMPILE_LANGUAGE:C>:-fstack-usage -fcallgraph-info=su>)
 elseif(CMAKE_C_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # The soft core has no FPU. On the host, forbid the FP registers so that any
