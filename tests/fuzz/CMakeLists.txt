@@ -64,3 +64,37 @@ foreach(spec "radio_parser;fuzz_radio;radio" "kicker_link;fuzz_kicker_link;kicke
       -DTIME=${SKUBA_FUZZ_SECONDS} -DSEED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
   set_tests_properties(fuzz.${test} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()
+
+# Every LCM message type's generated C++ decoder and the Bus's subscribe<T> handlers
+# (fuzz_lcm.cpp), built with clang++ from the generated headers and lcm_types/bus.
+find_program(SKUBA_CLANGXX NAMES clang++ clang++-14 clang++-15 clang++-16)
+if(NOT SKUBA_CLANGXX)
+  message(FATAL_ERROR "SKUBA_ENABLE_FUZZ needs clang++ for fuzz_lcm")
+endif()
+set(lcm_gen ${PROJECT_BINARY_DIR}/lcm_types/gen/cpp)
+set(lcm_fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_lcm.cpp ${PROJECT_SOURCE_DIR}/lcm_types/bus/bus.cpp)
+set(lcm_cxx_flags -std=c++17 -g -O1 -Wall -Wextra -Werror -I${PROJECT_SOURCE_DIR} -I${lcm_gen} ${LCM_CFLAGS})
+file(GLOB lcm_type_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcm_types/*.lcm)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm
+  COMMAND ${SKUBA_CLANGXX} ${lcm_cxx_flags} -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm ${lcm_fuzz_sources} ${LCM_LDFLAGS}
+  DEPENDS ${lcm_fuzz_sources} ${PROJECT_SOURCE_DIR}/lcm_types/bus/bus.hpp ${lcm_type_files} skuba_lcm_cpp_headers
+  COMMENT "clang libFuzzer: fuzz_lcm"
+  VERBATIM)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm_seeds ${seeds}/lcm.stamp
+  COMMAND ${SKUBA_CLANGXX} ${lcm_cxx_flags} -DSKUBA_FUZZ_LCM_SEEDS -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm_seeds
+    ${lcm_fuzz_sources} ${LCM_LDFLAGS}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${seeds}/lcm
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${seeds}/lcm
+  COMMAND ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm_seeds ${seeds}/lcm
+  COMMAND ${CMAKE_COMMAND} -E touch ${seeds}/lcm.stamp
+  DEPENDS ${lcm_fuzz_sources} ${PROJECT_SOURCE_DIR}/lcm_types/bus/bus.hpp ${lcm_type_files} skuba_lcm_cpp_headers
+  COMMENT "fuzz seed corpus: lcm"
+  VERBATIM)
+add_custom_target(fuzz_lcm_build ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm ${seeds}/lcm.stamp)
+add_test(NAME fuzz.lcm_messages
+  COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_CURRENT_BINARY_DIR}/fuzz_lcm
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/lcm -DSEEDS=${seeds}/lcm
+    -DARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts/lcm
+    -DTIME=${SKUBA_FUZZ_SECONDS} -DSEED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
+set_tests_properties(fuzz.lcm_messages PROPERTIES LABELS fuzz TIMEOUT 300)
