@@ -1,0 +1,250 @@
+// Soak (a benchmark, not a test; not in CI): a whole match (skuba::match::Match, halves
+// of 900 s by default) with one transient fault injected on a random robot every few
+// seconds (seeded). It checks, and prints as figures:
+//   - no crash (the program ends normally), no NaN or infinity in the ground truth of
+//     any robot or the ball (checked at 60 Hz);
+//   - no lost log record: every message published on the bus (counted by a subscriber
+//     of every channel) is an event of the full LCM log, numbered without a gap;
+//   - every robot back in play after each transient fault: it moves (ground-truth speed
+//     above 0.1 m/s) within --recover-s of the fault's end (a robot the game keeps
+//     still longer than that, e.g. through a half-time break, counts as not back).
+// Faults (each alone, on one robot, for a short time; docs/robot.md's rules say which
+// the firmware latches): a stuck hall line on a wheel (latched: the wheel stays off; the
+// team AI does not send CLEAR_FAULTS), a frozen encoder (latched likewise), a 2 A
+// current-sensor offset, single-sample battery dips to 9.5 V, a cut kicker link.
+//
+//   build/native/bench/soak/soak_match [--seed N] [--half-s S] [--fault-every-s S]
+//                                      [--recover-s S] [--log PATH]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "match/match.hpp"
+#include "sim/fil/scheduler.hpp"
+
+namespace {
+
+using skuba::sim::FirmwareRobot;
+using skuba::sim::RobotSensors;
+
+enum class Fault { HallStuck, EncoderFrozen, CurrentOffset, BatteryDips, KickerLinkCut, Count };
+const char *const kFaultNames[] = {"hall stuck", "encoder frozen", "current offset", "battery dips",
+                                   "kicker link cut"};
+
+struct Active {
+    bool on = false;
+    std::size_t robot = 0;
+    Fault fault = Fault::HallStuck;
+    unsigned wheel = 0;
+    double end_s = 0.0;
+    std::uint16_t frozen = 0;
+    bool have_frozen = false;
+    unsigned steps = 0;
+};
+
+struct Pending {
+    std::size_t robot;
+    Fault fault;
+    double end_s;
+};
+
+struct Figures {
+    std::uint64_t faults[static_cast<int>(Fault::Count)] = {};
+    std::uint64_t recovered = 0, not_recovered = 0;
+    double worst_recovery_s = 0.0;
+    std::uint64_t nan_samples = 0, truth_samples = 0;
+    std::uint64_t published = 0;
+};
+
+bool finite_state(const skuba::sim::RobotState &s)
+{
+    return std::isfinite(s.pose.x_m) && std::isfinite(s.pose.y_m) && std::isfinite(s.pose.theta_rad) &&
+           std::isfinite(s.velocity.vx_m_s) && std::isfinite(s.velocity.vy_m_s) &&
+           std::isfinite(s.velocity.omega_rad_s);
+}
+
+double arg_value(int argc, char **argv, const char *name, double def)
+{
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (std::strcmp(argv[i], name) == 0) {
+            return std::strtod(argv[i + 1], nullptr);
+        }
+    }
+    return def;
+}
+
+std::string arg_string(int argc, char **argv, const char *name, const char *def)
+{
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (std::strcmp(argv[i], name) == 0) {
+            return argv[i + 1];
+        }
+    }
+    return def;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    const auto seed = static_cast<unsigned>(arg_value(argc, argv, "--seed", 1));
+    const double half_s = arg_value(argc, argv, "--half-s", 900.0);
+    const double every_s = arg_value(argc, argv, "--fault-every-s", 4.0);
+    const double recover_s = arg_value(argc, argv, "--recover-s", 10.0);
+    const std::string log = arg_string(argc, argv, "--log", "soak.lcmlog");
+
+    skuba::match::MatchOptions opt;
+    opt.sim.world.seed = seed;
+    opt.referee.rules.half_us = static_cast<std::int64_t>(half_s * 1e6);
+    opt.log = log;
+    opt.log_full = true; // every message: the lost-record check compares all of them
+    skuba::match::Match match(opt);
+    skuba::sim::Simulation &sim = match.simulation();
+    std::vector<FirmwareRobot> &robots = sim.robots();
+
+    Figures fig;
+    match.bus().subscribe_raw(".*", [&](const void *, size_t) { ++fig.published; });
+
+    std::mt19937 rng(seed * 7919u + 17u);
+    std::uniform_real_distribution<double> gap(0.5 * every_s, 1.5 * every_s);
+    double next_fault_s = 5.0 + gap(rng);
+    Active a;
+    std::vector<Pending> pending;
+
+    auto clear_fault = [&]() {
+        FirmwareRobot &r = robots[a.robot];
+        r.set_sensor_fault({});
+        r.set_kicker_link_cut(false);
+        sim.world().robot(r.index()).motor(a.wheel).set_hall_fault(0, 0);
+        pending.push_back(Pending{a.robot, a.fault, sim.now_s()});
+        a.on = false;
+    };
+
+    sim.add_task("soak faults", skuba::sim::clocks_per_period(60), [&](std::int64_t) {
+        const double t = sim.now_s();
+        // Ground truth is finite.
+        for (std::size_t i = 0; i < sim.world().robot_count(); ++i) {
+            ++fig.truth_samples;
+            fig.nan_samples += !finite_state(sim.world().robot_state(i));
+        }
+        const skuba::sim::BallState b = sim.world().ball_state();
+        ++fig.truth_samples;
+        fig.nan_samples += !(b.position_m.allFinite() && b.velocity_m_s.allFinite());
+        // Recovery of earlier faults.
+        for (auto it = pending.begin(); it != pending.end();) {
+            const skuba::sim::RobotState s = sim.world().robot_state(robots[it->robot].index());
+            if (std::hypot(s.velocity.vx_m_s, s.velocity.vy_m_s) > 0.1) {
+                ++fig.recovered;
+                fig.worst_recovery_s = std::max(fig.worst_recovery_s, t - it->end_s);
+                it = pending.erase(it);
+            } else if (t - it->end_s > recover_s) {
+                ++fig.not_recovered;
+                std::printf("t %.1f s: robot %zu not back in play %.0f s after a %s\n", t, it->robot,
+                            recover_s, kFaultNames[static_cast<int>(it->fault)]);
+                it = pending.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        if (a.on && t >= a.end_s) {
+            clear_fault();
+        }
+        if (!a.on && t >= next_fault_s) {
+            a = Active{};
+            a.on = true;
+            a.robot = std::uniform_int_distribution<std::size_t>(0, robots.size() - 1)(rng);
+            a.fault = static_cast<Fault>(
+                std::uniform_int_distribution<int>(0, static_cast<int>(Fault::Count) - 1)(rng));
+            a.wheel = std::uniform_int_distribution<unsigned>(0, HAL_WHEEL_COUNT - 1)(rng);
+            a.end_s = t + (a.fault == Fault::KickerLinkCut ? 0.5 : 0.3);
+            ++fig.faults[static_cast<int>(a.fault)];
+            FirmwareRobot &r = robots[a.robot];
+            Active *act = &a;
+            switch (a.fault) {
+            case Fault::HallStuck:
+                sim.world().robot(r.index()).motor(a.wheel).set_hall_fault(0x01, 0x00);
+                break;
+            case Fault::EncoderFrozen:
+                r.set_sensor_fault([act](RobotSensors &s) {
+                    if (!act->have_frozen) {
+                        act->frozen = s.encoder[act->wheel];
+                        act->have_frozen = true;
+                    }
+                    s.encoder[act->wheel] = act->frozen;
+                });
+                break;
+            case Fault::CurrentOffset:
+                r.set_sensor_fault([act](RobotSensors &s) {
+                    s.adc[HAL_ADC_CURRENT_0 + act->wheel] =
+                        static_cast<std::uint16_t>(s.adc[HAL_ADC_CURRENT_0 + act->wheel] + 400);
+                });
+                break;
+            case Fault::BatteryDips:
+                r.set_sensor_fault([act](RobotSensors &s) {
+                    if (++act->steps % 30 == 0) {
+                        s.adc[HAL_ADC_BATTERY] = 9500 / HAL_ADC_BATTERY_MV_PER_COUNT;
+                    }
+                });
+                break;
+            case Fault::KickerLinkCut:
+                r.set_kicker_link_cut(true);
+                break;
+            case Fault::Count:
+                break;
+            }
+            next_fault_s = t + gap(rng);
+        }
+    });
+
+    match.run();
+    match.bus().handle_ready();
+    if (a.on) {
+        clear_fault();
+    }
+
+    // Read the log back: every published message must be there, numbered without a gap.
+    std::uint64_t events = 0, gaps = 0;
+    {
+        lcm::LogFile f(log, "r");
+        if (!f.good()) {
+            std::fprintf(stderr, "soak: cannot read the log %s\n", log.c_str());
+            return 1;
+        }
+        std::int64_t expect = 0;
+        while (const lcm::LogEvent *ev = f.readNextEvent()) {
+            gaps += ev->eventnum != expect;
+            expect = ev->eventnum + 1;
+            ++events;
+        }
+    }
+
+    std::uint64_t total_faults = 0;
+    std::printf("soak: seed %u, halves %.0f s, simulated %.1f s in %.1f s wall (%.2f x real time)\n", seed,
+                half_s, sim.now_s(), match.wall_s(), sim.now_s() / std::max(match.wall_s(), 1e-9));
+    for (int f = 0; f < static_cast<int>(Fault::Count); ++f) {
+        std::printf("  faults injected, %-16s %llu\n", kFaultNames[f],
+                    static_cast<unsigned long long>(fig.faults[f]));
+        total_faults += fig.faults[f];
+    }
+    std::printf("  faults injected in all      %llu\n", static_cast<unsigned long long>(total_faults));
+    std::printf("  back in play within %.0f s   %llu (slowest %.2f s after the fault's end); not back %llu; "
+                "still pending at the end %zu\n",
+                recover_s, static_cast<unsigned long long>(fig.recovered), fig.worst_recovery_s,
+                static_cast<unsigned long long>(fig.not_recovered), pending.size());
+    std::printf("  ground-truth samples        %llu, with NaN or infinity %llu\n",
+                static_cast<unsigned long long>(fig.truth_samples),
+                static_cast<unsigned long long>(fig.nan_samples));
+    std::printf("  messages published          %llu, log events %llu, numbering gaps %llu\n",
+                static_cast<unsigned long long>(fig.published), static_cast<unsigned long long>(events),
+                static_cast<unsigned long long>(gaps));
+    std::printf("  goals %d, capped %s\n", match.goals(), match.capped() ? "yes" : "no");
+    const bool ok = fig.nan_samples == 0 && events == fig.published && gaps == 0 && fig.not_recovered == 0;
+    std::printf("soak: %s\n", ok ? "PASS" : "FAIL");
+    return ok ? 0 : 1;
+}
