@@ -98,3 +98,29 @@ add_test(NAME fuzz.lcm_messages
     -DARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts/lcm
     -DTIME=${SKUBA_FUZZ_SECONDS} -DSEED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
 set_tests_properties(fuzz.lcm_messages PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The protobuf and serial inputs of interop/ (fuzz_interop.cpp): the interop sources are
+# compiled here with clang++ (instrumented); the generated protobuf code, libprotobuf and
+# the firmware's CRC come from the native build.
+if(TARGET skuba_gc_proto)
+  set(interop_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_interop.cpp
+    ${PROJECT_SOURCE_DIR}/interop/gc/delimited.cpp ${PROJECT_SOURCE_DIR}/interop/gc/referee_map.cpp
+    ${PROJECT_SOURCE_DIR}/interop/gc/game_event_map.cpp ${PROJECT_SOURCE_DIR}/interop/gc/referee_multicast.cpp
+    ${PROJECT_SOURCE_DIR}/interop/gc/udp_multicast.cpp ${PROJECT_SOURCE_DIR}/interop/radio_bridge/link_codec.cpp
+    ${PROJECT_SOURCE_DIR}/lcm_types/bus/bus.cpp)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop
+    COMMAND ${SKUBA_CLANGXX} ${lcm_cxx_flags} -isystem ${PROJECT_BINARY_DIR}/interop/gc/gen
+      -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+      -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop ${interop_sources}
+      $<TARGET_FILE:skuba_gc_proto> $<TARGET_FILE:skuba_common> $<TARGET_FILE:skuba_fw_common> -lprotobuf ${LCM_LDFLAGS}
+    DEPENDS ${interop_sources} skuba_gc_proto skuba_common skuba_fw_common skuba_lcm_cpp_headers
+    COMMENT "clang libFuzzer: fuzz_interop"
+    VERBATIM)
+  add_custom_target(fuzz_interop_build ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop)
+  add_test(NAME fuzz.interop_inputs
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/interop -DSEEDS=${CMAKE_CURRENT_SOURCE_DIR}/interop_seeds
+      -DARTIFACTS=${CMAKE_CURRENT_BINARY_DIR}/artifacts/interop
+      -DTIME=${SKUBA_FUZZ_SECONDS} -DSEED=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.cmake)
+  set_tests_properties(fuzz.interop_inputs PROPERTIES LABELS fuzz TIMEOUT 300)
+endif()
