@@ -106,10 +106,12 @@ if(TARGET skuba_gc_proto)
   set(interop_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_interop.cpp
     ${PROJECT_SOURCE_DIR}/interop/gc/delimited.cpp ${PROJECT_SOURCE_DIR}/interop/gc/referee_map.cpp
     ${PROJECT_SOURCE_DIR}/interop/gc/game_event_map.cpp ${PROJECT_SOURCE_DIR}/interop/gc/referee_multicast.cpp
-    ${PROJECT_SOURCE_DIR}/interop/gc/udp_multicast.cpp ${PROJECT_SOURCE_DIR}/interop/radio_bridge/link_codec.cpp
+    ${PROJECT_SOURCE_DIR}/interop/gc/udp_multicast.cpp ${PROJECT_SOURCE_DIR}/interop/gc/tcp_client.cpp
+    ${PROJECT_SOURCE_DIR}/interop/radio_bridge/link_codec.cpp
     ${PROJECT_SOURCE_DIR}/lcm_types/bus/bus.cpp)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop
     COMMAND ${SKUBA_CLANGXX} ${lcm_cxx_flags} -isystem ${PROJECT_BINARY_DIR}/interop/gc/gen
+      "-isystem$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;-isystem>"
       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
       -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_interop ${interop_sources}
       $<TARGET_FILE:skuba_gc_proto> $<TARGET_FILE:skuba_common> $<TARGET_FILE:skuba_fw_common> -lprotobuf ${LCM_LDFLAGS}
