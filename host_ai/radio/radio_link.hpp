@@ -46,9 +46,22 @@ struct RobotTelemetry {
     std::uint8_t radio_repeated = 0;
 };
 
+// The section 3.5 correction of body velocities (host_ai/calibration): the command sent is
+// E^-1 * (vx, vy, omega), row-major e_inverse, then the translation scaled down to
+// max_speed_m_s and omega clamped to max_omega_rad_s.
+struct BodyCorrection {
+    std::array<double, 9> e_inverse = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double max_speed_m_s = 3.5;
+    double max_omega_rad_s = 10.0;
+};
+
 class RadioLink {
 public:
     explicit RadioLink(int team) : team_(team) {}
+
+    // Applied to every body-velocity command from now on (nullopt: none).
+    void set_body_correction(std::optional<BodyCorrection> c) { correction_ = c; }
+    const std::optional<BodyCorrection> &body_correction() const { return correction_; }
 
     // The frame for one robot, with the next sequence number of that robot. Values
     // beyond the protocol's ranges are clamped (docs/radio_protocol.md).
@@ -65,6 +78,7 @@ public:
 
 private:
     int team_;
+    std::optional<BodyCorrection> correction_;
     uint8_t sequence_[16] = {};
     uint64_t sent_ = 0;
 };
