@@ -253,17 +253,18 @@ TEST(HilFaultMatrix, EncoderLostLatchesTheHallEncoderFaultWithin150msAndAClearAf
     run_wheel_fault(m, 3, 0.15, RADIO_FAULT_ENCODER, [&](bool on) { lost = on; });
 }
 
-TEST(HilFaultMatrix, CurrentSensorOffsetOf9AmpsLatchesTheWheelOffWithin1_1sAndAClearAfterRepairRestartsIt)
+TEST(HilFaultMatrix, CurrentSensorOffsetOf10AmpsLatchesTheWheelOffWithin1_1sAndAClearAfterRepairRestartsIt)
 {
     Matrix m;
     bool offset = false;
     m.fw(kFaulted).set_sensor_fault([&](RobotSensors &s) {
         if (offset) {
-            const int counts = s.adc[HAL_ADC_CURRENT_0 + 0] + 9500 / HAL_ADC_CURRENT_MA_PER_COUNT;
+            const int counts = s.adc[HAL_ADC_CURRENT_0 + 0] + 10000 / HAL_ADC_CURRENT_MA_PER_COUNT;
             s.adc[HAL_ADC_CURRENT_0 + 0] = static_cast<std::uint16_t>(std::min<int>(counts, HAL_ADC_MAX));
         }
     });
-    // The over-current backstop: 9 A for 1 s (docs/motor_control.md); i2t would follow at 1.7 s.
+    // The over-current backstop: above 9 A for 1 s (docs/motor_control.md); +10 A clamps at
+    // the sensor's 10.24 A full scale, above 9 A whatever the wheel's own current.
     run_wheel_fault(
         m, 0, 1.1, RADIO_FAULT_OVERCURRENT, [&](bool on) { offset = on; }, 2.3);
 }
