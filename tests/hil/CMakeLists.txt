@@ -19,3 +19,5 @@ skuba_gtest(test_hil_table2 SOURCES test_hil_table2.cpp LIBS skuba_experiments L
 skuba_gtest(test_hil_calibration SOURCES test_hil_calibration.cpp LIBS skuba_experiments LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_replay SOURCES test_hil_replay.cpp LIBS skuba_match LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_ai_skills SOURCES test_hil_ai_skills.cpp hil_rig.hpp hil_fixture.hpp LIBS skuba_sim_fil skuba_ai_team LABELS hil TIMEOUT 600)
+skuba_gtest(test_hil_fault_matrix SOURCES test_hil_fault_matrix.cpp hil_fixture.hpp
+  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
