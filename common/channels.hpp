@@ -10,11 +10,11 @@ namespace skuba::channel {
 // The bus between processes on one host (multicast on loopback, nothing leaves the machine).
 inline constexpr const char *kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-inline constexpr const char *kVision = "SKUBA_VISION";             // vision_detection_t
-inline constexpr const char *kGroundTruth = "SKUBA_GROUND_TRUTH";  // ground_truth_t
-inline constexpr const char *kSimControl = "SKUBA_SIM_CONTROL";    // sim_control_t
-inline constexpr const char *kReferee = "SKUBA_REFEREE";           // referee_t
-inline constexpr const char *kGameEvents = "SKUBA_GAME_EVENT";     // game_event_t (auto-referee)
+inline constexpr const char *kVision = "SKUBA_VISION";            // vision_detection_t
+inline constexpr const char *kGroundTruth = "SKUBA_GROUND_TRUTH"; // ground_truth_t
+inline constexpr const char *kSimControl = "SKUBA_SIM_CONTROL";   // sim_control_t
+inline constexpr const char *kReferee = "SKUBA_REFEREE";          // referee_t
+inline constexpr const char *kGameEvents = "SKUBA_GAME_EVENT";    // game_event_t (auto-referee)
 inline constexpr const char *kSimInput = "SKUBA_SIM_INPUT";       // sim_input_t: what the simulator consumed
 inline constexpr const char *kSimConfig = "SKUBA_SIM_CONFIG";     // sim_config_t: the run's configuration
 

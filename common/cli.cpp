@@ -32,8 +32,8 @@ long long integer(const std::string &option, const std::string &value, long long
     char *end = nullptr;
     const long long x = std::strtoll(value.c_str(), &end, 10);
     if (value.empty() || end == value.c_str() || *end != '\0' || x < lo || x > hi) {
-        throw std::invalid_argument(option + ": '" + value + "' is not a whole number in [" + std::to_string(lo) +
-                                    ", " + std::to_string(hi) + "]");
+        throw std::invalid_argument(option + ": '" + value + "' is not a whole number in [" +
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     return x;
 }

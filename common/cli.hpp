@@ -20,7 +20,7 @@ Side side(const std::string &option, const std::string &value);
 class Args {
 public:
     Args(int argc, const char *const *argv) : argc_(argc), argv_(argv) {}
-    bool next();                       // advances to the next argument; false at the end
+    bool next(); // advances to the next argument; false at the end
     const std::string &option() const { return option_; }
     std::string value();               // the argument after the current option
     [[noreturn]] void unknown() const; // throws "unknown option 'X'"

@@ -11,7 +11,10 @@ double side_sign(Side side) { return side == Side::Left ? -1.0 : 1.0; }
 
 } // namespace
 
-Eigen::Vector2d FieldGeometry::goal_centre(Side side) const { return {side_sign(side) * half_length_m(), 0.0}; }
+Eigen::Vector2d FieldGeometry::goal_centre(Side side) const
+{
+    return {side_sign(side) * half_length_m(), 0.0};
+}
 
 Eigen::Vector2d FieldGeometry::penalty_mark(Side side) const
 {

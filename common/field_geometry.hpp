@@ -28,15 +28,15 @@ enum class DefenseAreaShape : std::int8_t {
 };
 
 struct FieldGeometry {
-    double length_m = 9.0;         // between the goal lines (x)
-    double width_m = 6.0;          // between the touch lines (y)
+    double length_m = 9.0; // between the goal lines (x)
+    double width_m = 6.0;  // between the touch lines (y)
     double line_width_m = 0.01;
     double boundary_width_m = 0.3; // field lines to the wall
     double goal_width_m = 1.0;     // between the inner faces of the posts
     double goal_depth_m = 0.18;    // inner depth behind the goal line
     double goal_height_m = 0.16;   // inner height of the goal (its walls and bar)
     double goal_wall_thickness_m = 0.02;
-    double wall_height_m = 0.10;   // field boundary wall
+    double wall_height_m = 0.10; // field boundary wall
     double wall_thickness_m = 0.05;
     DefenseAreaShape defense_shape = DefenseAreaShape::Rectangle;
     double defense_depth_m = 1.0;    // rectangle: from the goal line into the field

@@ -19,10 +19,12 @@ std::string ProgressLine::format(double done_s, double sim_s, double wall_s, con
     if (total_s_ > 0.0) {
         // Time left at the pace so far (wall seconds per second of progress).
         const double left_s = done_s > 0.0 ? std::max(0.0, total_s_ - done_s) * wall_s / done_s : 0.0;
-        std::snprintf(buf, sizeof buf, "%s: %3.0f %% (%6.1f s simulated), %5.1fx real time, about %4.0f s left",
+        std::snprintf(buf, sizeof buf,
+                      "%s: %3.0f %% (%6.1f s simulated), %5.1fx real time, about %4.0f s left",
                       program_.c_str(), 100.0 * std::min(1.0, done_s / total_s_), sim_s, rtf, left_s);
     } else {
-        std::snprintf(buf, sizeof buf, "%s: %7.1f s simulated, %5.1fx real time", program_.c_str(), sim_s, rtf);
+        std::snprintf(buf, sizeof buf, "%s: %7.1f s simulated, %5.1fx real time", program_.c_str(), sim_s,
+                      rtf);
     }
     std::string line = buf;
     if (!status.empty()) {

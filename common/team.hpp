@@ -52,7 +52,10 @@ public:
     Eigen::Vector2d to_team(const Eigen::Vector2d &field) const { return sign() * field; }
     Eigen::Vector2d to_field(const Eigen::Vector2d &team) const { return sign() * team; }
     // Angles and directions turn by 180 degrees for Side::Right.
-    double angle_to_team(double field_rad) const { return wrap_angle(side_ == Side::Left ? field_rad : field_rad + kPi); }
+    double angle_to_team(double field_rad) const
+    {
+        return wrap_angle(side_ == Side::Left ? field_rad : field_rad + kPi);
+    }
     double angle_to_field(double team_rad) const { return angle_to_team(team_rad); }
 
 private:

@@ -65,9 +65,14 @@ const char *match_usage()
            "  --ai TEAM              run skuba-ai for TEAM (blue or yellow; repeatable; default both).\n"
            "                         The first --ai replaces the default; a team without AI stands still.\n"
            "  --no-ai                no AI at all (both teams stand still)\n"
+           "  --blue-policy P, --yellow-policy P\n"
+           "                         full (skuba-ai, default) or simple (the fixed baseline opponent)\n"
            "  --half-s S             length of each half, 1..3600 s of game time (default 300)\n"
            "  --half-time-s S        half-time break, 0..3600 s (default 300; 0 for none)\n"
            "  --need-winner          a draw goes to extra time and a penalty shoot-out\n"
+           "  --stop-clock           stop the game clock in HALT, STOP and ball placement (the referee's\n"
+           "                         reading of the rule book; default here: it runs on, so a match ends\n"
+           "                         within a bounded simulated time, docs/match.md)\n"
            "  --until-goals N        stop after N goals, 1..1000 (default: play the match out)\n"
            "  --seed S               run seed: the same seed gives the same match (default 1)\n"
            "  --carpet K             0, 1 or 2: friction mu1 < mu2 < mu3 (default 1)\n"
@@ -92,6 +97,7 @@ const char *match_usage()
 MatchOptions parse_match_options(int argc, const char *const *argv)
 {
     MatchOptions o;
+    o.referee.clock_runs_in_stoppages = true;
     o.sim.radio.loss_probability = 0.01;
     o.sim.camera.drop_probability = 0.01;
     o.sim.camera.latency_s = 0.02;
@@ -114,6 +120,12 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             if (std::find(o.ai_teams.begin(), o.ai_teams.end(), t) == o.ai_teams.end()) {
                 o.ai_teams.push_back(t);
             }
+        } else if (a == "--blue-policy" || a == "--yellow-policy") {
+            const std::string v = args.value();
+            if (v != "full" && v != "simple") {
+                throw std::invalid_argument(a + ": '" + v + "' is neither full nor simple");
+            }
+            o.simple_policy[a == "--blue-policy" ? 0 : 1] = v == "simple";
         } else if (a == "--no-ai") {
             o.ai_teams.clear();
             ai_given = true;
@@ -121,6 +133,8 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.referee.rules.half_us = s_to_us(cli::number(a, args.value(), 1, 3600));
         } else if (a == "--half-time-s") {
             o.referee.rules.half_time_us = s_to_us(cli::number(a, args.value(), 0, 3600));
+        } else if (a == "--stop-clock") {
+            o.referee.clock_runs_in_stoppages = false;
         } else if (a == "--need-winner") {
             o.referee.need_winner = true;
         } else if (a == "--until-goals") {
@@ -128,7 +142,8 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
         } else if (a == "--threads") {
             o.sim.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
         } else if (a == "--seed") {
-            o.sim.world.seed = static_cast<std::uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
+            o.sim.world.seed =
+                static_cast<std::uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
         } else if (a == "--carpet") {
             o.sim.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
         } else if (a == "--blue-side") {
@@ -175,7 +190,8 @@ Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
         if (!opt_.log_full) {
             // What a replay needs (the simulator's configuration and inputs) stays whole;
             // derived and high-rate views are thinned (docs/match.md, "Logs").
-            const unsigned truth_every = static_cast<unsigned>(std::max(1.0, opt_.sim.ground_truth_hz / 10.0));
+            const unsigned truth_every =
+                static_cast<unsigned>(std::max(1.0, opt_.sim.ground_truth_hz / 10.0));
             bus_.set_log_every(channel::kGroundTruth, truth_every);
             for (const Team t : {Team::Blue, Team::Yellow}) {
                 bus_.set_log_every(channel::ai_debug(t), 6); // 60 Hz frames -> 10 Hz
@@ -198,6 +214,8 @@ Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
     for (const Team t : opt_.ai_teams) {
         ai::TeamConfig tc;
         tc.team = t;
+        tc.policy = opt_.simple_policy[static_cast<std::size_t>(team_index(t))] ? ai::Policy::Simple
+                                                                                : ai::Policy::Full;
         tc.side_from_referee = true;
         tc.our_goal_at_positive_x = (t == Team::Blue) == opt_.sim.blue_on_positive_half;
         tc.errt_seed = opt_.sim.world.seed + static_cast<std::uint64_t>(team_index(t)) * 1000;
@@ -221,7 +239,8 @@ std::string Match::status_line() const
 {
     const referee_t &m = referee_->last_message();
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%s, blue %d : %d yellow", stage_name(m.stage), m.blue.score, m.yellow.score);
+    std::snprintf(buf, sizeof buf, "%s, blue %d : %d yellow", stage_name(m.stage), m.blue.score,
+                  m.yellow.score);
     return buf;
 }
 
@@ -285,7 +304,13 @@ std::string Match::summary_json()
         ai += "\"" + std::string(team_name(t->config().team)) + "\": {\"frames\": " + json_uint(c.frames) +
               ", \"commands_sent\": " + json_uint(c.commands_sent) +
               ", \"commands_acknowledged\": " + json_uint(c.commands_acknowledged) +
-              ", \"frames_lost_estimate\": " + json_uint(c.frames_lost_estimate) + "}";
+              ", \"frames_lost_estimate\": " + json_uint(c.frames_lost_estimate) + ", \"policy\": \"" +
+              (t->config().policy == ai::Policy::Simple ? "simple" : "full") + "\"" +
+              ", \"planner\": {\"robot_frames\": " + json_uint(c.planner.frames) +
+              ", \"subgoal\": " + json_uint(c.planner.subgoal) + ", \"errt\": " + json_uint(c.planner.errt) +
+              ", \"errt_partial\": " + json_uint(c.planner.errt_partial) +
+              ", \"none\": " + json_uint(c.planner.none) +
+              ", \"goal_moved\": " + json_uint(c.planner.goal_moved) + "}}";
     }
     ai += "}";
     const double sim_s = sim_->now_s();
@@ -315,8 +340,8 @@ std::string Match::report_text() const
                   stage_name(referee_->last_message().stage), capped_ ? ", capped" : "");
     out += buf;
     for (const referee::GoalRecord &g : st.goals) {
-        std::snprintf(buf, sizeof buf, "  goal %s robot %d at %.1f s\n", std::string(team_name(g.team)).c_str(),
-                      g.robot_id, g.t_s);
+        std::snprintf(buf, sizeof buf, "  goal %s robot %d at %.1f s\n",
+                      std::string(team_name(g.team)).c_str(), g.robot_id, g.t_s);
         out += buf;
     }
     std::snprintf(buf, sizeof buf,
@@ -329,16 +354,20 @@ std::string Match::report_text() const
         fouls[0] += n[0];
         fouls[1] += n[1];
     }
-    std::snprintf(buf, sizeof buf, "  fouls: blue %d, yellow %d; cards: %zu; placements: blue %d/%d, yellow %d/%d, by the controller %d\n",
+    std::snprintf(buf, sizeof buf,
+                  "  fouls: blue %d, yellow %d; cards: %zu; placements: blue %d/%d, yellow %d/%d, by the "
+                  "controller %d\n",
                   fouls[0], fouls[1], st.cards.size(), st.placements[0].succeeded, st.placements[0].attempted,
                   st.placements[1].succeeded, st.placements[1].attempted, st.auto_placements());
     out += buf;
-    std::snprintf(buf, sizeof buf, "  radio: to robots %llu sent / %llu lost, to host %llu sent / %llu lost; %llu vision frames\n",
-                  static_cast<unsigned long long>(s.radio_to_robot_sent),
-                  static_cast<unsigned long long>(s.radio_to_robot_lost),
-                  static_cast<unsigned long long>(s.radio_to_host_sent),
-                  static_cast<unsigned long long>(s.radio_to_host_lost),
-                  static_cast<unsigned long long>(s.vision_frames));
+    std::snprintf(
+        buf, sizeof buf,
+        "  radio: to robots %llu sent / %llu lost, to host %llu sent / %llu lost; %llu vision frames\n",
+        static_cast<unsigned long long>(s.radio_to_robot_sent),
+        static_cast<unsigned long long>(s.radio_to_robot_lost),
+        static_cast<unsigned long long>(s.radio_to_host_sent),
+        static_cast<unsigned long long>(s.radio_to_host_lost),
+        static_cast<unsigned long long>(s.vision_frames));
     out += buf;
     return out;
 }

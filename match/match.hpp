@@ -4,6 +4,7 @@
 // skuba-referee and skuba-ai and talk LCM the same way; nothing here reaches into a part.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -21,14 +22,17 @@ class TeamAI;
 namespace skuba::ssl_log {
 class Writer;
 class Recorder;
-}
+} // namespace skuba::ssl_log
 
 namespace skuba::match {
 
 struct MatchOptions {
+    MatchOptions() { referee.clock_runs_in_stoppages = true; } // docs/match.md, "The game clock"
     sim::SimulationConfig sim;
     referee::RefereeConfig referee;
     std::vector<Team> ai_teams{Team::Blue, Team::Yellow}; // a team without AI stands still
+    std::array<bool, 2> simple_policy{false,
+                                      false}; // by team_index: the fixed baseline (skuba-ai --policy simple)
     std::string url = "memq://";
     std::string log;          // LCM event log, empty: none
     bool log_full = false;    // false: the compact log (docs/match.md, "Logs")

@@ -59,7 +59,7 @@ Phase phase_of(const GameView &g)
 
 struct Contact {
     bool now = false;
-    bool kicked = false;                   // this contact already counted as a kick
+    bool kicked = false; // this contact already counted as a kick
     bool dribble_called = false;
     Eigen::Vector2d dribble_start{0.0, 0.0};
     double speed_at_start = 0.0;
@@ -85,9 +85,9 @@ struct AutoReferee::Impl {
     // since each team's last touch
     std::array<double, 2> max_height_since{0.0, 0.0};
     std::array<std::optional<Touch>, 2> team_last_touch;
-    bool crossed_midline = false; // since the last touch, from the toucher's own half
-    bool midline_from_own_half = false; // the last touch was in the toucher's own half
-    Team kick_team = Team::Blue;  // the team of the last touch
+    bool crossed_midline = false;                      // since the last touch, from the toucher's own half
+    bool midline_from_own_half = false;                // the last touch was in the toucher's own half
+    Team kick_team = Team::Blue;                       // the team of the last touch
     std::optional<std::int64_t> kick_speed_called_for; // the touch time already called for speed
 
     // double touch after a restart
@@ -172,7 +172,8 @@ struct AutoReferee::Impl {
     void robot_pairs(const WorldSnapshot &w, const GameView &g, std::vector<game_event_t> &ev);
 };
 
-void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase ph, std::vector<game_event_t> &ev)
+void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase ph,
+                                std::vector<game_event_t> &ev)
 {
     const BallState &b = *w.ball;
     const Eigen::Vector2d bp = b.position.head<2>();
@@ -239,7 +240,8 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
                 game_event_t e = make_event(E::TYPE_ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA, w.t_us, t, rb->id);
                 set_location(e, rb->position);
                 e.distance = static_cast<float>(opp_inside);
-                e.description = "Attacker In Defense Area: no touching the ball partially or fully inside the opponent defence area";
+                e.description = "Attacker In Defense Area: no touching the ball partially or fully inside "
+                                "the opponent defence area";
                 ev.push_back(e);
             }
             // A defender other than the keeper touching the ball wholly inside its own area.
@@ -249,7 +251,8 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
                 game_event_t e = make_event(E::TYPE_DEFENDER_IN_DEFENSE_AREA, w.t_us, t, rb->id);
                 set_location(e, rb->position);
                 e.distance = static_cast<float>(own_inside);
-                e.description = "Defender In Defense Area: only the keeper touches the ball inside its defence area (penalty kick)";
+                e.description = "Defender In Defense Area: only the keeper touches the ball inside its "
+                                "defence area (penalty kick)";
                 ev.push_back(e);
             }
             // Dribbling: at most 1 m from where the contact began.
@@ -276,9 +279,10 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
     }
     // The last touch: of several robots at once, the nearest.
     if (!touching.empty()) {
-        const RobotState *nearest = *std::min_element(touching.begin(), touching.end(), [&](auto *x, auto *y) {
-            return (x->position - bp).norm() < (y->position - bp).norm();
-        });
+        const RobotState *nearest =
+            *std::min_element(touching.begin(), touching.end(), [&](auto *x, auto *y) {
+                return (x->position - bp).norm() < (y->position - bp).norm();
+            });
         last_touch = Touch{nearest->team, nearest->id, w.t_us, bp};
         const Side own = side_of(nearest->team, g.blue_on_positive_half);
         const double own_x = own == Side::Left ? -bp.x() : bp.x();
@@ -296,7 +300,8 @@ void AutoReferee::Impl::touches(const WorldSnapshot &w, const GameView &g, Phase
     if (active && last_touch && speed > r.max_ball_speed_m_s && kick_speed_called_for != last_touch->t_us &&
         w.t_us - last_touch->t_us <= 200'000) {
         kick_speed_called_for = last_touch->t_us;
-        game_event_t e = make_event(E::TYPE_BOT_KICKED_BALL_TOO_FAST, w.t_us, last_touch->team, last_touch->id);
+        game_event_t e =
+            make_event(E::TYPE_BOT_KICKED_BALL_TOO_FAST, w.t_us, last_touch->team, last_touch->id);
         set_location(e, bp);
         e.speed = static_cast<float>(speed);
         e.chipped = b.position.z() > f.ball_radius_m + 0.01 || b.velocity.z() > 0.1;
@@ -318,15 +323,18 @@ void AutoReferee::Impl::ball_leaving(const WorldSnapshot &w, const GameView &g, 
     if (std::abs(p.x()) > hl + rb) {
         const double s = p.x() > 0.0 ? 1.0 : -1.0;
         const double xs = s * q.x();
-        const double frac = s * p.x() > xs + 1e-12 ? std::clamp((hl + rb - xs) / (s * p.x() - xs), 0.0, 1.0) : 1.0;
+        const double frac =
+            s * p.x() > xs + 1e-12 ? std::clamp((hl + rb - xs) / (s * p.x() - xs), 0.0, 1.0) : 1.0;
         const Eigen::Vector3d c = q + frac * (p - q); // where the ball crossed
         const Side line = s > 0.0 ? Side::Right : Side::Left;
-        const Team defender = side_of(Team::Blue, g.blue_on_positive_half) == line ? Team::Blue : Team::Yellow;
+        const Team defender =
+            side_of(Team::Blue, g.blue_on_positive_half) == line ? Team::Blue : Team::Yellow;
         const Team attacker = other_team(defender);
         const bool between_posts = std::abs(c.y()) <= 0.5 * f.goal_width_m - rb;
         const bool below_bar = c.z() + rb <= f.goal_height_m;
         if (between_posts && below_bar) {
-            game_event_t e = make_event(E::TYPE_POSSIBLE_GOAL, w.t_us, attacker, last_touch ? last_touch->id : -1);
+            game_event_t e =
+                make_event(E::TYPE_POSSIBLE_GOAL, w.t_us, attacker, last_touch ? last_touch->id : -1);
             set_location(e, c.head<2>());
             if (last_touch) {
                 e.kicking_team = static_cast<int8_t>(team_index(last_touch->team));
@@ -345,7 +353,8 @@ void AutoReferee::Impl::ball_leaving(const WorldSnapshot &w, const GameView &g, 
             }
             e.num_robots_on_field = static_cast<int16_t>(n);
             e.num_robots_allowed = static_cast<int16_t>(g.max_allowed_bots[team_index(attacker)]);
-            e.description = "Scoring Goals: the whole ball crossed the goal line between the posts below the goal height";
+            e.description =
+                "Scoring Goals: the whole ball crossed the goal line between the posts below the goal height";
             ev.push_back(e);
             out_called = true;
             return;
@@ -353,8 +362,8 @@ void AutoReferee::Impl::ball_leaving(const WorldSnapshot &w, const GameView &g, 
         // Aimless kick (Division B): from the toucher's own half over the midline and the
         // opponent's goal line, touching nobody else.
         const bool aimless = last_touch && last_touch->team == attacker && crossed_midline;
-        game_event_t e = make_event(aimless ? E::TYPE_AIMLESS_KICK : E::TYPE_BALL_LEFT_FIELD_GOAL_LINE, w.t_us,
-                                    last_touch ? std::optional<Team>(last_touch->team) : std::nullopt,
+        game_event_t e = make_event(aimless ? E::TYPE_AIMLESS_KICK : E::TYPE_BALL_LEFT_FIELD_GOAL_LINE,
+                                    w.t_us, last_touch ? std::optional<Team>(last_touch->team) : std::nullopt,
                                     last_touch ? last_touch->id : -1);
         set_location(e, c.head<2>());
         if (aimless) {
@@ -370,7 +379,8 @@ void AutoReferee::Impl::ball_leaving(const WorldSnapshot &w, const GameView &g, 
     if (std::abs(p.y()) > hw + rb) {
         const double s = p.y() > 0.0 ? 1.0 : -1.0;
         const double ys = s * q.y();
-        const double frac = s * p.y() > ys + 1e-12 ? std::clamp((hw + rb - ys) / (s * p.y() - ys), 0.0, 1.0) : 1.0;
+        const double frac =
+            s * p.y() > ys + 1e-12 ? std::clamp((hw + rb - ys) / (s * p.y() - ys), 0.0, 1.0) : 1.0;
         const Eigen::Vector3d c = q + frac * (p - q);
         game_event_t e = make_event(E::TYPE_BALL_LEFT_FIELD_TOUCH_LINE, w.t_us,
                                     last_touch ? std::optional<Team>(last_touch->team) : std::nullopt,
@@ -382,7 +392,8 @@ void AutoReferee::Impl::ball_leaving(const WorldSnapshot &w, const GameView &g, 
     }
 }
 
-void AutoReferee::Impl::stop_rules(const WorldSnapshot &w, const GameView &g, Phase ph, std::vector<game_event_t> &ev)
+void AutoReferee::Impl::stop_rules(const WorldSnapshot &w, const GameView &g, Phase ph,
+                                   std::vector<game_event_t> &ev)
 {
     const Eigen::Vector2d bp = w.ball ? Eigen::Vector2d(w.ball->position.head<2>()) : Eigen::Vector2d(0, 0);
     const bool grace_over = w.t_us - g.command_since_us >= r.grace_us;
@@ -415,13 +426,15 @@ void AutoReferee::Impl::stop_rules(const WorldSnapshot &w, const GameView &g, Ph
             const double d = f.distance_to_defense_area(rb.position, opp) - f.robot_radius_m;
             if (d < r.defense_area_distance_m) {
                 defense_close_called[s] = true;
-                game_event_t e = make_event(E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA, w.t_us, rb.team, rb.id);
+                game_event_t e =
+                    make_event(E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA, w.t_us, rb.team, rb.id);
                 set_location(e, rb.position);
                 e.distance = static_cast<float>(d);
                 if (w.ball) {
                     set_end_location(e, bp);
                 }
-                e.description = "Attacker Too Close To Defense Area: 0.2 m in stop and before a free kick (2 s grace)";
+                e.description =
+                    "Attacker Too Close To Defense Area: 0.2 m in stop and before a free kick (2 s grace)";
                 ev.push_back(e);
             }
         }
@@ -437,8 +450,8 @@ void AutoReferee::Impl::stop_rules(const WorldSnapshot &w, const GameView &g, Ph
                 ev.push_back(e);
             }
         }
-        if (ph == Phase::Placement && g.placing_team && g.designated_m && rb.team != *g.placing_team && w.ball &&
-            !interference_called[s]) {
+        if (ph == Phase::Placement && g.placing_team && g.designated_m && rb.team != *g.placing_team &&
+            w.ball && !interference_called[s]) {
             const double d = distance_to_segment(rb.position, bp, *g.designated_m);
             if (d < r.placement_interference_distance_m) {
                 if (interference_since[s] < 0) {
@@ -449,7 +462,8 @@ void AutoReferee::Impl::stop_rules(const WorldSnapshot &w, const GameView &g, Ph
                     set_location(e, rb.position);
                     e.distance = static_cast<float>(d);
                     e.duration = static_cast<float>(us_to_s(w.t_us - interference_since[s]));
-                    e.description = "Ball Placement Interference: 0.5 m from the ball-target line, at most 2 s";
+                    e.description =
+                        "Ball Placement Interference: 0.5 m from the ball-target line, at most 2 s";
                     ev.push_back(e);
                 }
             } else {
@@ -490,7 +504,8 @@ void AutoReferee::Impl::robot_pairs(const WorldSnapshot &w, const GameView &g, s
                 const RobotState *pb = before[slot(Team::Yellow, j)];
                 const Eigen::Vector2d va = pa ? pa->velocity : a->velocity;
                 const Eigen::Vector2d vb = pb ? pb->velocity : b->velocity;
-                const Eigen::Vector2d n = ab.norm() > 1e-9 ? Eigen::Vector2d(ab.normalized()) : Eigen::Vector2d(1, 0);
+                const Eigen::Vector2d n =
+                    ab.norm() > 1e-9 ? Eigen::Vector2d(ab.normalized()) : Eigen::Vector2d(1, 0);
                 const double crash = (va - vb).dot(n);
                 if (crash > r.crash_speed_m_s) {
                     pair_called[i][j] = w.t_us;
@@ -507,8 +522,8 @@ void AutoReferee::Impl::robot_pairs(const WorldSnapshot &w, const GameView &g, s
                         e.description = "Crashing: both robots at fault (speeds within 0.3 m/s)";
                     } else {
                         const bool blue_faster = diff > 0.0;
-                        e = make_event(E::TYPE_BOT_CRASH_UNIQUE, w.t_us, blue_faster ? Team::Blue : Team::Yellow,
-                                       blue_faster ? i : j);
+                        e = make_event(E::TYPE_BOT_CRASH_UNIQUE, w.t_us,
+                                       blue_faster ? Team::Blue : Team::Yellow, blue_faster ? i : j);
                         e.victim_bot = static_cast<int8_t>(blue_faster ? j : i);
                         e.description = "Crashing: the faster robot at fault above 1.5 m/s";
                     }
@@ -576,7 +591,8 @@ std::vector<game_event_t> AutoReferee::Impl::step(const WorldSnapshot &w, const 
     if (g.ball_in_play && g.restart_team && g.in_play_since_us != dt_in_play_since) {
         dt_in_play_since = g.in_play_since_us;
         dt_armed = false;
-        if (last_touch && last_touch->team == *g.restart_team && last_touch->t_us >= g.command_since_us && w.ball) {
+        if (last_touch && last_touch->team == *g.restart_team && last_touch->t_us >= g.command_since_us &&
+            w.ball) {
             dt_armed = true;
             dt_separated = !contact[slot(last_touch->team, last_touch->id)].now;
             dt_kicker = *last_touch;
@@ -612,7 +628,8 @@ std::vector<game_event_t> AutoReferee::Impl::step(const WorldSnapshot &w, const 
     return ev;
 }
 
-AutoReferee::AutoReferee(const Rules &rules, const FieldGeometry &field) : impl_(std::make_unique<Impl>(rules, field))
+AutoReferee::AutoReferee(const Rules &rules, const FieldGeometry &field)
+    : impl_(std::make_unique<Impl>(rules, field))
 {
 }
 AutoReferee::~AutoReferee() = default;

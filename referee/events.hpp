@@ -17,13 +17,13 @@ using EventType = int16_t; // game_event_t::TYPE_*
 
 // How the game controller treats a type (rule book "Offenses", "Fouls").
 enum class EventKind {
-    Info,           // recorded only (possible goal, placement succeeded, ...)
-    BallOut,        // stops the game; free kick / goal kick / corner for the other team
-    StoppingFoul,   // stops the game, counts a foul, free kick for the other team
+    Info,            // recorded only (possible goal, placement succeeded, ...)
+    BallOut,         // stops the game; free kick / goal kick / corner for the other team
+    StoppingFoul,    // stops the game, counts a foul, free kick for the other team
     NonStoppingFoul, // counts a foul, the game goes on
-    OutOfPlayFoul,  // while the ball is out of play: counts a foul, restart unchanged
+    OutOfPlayFoul,   // while the ball is out of play: counts a foul, restart unchanged
     StoppingOffence, // stops the game, free kick for the other team, no foul counted
-    Penalty,        // stops the game, penalty kick for the other team
+    Penalty,         // stops the game, penalty kick for the other team
 };
 EventKind event_kind(EventType type);
 // The league's name of a type ("BOT_TOO_FAST_IN_STOP"); "UNKNOWN" for other numbers.

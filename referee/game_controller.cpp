@@ -65,13 +65,13 @@ bool is_timeout(std::int8_t c) { return c == R::COMMAND_TIMEOUT_YELLOW || c == R
 
 bool is_half(std::int8_t s)
 {
-    return s == R::STAGE_NORMAL_FIRST_HALF || s == R::STAGE_NORMAL_SECOND_HALF || s == R::STAGE_EXTRA_FIRST_HALF ||
-           s == R::STAGE_EXTRA_SECOND_HALF;
+    return s == R::STAGE_NORMAL_FIRST_HALF || s == R::STAGE_NORMAL_SECOND_HALF ||
+           s == R::STAGE_EXTRA_FIRST_HALF || s == R::STAGE_EXTRA_SECOND_HALF;
 }
 bool is_break(std::int8_t s)
 {
-    return s == R::STAGE_NORMAL_HALF_TIME || s == R::STAGE_EXTRA_TIME_BREAK || s == R::STAGE_EXTRA_HALF_TIME ||
-           s == R::STAGE_PENALTY_SHOOTOUT_BREAK;
+    return s == R::STAGE_NORMAL_HALF_TIME || s == R::STAGE_EXTRA_TIME_BREAK ||
+           s == R::STAGE_EXTRA_HALF_TIME || s == R::STAGE_PENALTY_SHOOTOUT_BREAK;
 }
 bool is_pre(std::int8_t s)
 {
@@ -117,11 +117,11 @@ struct GameController::Impl {
     std::int64_t now_us = 0;
 
     // restart in progress
-    std::optional<Team> restart_team;   // kick-off / penalty / free kick team
-    bool penalty_restart = false;       // the current NORMAL_START is a penalty
+    std::optional<Team> restart_team; // kick-off / penalty / free kick team
+    bool penalty_restart = false;     // the current NORMAL_START is a penalty
     bool in_play = false;
     std::int64_t in_play_since_us = 0;
-    std::optional<Eigen::Vector2d> ball_ref; // where the ball lay when the restart was issued
+    std::optional<Eigen::Vector2d> ball_ref;  // where the ball lay when the restart was issued
     std::optional<Eigen::Vector2d> last_ball; // the ball in the latest snapshot
     std::int64_t action_deadline_us = 0;
     bool action_timed = false;
@@ -130,9 +130,9 @@ struct GameController::Impl {
     std::optional<Team> placing;
     std::int64_t placement_start_us = 0;
     Eigen::Vector2d placement_ball_start{0.0, 0.0};
-    int placement_round = 0;            // 0: the first team asked, 1: the other team
+    int placement_round = 0;                  // 0: the first team asked, 1: the other team
     std::optional<std::int8_t> original_next; // the restart before a failed placement passed it on
-    bool ball_placed = false;  // this stoppage's ball is placed (by a team or the controller)
+    bool ball_placed = false;                 // this stoppage's ball is placed (by a team or the controller)
     std::int64_t ball_missing_since_us = -1;
 
     // running play watches (controller-raised events)
@@ -211,7 +211,8 @@ struct GameController::Impl {
 
     void set_command(std::int8_t c, ControllerOutput &out)
     {
-        const bool continuing = c == R::COMMAND_NORMAL_START || c == R::COMMAND_FORCE_START || is_free_kick(c);
+        const bool continuing =
+            c == R::COMMAND_NORMAL_START || c == R::COMMAND_FORCE_START || is_free_kick(c);
         command = c;
         ++counter;
         command_t_us = now_us;
@@ -284,14 +285,14 @@ struct GameController::Impl {
 
     void free_kick_for(Team t, const Eigen::Vector2d &at, ControllerOutput &out, const std::string &why)
     {
-        stop_then(team_command(R::COMMAND_DIRECT_FREE_YELLOW, t), closest_valid_free_kick_position(at, f, r), out,
-                  why);
+        stop_then(team_command(R::COMMAND_DIRECT_FREE_YELLOW, t), closest_valid_free_kick_position(at, f, r),
+                  out, why);
     }
 
     void penalty_for(Team t, ControllerOutput &out, const std::string &why)
     {
-        stop_then(team_command(R::COMMAND_PREPARE_PENALTY_YELLOW, t), f.penalty_mark(side(other_team(t))), out,
-                  why);
+        stop_then(team_command(R::COMMAND_PREPARE_PENALTY_YELLOW, t), f.penalty_mark(side(other_team(t))),
+                  out, why);
     }
 
     void kickoff_for(Team t, ControllerOutput &out, const std::string &why)
@@ -611,9 +612,10 @@ void GameController::Impl::shootout_next_attempt(ControllerOutput &out)
     // Decided: one team cannot catch up within the n kicks, or sudden death after equal kicks.
     const int left_b = std::max(0, n - b.shootout_kicks);
     const int left_y = std::max(0, n - y.shootout_kicks);
-    const bool decided_regular = b.shootout_goals > y.shootout_goals + left_y || y.shootout_goals > b.shootout_goals + left_b;
-    const bool decided_sudden = b.shootout_kicks >= n && b.shootout_kicks == y.shootout_kicks &&
-                                b.shootout_goals != y.shootout_goals;
+    const bool decided_regular =
+        b.shootout_goals > y.shootout_goals + left_y || y.shootout_goals > b.shootout_goals + left_b;
+    const bool decided_sudden =
+        b.shootout_kicks >= n && b.shootout_kicks == y.shootout_kicks && b.shootout_goals != y.shootout_goals;
     if (decided_regular || decided_sudden) {
         begin_stage(R::STAGE_POST_GAME, out);
         return;
@@ -713,7 +715,8 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
             out.changed = true;
         } else if (now_us >= action_deadline_us) {
             const Team t = restart_team.value_or(Team::Blue);
-            const Eigen::Vector2d at = w.ball ? Eigen::Vector2d(w.ball->position.head<2>()) : Eigen::Vector2d(0, 0);
+            const Eigen::Vector2d at =
+                w.ball ? Eigen::Vector2d(w.ball->position.head<2>()) : Eigen::Vector2d(0, 0);
             if (penalty_restart) {
                 game_event_t e = make_event(E::TYPE_PENALTY_KICK_FAILED, now_us, t);
                 set_location(e, at);
@@ -818,7 +821,7 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
     if (is_placement(command) && placing && designated) {
         const std::int8_t after = next.value_or(R::COMMAND_FORCE_START);
         const double clearance = after == R::COMMAND_FORCE_START ? r.placement_clearance_force_start_m
-                                                                  : r.placement_clearance_free_kick_m;
+                                                                 : r.placement_clearance_free_kick_m;
         if (ball_near(w, *designated, r.placement_tolerance_m) && ball_stationary(w) &&
             robots_clear(w, std::nullopt, clearance)) {
             const Team t = *placing;
@@ -835,9 +838,10 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
             // The game continues as soon as the ball is placed; a free kick or force start
             // waits in STOP only while robots are too close to the ball.
             const std::int8_t c = *next;
-            const bool ready = is_kickoff_prep(c) || is_penalty_prep(c) ||
-                               (is_free_kick(c) && robots_clear(w, other_team(*command_team(c)), r.stop_ball_distance_m)) ||
-                               (c == R::COMMAND_FORCE_START && robots_clear(w, std::nullopt, r.stop_ball_distance_m));
+            const bool ready =
+                is_kickoff_prep(c) || is_penalty_prep(c) ||
+                (is_free_kick(c) && robots_clear(w, other_team(*command_team(c)), r.stop_ball_distance_m)) ||
+                (c == R::COMMAND_FORCE_START && robots_clear(w, std::nullopt, r.stop_ball_distance_m));
             if (ready) {
                 continue_with_next(out);
             } else {
@@ -910,7 +914,8 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
             // penalty kicks, a ball inside or behind a goal, and when no team can.
             const bool set_piece = is_kickoff_prep(*next) || is_penalty_prep(*next);
             if (set_piece && !cfg.teams_place_kickoff_and_penalty) {
-                controller_places_ball(*designated, out, is_kickoff_prep(*next) ? "kick-off" : "penalty kick");
+                controller_places_ball(*designated, out,
+                                       is_kickoff_prep(*next) ? "kick-off" : "penalty kick");
             } else if (ball_in_or_behind_goal(w)) {
                 controller_places_ball(*designated, out, "the ball is in or behind a goal");
             } else if (auto t = first_placer(*next)) {
@@ -951,7 +956,8 @@ void GameController::Impl::ball_out(const game_event_t &e, ControllerOutput &out
     const Eigen::Vector2d at(e.location_x, e.location_y);
     const std::optional<Team> toucher = event_team(e);
     if (e.type == E::TYPE_AIMLESS_KICK && toucher) {
-        const Eigen::Vector2d kick = e.has_kick_location ? Eigen::Vector2d(e.kick_location_x, e.kick_location_y) : at;
+        const Eigen::Vector2d kick =
+            e.has_kick_location ? Eigen::Vector2d(e.kick_location_x, e.kick_location_y) : at;
         free_kick_for(other_team(*toucher), kick, out, "aimless kick");
         return;
     }
@@ -968,13 +974,14 @@ void GameController::Impl::ball_out(const game_event_t &e, ControllerOutput &out
     const Side line = at.x() < 0.0 ? Side::Left : Side::Right;
     const Team defender = side(Team::Blue) == line ? Team::Blue : Team::Yellow;
     if (!toucher) {
-        stop_then(R::COMMAND_FORCE_START, goal_kick_position(at, line, f, r), out, "ball out, nobody touched it");
+        stop_then(R::COMMAND_FORCE_START, goal_kick_position(at, line, f, r), out,
+                  "ball out, nobody touched it");
     } else if (*toucher == defender) {
         stop_then(team_command(R::COMMAND_DIRECT_FREE_YELLOW, other_team(defender)),
                   corner_kick_position(at, line, f, r), out, "corner kick");
     } else {
-        stop_then(team_command(R::COMMAND_DIRECT_FREE_YELLOW, defender), goal_kick_position(at, line, f, r), out,
-                  "goal kick");
+        stop_then(team_command(R::COMMAND_DIRECT_FREE_YELLOW, defender), goal_kick_position(at, line, f, r),
+                  out, "goal kick");
     }
 }
 
@@ -1178,7 +1185,8 @@ referee_t GameController::message(std::int64_t t_us) const
     msg.has_next_command = m.next.has_value();
     msg.next_command = m.next.value_or(0);
     if (is_placement(m.command)) {
-        msg.current_action_time_remaining_us = m.placement_start_us + m.cfg.rules.placement_time_us - m.now_us;
+        msg.current_action_time_remaining_us =
+            m.placement_start_us + m.cfg.rules.placement_time_us - m.now_us;
     } else if (m.action_timed && !m.in_play) {
         msg.current_action_time_remaining_us = m.action_deadline_us - m.now_us;
     } else {

@@ -33,29 +33,29 @@ struct GameView {
     std::int8_t command = referee_t::COMMAND_HALT;
     std::int64_t command_since_us = 0;
     std::optional<std::int8_t> next_command;
-    bool ball_in_play = false;              // running play (after FORCE_START or once a restart moved 0.05 m)
+    bool ball_in_play = false; // running play (after FORCE_START or once a restart moved 0.05 m)
     std::int64_t in_play_since_us = 0;
-    std::optional<Team> restart_team;       // the team taking the current kick-off / free kick / penalty
-    std::optional<Team> placing_team;       // during BALL_PLACEMENT_*
+    std::optional<Team> restart_team;            // the team taking the current kick-off / free kick / penalty
+    std::optional<Team> placing_team;            // during BALL_PLACEMENT_*
     std::optional<Eigen::Vector2d> designated_m; // designated position, m
     bool blue_on_positive_half = false;
     std::array<int, 2> goalie{0, 0};
     std::array<int, 2> max_allowed_bots{6, 6};
-    bool penalty = false;                   // the current restart is a penalty kick
+    bool penalty = false; // the current restart is a penalty kick
 
     Side side_of(Team t) const { return skuba::side_of(t, blue_on_positive_half); }
 };
 
 // What one step of the game controller produced.
 struct ControllerOutput {
-    std::vector<game_event_t> events;       // events the controller raised or accepted this step
+    std::vector<game_event_t> events;        // events the controller raised or accepted this step
     std::optional<sim_control_t> place_ball; // the controller places the ball itself
-    std::string place_reason;               // why (kick-off, penalty kick, no team placed the ball, ...)
-    bool changed = false;                   // the referee message changed (besides its clocks)
-    std::optional<game_event_t> goal;       // a goal counted this step
-    std::optional<Team> placement_started;  // a team was asked to place the ball
+    std::string place_reason;                // why (kick-off, penalty kick, no team placed the ball, ...)
+    bool changed = false;                    // the referee message changed (besides its clocks)
+    std::optional<game_event_t> goal;        // a goal counted this step
+    std::optional<Team> placement_started;   // a team was asked to place the ball
     std::optional<std::pair<Team, bool>> placement_done; // a team's placement ended: succeeded?
-    double placement_time_s = 0.0;          // of a succeeded placement
+    double placement_time_s = 0.0;                       // of a succeeded placement
 };
 
 class GameController {
@@ -76,10 +76,10 @@ public:
     GameView view() const;
     // The referee message at t_us (clocks as of the last update).
     referee_t message(std::int64_t t_us) const;
-    bool finished() const;  // POST_GAME
+    bool finished() const; // POST_GAME
     int score(Team t) const;
     int halves_played() const;
-    std::int64_t running_us() const;  // time in running play
+    std::int64_t running_us() const;           // time in running play
     std::array<int, 2> shootout_goals() const; // by team_index
 
     struct Impl;

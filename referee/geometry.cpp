@@ -78,7 +78,8 @@ Eigen::Vector2d closest_valid_free_kick_position(const Eigen::Vector2d &p, const
     return q;
 }
 
-Eigen::Vector2d throw_in_position(const Eigen::Vector2d &crossing, const FieldGeometry &field, const Rules &rules)
+Eigen::Vector2d throw_in_position(const Eigen::Vector2d &crossing, const FieldGeometry &field,
+                                  const Rules &rules)
 {
     const double y = (crossing.y() >= 0.0 ? 1.0 : -1.0) * (field.half_width_m() - rules.throw_in_offset_m);
     const double hx = field.half_length_m() - rules.throw_in_offset_m;
@@ -90,7 +91,8 @@ Eigen::Vector2d goal_kick_position(const Eigen::Vector2d &crossing, Side side, c
                                    const Rules &rules)
 {
     const double x = sign_of(side) * (field.half_length_m() - rules.goal_kick_offset_m);
-    const double y = (crossing.y() >= 0.0 ? 1.0 : -1.0) * (field.half_width_m() - rules.free_kick_line_margin_m);
+    const double y =
+        (crossing.y() >= 0.0 ? 1.0 : -1.0) * (field.half_width_m() - rules.free_kick_line_margin_m);
     return closest_valid_free_kick_position({x, y}, field, rules);
 }
 

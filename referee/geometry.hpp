@@ -15,7 +15,8 @@ Eigen::Vector2d closest_valid_free_kick_position(const Eigen::Vector2d &p, const
                                                  const Rules &rules);
 // Throw-In: throw_in_offset_m in from the touch line where the ball crossed it, at least
 // that far from the goal lines (then made valid as above).
-Eigen::Vector2d throw_in_position(const Eigen::Vector2d &crossing, const FieldGeometry &field, const Rules &rules);
+Eigen::Vector2d throw_in_position(const Eigen::Vector2d &crossing, const FieldGeometry &field,
+                                  const Rules &rules);
 // Goal Kick: goal_kick_offset_m from the goal line of `side`, 0.2 m from the closer
 // touch line (the one on the side where the ball crossed).
 Eigen::Vector2d goal_kick_position(const Eigen::Vector2d &crossing, Side side, const FieldGeometry &field,

@@ -30,8 +30,8 @@ RefereeOutput Referee::step(const WorldSnapshot &input)
     std::array<std::array<bool, kRobotsPerTeam>, 2> seen{};
     for (const auto &r : input.robots) {
         const int t = static_cast<int>(r.team);
-        if ((t != 0 && t != 1) || r.id < 0 || r.id > kMaxRobotId || !finite2(r.position) || !finite2(r.velocity) ||
-            !std::isfinite(r.theta) || seen[t][r.id]) {
+        if ((t != 0 && t != 1) || r.id < 0 || r.id > kMaxRobotId || !finite2(r.position) ||
+            !finite2(r.velocity) || !std::isfinite(r.theta) || seen[t][r.id]) {
             ++robots_dropped_;
             continue;
         }
@@ -62,7 +62,8 @@ RefereeOutput Referee::step(const WorldSnapshot &input)
     out.changed = c.changed;
     out.events = std::move(c.events);
     out.place_ball = c.place_ball;
-    out.publish = out.changed || !last_publish_us_ || world.t_us - *last_publish_us_ >= config_.rules.publish_period_us;
+    out.publish =
+        out.changed || !last_publish_us_ || world.t_us - *last_publish_us_ >= config_.rules.publish_period_us;
     if (out.publish) {
         last_publish_us_ = world.t_us;
     }
@@ -84,8 +85,8 @@ RefereeOutput Referee::step(const WorldSnapshot &input)
         }
     }
     const auto &touch = auto_referee_.last_touch();
-    stats_.observe(world, out.message, out.events, touch ? std::optional<Team>(touch->team) : std::nullopt, shots[0],
-                   shots[1], controller_.view().ball_in_play);
+    stats_.observe(world, out.message, out.events, touch ? std::optional<Team>(touch->team) : std::nullopt,
+                   shots[0], shots[1], controller_.view().ball_in_play);
     stats_.halves_played = controller_.halves_played();
     return out;
 }

@@ -43,7 +43,7 @@ public:
     MatchStatistics &statistics() { return stats_; }
     const RefereeConfig &config() const { return config_; }
     bool finished() const { return controller_.finished(); }
-    std::uint64_t snapshots_dropped() const { return dropped_; }  // going back in time
+    std::uint64_t snapshots_dropped() const { return dropped_; } // going back in time
     std::uint64_t robots_dropped() const { return robots_dropped_; }
     std::uint64_t balls_dropped() const { return balls_dropped_; }
 

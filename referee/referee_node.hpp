@@ -22,7 +22,7 @@
 namespace skuba::referee {
 
 struct NodeCounters {
-    std::uint64_t ground_truth = 0;     // samples received
+    std::uint64_t ground_truth = 0; // samples received
     std::uint64_t referee_published = 0;
     std::uint64_t events_published = 0;
     std::uint64_t ball_placements_published = 0;

@@ -11,7 +11,8 @@ namespace skuba::referee {
 
 namespace {
 
-bool number(const std::string &opt, const std::string &v, double lo, double hi, double &out, std::string &error)
+bool number(const std::string &opt, const std::string &v, double lo, double hi, double &out,
+            std::string &error)
 {
     char *end = nullptr;
     errno = 0;
@@ -30,7 +31,8 @@ bool integer(const std::string &opt, const std::string &v, long lo, long hi, int
 {
     double x = 0.0;
     if (!number(opt, v, static_cast<double>(lo), static_cast<double>(hi), x, error) || x != std::floor(x)) {
-        error = opt + ": '" + v + "' is not a whole number in " + std::to_string(lo) + " .. " + std::to_string(hi);
+        error = opt + ": '" + v + "' is not a whole number in " + std::to_string(lo) + " .. " +
+                std::to_string(hi);
         return false;
     }
     out = static_cast<int>(x);

@@ -14,7 +14,7 @@ namespace skuba::referee {
 struct RefereeOptions {
     RefereeConfig config;
     std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
-    std::string summary_path;  // empty: no summary file
+    std::string summary_path; // empty: no summary file
     bool quiet = false;
     bool help = false;
 };

@@ -13,7 +13,8 @@ double shown(int v) { return static_cast<double>(v); }
 std::vector<RuleRow> rule_rows(const Rules &rules)
 {
     std::vector<RuleRow> rows;
-#define SKUBA_REFEREE_RULE_ROW(kind, name, value, unit, section) rows.push_back({#name, shown(rules.name), unit, section});
+#define SKUBA_REFEREE_RULE_ROW(kind, name, value, unit, section)                                             \
+    rows.push_back({#name, shown(rules.name), unit, section});
     SKUBA_REFEREE_RULES(SKUBA_REFEREE_RULE_ROW)
 #undef SKUBA_REFEREE_RULE_ROW
     return rows;

@@ -80,7 +80,8 @@ namespace skuba::referee {
 #define SKUBA_REFEREE_RULE_TYPE_US std::int64_t
 #define SKUBA_REFEREE_RULE_TYPE_DBL double
 #define SKUBA_REFEREE_RULE_TYPE_INT int
-#define SKUBA_REFEREE_RULE_MEMBER(kind, name, value, unit, section) SKUBA_REFEREE_RULE_TYPE_##kind name = value;
+#define SKUBA_REFEREE_RULE_MEMBER(kind, name, value, unit, section)                                          \
+    SKUBA_REFEREE_RULE_TYPE_##kind name = value;
 
 // The rules as numbers; a RefereeConfig carries one (tests and options may change them).
 struct Rules {

@@ -18,11 +18,24 @@ void on_signal(int) { g_stop = 1; }
 
 const char *command_name(int c)
 {
-    static const char *const kNames[] = {"HALT", "STOP", "NORMAL_START", "FORCE_START", "PREPARE_KICKOFF_YELLOW",
-                                         "PREPARE_KICKOFF_BLUE", "PREPARE_PENALTY_YELLOW", "PREPARE_PENALTY_BLUE",
-                                         "DIRECT_FREE_YELLOW", "DIRECT_FREE_BLUE", "INDIRECT_FREE_YELLOW",
-                                         "INDIRECT_FREE_BLUE", "TIMEOUT_YELLOW", "TIMEOUT_BLUE", "GOAL_YELLOW",
-                                         "GOAL_BLUE", "BALL_PLACEMENT_YELLOW", "BALL_PLACEMENT_BLUE"};
+    static const char *const kNames[] = {"HALT",
+                                         "STOP",
+                                         "NORMAL_START",
+                                         "FORCE_START",
+                                         "PREPARE_KICKOFF_YELLOW",
+                                         "PREPARE_KICKOFF_BLUE",
+                                         "PREPARE_PENALTY_YELLOW",
+                                         "PREPARE_PENALTY_BLUE",
+                                         "DIRECT_FREE_YELLOW",
+                                         "DIRECT_FREE_BLUE",
+                                         "INDIRECT_FREE_YELLOW",
+                                         "INDIRECT_FREE_BLUE",
+                                         "TIMEOUT_YELLOW",
+                                         "TIMEOUT_BLUE",
+                                         "GOAL_YELLOW",
+                                         "GOAL_BLUE",
+                                         "BALL_PLACEMENT_YELLOW",
+                                         "BALL_PLACEMENT_BLUE"};
     return c >= 0 && c < 18 ? kNames[c] : "?";
 }
 
@@ -53,20 +66,20 @@ int main(int argc, char **argv)
             if (m.command_counter != last_counter && node.counters().ground_truth > 0) {
                 last_counter = m.command_counter;
                 if (!opts->quiet) {
-                    std::cerr << "t=" << static_cast<double>(m.utime) * 1e-6 << " s  stage " << int(m.stage) << "  "
-                              << command_name(m.command) << "  blue " << m.blue.score << " : " << m.yellow.score
-                              << " yellow" << (m.status_message.empty() ? "" : "  (" + m.status_message + ")")
-                              << "\n";
+                    std::cerr << "t=" << static_cast<double>(m.utime) * 1e-6 << " s  stage " << int(m.stage)
+                              << "  " << command_name(m.command) << "  blue " << m.blue.score << " : "
+                              << m.yellow.score << " yellow"
+                              << (m.status_message.empty() ? "" : "  (" + m.status_message + ")") << "\n";
                 }
             }
         }
         const skuba::referee_t &m = node.last_message();
         std::cout << "final score: blue " << m.blue.score << " : " << m.yellow.score << " yellow\n";
         std::cout << "ground truth " << node.counters().ground_truth << ", dropped "
-                  << node.input_counters().frames_dropped << " frames and " << node.input_counters().robots_dropped
-                  << " robots; referee messages " << node.counters().referee_published << ", game events "
-                  << node.counters().events_published << ", ball placements by the referee "
-                  << node.counters().ball_placements_published << "\n";
+                  << node.input_counters().frames_dropped << " frames and "
+                  << node.input_counters().robots_dropped << " robots; referee messages "
+                  << node.counters().referee_published << ", game events " << node.counters().events_published
+                  << ", ball placements by the referee " << node.counters().ball_placements_published << "\n";
         if (!opts->summary_path.empty()) {
             const std::string json = node.summary_json();
             std::ofstream f(opts->summary_path);

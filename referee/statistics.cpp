@@ -24,8 +24,9 @@ void MatchStatistics::close_stall()
     stall_t0_us_.reset();
 }
 
-void MatchStatistics::observe(const WorldSnapshot &world, const referee_t &msg, const std::vector<game_event_t> &evs,
-                              std::optional<Team> last_touch, int shots_blue, int shots_yellow, bool running)
+void MatchStatistics::observe(const WorldSnapshot &world, const referee_t &msg,
+                              const std::vector<game_event_t> &evs, std::optional<Team> last_touch,
+                              int shots_blue, int shots_yellow, bool running)
 {
     const std::int64_t dt = last_t_us_ ? std::max<std::int64_t>(0, world.t_us - *last_t_us_) : 0;
     last_t_us_ = world.t_us;
@@ -149,7 +150,8 @@ std::string per_team(double blue, double yellow)
     return "{\"blue\": " + num(blue) + ", \"yellow\": " + num(yellow) + "}";
 }
 
-std::string per_team_map(const std::map<std::string, std::array<int, 2>> &m, const std::map<std::string, int> *none)
+std::string per_team_map(const std::map<std::string, std::array<int, 2>> &m,
+                         const std::map<std::string, int> *none)
 {
     std::string o = "{";
     bool first = true;
@@ -168,7 +170,8 @@ std::string per_team_map(const std::map<std::string, std::array<int, 2>> &m, con
 
 } // namespace
 
-std::string summary_json(const MatchStatistics &stats, const std::vector<std::pair<std::string, std::string>> &extra)
+std::string summary_json(const MatchStatistics &stats,
+                         const std::vector<std::pair<std::string, std::string>> &extra)
 {
     MatchStatistics st = stats;
     st.finish(); // a stall still open at the end counts
@@ -187,29 +190,34 @@ std::string summary_json(const MatchStatistics &stats, const std::vector<std::pa
     o << "  \"goals\": [";
     for (std::size_t i = 0; i < st.goals.size(); ++i) {
         const auto &g = st.goals[i];
-        o << (i ? ", " : "") << "{\"t_s\": " << num(g.t_s) << ", \"team\": " << quoted(std::string(team_name(g.team)))
-          << ", \"robot_id\": " << g.robot_id << ", \"stage\": " << static_cast<int>(g.stage) << "}";
+        o << (i ? ", " : "") << "{\"t_s\": " << num(g.t_s)
+          << ", \"team\": " << quoted(std::string(team_name(g.team))) << ", \"robot_id\": " << g.robot_id
+          << ", \"stage\": " << static_cast<int>(g.stage) << "}";
     }
     o << "],\n";
     o << "  \"shots\": " << per_team(st.shots[0], st.shots[1]) << ",\n";
     const double touched = st.possession_s[0] + st.possession_s[1];
     o << "  \"possession\": "
-      << (touched > 0.0 ? per_team(st.possession_s[0] / touched, st.possession_s[1] / touched) : per_team(0.0, 0.0))
+      << (touched > 0.0 ? per_team(st.possession_s[0] / touched, st.possession_s[1] / touched)
+                        : per_team(0.0, 0.0))
       << ",\n";
     o << "  \"events\": " << per_team_map(st.events, &st.events_no_team) << ",\n";
     o << "  \"fouls\": " << per_team_map(st.fouls, nullptr) << ",\n";
     o << "  \"cards\": [";
     for (std::size_t i = 0; i < st.cards.size(); ++i) {
         const auto &c = st.cards[i];
-        o << (i ? ", " : "") << "{\"t_s\": " << num(c.t_s) << ", \"team\": " << quoted(std::string(team_name(c.team)))
-          << ", \"color\": " << quoted(c.red ? "red" : "yellow") << ", \"reason\": " << quoted(c.reason) << "}";
+        o << (i ? ", " : "") << "{\"t_s\": " << num(c.t_s)
+          << ", \"team\": " << quoted(std::string(team_name(c.team)))
+          << ", \"color\": " << quoted(c.red ? "red" : "yellow") << ", \"reason\": " << quoted(c.reason)
+          << "}";
     }
     o << "],\n";
     o << "  \"placements\": {";
     for (Team t : {Team::Blue, Team::Yellow}) {
         const auto &p = st.placements[team_index(t)];
-        o << (t == Team::Blue ? "" : ", ") << quoted(std::string(team_name(t))) << ": {\"attempted\": " << p.attempted
-          << ", \"succeeded\": " << p.succeeded << ", \"failed\": " << p.failed
+        o << (t == Team::Blue ? "" : ", ") << quoted(std::string(team_name(t)))
+          << ": {\"attempted\": " << p.attempted << ", \"succeeded\": " << p.succeeded
+          << ", \"failed\": " << p.failed
           << ", \"mean_time_s\": " << (p.succeeded ? num(p.total_time_s / p.succeeded) : "null") << "}";
     }
     o << "},\n";
@@ -223,9 +231,10 @@ std::string summary_json(const MatchStatistics &stats, const std::vector<std::pa
         }
     }
     o << "},\n";
-    o << "  \"referee_input\": {\"frames\": " << st.input.frames << ", \"frames_dropped\": " << st.input.frames_dropped
-      << ", \"robots_dropped\": " << st.input.robots_dropped << ", \"balls_dropped\": " << st.input.balls_dropped
-      << "}\n";
+    o << "  \"referee_input\": {\"frames\": " << st.input.frames
+      << ", \"frames_dropped\": " << st.input.frames_dropped
+      << ", \"robots_dropped\": " << st.input.robots_dropped
+      << ", \"balls_dropped\": " << st.input.balls_dropped << "}\n";
     o << "}\n";
     return o.str();
 }

@@ -20,9 +20,9 @@
 namespace skuba::referee {
 
 struct GoalRecord {
-    double t_s = 0.0;   // simulated time
-    Team team = Team::Blue;  // the team credited
-    int robot_id = -1;  // the kicker, -1 unknown
+    double t_s = 0.0;       // simulated time
+    Team team = Team::Blue; // the team credited
+    int robot_id = -1;      // the kicker, -1 unknown
     int8_t stage = 0;
 };
 
@@ -62,7 +62,8 @@ public:
     std::vector<GoalRecord> goals;
     std::array<int, 2> shots{0, 0};
     std::array<double, 2> possession_s{0.0, 0.0};
-    std::map<std::string, std::array<int, 2>> events;  // type name -> per team (unknown team: both columns untouched, see other)
+    std::map<std::string, std::array<int, 2>>
+        events; // type name -> per team (unknown team: both columns untouched, see other)
     std::map<std::string, int> events_no_team;
     std::map<std::string, std::array<int, 2>> fouls;
     std::vector<CardRecord> cards;

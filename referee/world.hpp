@@ -38,10 +38,10 @@ struct WorldSnapshot {
 
 // What was dropped while turning one input into a snapshot.
 struct InputCounters {
-    std::uint64_t frames = 0;            // inputs seen
-    std::uint64_t frames_dropped = 0;    // whole inputs dropped (time not finite / going backwards, bad counts)
-    std::uint64_t robots_dropped = 0;    // robots with a bad id, team or non-finite numbers, or duplicates
-    std::uint64_t balls_dropped = 0;     // balls with non-finite numbers
+    std::uint64_t frames = 0;         // inputs seen
+    std::uint64_t frames_dropped = 0; // whole inputs dropped (time not finite / going backwards, bad counts)
+    std::uint64_t robots_dropped = 0; // robots with a bad id, team or non-finite numbers, or duplicates
+    std::uint64_t balls_dropped = 0;  // balls with non-finite numbers
 };
 
 // A source of snapshots: the interface a tracked-vision adapter implements.

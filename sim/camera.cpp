@@ -5,7 +5,6 @@
 
 #include "common/constants.hpp"
 #include "sim/random.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {

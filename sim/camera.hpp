@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "skuba/vision_detection_t.hpp"
 #include "sim/world.hpp"
+#include "skuba/vision_detection_t.hpp"
 
 namespace skuba::sim {
 

@@ -52,7 +52,8 @@ std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const Eigen::Ve
     return out;
 }
 
-std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const TractionOutput &last, double heading_rad)
+std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const TractionOutput &last,
+                                         double heading_rad)
 {
     const double c = std::cos(heading_rad), s = std::sin(heading_rad);
     const Eigen::Vector2d f = last.force_field_n;

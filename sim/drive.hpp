@@ -70,7 +70,8 @@ struct TractionOutput {
 // the centre of mass, height h), loads never negative.
 std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const Eigen::Vector2d &accel_robot_m_s2);
 // The same from a step's traction output (its force is the chassis' acceleration times m).
-std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const TractionOutput &last, double heading_rad);
+std::array<double, 4> wheel_normal_loads(const ChassisParams &p, const TractionOutput &last,
+                                         double heading_rad);
 
 // Semi-implicit step: solves A F = b with |F_i| <= mu N_i by projected Gauss-Seidel, where
 // the post-step slip of every wheel is its creep compliance times F (stick) or F saturates

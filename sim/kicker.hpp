@@ -6,7 +6,6 @@
 
 namespace skuba::sim {
 
-
 struct KickerParams {
     double capacitance_f = 2200e-6;
     double max_voltage_v = 220.0;            // charger stops here (hardware limit)

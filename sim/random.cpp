@@ -1,7 +1,7 @@
 #include "sim/random.hpp"
 
-#include <cmath>
 #include "common/constants.hpp"
+#include <cmath>
 
 namespace skuba::sim {
 

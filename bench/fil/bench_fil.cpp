@@ -15,8 +15,8 @@
 #include <ctime>
 
 #include "common/channels.hpp"
-#include "lcm_types/bus/bus.hpp"
 #include "host_ai/radio/radio_link.hpp"
+#include "lcm_types/bus/bus.hpp"
 #include "sim/fil/simulation.hpp"
 
 // The measured part, by name for callgrind's --toggle-collect.
@@ -28,8 +28,8 @@ __attribute__((noinline)) void bench_measured_run(skuba::sim::Simulation &sim, d
 int main(int argc, char **argv)
 {
     using namespace skuba::sim;
-    using skuba::Team;
     using skuba::FieldGeometry;
+    using skuba::Team;
     SimulationConfig cfg; // default realism: vision noise, drops, latency; radio latency
     cfg.radio.loss_probability = 0.01;
     cfg.camera.drop_probability = 0.01;

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "host_ai/control/planners.hpp"
@@ -16,9 +16,9 @@
 namespace {
 
 using namespace skuba::ai;
-using skuba::Team;
-using skuba::FieldGeometry;
 using Eigen::Vector2d;
+using skuba::FieldGeometry;
+using skuba::Team;
 
 struct Case2D {
     State2D start, goal;

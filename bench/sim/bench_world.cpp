@@ -15,8 +15,8 @@
 namespace {
 
 using namespace skuba::sim;
-using skuba::Team;
 using skuba::FieldGeometry;
+using skuba::Team;
 
 struct Match {
     World world;

@@ -30,25 +30,25 @@ extern "C" void on_signal(int) { g_stop = 1; }
 
 void usage(std::FILE *out)
 {
-    std::fprintf(out,
-                 "usage: skuba-ai [options]\n"
-                 "  --team blue|yellow        our team (default blue)\n"
-                 "  --side left|right|referee where our goal is: left = -x, right = +x, or as the referee's\n"
-                 "                            blue_team_on_positive_half says (default left)\n"
-                 "  --url URL                 LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
-                 "  --policy full|simple      full: the strategy (default); simple: the fixed baseline\n"
-                 "                            (every robot goes for the ball and kicks at the goal)\n"
-                 "  --latency S               latency to predict across until it is learnt online, s\n"
-                 "                            (default 0.07)\n"
-                 "  --fixed-latency           always predict across --latency (no online estimate)\n"
-                 "  --planner auto|subgoal|errt   path planner (default auto)\n"
-                 "  --rate HZ                 AI frames per second (default 60)\n"
-                 "  --duration S              stop after S seconds of vision time (default 0 = forever)\n"
-                 "  --force-start             play as in normal play until the first referee message\n"
-                 "                            (default: halt until the referee says otherwise)\n"
-                 "  --quiet                   no progress lines, only the summary\n"
-                 "  --calibration FILE        apply a skuba-calibrate body-velocity correction to every command\n"
-                 "  --help                    this text\n");
+    std::fprintf(
+        out, "usage: skuba-ai [options]\n"
+             "  --team blue|yellow        our team (default blue)\n"
+             "  --side left|right|referee where our goal is: left = -x, right = +x, or as the referee's\n"
+             "                            blue_team_on_positive_half says (default left)\n"
+             "  --url URL                 LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+             "  --policy full|simple      full: the strategy (default); simple: the fixed baseline\n"
+             "                            (every robot goes for the ball and kicks at the goal)\n"
+             "  --latency S               latency to predict across until it is learnt online, s\n"
+             "                            (default 0.07)\n"
+             "  --fixed-latency           always predict across --latency (no online estimate)\n"
+             "  --planner auto|subgoal|errt   path planner (default auto)\n"
+             "  --rate HZ                 AI frames per second (default 60)\n"
+             "  --duration S              stop after S seconds of vision time (default 0 = forever)\n"
+             "  --force-start             play as in normal play until the first referee message\n"
+             "                            (default: halt until the referee says otherwise)\n"
+             "  --quiet                   no progress lines, only the summary\n"
+             "  --calibration FILE        apply a skuba-calibrate body-velocity correction to every command\n"
+             "  --help                    this text\n");
     std::fputs(skuba::interop::ssl_ai_usage(), out);
 }
 

@@ -120,7 +120,8 @@ std::optional<Calibration> parse_calibration(const std::string &text, std::strin
                 return fail("bad max_speed_m_s");
             }
         } else if (key == "max_omega_rad_s") {
-            if (!(ls >> c.max_omega_rad_s) || !(c.max_omega_rad_s > 0.0) || !std::isfinite(c.max_omega_rad_s)) {
+            if (!(ls >> c.max_omega_rad_s) || !(c.max_omega_rad_s > 0.0) ||
+                !std::isfinite(c.max_omega_rad_s)) {
                 return fail("bad max_omega_rad_s");
             }
         } // unknown keys are ignored (newer files)

@@ -34,10 +34,10 @@ struct BodyGainFitOptions {
 struct BodyGainFit {
     Eigen::Matrix3d e = Eigen::Matrix3d::Identity();
     std::size_t samples = 0;
-    int rank = 0;                 // of the unregularised 3N x 9 regressor (9 when excited in every direction)
+    int rank = 0; // of the unregularised 3N x 9 regressor (9 when excited in every direction)
     double condition_number = 0.0; // of the commanded samples (sigma_max / sigma_min of the N x 3 matrix)
-    double residual_rms = 0.0;    // sqrt(mean ||E c - m||^2) over the samples
-    bool ok = false;              // enough samples and an invertible, well-conditioned E
+    double residual_rms = 0.0;     // sqrt(mean ||E c - m||^2) over the samples
+    bool ok = false;               // enough samples and an invertible, well-conditioned E
 };
 
 BodyGainFit fit_body_gain(const std::vector<BodyGainSample> &samples, const BodyGainFitOptions &options = {});

@@ -146,8 +146,8 @@ SKUBA_BB_INLINE Gap gap_too_short(double d, double u0, double v1, double a, doub
     if (r <= v_max) {
         hi = (2.0 * r - u0 - v1) / a;
     } else {
-        hi = (2.0 * v_max - u0 - v1) / a +
-             (d - (2.0 * v_max * v_max - u0 * u0 - v1 * v1) / (2.0 * a)) / v_max;
+        hi =
+            (2.0 * v_max - u0 - v1) / a + (d - (2.0 * v_max * v_max - u0 * u0 - v1 * v1) / (2.0 * a)) / v_max;
     }
     g.lo = std::max(lo, t0);
     g.hi = hi;
@@ -226,7 +226,8 @@ SKUBA_BB_INLINE double cruise_vel_upper(double d, double u0, double v1, double a
 // x_max(T), so vc is found in closed form on one of three pieces (vc above both end
 // velocities, between them, below both). Valid when t_total is an achievable arrival time;
 // otherwise the nearest end of the family (a profile that misses d) is returned.
-SKUBA_BB_INLINE Shape solve_fixed_time(double d, double v0, double v1, double a_max, double v_max, double t_total)
+SKUBA_BB_INLINE Shape solve_fixed_time(double d, double v0, double v1, double a_max, double v_max,
+                                       double t_total)
 {
     const double inv_a = 1.0 / a_max;
     const Reduced r = reduce(d, v0, v1, a_max, v_max);
@@ -258,7 +259,8 @@ SKUBA_BB_INLINE Shape solve_fixed_time(double d, double v0, double v1, double a_
 }
 
 // The profile of a shape.
-SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s, double max_vel_m_s)
+SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s,
+                                             double max_vel_m_s)
 {
     Profile1D p;
     p.start_pos_m = 0.0;
@@ -284,6 +286,5 @@ SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_
     p.reverses = vmin < -eps && vmax > eps;
     return p;
 }
-
 
 } // namespace skuba::ai::detail

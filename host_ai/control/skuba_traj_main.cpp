@@ -351,10 +351,7 @@ int run_batch_2d(skuba::ai::SyncFallback fallback)
     return 0;
 }
 
-void print_point(const Eigen::Vector2d &p)
-{
-    std::printf("[%.6f, %.6f]", p.x(), p.y());
-}
+void print_point(const Eigen::Vector2d &p) { std::printf("[%.6f, %.6f]", p.x(), p.y()); }
 
 int run_plan(const Options &o)
 {
@@ -370,8 +367,8 @@ int run_plan(const Options &o)
         fail("--max-time must be in (0, 600] s");
     ControlConfig base;
     const skuba::FieldGeometry &field = base.field;
-    const RandomField rf = make_random_field(static_cast<std::uint64_t>(seed_d), static_cast<int>(robots_d), field,
-                                             base.margins.planner_clearance_m(field));
+    const RandomField rf = make_random_field(static_cast<std::uint64_t>(seed_d), static_cast<int>(robots_d),
+                                             field, base.margins.planner_clearance_m(field));
     WorldView world;
     world.robots_m = rf.robots_m;
     world.ball_m = rf.ball_m;
@@ -387,8 +384,8 @@ int run_plan(const Options &o)
         std::printf("  \"clearance_m\": %.6f,\n  \"capsules\": [", map.clearance_m());
         for (std::size_t i = 0; i < map.capsules().size(); ++i) {
             const Capsule &c = map.capsules()[i];
-            std::printf("%s[%.6f, %.6f, %.6f, %.6f, %.6f]", i ? ", " : "", c.a_m.x(), c.a_m.y(), c.b_m.x(), c.b_m.y(),
-                        c.radius_m);
+            std::printf("%s[%.6f, %.6f, %.6f, %.6f, %.6f]", i ? ", " : "", c.a_m.x(), c.a_m.y(), c.b_m.x(),
+                        c.b_m.y(), c.radius_m);
         }
         std::printf("],\n  \"boxes\": [");
         for (std::size_t i = 0; i < map.boxes().size(); ++i) {
@@ -418,8 +415,8 @@ int run_plan(const Options &o)
         double t = 0.0;
         char buf[160];
         for (int k = 0; k <= max_frames; ++k) {
-            std::snprintf(buf, sizeof buf, "%s[%.4f, %.6f, %.6f, %.6f, %.6f]", k ? ", " : "", t, robot.pos_m.x(),
-                          robot.pos_m.y(), robot.vel_m_s.x(), robot.vel_m_s.y());
+            std::snprintf(buf, sizeof buf, "%s[%.4f, %.6f, %.6f, %.6f, %.6f]", k ? ", " : "", t,
+                          robot.pos_m.x(), robot.pos_m.y(), robot.vel_m_s.x(), robot.vel_m_s.y());
             frames += buf;
             if (k == max_frames)
                 break;
@@ -487,10 +484,10 @@ int main(int argc, char **argv)
             return run_1d(o);
         }
         if (mode == "2d") {
-            const Options o = parse_options(argc, argv, 2,
-                                            {"start", "goal", "acc", "vel", "ang-acc", "ang-vel", "frame-rate", "dt",
-                                             "fallback"},
-                                            {"batch"});
+            const Options o = parse_options(
+                argc, argv, 2,
+                {"start", "goal", "acc", "vel", "ang-acc", "ang-vel", "frame-rate", "dt", "fallback"},
+                {"batch"});
             if (o.count("batch")) {
                 skuba::ai::SyncFallback fb = skuba::ai::SyncFallback::SlowFasterAxis;
                 const auto it = o.find("fallback");

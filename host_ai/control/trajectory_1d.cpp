@@ -31,7 +31,6 @@ void check_inputs(const char *who, double distance_m, double start_vel_m_s, doub
 
 } // namespace
 
-
 Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
                         double max_vel_m_s)
 {
@@ -40,8 +39,8 @@ Profile1D trajectory_1d(double distance_m, double start_vel_m_s, double final_ve
     return detail::profile_from_shape(s, start_vel_m_s, final_vel_m_s, max_vel_m_s);
 }
 
-ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
-                                double max_vel_m_s)
+ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s,
+                                double max_acc_m_s2, double max_vel_m_s)
 {
     check_inputs("arrival_times_1d", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
     const detail::Arrival a =
@@ -57,13 +56,15 @@ double ArrivalTimes1D::earliest_from(double t_s) const
 Profile1D trajectory_1d_fixed_time(double distance_m, double start_vel_m_s, double final_vel_m_s,
                                    double max_acc_m_s2, double max_vel_m_s, double duration_s)
 {
-    check_inputs("trajectory_1d_fixed_time", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s);
-    const double t_min = detail::time_1d(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s, false);
+    check_inputs("trajectory_1d_fixed_time", distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2,
+                 max_vel_m_s);
+    const double t_min =
+        detail::time_1d(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s, false);
     if (!std::isfinite(duration_s) || duration_s < t_min - 1e-9 * (1.0 + t_min)) {
         throw std::invalid_argument("trajectory_1d_fixed_time: duration below the shortest time");
     }
-    const Shape s = detail::solve_fixed_time(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2, max_vel_m_s,
-                                             std::max(duration_s, t_min));
+    const Shape s = detail::solve_fixed_time(distance_m, start_vel_m_s, final_vel_m_s, max_acc_m_s2,
+                                             max_vel_m_s, std::max(duration_s, t_min));
     Profile1D p = detail::profile_from_shape(s, start_vel_m_s, final_vel_m_s, max_vel_m_s);
     p.fixed_time_miss_m = p.state_at(p.total_time_s).pos_m - distance_m;
     return p;

@@ -81,14 +81,17 @@ struct ArrivalTimes1D {
     double first_begin_s = 0.0;
     double first_end_s = 0.0;
     double second_begin_s = 0.0;
-    bool contains(double t_s) const { return (t_s >= first_begin_s && t_s <= first_end_s) || t_s >= second_begin_s; }
+    bool contains(double t_s) const
+    {
+        return (t_s >= first_begin_s && t_s <= first_end_s) || t_s >= second_begin_s;
+    }
     // The earliest achievable duration at or after t_s.
     double earliest_from(double t_s) const;
 };
 
 // Same preconditions as trajectory_1d (throws std::invalid_argument otherwise).
-ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s, double max_acc_m_s2,
-                                double max_vel_m_s);
+ArrivalTimes1D arrival_times_1d(double distance_m, double start_vel_m_s, double final_vel_m_s,
+                                double max_acc_m_s2, double max_vel_m_s);
 
 // A profile of exactly `duration_s` ending at (D, v1): full acceleration to a cruise
 // velocity, cruise, full acceleration to v1 (after the brake-to-cap phase if |v0| > V).

@@ -2,12 +2,12 @@
 
 #include "host_ai/control/bang_bang.hpp"
 
+#include "common/constants.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include "common/constants.hpp"
 
 namespace skuba::ai {
 namespace {
@@ -213,7 +213,8 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
     };
     Cand best{cur.s, cur.c, cur.tx, cur.ty, kInf};
     auto consider = [&](double s_, double c_, double tx_, double ty_) {
-        const double t = slow_faster_axis ? earliest_common(px, py, lim, s_, c_, tx_, ty_) : std::max(tx_, ty_);
+        const double t =
+            slow_faster_axis ? earliest_common(px, py, lim, s_, c_, tx_, ty_) : std::max(tx_, ty_);
         if (t < best.t)
             best = Cand{s_, c_, tx_, ty_, t};
         return t;
@@ -231,9 +232,9 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
         // phi(u) = T_slow(u) - first_end_fast(u): > 0 at the bracket end.
         auto phi = [&](double uu, Eval &out) {
             out = eval(uu);
-            const detail::Arrival f =
-                x_slow ? detail::arrival_times(py.d, py.v0, py.v1, ay * out.c, vy * out.c)
-                       : detail::arrival_times(px.d, px.v0, px.v1, ax * out.s, vx * out.s);
+            const detail::Arrival f = x_slow
+                                          ? detail::arrival_times(py.d, py.v0, py.v1, ay * out.c, vy * out.c)
+                                          : detail::arrival_times(px.d, px.v0, px.v1, ax * out.s, vx * out.s);
             ++evals;
             const double t_slow = x_slow ? out.tx : out.ty;
             return std::min(t_slow - f.first_end, f.second_begin - t_slow);
@@ -366,12 +367,14 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-        tr.x = detail::profile_from_shape(sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                                                      : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
-                                          px.v0, px.v1, vxs);
-        tr.y = detail::profile_from_shape(sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                                                      : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
-                                          py.v0, py.v1, vys);
+    tr.x = detail::profile_from_shape(
+        sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                    : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
+        px.v0, px.v1, vxs);
+    tr.y = detail::profile_from_shape(
+        sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                    : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
+        py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
@@ -414,10 +417,7 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     return tr;
 }
 
-double Trajectory2D::alpha_rad() const
-{
-    return std::atan2(split_sin, split_cos);
-}
+double Trajectory2D::alpha_rad() const { return std::atan2(split_sin, split_cos); }
 
 State2D Trajectory2D::state_at(double t_s) const
 {

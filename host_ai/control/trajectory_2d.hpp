@@ -95,16 +95,16 @@ struct Command2D {
 
 struct Trajectory2D {
     State2D start;
-    Profile1D x, y, rot; // rot: from angle 0 to the wrapped angle error
+    Profile1D x, y, rot;                     // rot: from angle 0 to the wrapped angle error
     double split_sin = 0.0, split_cos = 1.0; // the split: sin(alpha), cos(alpha)
-    double alpha_rad() const;                 // atan2(split_sin, split_cos)
-    double translation_time_s = 0.0; // max(t_x, t_y)
-    double total_time_s = 0.0;       // max(translation, rotation)
+    double alpha_rad() const;                // atan2(split_sin, split_cos)
+    double translation_time_s = 0.0;         // max(t_x, t_y)
+    double total_time_s = 0.0;               // max(translation, rotation)
     SyncStatus sync = SyncStatus::Synchronised;
-    int iterations = 0;                  // search steps used (all attempts)
+    int iterations = 0;                      // search steps used (all attempts)
     bool x_slowed = false, y_slowed = false; // axis runs a fixed-duration (slower) profile
-    double final_vel_scale = 1.0;        // < 1 when the fallback reduced the final velocity
-    bool final_velocity_clamped = false; // |v1| exceeded the limits and was scaled down
+    double final_vel_scale = 1.0;            // < 1 when the fallback reduced the final velocity
+    bool final_velocity_clamped = false;     // |v1| exceeded the limits and was scaled down
     double rot_acc_factor = 1.0;
     bool rotation_fits = true; // rotation ends within the translation time
 
@@ -116,6 +116,5 @@ struct Trajectory2D {
 // Throws std::invalid_argument for non-positive or non-finite limits.
 Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limits2D &limits,
                            const Trajectory2DOptions &options = {});
-
 
 } // namespace skuba::ai

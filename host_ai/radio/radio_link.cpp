@@ -38,10 +38,13 @@ skuba::radio_frame_t RadioLink::encode(const RadioCommand &cmd, int64_t utime)
             const double sy = m[3] * vx + m[4] * vy + m[5] * w;
             const double sw = m[6] * vx + m[7] * vy + m[8] * w;
             const double speed = std::hypot(sx, sy);
-            const double scale = speed > correction_->max_speed_m_s ? correction_->max_speed_m_s / speed : 1.0;
+            const double scale =
+                speed > correction_->max_speed_m_s ? correction_->max_speed_m_s / speed : 1.0;
             vx = std::isfinite(sx) ? sx * scale : 0.0;
             vy = std::isfinite(sy) ? sy * scale : 0.0;
-            w = std::isfinite(sw) ? std::clamp(sw, -correction_->max_omega_rad_s, correction_->max_omega_rad_s) : 0.0;
+            w = std::isfinite(sw)
+                    ? std::clamp(sw, -correction_->max_omega_rad_s, correction_->max_omega_rad_s)
+                    : 0.0;
         }
         c.vx_mm_s = clamp_round(vx * 1000.0, RADIO_VXY_MAX_MM_S);
         c.vy_mm_s = clamp_round(vy * 1000.0, RADIO_VXY_MAX_MM_S);

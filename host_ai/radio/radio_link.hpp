@@ -14,7 +14,6 @@
 
 namespace skuba::ai {
 
-
 // What the AI wants from one robot for the next frame, in SI units, robot frame.
 struct RadioCommand {
     int robot_id = 0;

@@ -9,7 +9,7 @@ bool GameStateTracker::is_ours(RefereeCommand yellow_variant, RefereeCommand cmd
 }
 
 void GameStateTracker::on_referee(int8_t command, int32_t command_counter,
-                                 const Eigen::Vector2d &placement_target_m, int goalie_id)
+                                  const Eigen::Vector2d &placement_target_m, int goalie_id)
 {
     state_.goalie_id = goalie_id;
     if (command_counter == last_counter_) {

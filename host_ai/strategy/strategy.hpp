@@ -98,7 +98,7 @@ struct StrategyConfig {
     double shot_speed_m_s = 4.5;          // flat shots: the kicker exceeded 6.5 m/s when asked 5.5
     double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver
     double ball_rolling_decel_m_s2 = 0.4; // when StrategyInput has no estimate
-    double max_kick_speed_m_s = 5.0; // what we ever ask for (rules: 6.5 m/s)
+    double max_kick_speed_m_s = 5.0;      // what we ever ask for (rules: 6.5 m/s)
     double chip_angle_rad = 0.785398;     // the chip kicker's launch angle (45 deg)
     double max_chip_speed_m_s = 6.0;
     double robot_max_speed_m_s = 3.0;

@@ -5,7 +5,7 @@
 namespace skuba::ai {
 
 BallStep advance_ball(const BallModelParams &p, double speed_m_s, bool sliding, double switch_speed_m_s,
-                     double dt_s)
+                      double dt_s)
 {
     BallStep out;
     double s = std::max(0.0, speed_m_s);

@@ -18,7 +18,7 @@ struct BallStep {
 // Advances a ball with the given speed and phase by dt_s. Exact for the piecewise
 // constant deceleration.
 BallStep advance_ball(const BallModelParams &p, double speed_m_s, bool sliding, double switch_speed_m_s,
-                     double dt_s);
+                      double dt_s);
 
 struct BallStop {
     double distance_m = 0.0; // distance still to travel

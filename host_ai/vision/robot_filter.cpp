@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/LU>
 #include "common/constants.hpp"
+#include <Eigen/LU>
 
 namespace skuba::ai {
 

@@ -17,7 +17,6 @@ using RobotState = Eigen::Matrix<double, 6, 1>;
 using RobotCov = Eigen::Matrix<double, 6, 6>;
 using RobotMeas = Eigen::Vector3d;
 
-
 // The commands sent to one robot: robot-frame (vx_m_s, vy_m_s, omega_rad_s), each taking
 // effect at its time and staying in effect until the next one or cmd_timeout_s.
 class CommandHistory {

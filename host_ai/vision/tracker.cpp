@@ -47,7 +47,7 @@ void Tracker::apply(const Frame &frame, const Config &cfg, const OwnCommands &ow
 }
 
 void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, double t, const Config &cfg,
-                          const OwnCommands &own_commands)
+                           const OwnCommands &own_commands)
 {
     const int ti = static_cast<int>(team);
     // Detections are few (at most a handful per id): group by id with a small scan.

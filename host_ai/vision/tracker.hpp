@@ -73,7 +73,7 @@ public:
 
 private:
     void apply_robots(Team team, const std::vector<RobotDetection> &dets, double t_s, const Config &cfg,
-                     const OwnCommands &own_commands);
+                      const OwnCommands &own_commands);
     void apply_ball(const std::vector<BallDetection> &dets, double t_s, const Config &cfg);
     void expire(double t_s, const Config &cfg);
 };

@@ -119,8 +119,10 @@ void AutorefClient::step(int timeout_ms)
         if (state_ == State::Disconnected) {
             return;
         }
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-        conn_.poll(static_cast<int>(std::max<long long>(0, left)), [this](const std::string &p) { on_frame(p); });
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+        conn_.poll(static_cast<int>(std::max<long long>(0, left)),
+                   [this](const std::string &p) { on_frame(p); });
         if (!conn_.connected() && state_ != State::Disconnected) {
             fail("connection lost: " + conn_.last_error());
             return;
@@ -131,7 +133,8 @@ void AutorefClient::step(int timeout_ms)
 
 AutorefBridge::AutorefBridge(Bus &bus, AutorefClient &client, TimeBase time) : client_(client), time_(time)
 {
-    bus.subscribe<skuba::game_event_t>(channel::kGameEvents, [this](const skuba::game_event_t &e) { on_event(e); });
+    bus.subscribe<skuba::game_event_t>(channel::kGameEvents,
+                                       [this](const skuba::game_event_t &e) { on_event(e); });
 }
 
 void AutorefBridge::on_event(const skuba::game_event_t &e)
@@ -141,7 +144,7 @@ void AutorefBridge::on_event(const skuba::game_event_t &e)
         ++unmappable_;
         return;
     }
-    g.clear_origin();  // the controller ignores it from autorefs and names the autoref itself
+    g.clear_origin(); // the controller ignores it from autorefs and names the autoref itself
     client_.queue(g);
 }
 

@@ -33,7 +33,7 @@ struct AutorefOptions {
     int send_timeout_ms = 1000;
     int backoff_min_ms = 100;
     int backoff_max_ms = 5000;
-    std::size_t max_queue = 1000;  // older events are dropped (counted) beyond this
+    std::size_t max_queue = 1000; // older events are dropped (counted) beyond this
 };
 
 struct AutorefStats {
@@ -43,7 +43,7 @@ struct AutorefStats {
     std::uint64_t events_sent = 0;
     std::uint64_t events_accepted = 0;
     std::uint64_t events_rejected = 0;
-    std::uint64_t events_dropped = 0;  // queue overflow
+    std::uint64_t events_dropped = 0; // queue overflow
     std::uint64_t replies_unexpected = 0;
 };
 

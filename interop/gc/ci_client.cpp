@@ -124,7 +124,8 @@ int CiClient::read(int timeout_ms, const std::function<void(const ssl_gc::Refere
     });
 }
 
-bool CiClient::exchange(const ssl_gc::CiInput &input, const std::function<void(const ssl_gc::Referee &)> &on_referee)
+bool CiClient::exchange(const ssl_gc::CiInput &input,
+                        const std::function<void(const ssl_gc::Referee &)> &on_referee)
 {
     if (!conn_.send(input, opt_.io_timeout_ms)) {
         return false;
@@ -134,7 +135,8 @@ bool CiClient::exchange(const ssl_gc::CiInput &input, const std::function<void(c
     int got = 0;
     while (got == 0 && conn_.connected()) {
         const auto left =
-            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now())
+                .count();
         if (left <= 0) {
             ++stats_.timeouts;
             break;
@@ -151,9 +153,11 @@ int CiClient::poll(int timeout_ms, const std::function<void(const ssl_gc::Refere
     return read(timeout_ms, on_referee);
 }
 
-CiBridge::CiBridge(Bus &bus, CiClient &client, std::int64_t period_us) : bus_(bus), client_(client), period_us_(period_us)
+CiBridge::CiBridge(Bus &bus, CiClient &client, std::int64_t period_us)
+    : bus_(bus), client_(client), period_us_(period_us)
 {
-    bus_.subscribe<skuba::ground_truth_t>(channel::kGroundTruth, [this](const skuba::ground_truth_t &gt) { feed(gt); });
+    bus_.subscribe<skuba::ground_truth_t>(channel::kGroundTruth,
+                                          [this](const skuba::ground_truth_t &gt) { feed(gt); });
 }
 
 bool CiBridge::feed(const skuba::ground_truth_t &gt)
@@ -165,8 +169,8 @@ bool CiBridge::feed(const skuba::ground_truth_t &gt)
     const std::int64_t t_ns = client_.options().epoch_ns + gt.utime * 1000;
     ssl_gc::CiInput in;
     in.set_timestamp(t_ns);
-    *in.mutable_tracker_packet() =
-        tracker_packet(gt, client_.options().tracker_uuid, client_.options().source_name, frame_++, t_ns * 1e-9);
+    *in.mutable_tracker_packet() = tracker_packet(gt, client_.options().tracker_uuid,
+                                                  client_.options().source_name, frame_++, t_ns * 1e-9);
     for (auto &p : pending_) {
         *in.add_api_inputs() = std::move(p);
     }

@@ -33,8 +33,8 @@ inline constexpr std::int64_t kCiEpochNs = 1'700'000'000'000'000'000;
 struct CiOptions {
     std::string host = "127.0.0.1";
     std::uint16_t port = 10009;
-    int io_timeout_ms = 2000;       // for each send, and for the first output after an input
-    std::string tracker_uuid;       // empty: a random UUID
+    int io_timeout_ms = 2000; // for each send, and for the first output after an input
+    std::string tracker_uuid; // empty: a random UUID
     std::string source_name = "skuba";
     std::int64_t epoch_ns = kCiEpochNs;
 };
@@ -43,8 +43,8 @@ struct CiStats {
     std::uint64_t inputs = 0;
     std::uint64_t outputs = 0;
     std::uint64_t referees = 0;
-    std::uint64_t unmappable = 0;   // outputs without a usable Referee
-    std::uint64_t timeouts = 0;     // inputs the controller did not answer in time
+    std::uint64_t unmappable = 0; // outputs without a usable Referee
+    std::uint64_t timeouts = 0;   // inputs the controller did not answer in time
 };
 
 // The tracker packet the controller reads: ball and robots from ground truth (m, m/s, rad).
@@ -67,7 +67,8 @@ public:
     bool connected() const { return conn_.connected(); }
     // Sends the input, waits up to io_timeout_ms for the first output, then takes every
     // output already there; calls on_referee for each Referee. false if the link broke.
-    bool exchange(const ssl_gc::CiInput &input, const std::function<void(const ssl_gc::Referee &)> &on_referee);
+    bool exchange(const ssl_gc::CiInput &input,
+                  const std::function<void(const ssl_gc::Referee &)> &on_referee);
     // Reads outputs that arrive without an input (changes made in the controller's UI).
     int poll(int timeout_ms, const std::function<void(const ssl_gc::Referee &)> &on_referee);
 

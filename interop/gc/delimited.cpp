@@ -23,7 +23,7 @@ std::optional<std::uint64_t> parse_varint(const std::uint8_t *data, std::size_t 
         }
         const std::uint8_t b = data[i];
         if (i == 9 && b > 1) {
-            return std::nullopt;  // more than 64 bits
+            return std::nullopt; // more than 64 bits
         }
         value |= static_cast<std::uint64_t>(b & 0x7F) << (7 * i);
         if ((b & 0x80) == 0) {

@@ -2,7 +2,6 @@
 // which fields of each event's sub-message (docs/ssl_interop.md, game events).
 #include "interop/gc/referee_map.hpp"
 
-
 namespace skuba::gc {
 
 namespace {
@@ -98,34 +97,58 @@ bool to_league(const skuba::game_event_t &e, const TimeBase &opt, ssl_gc::GameEv
         out.set_created_timestamp(static_cast<std::uint64_t>(e.utime + opt.time_offset_us));
     }
     switch (e.type) {
-    case E::TYPE_BALL_LEFT_FIELD_TOUCH_LINE: by_bot_loc(e, out.mutable_ball_left_field_touch_line()); break;
-    case E::TYPE_BALL_LEFT_FIELD_GOAL_LINE: by_bot_loc(e, out.mutable_ball_left_field_goal_line()); break;
-    case E::TYPE_AIMLESS_KICK: by_bot_loc(e, out.mutable_aimless_kick()); kick_loc(e, out.mutable_aimless_kick()); break;
+    case E::TYPE_BALL_LEFT_FIELD_TOUCH_LINE:
+        by_bot_loc(e, out.mutable_ball_left_field_touch_line());
+        break;
+    case E::TYPE_BALL_LEFT_FIELD_GOAL_LINE:
+        by_bot_loc(e, out.mutable_ball_left_field_goal_line());
+        break;
+    case E::TYPE_AIMLESS_KICK:
+        by_bot_loc(e, out.mutable_aimless_kick());
+        kick_loc(e, out.mutable_aimless_kick());
+        break;
     case E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA: {
         auto *m = out.mutable_attacker_too_close_to_defense_area();
         by_bot_loc(e, m);
         m->set_distance(e.distance);
         ball_loc(e, m);
     } break;
-    case E::TYPE_DEFENDER_IN_DEFENSE_AREA: by_bot_loc(e, out.mutable_defender_in_defense_area()); out.mutable_defender_in_defense_area()->set_distance(e.distance); break;
-    case E::TYPE_BOUNDARY_CROSSING: by(e, out.mutable_boundary_crossing()); loc(e, out.mutable_boundary_crossing()); break;
-    case E::TYPE_KEEPER_HELD_BALL: by(e, out.mutable_keeper_held_ball()); loc(e, out.mutable_keeper_held_ball()); out.mutable_keeper_held_ball()->set_duration(e.duration); break;
+    case E::TYPE_DEFENDER_IN_DEFENSE_AREA:
+        by_bot_loc(e, out.mutable_defender_in_defense_area());
+        out.mutable_defender_in_defense_area()->set_distance(e.distance);
+        break;
+    case E::TYPE_BOUNDARY_CROSSING:
+        by(e, out.mutable_boundary_crossing());
+        loc(e, out.mutable_boundary_crossing());
+        break;
+    case E::TYPE_KEEPER_HELD_BALL:
+        by(e, out.mutable_keeper_held_ball());
+        loc(e, out.mutable_keeper_held_ball());
+        out.mutable_keeper_held_ball()->set_duration(e.duration);
+        break;
     case E::TYPE_BOT_DRIBBLED_BALL_TOO_FAR: {
         auto *m = out.mutable_bot_dribbled_ball_too_far();
         by(e, m);
         bot(e, m);
-        if (e.has_kick_location) vec(e.kick_location_x, e.kick_location_y, m->mutable_start());
-        if (e.has_end_location) vec(e.end_location_x, e.end_location_y, m->mutable_end());
+        if (e.has_kick_location)
+            vec(e.kick_location_x, e.kick_location_y, m->mutable_start());
+        if (e.has_end_location)
+            vec(e.end_location_x, e.end_location_y, m->mutable_end());
     } break;
     case E::TYPE_BOT_PUSHED_BOT: {
         auto *m = out.mutable_bot_pushed_bot();
         by(e, m);
-        if (e.by_bot >= 0) m->set_violator(static_cast<std::uint32_t>(e.by_bot));
-        if (e.victim_bot >= 0) m->set_victim(static_cast<std::uint32_t>(e.victim_bot));
+        if (e.by_bot >= 0)
+            m->set_violator(static_cast<std::uint32_t>(e.by_bot));
+        if (e.victim_bot >= 0)
+            m->set_victim(static_cast<std::uint32_t>(e.victim_bot));
         loc(e, m);
         m->set_pushed_distance(e.distance);
     } break;
-    case E::TYPE_ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA: by_bot_loc(e, out.mutable_attacker_touched_ball_in_defense_area()); out.mutable_attacker_touched_ball_in_defense_area()->set_distance(e.distance); break;
+    case E::TYPE_ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA:
+        by_bot_loc(e, out.mutable_attacker_touched_ball_in_defense_area());
+        out.mutable_attacker_touched_ball_in_defense_area()->set_distance(e.distance);
+        break;
     case E::TYPE_BOT_KICKED_BALL_TOO_FAST: {
         auto *m = out.mutable_bot_kicked_ball_too_fast();
         by_bot_loc(e, m);
@@ -135,8 +158,10 @@ bool to_league(const skuba::game_event_t &e, const TimeBase &opt, ssl_gc::GameEv
     case E::TYPE_BOT_CRASH_UNIQUE: {
         auto *m = out.mutable_bot_crash_unique();
         by(e, m);
-        if (e.by_bot >= 0) m->set_violator(static_cast<std::uint32_t>(e.by_bot));
-        if (e.victim_bot >= 0) m->set_victim(static_cast<std::uint32_t>(e.victim_bot));
+        if (e.by_bot >= 0)
+            m->set_violator(static_cast<std::uint32_t>(e.by_bot));
+        if (e.victim_bot >= 0)
+            m->set_victim(static_cast<std::uint32_t>(e.victim_bot));
         loc(e, m);
         m->set_crash_speed(e.speed);
         m->set_speed_diff(e.speed_diff);
@@ -144,20 +169,38 @@ bool to_league(const skuba::game_event_t &e, const TimeBase &opt, ssl_gc::GameEv
     } break;
     case E::TYPE_BOT_CRASH_DRAWN: {
         auto *m = out.mutable_bot_crash_drawn();
-        if (e.by_bot >= 0) m->set_bot_blue(static_cast<std::uint32_t>(e.by_bot));
-        if (e.victim_bot >= 0) m->set_bot_yellow(static_cast<std::uint32_t>(e.victim_bot));
+        if (e.by_bot >= 0)
+            m->set_bot_blue(static_cast<std::uint32_t>(e.by_bot));
+        if (e.victim_bot >= 0)
+            m->set_bot_yellow(static_cast<std::uint32_t>(e.victim_bot));
         loc(e, m);
         m->set_crash_speed(e.speed);
         m->set_speed_diff(e.speed_diff);
         m->set_crash_angle(e.crash_angle);
     } break;
-    case E::TYPE_DEFENDER_TOO_CLOSE_TO_KICK_POINT: by_bot_loc(e, out.mutable_defender_too_close_to_kick_point()); out.mutable_defender_too_close_to_kick_point()->set_distance(e.distance); break;
-    case E::TYPE_BOT_TOO_FAST_IN_STOP: by_bot_loc(e, out.mutable_bot_too_fast_in_stop()); out.mutable_bot_too_fast_in_stop()->set_speed(e.speed); break;
-    case E::TYPE_BOT_INTERFERED_PLACEMENT: by_bot_loc(e, out.mutable_bot_interfered_placement()); break;
-    case E::TYPE_POSSIBLE_GOAL: goal(e, opt.time_offset_us, out.mutable_possible_goal()); break;
-    case E::TYPE_GOAL: goal(e, opt.time_offset_us, out.mutable_goal()); break;
-    case E::TYPE_INVALID_GOAL: goal(e, opt.time_offset_us, out.mutable_invalid_goal()); break;
-    case E::TYPE_ATTACKER_DOUBLE_TOUCHED_BALL: by_bot_loc(e, out.mutable_attacker_double_touched_ball()); break;
+    case E::TYPE_DEFENDER_TOO_CLOSE_TO_KICK_POINT:
+        by_bot_loc(e, out.mutable_defender_too_close_to_kick_point());
+        out.mutable_defender_too_close_to_kick_point()->set_distance(e.distance);
+        break;
+    case E::TYPE_BOT_TOO_FAST_IN_STOP:
+        by_bot_loc(e, out.mutable_bot_too_fast_in_stop());
+        out.mutable_bot_too_fast_in_stop()->set_speed(e.speed);
+        break;
+    case E::TYPE_BOT_INTERFERED_PLACEMENT:
+        by_bot_loc(e, out.mutable_bot_interfered_placement());
+        break;
+    case E::TYPE_POSSIBLE_GOAL:
+        goal(e, opt.time_offset_us, out.mutable_possible_goal());
+        break;
+    case E::TYPE_GOAL:
+        goal(e, opt.time_offset_us, out.mutable_goal());
+        break;
+    case E::TYPE_INVALID_GOAL:
+        goal(e, opt.time_offset_us, out.mutable_invalid_goal());
+        break;
+    case E::TYPE_ATTACKER_DOUBLE_TOUCHED_BALL:
+        by_bot_loc(e, out.mutable_attacker_double_touched_ball());
+        break;
     case E::TYPE_PLACEMENT_SUCCEEDED: {
         auto *m = out.mutable_placement_succeeded();
         by(e, m);
@@ -165,10 +208,20 @@ bool to_league(const skuba::game_event_t &e, const TimeBase &opt, ssl_gc::GameEv
         m->set_precision(e.precision);
         m->set_distance(e.distance);
     } break;
-    case E::TYPE_NO_PROGRESS_IN_GAME: loc(e, out.mutable_no_progress_in_game()); out.mutable_no_progress_in_game()->set_time(e.duration); break;
-    case E::TYPE_PLACEMENT_FAILED: by(e, out.mutable_placement_failed()); out.mutable_placement_failed()->set_remaining_distance(e.distance); break;
-    case E::TYPE_MULTIPLE_CARDS: by(e, out.mutable_multiple_cards()); break;
-    case E::TYPE_MULTIPLE_FOULS: by(e, out.mutable_multiple_fouls()); break;
+    case E::TYPE_NO_PROGRESS_IN_GAME:
+        loc(e, out.mutable_no_progress_in_game());
+        out.mutable_no_progress_in_game()->set_time(e.duration);
+        break;
+    case E::TYPE_PLACEMENT_FAILED:
+        by(e, out.mutable_placement_failed());
+        out.mutable_placement_failed()->set_remaining_distance(e.distance);
+        break;
+    case E::TYPE_MULTIPLE_CARDS:
+        by(e, out.mutable_multiple_cards());
+        break;
+    case E::TYPE_MULTIPLE_FOULS:
+        by(e, out.mutable_multiple_fouls());
+        break;
     case E::TYPE_TOO_MANY_ROBOTS: {
         auto *m = out.mutable_too_many_robots();
         by(e, m);
@@ -176,7 +229,8 @@ bool to_league(const skuba::game_event_t &e, const TimeBase &opt, ssl_gc::GameEv
         m->set_num_robots_on_field(e.num_robots_on_field);
         ball_loc(e, m);
     } break;
-    default: break;  // a type without a sub-message here: type only
+    default:
+        break; // a type without a sub-message here: type only
     }
     return true;
 }
@@ -197,7 +251,8 @@ std::int8_t id(std::uint32_t v) { return static_cast<std::int8_t>(v > 127 ? 127 
 template <class M> void get_by(const M &m, E &e) { e.by_team = team(m.by_team()); }
 template <class M> void get_bot(const M &m, E &e)
 {
-    if (m.has_by_bot()) e.by_bot = id(m.by_bot());
+    if (m.has_by_bot())
+        e.by_bot = id(m.by_bot());
 }
 template <class M> void get_loc(const M &m, E &e)
 {
@@ -233,13 +288,17 @@ template <class M> void get_by_bot_loc(const M &m, E &e)
 void get_goal(const G::Goal &m, std::int64_t offset_us, E &e)
 {
     get_by(m, e);
-    if (m.has_kicking_team()) e.kicking_team = team(m.kicking_team());
-    if (m.has_kicking_bot()) e.by_bot = id(m.kicking_bot());
+    if (m.has_kicking_team())
+        e.kicking_team = team(m.kicking_team());
+    if (m.has_kicking_bot())
+        e.by_bot = id(m.kicking_bot());
     get_loc(m, e);
     get_kick(m, e);
     e.max_ball_height = m.max_ball_height();
-    e.num_robots_on_field = static_cast<std::int16_t>(m.num_robots_by_team() > 32767 ? 32767 : m.num_robots_by_team());
-    if (m.has_last_touch_by_team()) e.last_touch_by_team_us = static_cast<std::int64_t>(m.last_touch_by_team()) - offset_us;
+    e.num_robots_on_field =
+        static_cast<std::int16_t>(m.num_robots_by_team() > 32767 ? 32767 : m.num_robots_by_team());
+    if (m.has_last_touch_by_team())
+        e.last_touch_by_team_us = static_cast<std::int64_t>(m.last_touch_by_team()) - offset_us;
     e.message = m.message();
 }
 
@@ -250,37 +309,78 @@ bool from_league(const ssl_gc::GameEvent &g, const TimeBase &opt, skuba::game_ev
     clear(e);
     e.type = static_cast<std::int16_t>(g.type());
     e.origin = g.origin_size() > 0 ? g.origin(0) : std::string();
-    e.utime = g.has_created_timestamp() ? static_cast<std::int64_t>(g.created_timestamp()) - opt.time_offset_us : 0;
+    e.utime =
+        g.has_created_timestamp() ? static_cast<std::int64_t>(g.created_timestamp()) - opt.time_offset_us : 0;
     switch (g.event_case()) {
-    case G::kBallLeftFieldTouchLine: get_by_bot_loc(g.ball_left_field_touch_line(), e); break;
-    case G::kBallLeftFieldGoalLine: get_by_bot_loc(g.ball_left_field_goal_line(), e); break;
-    case G::kAimlessKick: get_by_bot_loc(g.aimless_kick(), e); get_kick(g.aimless_kick(), e); break;
-    case G::kAttackerTooCloseToDefenseArea: get_by_bot_loc(g.attacker_too_close_to_defense_area(), e); e.distance = g.attacker_too_close_to_defense_area().distance(); get_ball(g.attacker_too_close_to_defense_area(), e); break;
-    case G::kDefenderInDefenseArea: get_by_bot_loc(g.defender_in_defense_area(), e); e.distance = g.defender_in_defense_area().distance(); break;
-    case G::kBoundaryCrossing: get_by(g.boundary_crossing(), e); get_loc(g.boundary_crossing(), e); break;
-    case G::kKeeperHeldBall: get_by(g.keeper_held_ball(), e); get_loc(g.keeper_held_ball(), e); e.duration = g.keeper_held_ball().duration(); break;
+    case G::kBallLeftFieldTouchLine:
+        get_by_bot_loc(g.ball_left_field_touch_line(), e);
+        break;
+    case G::kBallLeftFieldGoalLine:
+        get_by_bot_loc(g.ball_left_field_goal_line(), e);
+        break;
+    case G::kAimlessKick:
+        get_by_bot_loc(g.aimless_kick(), e);
+        get_kick(g.aimless_kick(), e);
+        break;
+    case G::kAttackerTooCloseToDefenseArea:
+        get_by_bot_loc(g.attacker_too_close_to_defense_area(), e);
+        e.distance = g.attacker_too_close_to_defense_area().distance();
+        get_ball(g.attacker_too_close_to_defense_area(), e);
+        break;
+    case G::kDefenderInDefenseArea:
+        get_by_bot_loc(g.defender_in_defense_area(), e);
+        e.distance = g.defender_in_defense_area().distance();
+        break;
+    case G::kBoundaryCrossing:
+        get_by(g.boundary_crossing(), e);
+        get_loc(g.boundary_crossing(), e);
+        break;
+    case G::kKeeperHeldBall:
+        get_by(g.keeper_held_ball(), e);
+        get_loc(g.keeper_held_ball(), e);
+        e.duration = g.keeper_held_ball().duration();
+        break;
     case G::kBotDribbledBallTooFar: {
         const auto &m = g.bot_dribbled_ball_too_far();
         get_by(m, e);
         get_bot(m, e);
-        if (m.has_start()) { e.has_kick_location = true; e.kick_location_x = m.start().x(); e.kick_location_y = m.start().y(); }
-        if (m.has_end()) { e.has_end_location = true; e.end_location_x = m.end().x(); e.end_location_y = m.end().y(); }
+        if (m.has_start()) {
+            e.has_kick_location = true;
+            e.kick_location_x = m.start().x();
+            e.kick_location_y = m.start().y();
+        }
+        if (m.has_end()) {
+            e.has_end_location = true;
+            e.end_location_x = m.end().x();
+            e.end_location_y = m.end().y();
+        }
     } break;
     case G::kBotPushedBot: {
         const auto &m = g.bot_pushed_bot();
         get_by(m, e);
-        if (m.has_violator()) e.by_bot = id(m.violator());
-        if (m.has_victim()) e.victim_bot = id(m.victim());
+        if (m.has_violator())
+            e.by_bot = id(m.violator());
+        if (m.has_victim())
+            e.victim_bot = id(m.victim());
         get_loc(m, e);
         e.distance = m.pushed_distance();
     } break;
-    case G::kAttackerTouchedBallInDefenseArea: get_by_bot_loc(g.attacker_touched_ball_in_defense_area(), e); e.distance = g.attacker_touched_ball_in_defense_area().distance(); break;
-    case G::kBotKickedBallTooFast: get_by_bot_loc(g.bot_kicked_ball_too_fast(), e); e.speed = g.bot_kicked_ball_too_fast().initial_ball_speed(); e.chipped = g.bot_kicked_ball_too_fast().chipped(); break;
+    case G::kAttackerTouchedBallInDefenseArea:
+        get_by_bot_loc(g.attacker_touched_ball_in_defense_area(), e);
+        e.distance = g.attacker_touched_ball_in_defense_area().distance();
+        break;
+    case G::kBotKickedBallTooFast:
+        get_by_bot_loc(g.bot_kicked_ball_too_fast(), e);
+        e.speed = g.bot_kicked_ball_too_fast().initial_ball_speed();
+        e.chipped = g.bot_kicked_ball_too_fast().chipped();
+        break;
     case G::kBotCrashUnique: {
         const auto &m = g.bot_crash_unique();
         get_by(m, e);
-        if (m.has_violator()) e.by_bot = id(m.violator());
-        if (m.has_victim()) e.victim_bot = id(m.victim());
+        if (m.has_violator())
+            e.by_bot = id(m.violator());
+        if (m.has_victim())
+            e.victim_bot = id(m.victim());
         get_loc(m, e);
         e.speed = m.crash_speed();
         e.speed_diff = m.speed_diff();
@@ -288,20 +388,38 @@ bool from_league(const ssl_gc::GameEvent &g, const TimeBase &opt, skuba::game_ev
     } break;
     case G::kBotCrashDrawn: {
         const auto &m = g.bot_crash_drawn();
-        if (m.has_bot_blue()) e.by_bot = id(m.bot_blue());
-        if (m.has_bot_yellow()) e.victim_bot = id(m.bot_yellow());
+        if (m.has_bot_blue())
+            e.by_bot = id(m.bot_blue());
+        if (m.has_bot_yellow())
+            e.victim_bot = id(m.bot_yellow());
         get_loc(m, e);
         e.speed = m.crash_speed();
         e.speed_diff = m.speed_diff();
         e.crash_angle = m.crash_angle();
     } break;
-    case G::kDefenderTooCloseToKickPoint: get_by_bot_loc(g.defender_too_close_to_kick_point(), e); e.distance = g.defender_too_close_to_kick_point().distance(); break;
-    case G::kBotTooFastInStop: get_by_bot_loc(g.bot_too_fast_in_stop(), e); e.speed = g.bot_too_fast_in_stop().speed(); break;
-    case G::kBotInterferedPlacement: get_by_bot_loc(g.bot_interfered_placement(), e); break;
-    case G::kPossibleGoal: get_goal(g.possible_goal(), opt.time_offset_us, e); break;
-    case G::kGoal: get_goal(g.goal(), opt.time_offset_us, e); break;
-    case G::kInvalidGoal: get_goal(g.invalid_goal(), opt.time_offset_us, e); break;
-    case G::kAttackerDoubleTouchedBall: get_by_bot_loc(g.attacker_double_touched_ball(), e); break;
+    case G::kDefenderTooCloseToKickPoint:
+        get_by_bot_loc(g.defender_too_close_to_kick_point(), e);
+        e.distance = g.defender_too_close_to_kick_point().distance();
+        break;
+    case G::kBotTooFastInStop:
+        get_by_bot_loc(g.bot_too_fast_in_stop(), e);
+        e.speed = g.bot_too_fast_in_stop().speed();
+        break;
+    case G::kBotInterferedPlacement:
+        get_by_bot_loc(g.bot_interfered_placement(), e);
+        break;
+    case G::kPossibleGoal:
+        get_goal(g.possible_goal(), opt.time_offset_us, e);
+        break;
+    case G::kGoal:
+        get_goal(g.goal(), opt.time_offset_us, e);
+        break;
+    case G::kInvalidGoal:
+        get_goal(g.invalid_goal(), opt.time_offset_us, e);
+        break;
+    case G::kAttackerDoubleTouchedBall:
+        get_by_bot_loc(g.attacker_double_touched_ball(), e);
+        break;
     case G::kPlacementSucceeded: {
         const auto &m = g.placement_succeeded();
         get_by(m, e);
@@ -309,10 +427,20 @@ bool from_league(const ssl_gc::GameEvent &g, const TimeBase &opt, skuba::game_ev
         e.precision = m.precision();
         e.distance = m.distance();
     } break;
-    case G::kNoProgressInGame: get_loc(g.no_progress_in_game(), e); e.duration = g.no_progress_in_game().time(); break;
-    case G::kPlacementFailed: get_by(g.placement_failed(), e); e.distance = g.placement_failed().remaining_distance(); break;
-    case G::kMultipleCards: get_by(g.multiple_cards(), e); break;
-    case G::kMultipleFouls: get_by(g.multiple_fouls(), e); break;
+    case G::kNoProgressInGame:
+        get_loc(g.no_progress_in_game(), e);
+        e.duration = g.no_progress_in_game().time();
+        break;
+    case G::kPlacementFailed:
+        get_by(g.placement_failed(), e);
+        e.distance = g.placement_failed().remaining_distance();
+        break;
+    case G::kMultipleCards:
+        get_by(g.multiple_cards(), e);
+        break;
+    case G::kMultipleFouls:
+        get_by(g.multiple_fouls(), e);
+        break;
     case G::kTooManyRobots: {
         const auto &m = g.too_many_robots();
         get_by(m, e);
@@ -320,10 +448,10 @@ bool from_league(const ssl_gc::GameEvent &g, const TimeBase &opt, skuba::game_ev
         e.num_robots_on_field = static_cast<std::int16_t>(m.num_robots_on_field());
         get_ball(m, e);
     } break;
-    case G::EVENT_NOT_SET: break;
+    case G::EVENT_NOT_SET:
+        break;
     }
     return true;
 }
 
 } // namespace skuba::gc
-

@@ -15,10 +15,9 @@ namespace skuba::gc {
 
 std::vector<std::string> gc_command_line(const GcProcessOptions &opt)
 {
-    std::vector<std::string> args{opt.path,
-                                  "-timeAcquisitionMode", "ci",
-                                  "-ciAddress", "127.0.0.1:" + std::to_string(opt.ci_port),
-                                  "-address", opt.ui_address};
+    std::vector<std::string> args{
+        opt.path,   "-timeAcquisitionMode", "ci", "-ciAddress", "127.0.0.1:" + std::to_string(opt.ci_port),
+        "-address", opt.ui_address};
     args.insert(args.end(), opt.extra_args.begin(), opt.extra_args.end());
     return args;
 }

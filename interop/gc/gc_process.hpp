@@ -17,7 +17,7 @@
 namespace skuba::gc {
 
 struct GcProcessOptions {
-    std::string path;                  // the ssl-game-controller binary
+    std::string path; // the ssl-game-controller binary
     std::string workdir = ".";
     std::uint16_t ci_port = 10009;
     std::string ui_address = "127.0.0.1:8081";

@@ -9,15 +9,17 @@ namespace {
 
 std::uint32_t u32(std::int64_t v)
 {
-    return static_cast<std::uint32_t>(std::clamp<std::int64_t>(v, 0, std::numeric_limits<std::uint32_t>::max()));
+    return static_cast<std::uint32_t>(
+        std::clamp<std::int64_t>(v, 0, std::numeric_limits<std::uint32_t>::max()));
 }
 
 std::uint64_t u64(std::int64_t v) { return v < 0 ? 0 : static_cast<std::uint64_t>(v); }
 
 std::int64_t i64(std::uint64_t v)
 {
-    return v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) ? std::numeric_limits<std::int64_t>::max()
-                                                                                    : static_cast<std::int64_t>(v);
+    return v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+               ? std::numeric_limits<std::int64_t>::max()
+               : static_cast<std::int64_t>(v);
 }
 
 void team_to_league(const skuba::referee_team_t &in, ssl_gc::Referee::TeamInfo &out)
@@ -50,12 +52,15 @@ void team_from_league(const ssl_gc::Referee::TeamInfo &in, skuba::referee_team_t
     out.timeout_time_us = in.timeout_time();
     out.goalie = static_cast<std::int8_t>(std::min<std::uint32_t>(in.goalkeeper(), 127));
     out.yellow_card_times_us.assign(in.yellow_card_times().begin(),
-                                    in.yellow_card_times().begin() + std::min(in.yellow_card_times_size(), 32767));
+                                    in.yellow_card_times().begin() +
+                                        std::min(in.yellow_card_times_size(), 32767));
     out.n_yellow_card_times = static_cast<std::int16_t>(out.yellow_card_times_us.size());
     out.foul_counter = static_cast<std::int32_t>(std::min<std::uint32_t>(in.foul_counter(), INT32_MAX));
-    out.ball_placement_failures = static_cast<std::int32_t>(std::min<std::uint32_t>(in.ball_placement_failures(), INT32_MAX));
+    out.ball_placement_failures =
+        static_cast<std::int32_t>(std::min<std::uint32_t>(in.ball_placement_failures(), INT32_MAX));
     out.can_place_ball = in.can_place_ball();
-    out.max_allowed_bots = static_cast<std::int32_t>(std::min<std::uint32_t>(in.max_allowed_bots(), INT32_MAX));
+    out.max_allowed_bots =
+        static_cast<std::int32_t>(std::min<std::uint32_t>(in.max_allowed_bots(), INT32_MAX));
     out.ball_placement_failures_reached = in.ball_placement_failures_reached();
 }
 

@@ -11,21 +11,21 @@
 #include <optional>
 #include <string>
 
+#include "skuba/game_event_t.hpp"
+#include "skuba/referee_t.hpp"
 #include "ssl_gc_game_event.pb.h"
 #include "ssl_gc_referee_message.pb.h"
-#include "skuba/referee_t.hpp"
-#include "skuba/game_event_t.hpp"
 
 #include "common/team.hpp"
 
 namespace skuba::gc {
 
 struct TimeBase {
-    std::int64_t time_offset_us = 0;  // league time = our time + offset
+    std::int64_t time_offset_us = 0; // league time = our time + offset
 };
 
 struct ToLeagueOptions : TimeBase {
-    std::string source_identifier;  // the Referee's source_identifier; empty: not sent
+    std::string source_identifier; // the Referee's source_identifier; empty: not sent
 };
 
 // The league's Team enum (YELLOW = 1, BLUE = 2) <-> the project's Team.

@@ -32,7 +32,8 @@ bool decode_referee(const std::string &datagram, const TimeBase &opt, skuba::ref
     return from_league(msg, opt, out);
 }
 
-RefereePublisher::RefereePublisher(Bus &bus, const Options &opt) : sender_(opt.address), unix_time_(opt.unix_time)
+RefereePublisher::RefereePublisher(Bus &bus, const Options &opt)
+    : sender_(opt.address), unix_time_(opt.unix_time)
 {
     map_.source_identifier = opt.source_identifier.empty() ? random_uuid() : opt.source_identifier;
     bus.subscribe<skuba::referee_t>(channel::kReferee, [this](const skuba::referee_t &m) { publish(m); });

@@ -17,10 +17,10 @@
 namespace skuba::gc {
 
 struct RefereeStats {
-    std::uint64_t received = 0;     // messages in (LCM or datagrams)
-    std::uint64_t published = 0;    // messages out
-    std::uint64_t unmappable = 0;   // referee_t with a stage or command the league has not
-    std::uint64_t undecodable = 0;  // datagrams that are not a complete Referee
+    std::uint64_t received = 0;    // messages in (LCM or datagrams)
+    std::uint64_t published = 0;   // messages out
+    std::uint64_t unmappable = 0;  // referee_t with a stage or command the league has not
+    std::uint64_t undecodable = 0; // datagrams that are not a complete Referee
     std::uint64_t send_failures = 0;
 };
 
@@ -30,8 +30,8 @@ bool decode_referee(const std::string &datagram, const TimeBase &opt, skuba::ref
 class RefereePublisher {
 public:
     struct Options {
-        MulticastAddress address;              // default 224.5.23.1:10003 on loopback, TTL 0
-        std::string source_identifier;         // empty: a random UUID
+        MulticastAddress address;      // default 224.5.23.1:10003 on loopback, TTL 0
+        std::string source_identifier; // empty: a random UUID
         // true: timestamps become unix time (offset fixed at the first message from the
         // wall clock); false: the referee's clock as it is
         bool unix_time = true;

@@ -118,8 +118,8 @@ int main(int argc, char **argv)
                 bus.handle_timeout(100);
             }
             const auto &s = pub.stats();
-            std::printf("skuba-gc referee-out: %llu in, %llu sent, %llu unmappable, %llu send failures\n", u(s.received),
-                        u(s.published), u(s.unmappable), u(s.send_failures));
+            std::printf("skuba-gc referee-out: %llu in, %llu sent, %llu unmappable, %llu send failures\n",
+                        u(s.received), u(s.published), u(s.unmappable), u(s.send_failures));
         } else if (mode == "referee-in") {
             gc::RefereeReceiver rx(bus, mc);
             if (!rx.ok()) {
@@ -129,8 +129,8 @@ int main(int argc, char **argv)
                 rx.poll(100);
             }
             const auto &s = rx.stats();
-            std::printf("skuba-gc referee-in: %llu datagrams, %llu published, %llu undecodable\n", u(s.received),
-                        u(s.published), u(s.undecodable));
+            std::printf("skuba-gc referee-in: %llu datagrams, %llu published, %llu undecodable\n",
+                        u(s.received), u(s.published), u(s.undecodable));
         } else if (mode == "autoref") {
             gc::AutorefClient client(ar);
             gc::AutorefBridge bridge(bus, client);
@@ -139,13 +139,14 @@ int main(int argc, char **argv)
                 client.step(5);
             }
             const auto &s = client.stats();
-            std::printf("skuba-gc autoref: registered %llu times (%llu rejected); events queued %llu, sent %llu, "
-                        "accepted %llu, rejected %llu, dropped %llu, unmappable %llu; link: %llu connects, "
-                        "%llu lost, %llu undecodable, %llu oversize\n",
-                        u(s.registrations), u(s.registrations_rejected), u(s.events_queued), u(s.events_sent),
-                        u(s.events_accepted), u(s.events_rejected), u(s.events_dropped), u(bridge.unmappable()),
-                        u(client.link().connects), u(client.link().disconnects), u(client.link().undecodable),
-                        u(client.link().oversize));
+            std::printf(
+                "skuba-gc autoref: registered %llu times (%llu rejected); events queued %llu, sent %llu, "
+                "accepted %llu, rejected %llu, dropped %llu, unmappable %llu; link: %llu connects, "
+                "%llu lost, %llu undecodable, %llu oversize\n",
+                u(s.registrations), u(s.registrations_rejected), u(s.events_queued), u(s.events_sent),
+                u(s.events_accepted), u(s.events_rejected), u(s.events_dropped), u(bridge.unmappable()),
+                u(client.link().connects), u(client.link().disconnects), u(client.link().undecodable),
+                u(client.link().oversize));
         } else {
             gc::GcProcess controller(proc);
             if (!controller.start()) {
@@ -156,8 +157,8 @@ int main(int argc, char **argv)
             gc::CiClient client(copt);
             if (!client.connect(10000)) {
                 throw std::runtime_error("no CI connection to the game controller on port " +
-                                         std::to_string(proc.ci_port) + ": " + client.last_error() + " (its output: " +
-                                         proc.workdir + "/ssl-game-controller.log)");
+                                         std::to_string(proc.ci_port) + ": " + client.last_error() +
+                                         " (its output: " + proc.workdir + "/ssl-game-controller.log)");
             }
             gc::CiBridge bridge(bus, client);
             bridge.queue_input(gc::config_input(ssl_gc::DIV_B, ssl_gc::BLUE));
@@ -170,9 +171,10 @@ int main(int argc, char **argv)
                 client.poll(0, [](const ssl_gc::Referee &) {});
             }
             const auto &s = client.stats();
-            std::printf("skuba-gc ci: %llu inputs, %llu outputs, %llu referee messages published, %llu timeouts%s\n",
-                        u(s.inputs), u(s.outputs), u(bridge.published()), u(s.timeouts),
-                        controller.running() ? "" : (" (" + controller.error() + ")").c_str());
+            std::printf(
+                "skuba-gc ci: %llu inputs, %llu outputs, %llu referee messages published, %llu timeouts%s\n",
+                u(s.inputs), u(s.outputs), u(bridge.published()), u(s.timeouts),
+                controller.running() ? "" : (" (" + controller.error() + ")").c_str());
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-gc: %s\n", e.what());

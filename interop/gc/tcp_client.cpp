@@ -42,7 +42,8 @@ namespace {
 
 int remaining_ms(std::chrono::steady_clock::time_point deadline)
 {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     return left.count() < 0 ? 0 : static_cast<int>(left.count());
 }
 
@@ -56,7 +57,8 @@ bool TcpClient::connect(const std::string &host, std::uint16_t port, int timeout
     hints.ai_socktype = SOCK_STREAM;
     addrinfo *res = nullptr;
     const std::string service = std::to_string(port);
-    if (const int rc = ::getaddrinfo(host.c_str(), service.c_str(), &hints, &res); rc != 0 || res == nullptr) {
+    if (const int rc = ::getaddrinfo(host.c_str(), service.c_str(), &hints, &res);
+        rc != 0 || res == nullptr) {
         error_ = "cannot resolve " + host + ": " + ::gai_strerror(rc);
         return false;
     }

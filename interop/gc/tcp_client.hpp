@@ -59,12 +59,12 @@ private:
 struct LinkStats {
     std::uint64_t connects = 0;
     std::uint64_t connect_failures = 0;
-    std::uint64_t disconnects = 0;   // peer closed, error, or unframeable bytes
+    std::uint64_t disconnects = 0; // peer closed, error, or unframeable bytes
     std::uint64_t frames_in = 0;
     std::uint64_t frames_out = 0;
-    std::uint64_t undecodable = 0;   // frames that are not the expected message (counted by owners)
-    std::uint64_t oversize = 0;      // size prefixes above the limit
-    std::uint64_t bad_prefix = 0;    // size prefixes longer than a varint may be
+    std::uint64_t undecodable = 0; // frames that are not the expected message (counted by owners)
+    std::uint64_t oversize = 0;    // size prefixes above the limit
+    std::uint64_t bad_prefix = 0;  // size prefixes longer than a varint may be
     std::uint64_t send_failures = 0;
 };
 

@@ -46,7 +46,8 @@ bool to_addr(const std::string &text, in_addr &out, std::string &error, const ch
 MulticastSender::MulticastSender(const MulticastAddress &addr) : port_(addr.port)
 {
     in_addr group{}, iface{};
-    if (!to_addr(addr.group, group, error_, "group") || !to_addr(addr.interface_address, iface, error_, "interface")) {
+    if (!to_addr(addr.group, group, error_, "group") ||
+        !to_addr(addr.interface_address, iface, error_, "interface")) {
         return;
     }
     if (!IN_MULTICAST(ntohl(group.s_addr))) {
@@ -80,7 +81,8 @@ bool MulticastSender::send(const std::string &bytes)
     to.sin_family = AF_INET;
     to.sin_port = htons(port_);
     to.sin_addr.s_addr = group_be_;
-    const ssize_t n = ::sendto(fd_.get(), bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr *>(&to), sizeof to);
+    const ssize_t n = ::sendto(fd_.get(), bytes.data(), bytes.size(), 0,
+                               reinterpret_cast<const sockaddr *>(&to), sizeof to);
     if (n != static_cast<ssize_t>(bytes.size())) {
         ++failures_;
         return false;
@@ -92,7 +94,8 @@ bool MulticastSender::send(const std::string &bytes)
 MulticastReceiver::MulticastReceiver(const MulticastAddress &addr)
 {
     in_addr group{}, iface{};
-    if (!to_addr(addr.group, group, error_, "group") || !to_addr(addr.interface_address, iface, error_, "interface")) {
+    if (!to_addr(addr.group, group, error_, "group") ||
+        !to_addr(addr.interface_address, iface, error_, "interface")) {
         return;
     }
     Fd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0));
@@ -100,14 +103,15 @@ MulticastReceiver::MulticastReceiver(const MulticastAddress &addr)
     sockaddr_in local{};
     local.sin_family = AF_INET;
     local.sin_port = htons(addr.port);
-    local.sin_addr.s_addr = group.s_addr;  // receive only this group's datagrams
+    local.sin_addr.s_addr = group.s_addr; // receive only this group's datagrams
     ip_mreq mreq{};
     mreq.imr_multiaddr = group;
     mreq.imr_interface = iface;
     if (!fd.valid() || ::setsockopt(fd.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
         ::bind(fd.get(), reinterpret_cast<const sockaddr *>(&local), sizeof local) != 0 ||
         ::setsockopt(fd.get(), IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
-        error_ = "multicast receiver on " + addr.group + ":" + std::to_string(addr.port) + ": " + std::strerror(errno);
+        error_ = "multicast receiver on " + addr.group + ":" + std::to_string(addr.port) + ": " +
+                 std::strerror(errno);
         return;
     }
     fd_ = std::move(fd);

@@ -8,7 +8,8 @@
 
 namespace skuba::radio_bridge {
 
-Bridge::Bridge(Bus &bus, BridgeOptions opt) : bus_(bus), opt_(std::move(opt)), backoff_ms_(opt_.backoff_min_ms)
+Bridge::Bridge(Bus &bus, BridgeOptions opt)
+    : bus_(bus), opt_(std::move(opt)), backoff_ms_(opt_.backoff_min_ms)
 {
     bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(opt_.team),
                                          [this](const skuba::radio_frame_t &f) { send(f); });
@@ -45,7 +46,8 @@ void Bridge::send(const skuba::radio_frame_t &frame)
     f.team = static_cast<std::uint8_t>(frame.team);
     f.robot_id = frame.robot_id;
     f.sequence = static_cast<std::uint8_t>(frame.sequence & 0xFF);
-    const std::size_t n = std::min<std::size_t>(frame.payload.size(), frame.length < 0 ? 0 : static_cast<std::size_t>(frame.length));
+    const std::size_t n = std::min<std::size_t>(
+        frame.payload.size(), frame.length < 0 ? 0 : static_cast<std::size_t>(frame.length));
     f.payload.assign(frame.payload.begin(), frame.payload.begin() + static_cast<std::ptrdiff_t>(n));
     const auto bytes = (frame.team == team_index(opt_.team) && static_cast<std::size_t>(frame.length) == n)
                            ? encode_frame(f)
@@ -71,7 +73,8 @@ void Bridge::poll(int timeout_ms)
 {
     if (!port_.is_open()) {
         // wait for the back-off, within this call's time
-        std::this_thread::sleep_until(std::min(next_open_, Clock::now() + std::chrono::milliseconds(timeout_ms)));
+        std::this_thread::sleep_until(
+            std::min(next_open_, Clock::now() + std::chrono::milliseconds(timeout_ms)));
         if (Clock::now() >= next_open_) {
             try_open();
         }
@@ -111,20 +114,22 @@ std::string Bridge::report() const
 {
     const auto &d = decoder_.stats();
     char line[512];
-    std::snprintf(line, sizeof line,
-                  "radio bridge %s: %s; to robots %llu, from robots %llu, status %llu; dropped offline %llu, "
-                  "invalid %llu; rx garbage %llu bytes (crc %llu, cobs %llu, length %llu, type %llu, oversize %llu); "
-                  "opened %llu, open failures %llu, lost %llu",
-                  opt_.device.c_str(), port_.is_open() ? "open" : "closed",
-                  static_cast<unsigned long long>(stats_.to_robots), static_cast<unsigned long long>(stats_.from_robots),
-                  static_cast<unsigned long long>(stats_.status_frames),
-                  static_cast<unsigned long long>(stats_.dropped_offline),
-                  static_cast<unsigned long long>(stats_.dropped_invalid),
-                  static_cast<unsigned long long>(d.garbage_bytes), static_cast<unsigned long long>(d.bad_crc),
-                  static_cast<unsigned long long>(d.bad_cobs), static_cast<unsigned long long>(d.bad_length),
-                  static_cast<unsigned long long>(d.bad_type), static_cast<unsigned long long>(d.oversize),
-                  static_cast<unsigned long long>(stats_.opens), static_cast<unsigned long long>(stats_.open_failures),
-                  static_cast<unsigned long long>(stats_.disconnects));
+    std::snprintf(
+        line, sizeof line,
+        "radio bridge %s: %s; to robots %llu, from robots %llu, status %llu; dropped offline %llu, "
+        "invalid %llu; rx garbage %llu bytes (crc %llu, cobs %llu, length %llu, type %llu, oversize %llu); "
+        "opened %llu, open failures %llu, lost %llu",
+        opt_.device.c_str(), port_.is_open() ? "open" : "closed",
+        static_cast<unsigned long long>(stats_.to_robots),
+        static_cast<unsigned long long>(stats_.from_robots),
+        static_cast<unsigned long long>(stats_.status_frames),
+        static_cast<unsigned long long>(stats_.dropped_offline),
+        static_cast<unsigned long long>(stats_.dropped_invalid),
+        static_cast<unsigned long long>(d.garbage_bytes), static_cast<unsigned long long>(d.bad_crc),
+        static_cast<unsigned long long>(d.bad_cobs), static_cast<unsigned long long>(d.bad_length),
+        static_cast<unsigned long long>(d.bad_type), static_cast<unsigned long long>(d.oversize),
+        static_cast<unsigned long long>(stats_.opens), static_cast<unsigned long long>(stats_.open_failures),
+        static_cast<unsigned long long>(stats_.disconnects));
     return line;
 }
 

@@ -31,12 +31,12 @@ struct BridgeOptions {
 };
 
 struct BridgeStats {
-    std::uint64_t to_robots = 0;         // frames written to the base station
-    std::uint64_t from_robots = 0;       // frames from robots published on LCM
-    std::uint64_t status_frames = 0;     // base station status frames
-    std::uint64_t dropped_offline = 0;   // commands while the device was away
-    std::uint64_t dropped_invalid = 0;   // commands that cannot be framed (length, id, team)
-    std::uint64_t wrong_team = 0;        // frames from the base station for the other team
+    std::uint64_t to_robots = 0;       // frames written to the base station
+    std::uint64_t from_robots = 0;     // frames from robots published on LCM
+    std::uint64_t status_frames = 0;   // base station status frames
+    std::uint64_t dropped_offline = 0; // commands while the device was away
+    std::uint64_t dropped_invalid = 0; // commands that cannot be framed (length, id, team)
+    std::uint64_t wrong_team = 0;      // frames from the base station for the other team
     std::uint64_t opens = 0;
     std::uint64_t open_failures = 0;
     std::uint64_t disconnects = 0;

@@ -104,7 +104,7 @@ std::optional<LinkFrame> Decoder::push(std::uint8_t byte)
         return std::nullopt;
     }
     if (buf_.empty()) {
-        return std::nullopt;  // idle delimiters are allowed
+        return std::nullopt; // idle delimiters are allowed
     }
     const std::string raw = std::move(buf_);
     buf_.clear();

@@ -24,17 +24,17 @@ inline constexpr std::size_t kMaxPacket = kHeaderBytes + kMaxPayload + 2;
 inline constexpr std::size_t kMaxEncoded = kMaxPacket + kMaxPacket / 254 + 1;
 
 enum class FrameType : std::uint8_t {
-    ToRobot = 0x01,     // host -> base station: send these on-air bytes to the robot(s)
-    FromRobot = 0x81,   // base station -> host: on-air bytes received from a robot
-    Status = 0x82,      // base station -> host: its own status (payload not interpreted)
+    ToRobot = 0x01,   // host -> base station: send these on-air bytes to the robot(s)
+    FromRobot = 0x81, // base station -> host: on-air bytes received from a robot
+    Status = 0x82,    // base station -> host: its own status (payload not interpreted)
 };
 
 // address: bit 7 team (0 blue, 1 yellow), bit 6 broadcast, bits 3..0 robot id.
 struct LinkFrame {
     FrameType type = FrameType::ToRobot;
-    std::uint8_t team = 0;       // 0 blue, 1 yellow (radio_frame_t numbering)
-    int robot_id = 0;            // 0..15, -1 broadcast
-    std::uint8_t sequence = 0;   // low 8 bits of radio_frame_t.sequence
+    std::uint8_t team = 0;     // 0 blue, 1 yellow (radio_frame_t numbering)
+    int robot_id = 0;          // 0..15, -1 broadcast
+    std::uint8_t sequence = 0; // low 8 bits of radio_frame_t.sequence
     std::vector<std::uint8_t> payload;
 };
 
@@ -49,10 +49,10 @@ std::optional<std::string> encode_frame(const LinkFrame &f);
 
 struct DecodeStats {
     std::uint64_t frames = 0;
-    std::uint64_t garbage_bytes = 0;   // bytes of frames that were dropped, for any reason
-    std::uint64_t oversize = 0;        // no delimiter within kMaxEncoded bytes
+    std::uint64_t garbage_bytes = 0; // bytes of frames that were dropped, for any reason
+    std::uint64_t oversize = 0;      // no delimiter within kMaxEncoded bytes
     std::uint64_t bad_cobs = 0;
-    std::uint64_t bad_length = 0;      // packet shorter than a header or length field wrong
+    std::uint64_t bad_length = 0; // packet shorter than a header or length field wrong
     std::uint64_t bad_crc = 0;
     std::uint64_t bad_type = 0;
 };

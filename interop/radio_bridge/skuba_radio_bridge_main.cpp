@@ -2,11 +2,11 @@
 // port (docs/ssl_interop.md, "Radio bridge").
 //
 //   skuba-radio-bridge --device /dev/ttyACM0 --team blue [--baud 921600] [--stats-s 5]
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <chrono>
 #include <string>
 
 #include <stdexcept>
@@ -53,8 +53,10 @@ int main(int argc, char **argv)
                 const std::string v = args.value();
                 opt.baud = static_cast<int>(skuba::cli::integer(a, v, 9600, 4000000));
                 if (!skuba::radio_bridge::baud_supported(opt.baud)) {
-                    throw std::invalid_argument("--baud: '" + v + "' is not one of 9600, 19200, 38400, 57600, 115200, "
-                                                "230400, 460800, 500000, 921600, 1000000, 2000000, 3000000, 4000000");
+                    throw std::invalid_argument(
+                        "--baud: '" + v +
+                        "' is not one of 9600, 19200, 38400, 57600, 115200, "
+                        "230400, 460800, 500000, 921600, 1000000, 2000000, 3000000, 4000000");
                 }
             } else if (a == "--url") {
                 url = args.value();
@@ -79,7 +81,8 @@ int main(int argc, char **argv)
         if (!bridge.device_open()) {
             std::fprintf(stderr, "skuba-radio-bridge: %s (retrying)\n", bridge.last_error().c_str());
         }
-        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(stats_s));
+        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(stats_s));
         auto next_report = std::chrono::steady_clock::now() + period;
         while (!g_stop) {
             bus.handle_timeout(1);

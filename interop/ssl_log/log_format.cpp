@@ -115,7 +115,8 @@ Reader::Result Reader::next(Record &rec)
         return Result::Corrupt;
     }
     rec.payload.resize(static_cast<std::size_t>(size));
-    if (size > 0 && std::fread(rec.payload.data(), 1, rec.payload.size(), file_.get()) != rec.payload.size()) {
+    if (size > 0 &&
+        std::fread(rec.payload.data(), 1, rec.payload.size(), file_.get()) != rec.payload.size()) {
         return Result::Truncated;
     }
     return Result::Record;

@@ -15,17 +15,17 @@
 
 namespace skuba::ssl_log {
 
-inline constexpr char kHeader[] = "SSL_LOG_FILE";  // 12 characters, no terminator in the file
+inline constexpr char kHeader[] = "SSL_LOG_FILE"; // 12 characters, no terminator in the file
 inline constexpr std::int32_t kVersion = 1;
 inline constexpr std::int32_t kMaxRecordBytes = 16 << 20;
 
 enum class MessageType : std::int32_t {
     Blank = 0,
     Unknown = 1,
-    Vision2010 = 2,     // legacy SSL_WrapperPacket
-    Refbox2013 = 3,     // Referee
-    Vision2014 = 4,     // SSL_WrapperPacket
-    Tracker2020 = 5,    // TrackerWrapperPacket
+    Vision2010 = 2,  // legacy SSL_WrapperPacket
+    Refbox2013 = 3,  // Referee
+    Vision2014 = 4,  // SSL_WrapperPacket
+    Tracker2020 = 5, // TrackerWrapperPacket
     Index2021 = 6,
 };
 
@@ -39,7 +39,11 @@ struct Record {
 };
 
 struct FileCloser {
-    void operator()(std::FILE *f) const { if (f) std::fclose(f); }
+    void operator()(std::FILE *f) const
+    {
+        if (f)
+            std::fclose(f);
+    }
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 

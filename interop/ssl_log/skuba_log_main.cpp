@@ -15,12 +15,11 @@ namespace {
 
 void usage(std::FILE *out)
 {
-    std::fprintf(out,
-                 "usage: skuba-log ssl IN.lcmlog OUT.log [--no-tracker]\n"
-                 "  converts an LCM log to the league's log format (SSL_LOG_FILE version 1):\n"
-                 "  referee -> Referee (type 3), ground truth -> tracker packets (type 5),\n"
-                 "  vision -> SSL_WrapperPacket (type 4) when the vision conversion is built in\n"
-                 "  --no-tracker   leave the ground truth out\n");
+    std::fprintf(out, "usage: skuba-log ssl IN.lcmlog OUT.log [--no-tracker]\n"
+                      "  converts an LCM log to the league's log format (SSL_LOG_FILE version 1):\n"
+                      "  referee -> Referee (type 3), ground truth -> tracker packets (type 5),\n"
+                      "  vision -> SSL_WrapperPacket (type 4) when the vision conversion is built in\n"
+                      "  --no-tracker   leave the ground truth out\n");
 }
 
 unsigned long long u(std::uint64_t v) { return static_cast<unsigned long long>(v); }
@@ -55,6 +54,7 @@ int main(int argc, char **argv)
     std::printf("skuba-log: %llu LCM events -> %llu records in %s (referee %llu, tracker %llu, vision %llu); "
                 "vision skipped %llu, undecodable %llu, unmappable %llu\n",
                 u(r.events), u(r.records), argv[3], u(r.recorder.referee), u(r.recorder.tracker),
-                u(r.recorder.vision), u(r.recorder.vision_skipped), u(r.undecodable), u(r.recorder.unmappable));
+                u(r.recorder.vision), u(r.recorder.vision_skipped), u(r.undecodable),
+                u(r.recorder.unmappable));
     return 0;
 }

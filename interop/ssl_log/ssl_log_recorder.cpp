@@ -12,8 +12,10 @@ Recorder::Recorder(Writer &writer, Options opt) : writer_(writer), opt_(std::mov
 void Recorder::attach(Bus &bus)
 {
     bus.subscribe<skuba::referee_t>(channel::kReferee, [this](const skuba::referee_t &m) { on_referee(m); });
-    bus.subscribe<skuba::ground_truth_t>(channel::kGroundTruth, [this](const skuba::ground_truth_t &m) { on_ground_truth(m); });
-    bus.subscribe<skuba::vision_detection_t>(channel::kVision, [this](const skuba::vision_detection_t &m) { on_vision(m); });
+    bus.subscribe<skuba::ground_truth_t>(channel::kGroundTruth,
+                                         [this](const skuba::ground_truth_t &m) { on_ground_truth(m); });
+    bus.subscribe<skuba::vision_detection_t>(channel::kVision,
+                                             [this](const skuba::vision_detection_t &m) { on_vision(m); });
 }
 
 void Recorder::write(std::int64_t utime, MessageType type, const std::string &bytes)
@@ -39,12 +41,14 @@ void Recorder::on_referee(const skuba::referee_t &m)
 
 void Recorder::on_ground_truth(const skuba::ground_truth_t &m)
 {
-    if (!opt_.tracker || (last_tracker_us_ != INT64_MIN && m.utime - last_tracker_us_ < opt_.tracker_period_us)) {
+    if (!opt_.tracker ||
+        (last_tracker_us_ != INT64_MIN && m.utime - last_tracker_us_ < opt_.tracker_period_us)) {
         return;
     }
     last_tracker_us_ = m.utime;
     const std::int64_t t_ns = opt_.epoch_ns + m.utime * 1000;
-    gc::tracker_packet(m, opt_.tracker_uuid, "skuba-sim", tracker_frame_++, t_ns * 1e-9).SerializeToString(&buf_);
+    gc::tracker_packet(m, opt_.tracker_uuid, "skuba-sim", tracker_frame_++, t_ns * 1e-9)
+        .SerializeToString(&buf_);
     write(m.utime, MessageType::Tracker2020, buf_);
     ++stats_.tracker;
 }
@@ -66,11 +70,15 @@ void Recorder::on_vision(const skuba::vision_detection_t &m)
 
 namespace {
 
-template <class Msg> bool decode(const lcm::LogEvent &ev, Msg &m) { return m.decode(ev.data, 0, ev.datalen) >= 0; }
+template <class Msg> bool decode(const lcm::LogEvent &ev, Msg &m)
+{
+    return m.decode(ev.data, 0, ev.datalen) >= 0;
+}
 
 } // namespace
 
-ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log, const Recorder::Options &opt)
+ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log,
+                              const Recorder::Options &opt)
 {
     ConvertResult res;
     lcm::LogFile in(lcm_log, "r");

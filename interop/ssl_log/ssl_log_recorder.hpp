@@ -42,10 +42,10 @@ class Recorder {
 public:
     struct Options {
         std::int64_t epoch_ns = gc::kCiEpochNs;
-        bool tracker = true;                   // write ground truth as tracker packets
-        std::int64_t tracker_period_us = 10'000;  // at most this often (simulated time)
+        bool tracker = true;                     // write ground truth as tracker packets
+        std::int64_t tracker_period_us = 10'000; // at most this often (simulated time)
         std::string tracker_uuid = "skuba-sim-ground-truth";
-        VisionEncoder vision_encoder;          // empty: vision frames are skipped
+        VisionEncoder vision_encoder; // empty: vision frames are skipped
     };
 
     Recorder(Writer &writer, Options opt);
@@ -72,13 +72,14 @@ private:
 struct ConvertResult {
     bool ok = false;
     std::string error;
-    std::uint64_t events = 0;       // LCM events read
-    std::uint64_t undecodable = 0;  // events on a converted channel that did not decode
-    std::uint64_t records = 0;      // league records written
+    std::uint64_t events = 0;      // LCM events read
+    std::uint64_t undecodable = 0; // events on a converted channel that did not decode
+    std::uint64_t records = 0;     // league records written
     RecorderStats recorder;
 };
 
 // `skuba-log ssl IN OUT`: an LCM event log to the league's log format.
-ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log, const Recorder::Options &opt);
+ConvertResult convert_lcm_log(const std::string &lcm_log, const std::string &ssl_log,
+                              const Recorder::Options &opt);
 
 } // namespace skuba::ssl_log

@@ -23,7 +23,7 @@ void RunLoop::run(const std::function<bool()> &stop, const std::function<void()>
     while (!stop() && (end < 0 || sim_.now_clocks() < end)) {
         if (sim_.paused()) {
             was_paused = true;
-            bus_.handle_timeout(50);            // wait for a message (e.g. the resume), no spinning
+            bus_.handle_timeout(50);           // wait for a message (e.g. the resume), no spinning
             sim_.run_until(sim_.now_clocks()); // dispatches what arrived, the clock stays
             continue;
         }

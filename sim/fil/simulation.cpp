@@ -46,12 +46,13 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
-        bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(team), [this, team](const skuba::radio_frame_t &f) {
-            if (!replaying_) {
-                record(channel::radio_command(team), f);
-                consume_radio(team, f);
-            }
-        });
+        bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(team),
+                                             [this, team](const skuba::radio_frame_t &f) {
+                                                 if (!replaying_) {
+                                                     record(channel::radio_command(team), f);
+                                                     consume_radio(team, f);
+                                                 }
+                                             });
     }
     bus_.subscribe<skuba::sim_control_t>(channel::kSimControl, [this](const skuba::sim_control_t &m) {
         if (!replaying_) {
@@ -75,8 +76,8 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     // physics step), as the firmware boots after the bitstream's ADC sequencer runs.
     scheduler_.add("main boards", clocks_per_period(HAL_TICK_HZ), clocks_per_period(HAL_TICK_HZ),
                    [this](int64_t t) { main_boards(t); });
-    scheduler_.add("kicker boards", clocks_per_period(KICKER_HAL_TICK_HZ), clocks_per_period(KICKER_HAL_TICK_HZ),
-                   [this](int64_t t) { kicker_boards(t); });
+    scheduler_.add("kicker boards", clocks_per_period(KICKER_HAL_TICK_HZ),
+                   clocks_per_period(KICKER_HAL_TICK_HZ), [this](int64_t t) { kicker_boards(t); });
     scheduler_.add("truth", static_cast<int64_t>(kClockHz / cfg_.ground_truth_hz), 0,
                    [this](int64_t) { publish_truth(); });
 }
@@ -298,10 +299,14 @@ skuba::sim_config_t Simulation::describe() const
     c.blue_on_positive_half = cfg_.blue_on_positive_half;
     c.physics_steps_per_tick = static_cast<std::int16_t>(cfg_.physics_steps_per_tick);
     c.ground_truth_hz = cfg_.ground_truth_hz;
-    c.realism = skuba::sim_realism_t{cfg_.camera.position_sigma_m, cfg_.camera.angle_sigma_rad,
-                                     cfg_.camera.latency_s,       cfg_.camera.drop_probability,
-                                     cfg_.radio.latency_s,        cfg_.radio.loss_probability,
-                                     cfg_.radio.duplicate_probability, cfg_.radio.reorder_probability,
+    c.realism = skuba::sim_realism_t{cfg_.camera.position_sigma_m,
+                                     cfg_.camera.angle_sigma_rad,
+                                     cfg_.camera.latency_s,
+                                     cfg_.camera.drop_probability,
+                                     cfg_.radio.latency_s,
+                                     cfg_.radio.loss_probability,
+                                     cfg_.radio.duplicate_probability,
+                                     cfg_.radio.reorder_probability,
                                      cfg_.world.pwm_mode == PwmMode::SwitchLevel};
     return c;
 }
@@ -381,7 +386,8 @@ void Simulation::control(const skuba::sim_control_t &m)
         break;
     }
     for (const auto &p : m.robots) {
-        FirmwareRobot *r = (p.team == 0 || p.team == 1) ? robot(static_cast<Team>(p.team), p.robot_id) : nullptr;
+        FirmwareRobot *r =
+            (p.team == 0 || p.team == 1) ? robot(static_cast<Team>(p.team), p.robot_id) : nullptr;
         if (r == nullptr || !placement_valid(p)) {
             ++stats_.controls_rejected; // no such robot, or a pose no robot can take
             continue;
@@ -418,7 +424,7 @@ namespace {
 
 bool finite_in(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
 
-constexpr double kMaxPlacedSpeed_m_s = 20.0;    // beyond any robot or kick
+constexpr double kMaxPlacedSpeed_m_s = 20.0; // beyond any robot or kick
 constexpr double kMaxPlacedOmega_rad_s = 100.0;
 constexpr double kMaxBallHeight_m = 5.0;
 
@@ -427,7 +433,8 @@ constexpr double kMaxBallHeight_m = 5.0;
 bool Simulation::on_surface(double x_m, double y_m) const
 {
     const FieldGeometry &f = world_->config().field;
-    return finite_in(x_m, f.half_length_m() + f.boundary_width_m) && finite_in(y_m, f.half_width_m() + f.boundary_width_m);
+    return finite_in(x_m, f.half_length_m() + f.boundary_width_m) &&
+           finite_in(y_m, f.half_width_m() + f.boundary_width_m);
 }
 
 bool Simulation::placement_valid(const skuba::sim_robot_placement_t &p) const

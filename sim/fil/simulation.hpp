@@ -1,5 +1,6 @@
 // The firmware-in-the-loop simulation: an ODE world, every robot's two boards running
-// their firmware, the cameras and the radio channels, all scheduled on one simulated clock (scheduler.hpp), talking LCM through a Bus.
+// their firmware, the cameras and the radio channels, all scheduled on one simulated clock (scheduler.hpp),
+// talking LCM through a Bus.
 //
 // Order of events at one instant (a fixed order, so a run is deterministic):
 //   1. physics      one ODE step (one per firmware tick by default); then the FPGA
@@ -27,14 +28,14 @@
 #include "lcm_types/bus/bus.hpp"
 #include "sim/camera.hpp"
 #include "sim/fil/fil_robot.hpp"
-#include "sim/radio_channel.hpp"
 #include "sim/fil/scheduler.hpp"
+#include "sim/radio_channel.hpp"
+#include "sim/thread_pool.hpp"
+#include "sim/world.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/sim_config_t.hpp"
 #include "skuba/sim_control_t.hpp"
 #include "skuba/sim_input_t.hpp"
-#include "sim/thread_pool.hpp"
-#include "sim/world.hpp"
 
 namespace skuba::sim {
 
@@ -67,7 +68,8 @@ struct SimulationStats {
     std::uint64_t radio_to_host_lost = 0;
     std::uint64_t commands_received = 0; // radio_frame_t messages taken from the bus
     std::uint64_t commands_rejected = 0; // of those: a length no radio carries
-    std::uint64_t controls_rejected = 0; // sim_control_t parts refused (unknown robot, non-finite or off-surface values)
+    std::uint64_t controls_rejected =
+        0; // sim_control_t parts refused (unknown robot, non-finite or off-surface values)
 };
 
 class Simulation {
@@ -139,7 +141,6 @@ private:
     std::vector<skuba::sim_input_t> replay_;
     std::size_t replay_next_ = 0;
     bool replaying_ = false;
-
 };
 
 } // namespace skuba::sim

@@ -19,7 +19,8 @@ const char *sim_usage()
            "host)\n"
            "  --log FILE             write an LCM event log of everything published (simulated time stamps)\n"
            "  --replay LOG           repeat the run recorded in LOG (its configuration and every input it\n"
-           "                         consumed, from skuba-sim or skuba-match) bit for bit, as fast as possible;\n"
+           "                         consumed, from skuba-sim or skuba-match) bit for bit, as fast as "
+           "possible;\n"
            "                         with --log the outputs can be compared (tools/compare-logs.py)\n"
            "  --blue-side SIDE       left (blue starts in the -x half, default) or right\n"
            "  --ideal                no vision noise, no radio loss (deterministic sensors)\n"
@@ -45,7 +46,8 @@ SimOptions parse_sim_options(int argc, const char *const *argv)
         } else if (a == "--yellow") {
             o.config.robots_yellow = static_cast<int>(cli::integer(a, args.value(), 0, 16));
         } else if (a == "--seed") {
-            o.config.world.seed = static_cast<uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
+            o.config.world.seed =
+                static_cast<uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
         } else if (a == "--carpet") {
             o.config.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
         } else if (a == "--duration") {

@@ -51,11 +51,11 @@ public:
             }
         });
         sim_.add_task("hil physics hook", clocks_per_period(HAL_TICK_HZ) / cfg.physics_steps_per_tick,
-                     [this](int64_t) {
-                         if (on_physics) {
-                             on_physics(sim_.now_s());
-                         }
-                     });
+                      [this](int64_t) {
+                          if (on_physics) {
+                              on_physics(sim_.now_s());
+                          }
+                      });
         bus_.subscribe<skuba::radio_frame_t>(skuba::channel::radio_feedback(team),
                                              [this](const skuba::radio_frame_t &f) { receive(f); });
     }

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "hil_rig.hpp"
 #include "common/constants.hpp"
+#include "hil_rig.hpp"
 
 namespace skuba::sim {
 namespace {

@@ -29,7 +29,7 @@ MatchOptions short_match(std::uint64_t seed, const std::string &log)
     o.sim.radio.loss_probability = 0.01;
     o.sim.camera.drop_probability = 0.01;
     o.sim.camera.latency_s = 0.02;
-    o.referee.rules.half_us = 30'000'000;      // 30 s halves
+    o.referee.rules.half_us = 30'000'000;     // 30 s halves
     o.referee.rules.half_time_us = 2'000'000; // 2 s break
     o.log = log;
     return o;
@@ -108,7 +108,9 @@ TEST(HilMatch, TwoShortHalvesArePlayedAndEveryBallOutIsFollowedByAPlacementOrAFr
             score_blue = st.score[0];
             score_yellow = st.score[1];
             halves = st.halves_played;
-            EXPECT_EQ(static_cast<int>(m.referee().last_message().stage), static_cast<int>(referee_t::STAGE_POST_GAME)) << "seed " << seed;
+            EXPECT_EQ(static_cast<int>(m.referee().last_message().stage),
+                      static_cast<int>(referee_t::STAGE_POST_GAME))
+                << "seed " << seed;
         } // closes the log
         EXPECT_EQ(halves, 2) << "seed " << seed;
         const LogFacts f = read_log(log);
@@ -143,8 +145,8 @@ TEST(HilMatch, TwoShortHalvesArePlayedAndEveryBallOutIsFollowedByAPlacementOrAFr
                 break; // one check per message
             }
         }
-        std::printf("seed %llu: %d ball-outs, score %d:%d\n", static_cast<unsigned long long>(seed), ball_outs,
-                    score_blue, score_yellow);
+        std::printf("seed %llu: %d ball-outs, score %d:%d\n", static_cast<unsigned long long>(seed),
+                    ball_outs, score_blue, score_yellow);
         // Nothing teleported: no robot moved faster than a robot can between two samples.
         EXPECT_LE(f.max_robot_jump_m, 0.0) << "seed " << seed;
         std::remove(log.c_str());

@@ -21,7 +21,10 @@ struct Event {
     std::int64_t utime;
     std::string channel;
     std::vector<std::uint8_t> data;
-    bool operator==(const Event &o) const { return utime == o.utime && channel == o.channel && data == o.data; }
+    bool operator==(const Event &o) const
+    {
+        return utime == o.utime && channel == o.channel && data == o.data;
+    }
 };
 
 // The simulator's outputs in a log, in order.
@@ -55,6 +58,7 @@ TEST(HilReplay, AReplayOfAMatchLogGivesTheSameVisionGroundTruthAndFeedbackBitFor
         o.referee.rules.half_us = 4'000'000;
         o.referee.rules.half_time_us = 1'000'000;
         o.log = recorded;
+        o.log_full = true; // every output, to compare them all
         match::Match m(o);
         m.run();
     }
@@ -83,7 +87,10 @@ TEST(HilReplay, AReplayOfAMatchLogGivesTheSameVisionGroundTruthAndFeedbackBitFor
         }
     }
     EXPECT_EQ(first_difference, n) << "first difference at event " << first_difference << " ("
-                                   << (first_difference < n ? a[first_difference].channel : "") << ")";
+                                   << (first_difference < n ? a[first_difference].channel : "") << " at "
+                                   << (first_difference < n ? a[first_difference].utime : 0) << " us / "
+                                   << (first_difference < n ? b[first_difference].channel : "") << " at "
+                                   << (first_difference < n ? b[first_difference].utime : 0) << " us)";
     std::remove(recorded.c_str());
     std::remove(replayed.c_str());
 }

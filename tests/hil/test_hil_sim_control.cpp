@@ -3,8 +3,8 @@
 #include <limits>
 #include <vector>
 
-#include "hil_fixture.hpp"
 #include "common/channels.hpp"
+#include "hil_fixture.hpp"
 #include "skuba/radio_frame_t.hpp"
 #include "skuba/sim_control_t.hpp"
 

@@ -32,7 +32,8 @@ const std::vector<Table2Result> &matrix()
     return runs;
 }
 
-TEST(HilTable2Controllers, EveryCaseEndsWithinTheCreepShortfallOf3MetresOnItsLineStoppedWithEveryControllerOnEveryCarpet)
+TEST(HilTable2Controllers,
+     EveryCaseEndsWithinTheCreepShortfallOf3MetresOnItsLineStoppedWithEveryControllerOnEveryCarpet)
 {
     const double d = Table2Options{}.distance_m;
     for (const Table2Result &r : matrix()) {
@@ -80,7 +81,8 @@ TEST(HilTable2Controllers, EveryCaseEndsWithinTheCreepShortfallOf3MetresOnItsLin
 // the wheels slide on carpet 0, and the torque loops, without the back-EMF's damping of a
 // sliding wheel, slide further: their spread is not smaller than the velocity PI's but
 // larger (measured 0.18-0.21 m against 0.11 m; docs/results.md, Table 2).
-TEST(HilTable2Controllers, BelowTheTractionLimitPathSpreadAcrossCarpetsIsTheSameForAllControllersAndAtItTorqueControlSpreadsNoLess)
+TEST(HilTable2Controllers,
+     BelowTheTractionLimitPathSpreadAcrossCarpetsIsTheSameForAllControllersAndAtItTorqueControlSpreadsNoLess)
 {
     for (const Table2Case &c : kTable2Cases) {
         std::map<WheelController, std::vector<double>> ends;

@@ -13,12 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "hil_rig.hpp"
 #include "common/constants.hpp"
+#include "hil_rig.hpp"
 
 namespace skuba::sim {
 namespace {
-
 
 struct Table2Case {
     int number;
@@ -87,7 +86,8 @@ std::string param_name(const testing::TestParamInfo<Param> &info)
 
 class HilTable2 : public testing::TestWithParam<Param> {};
 
-TEST_P(HilTable2, Travels3MetresLessTheCarpetsCreepOnTheFieldAndCruiseTorqueMeetsEq8Within1PercentOfStallOnAverage)
+TEST_P(HilTable2,
+       Travels3MetresLessTheCarpetsCreepOnTheFieldAndCruiseTorqueMeetsEq8Within1PercentOfStallOnAverage)
 {
     const Param p = GetParam();
     SimulationConfig cfg = quiet_config(1, 0);

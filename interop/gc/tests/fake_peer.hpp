@@ -22,7 +22,7 @@ std::string to_hex(const std::string &bytes);
 
 struct Step {
     enum Kind { Send, Expect, Close } kind;
-    std::string bytes;  // Send: what to send; Expect: how many bytes to read and compare
+    std::string bytes; // Send: what to send; Expect: how many bytes to read and compare
 };
 
 class FakePeer {

@@ -53,7 +53,8 @@ TEST_P(EveryEventType, SurvivesTheLeagueBytesWithTypeTeamAndLocationInMetres)
     const TimeBase t{1'700'000'000'000'000};
     ssl_gc::GameEvent g;
     ASSERT_TRUE(to_league(in, t, g));
-    ASSERT_NE(g.event_case(), ssl_gc::GameEvent::EVENT_NOT_SET) << "type " << GetParam() << " has no sub-message";
+    ASSERT_NE(g.event_case(), ssl_gc::GameEvent::EVENT_NOT_SET)
+        << "type " << GetParam() << " has no sub-message";
     EXPECT_EQ(g.type(), GetParam());
     EXPECT_EQ(g.created_timestamp(), 1'700'000'005'000'000u);
     ssl_gc::GameEvent parsed;
@@ -73,16 +74,17 @@ TEST_P(EveryEventType, SurvivesTheLeagueBytesWithTypeTeamAndLocationInMetres)
 
 INSTANTIATE_TEST_SUITE_P(
     RaisedByTheProject, EveryEventType,
-    ::testing::Values(E::TYPE_BALL_LEFT_FIELD_TOUCH_LINE, E::TYPE_BALL_LEFT_FIELD_GOAL_LINE, E::TYPE_AIMLESS_KICK,
-                      E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA, E::TYPE_DEFENDER_IN_DEFENSE_AREA,
-                      E::TYPE_BOUNDARY_CROSSING, E::TYPE_KEEPER_HELD_BALL, E::TYPE_BOT_DRIBBLED_BALL_TOO_FAR,
-                      E::TYPE_BOT_PUSHED_BOT, E::TYPE_ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA,
-                      E::TYPE_BOT_KICKED_BALL_TOO_FAST, E::TYPE_BOT_CRASH_UNIQUE, E::TYPE_BOT_CRASH_DRAWN,
+    ::testing::Values(E::TYPE_BALL_LEFT_FIELD_TOUCH_LINE, E::TYPE_BALL_LEFT_FIELD_GOAL_LINE,
+                      E::TYPE_AIMLESS_KICK, E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA,
+                      E::TYPE_DEFENDER_IN_DEFENSE_AREA, E::TYPE_BOUNDARY_CROSSING, E::TYPE_KEEPER_HELD_BALL,
+                      E::TYPE_BOT_DRIBBLED_BALL_TOO_FAR, E::TYPE_BOT_PUSHED_BOT,
+                      E::TYPE_ATTACKER_TOUCHED_BALL_IN_DEFENSE_AREA, E::TYPE_BOT_KICKED_BALL_TOO_FAST,
+                      E::TYPE_BOT_CRASH_UNIQUE, E::TYPE_BOT_CRASH_DRAWN,
                       E::TYPE_DEFENDER_TOO_CLOSE_TO_KICK_POINT, E::TYPE_BOT_TOO_FAST_IN_STOP,
-                      E::TYPE_BOT_INTERFERED_PLACEMENT, E::TYPE_POSSIBLE_GOAL, E::TYPE_GOAL, E::TYPE_INVALID_GOAL,
-                      E::TYPE_ATTACKER_DOUBLE_TOUCHED_BALL, E::TYPE_PLACEMENT_SUCCEEDED, E::TYPE_NO_PROGRESS_IN_GAME,
-                      E::TYPE_PLACEMENT_FAILED, E::TYPE_MULTIPLE_CARDS, E::TYPE_MULTIPLE_FOULS,
-                      E::TYPE_TOO_MANY_ROBOTS));
+                      E::TYPE_BOT_INTERFERED_PLACEMENT, E::TYPE_POSSIBLE_GOAL, E::TYPE_GOAL,
+                      E::TYPE_INVALID_GOAL, E::TYPE_ATTACKER_DOUBLE_TOUCHED_BALL, E::TYPE_PLACEMENT_SUCCEEDED,
+                      E::TYPE_NO_PROGRESS_IN_GAME, E::TYPE_PLACEMENT_FAILED, E::TYPE_MULTIPLE_CARDS,
+                      E::TYPE_MULTIPLE_FOULS, E::TYPE_TOO_MANY_ROBOTS));
 
 TEST(GameEventMapping, CrashFieldsLandInTheLeaguesNamesAndUnits)
 {

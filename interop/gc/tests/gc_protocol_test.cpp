@@ -21,19 +21,20 @@ using test::Step;
 using test::to_hex;
 
 // Recorded exchange, autoref side (made with the generated Python code).
-const char *kTokenReply = "090a071a05746f6b2d31";                      // controller_reply{next_token "tok-1"}
-const char *kRegistration = "0f0a0d736b7562612d6175746f726566";       // identifier "skuba-autoref"
-const char *kOkReply = "0b0a0908011a05746f6b2d32";                     // status OK, next_token "tok-2"
-const char *kRejectReply = "080a06080212026e6f";                       // status REJECTED, reason "no"
+const char *kTokenReply = "090a071a05746f6b2d31";               // controller_reply{next_token "tok-1"}
+const char *kRegistration = "0f0a0d736b7562612d6175746f726566"; // identifier "skuba-autoref"
+const char *kOkReply = "0b0a0908011a05746f6b2d32";              // status OK, next_token "tok-2"
+const char *kRejectReply = "080a06080212026e6f";                // status REJECTED, reason "no"
 const char *kCrashEvent = "1f121db20117080210021805220a0d0000803f15000000bf2d00002040c00216";
 // Recorded exchange, CI side.
-const char *kCiInput =
-    "7b0880ad8ab6e39fe7cb17126f0a01751205736b7562611a63080011d7a30040fc54d9411a270a0f0d0000003f150000803e1d000000"
-    "00120f0d0000803f15000000001d000000001d0000803f222d0a0408031002120a0d000080bf150000003f1d0000003f220a0d00000000"
-    "15000000002d00000000350000803f";
-const char *kCiOutput =
-    "440a420890cef9c0c1c48203100120012803308080f9c0c1c482033a130a015910001800280030043880c6868f01400042130a014210"
-    "011800280030043880c6868f014000";
+const char *kCiInput = "7b0880ad8ab6e39fe7cb17126f0a01751205736b7562611a63080011d7a30040fc54d9411a270a0f0d000"
+                       "0003f150000803e1d000000"
+                       "00120f0d0000803f15000000001d000000001d0000803f222d0a0408031002120a0d000080bf150000003"
+                       "f1d0000003f220a0d00000000"
+                       "15000000002d00000000350000803f";
+const char *kCiOutput = "440a420890cef9c0c1c48203100120012803308080f9c0c1c482033a130a015910001800280030043880"
+                        "c6868f01400042130a014210"
+                        "011800280030043880c6868f014000";
 
 ssl_gc::GameEvent crash_event()
 {
@@ -200,9 +201,9 @@ TEST(RefereeMapping, DatagramWithoutRequiredFieldsIsRejected)
 TEST(RefereeMulticast, PublishedRefereeArrivesOnLoopbackWithTheScoreAndGarbageIsCounted)
 {
     Bus bus("memq://");
-    Bus publisher_bus("memq://");  // one bus with both directions would loop (docs)
+    Bus publisher_bus("memq://"); // one bus with both directions would loop (docs)
     MulticastAddress addr;
-    addr.port = 41003;  // not the league's port, so a test never feeds a real listener
+    addr.port = 41003; // not the league's port, so a test never feeds a real listener
     RefereeReceiver rx(bus, addr);
     ASSERT_TRUE(rx.ok()) << rx.error();
     RefereePublisher::Options popt;
@@ -221,14 +222,15 @@ TEST(RefereeMulticast, PublishedRefereeArrivesOnLoopbackWithTheScoreAndGarbageIs
     ssl_gc::Referee whole;
     ASSERT_TRUE(to_league(referee_after_blue_goal(), {}, whole));
     const std::string bytes = whole.SerializeAsString();
-    junk.send(bytes.substr(0, bytes.size() / 2));  // truncated
-    junk.send(std::string(60000, '\x0a'));         // oversize and malformed
+    junk.send(bytes.substr(0, bytes.size() / 2)); // truncated
+    junk.send(std::string(60000, '\x0a'));        // oversize and malformed
     for (int i = 0; i < 50 && rx.stats().received < 4; ++i) {
         rx.poll(100);
     }
     bus.handle_ready();
     EXPECT_EQ(pub.stats().published, 1u);
-    EXPECT_EQ(rx.stats().undecodable, 3u) << "received " << rx.stats().received << " published " << rx.stats().published;
+    EXPECT_EQ(rx.stats().undecodable, 3u)
+        << "received " << rx.stats().received << " published " << rx.stats().published;
     EXPECT_GE(got, 1);
     EXPECT_EQ(blue_score, 1);
 }
@@ -283,9 +285,9 @@ TEST(AutorefProtocol, OversizeFrameFromTheControllerDropsTheConnectionAndTheClie
         for (int i = 0; i < 400 && client.stats().events_rejected == 0; ++i) {
             client.step(10);
         }
-        EXPECT_EQ(client.link().oversize, 1u) << "frames_in " << client.link().frames_in << " bad_prefix "
-                                              << client.link().bad_prefix << " connects " << client.link().connects
-                                              << " undecodable " << client.link().undecodable;
+        EXPECT_EQ(client.link().oversize, 1u)
+            << "frames_in " << client.link().frames_in << " bad_prefix " << client.link().bad_prefix
+            << " connects " << client.link().connects << " undecodable " << client.link().undecodable;
         EXPECT_GE(client.link().disconnects, 1u);
         EXPECT_EQ(client.stats().registrations, 1u);
         EXPECT_EQ(client.stats().events_rejected, 1u);
@@ -297,7 +299,9 @@ TEST(AutorefProtocol, OversizeFrameFromTheControllerDropsTheConnectionAndTheClie
 TEST(AutorefProtocol, RejectedRegistrationAndPeerThatClosesAreSurvived)
 {
     test::FakePeer gc({{{Step::Close, ""}},
-                       {{Step::Send, from_hex(kTokenReply)}, {Step::Expect, from_hex(kRegistration)}, {Step::Send, from_hex(kRejectReply)}}});
+                       {{Step::Send, from_hex(kTokenReply)},
+                        {Step::Expect, from_hex(kRegistration)},
+                        {Step::Send, from_hex(kRejectReply)}}});
     AutorefOptions opt;
     opt.port = gc.port();
     opt.backoff_min_ms = 1;
@@ -312,7 +316,7 @@ TEST(AutorefProtocol, RejectedRegistrationAndPeerThatClosesAreSurvived)
 TEST(AutorefProtocol, NoControllerListeningCountsConnectFailuresWithoutThrowing)
 {
     AutorefOptions opt;
-    opt.port = 1;  // nothing listens there
+    opt.port = 1; // nothing listens there
     opt.backoff_min_ms = 1;
     AutorefClient client(opt);
     client.step(0);
@@ -352,7 +356,8 @@ TEST(CiProtocol, RecordedExchangeMatchesByteForByteAndEachRefereeBecomesReferee_
         Bus bus("memq://");
         CiBridge bridge(bus, client);
         std::vector<skuba::referee_t> refs;
-        bus.subscribe<skuba::referee_t>(channel::kReferee, [&](const skuba::referee_t &r) { refs.push_back(r); });
+        bus.subscribe<skuba::referee_t>(channel::kReferee,
+                                        [&](const skuba::referee_t &r) { refs.push_back(r); });
         EXPECT_TRUE(bridge.feed(one_robot_world(10'000)));
         bus.handle_ready();
         // both outputs may arrive in one read or two; the second at the latest with the next poll
@@ -361,7 +366,7 @@ TEST(CiProtocol, RecordedExchangeMatchesByteForByteAndEachRefereeBecomesReferee_
         ASSERT_GE(refs.size(), 1u);
         EXPECT_EQ(refs[0].command, int{skuba::referee_t::COMMAND_STOP});
         EXPECT_EQ(refs[0].blue.score, 1);
-        EXPECT_EQ(refs[0].packet_timestamp, 10'000);  // back on the simulated clock, us
+        EXPECT_EQ(refs[0].packet_timestamp, 10'000); // back on the simulated clock, us
         EXPECT_EQ(refs[0].utime, 10'000);
     }
     EXPECT_TRUE(gc.all_expectations_met());
@@ -378,7 +383,8 @@ TEST(CiProtocol, ControllerThatNeverAnswersIsATimeoutNotAHang)
     ASSERT_TRUE(client.connect(2000));
     ssl_gc::CiInput in;
     in.set_timestamp(kCiEpochNs + 10'000'000);
-    *in.mutable_tracker_packet() = tracker_packet(one_robot_world(10'000), "u", "skuba", 0, (kCiEpochNs + 10'000'000) * 1e-9);
+    *in.mutable_tracker_packet() =
+        tracker_packet(one_robot_world(10'000), "u", "skuba", 0, (kCiEpochNs + 10'000'000) * 1e-9);
     EXPECT_EQ(to_hex(delimit(in)), kCiInput);
     client.exchange(in, [](const ssl_gc::Referee &) {});
     EXPECT_EQ(client.stats().timeouts, 1u);
@@ -391,7 +397,10 @@ TEST(CiProtocol, StartCommandsAreApiInputsWithTheLeaguesCommandNumbers)
     EXPECT_EQ(in.change().new_command_change().command().for_team(), 2);
     const auto cfg = config_input(ssl_gc::DIV_B, ssl_gc::BLUE);
     // Change field 12 (update_config_change), UpdateConfig division = 2, first_kickoff_team = 2
-    EXPECT_NE(to_hex(cfg.change().SerializeAsString()).find("62040802" "1002"), std::string::npos);
+    EXPECT_NE(to_hex(cfg.change().SerializeAsString())
+                  .find("62040802"
+                        "1002"),
+              std::string::npos);
 }
 
 TEST(GcProcess, CommandLineIsTheControllersDocumentedCiModeFlags)
@@ -399,8 +408,13 @@ TEST(GcProcess, CommandLineIsTheControllersDocumentedCiModeFlags)
     GcProcessOptions opt;
     opt.path = "/opt/ssl-game-controller";
     const auto args = gc_command_line(opt);
-    const std::vector<std::string> want{"/opt/ssl-game-controller", "-timeAcquisitionMode", "ci", "-ciAddress",
-                                        "127.0.0.1:10009", "-address", "127.0.0.1:8081"};
+    const std::vector<std::string> want{"/opt/ssl-game-controller",
+                                        "-timeAcquisitionMode",
+                                        "ci",
+                                        "-ciAddress",
+                                        "127.0.0.1:10009",
+                                        "-address",
+                                        "127.0.0.1:8081"};
     EXPECT_EQ(args, want);
     GcProcess missing(GcProcessOptions{"/nonexistent/ssl-game-controller", ".", 10009, "", {}});
     EXPECT_FALSE(missing.start());

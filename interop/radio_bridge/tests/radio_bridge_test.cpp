@@ -32,7 +32,8 @@ TEST(Cobs, KnownVectors)
 {
     EXPECT_EQ(cobs("00"), "0101");
     EXPECT_EQ(cobs("0000"), "010101");
-    EXPECT_EQ(cobs("11220033"), "03112202" "33");
+    EXPECT_EQ(cobs("11220033"), "03112202"
+                                "33");
     EXPECT_EQ(cobs("11223344"), "0511223344");
     EXPECT_EQ(cobs(""), "01");
 }
@@ -86,18 +87,19 @@ TEST(LinkFrame, DecoderCountsGarbageTruncationBadCrcAndResynchronises)
     Decoder d;
     std::vector<LinkFrame> got;
     auto feed = [&](const std::string &s) {
-        d.feed(reinterpret_cast<const std::uint8_t *>(s.data()), s.size(), [&](const LinkFrame &f) { got.push_back(f); });
+        d.feed(reinterpret_cast<const std::uint8_t *>(s.data()), s.size(),
+               [&](const LinkFrame &f) { got.push_back(f); });
     };
     const std::string good = *encode_frame(command(3, {1, 2, 3}));
     std::string bad_crc = good;
-    bad_crc[7] ^= 0x01;  // the last payload byte
+    bad_crc[7] ^= 0x01; // the last payload byte
     const std::string truncated = good.substr(0, good.size() - 3) + std::string(1, '\0');
     feed(std::string("\x13\x37garbage", 9) + std::string(1, '\0'));
     feed(bad_crc);
     feed(truncated);
-    feed(std::string(200, '\x55'));  // no delimiter: oversize
-    feed(good);                      // its delimiter ends the oversize run...
-    feed(good);                      // ...and the next frame is whole again
+    feed(std::string(200, '\x55')); // no delimiter: oversize
+    feed(good);                     // its delimiter ends the oversize run...
+    feed(good);                     // ...and the next frame is whole again
     ASSERT_EQ(got.size(), 1u);
     EXPECT_EQ(got[0].robot_id, 3);
     EXPECT_EQ(got[0].team, 1);
@@ -117,7 +119,8 @@ TEST(LinkFrame, RandomBytesNeverCrash)
         c = static_cast<char>(rng() % 16 == 0 ? 0 : rng());
     }
     std::size_t frames = 0;
-    d.feed(reinterpret_cast<const std::uint8_t *>(junk.data()), junk.size(), [&](const LinkFrame &) { ++frames; });
+    d.feed(reinterpret_cast<const std::uint8_t *>(junk.data()), junk.size(),
+           [&](const LinkFrame &) { ++frames; });
     EXPECT_EQ(frames, d.stats().frames);
 }
 
@@ -144,7 +147,10 @@ public:
         }
         ::unlink(link_.c_str());
     }
-    void write(const std::string &bytes) { EXPECT_EQ(::write(master_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size())); }
+    void write(const std::string &bytes)
+    {
+        EXPECT_EQ(::write(master_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+    }
     std::string read_available(int timeout_ms)
     {
         std::string out;
@@ -239,8 +245,9 @@ TEST(RadioBridge, DeviceThatVanishesIsReopenedWhenItReappears)
     for (int i = 0; i < 200 && !bridge.device_open(); ++i) {
         bridge.poll(5);
     }
-    ASSERT_TRUE(bridge.device_open()) << bridge.last_error() << " opens " << bridge.stats().opens << " lost "
-                                      << bridge.stats().disconnects << " failures " << bridge.stats().open_failures;
+    ASSERT_TRUE(bridge.device_open())
+        << bridge.last_error() << " opens " << bridge.stats().opens << " lost " << bridge.stats().disconnects
+        << " failures " << bridge.stats().open_failures;
     EXPECT_EQ(bridge.stats().opens, 2u);
     bridge.send(radio_command(1, {0x01}));
     EXPECT_EQ(bridge.stats().to_robots, 1u);

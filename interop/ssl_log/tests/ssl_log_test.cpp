@@ -28,8 +28,10 @@ TEST(SslLogFormat, HeaderIsSslLogFileThenVersionOneBigEndian)
 
 TEST(SslLogFormat, RecordIsTimeNsTypeSizeBigEndianThenPayload)
 {
-    EXPECT_EQ(to_hex(encode_record(0x0102030405060708, MessageType::Refbox2013, "ab")),
-              "0102030405060708" "00000003" "00000002" "6162");
+    EXPECT_EQ(to_hex(encode_record(0x0102030405060708, MessageType::Refbox2013, "ab")), "0102030405060708"
+                                                                                        "00000003"
+                                                                                        "00000002"
+                                                                                        "6162");
 }
 
 TEST(SslLogFormat, TypeNumbersAreTheLeagues)
@@ -81,11 +83,15 @@ TEST(SslLogFormat, HostileFilesAreReportedNotTrusted)
     EXPECT_EQ(Reader(truncated).next(r), Reader::Result::Truncated);
 
     const auto negative = temp_path("negative.log");
-    write_bytes(negative, encode_header() + gc::test::from_hex("0000000000000001" "00000003" "ffffffff"));
+    write_bytes(negative, encode_header() + gc::test::from_hex("0000000000000001"
+                                                               "00000003"
+                                                               "ffffffff"));
     EXPECT_EQ(Reader(negative).next(r), Reader::Result::Corrupt);
 
     const auto huge = temp_path("huge.log");
-    write_bytes(huge, encode_header() + gc::test::from_hex("0000000000000001" "00000003" "7fffffff"));
+    write_bytes(huge, encode_header() + gc::test::from_hex("0000000000000001"
+                                                           "00000003"
+                                                           "7fffffff"));
     EXPECT_EQ(Reader(huge).next(r), Reader::Result::Corrupt);
 }
 
@@ -106,10 +112,10 @@ TEST(SslLogRecorder, RefereeAndGroundTruthBecomeRefboxAndTrackerRecordsOnTheUnix
         gt.utime = 2'000'000;
         gt.ball_x = 1.5;
         rec.on_ground_truth(gt);
-        gt.utime += 1000;  // within the tracker period: not written
+        gt.utime += 1000; // within the tracker period: not written
         rec.on_ground_truth(gt);
         skuba::vision_detection_t v{};
-        rec.on_vision(v);  // no encoder: skipped
+        rec.on_vision(v); // no encoder: skipped
         EXPECT_EQ(rec.stats().referee, 1u);
         EXPECT_EQ(rec.stats().tracker, 1u);
         EXPECT_EQ(rec.stats().vision_skipped, 1u);

@@ -32,9 +32,9 @@ extern "C" {
 
 namespace {
 
+using skuba::Team;
 using skuba::sim::Simulation;
 using skuba::sim::SimulationConfig;
-using skuba::Team;
 
 constexpr double kDurationS = 10.1;
 constexpr std::uint32_t kSeed = 1;
@@ -141,7 +141,7 @@ void encode_int(RangeEncoder &rc, robot_trace_int_model_t &m, std::uint32_t resi
 }
 
 void encode_byte(RangeEncoder &rc, std::uint16_t probs[256], std::uint8_t *ring, std::uint32_t period,
-                std::uint32_t pos, std::uint8_t byte)
+                 std::uint32_t pos, std::uint8_t byte)
 {
     const unsigned d = static_cast<std::uint8_t>(byte - robot_trace_predict_byte(ring, period, pos));
     unsigned idx = 1u;
@@ -314,7 +314,7 @@ bool command_at(double t, Script &sc, radio_command_t &c, int &segment)
 }
 
 void write_source(const std::string &path, const robot_trace_info_t &info,
-                 const std::vector<std::uint8_t> &bytes)
+                  const std::vector<std::uint8_t> &bytes)
 {
     std::ostringstream s;
     s << "/*\n"

@@ -34,7 +34,7 @@ TEST(Bus, MemqDeliversPublishedMessagesInOrderToTypedSubscribers)
         bus.publish("SKUBA_RADIO_CMD_BLUE", frame(s));
     }
     bus.publish("SKUBA_RADIO_CMD_YELLOW", frame(99)); // another channel: not delivered
-    EXPECT_EQ(bus.handle_ready(), 5);                  // memq keeps no message nobody subscribed to
+    EXPECT_EQ(bus.handle_ready(), 5);                 // memq keeps no message nobody subscribed to
     EXPECT_EQ(got, (std::vector<int32_t>{0, 1, 2, 3, 4}));
     EXPECT_EQ(bus.handle_ready(), 0);
 }

@@ -29,7 +29,8 @@ struct MatchScript {
     void start() { ref = std::make_unique<Referee>(cfg); }
     double r_ball() const { return cfg.field.ball_radius_m; }
 
-    RobotState &robot(Team t, int id) {
+    RobotState &robot(Team t, int id)
+    {
         for (auto &r : w.robots) {
             if (r.team == t && r.id == id) {
                 return r;
@@ -65,7 +66,8 @@ struct MatchScript {
     // keepers (id 0) in their goals.
     void lineup()
     {
-        const bool blue_right = ref ? ref->controller().view().blue_on_positive_half : cfg.blue_on_positive_half;
+        const bool blue_right =
+            ref ? ref->controller().view().blue_on_positive_half : cfg.blue_on_positive_half;
         const double sb = blue_right ? 1.0 : -1.0;
         for (int i = 0; i < 6; ++i) {
             place(Team::Blue, i, i == 0 ? sb * 4.4 : sb * 2.0, i == 0 ? 0.0 : -2.5 + i);
@@ -130,7 +132,8 @@ struct MatchScript {
 
     int count(std::int16_t type) const
     {
-        return static_cast<int>(std::count_if(events.begin(), events.end(), [&](const auto &e) { return e.type == type; }));
+        return static_cast<int>(
+            std::count_if(events.begin(), events.end(), [&](const auto &e) { return e.type == type; }));
     }
     const game_event_t *find(std::int16_t type) const
     {
@@ -141,7 +144,10 @@ struct MatchScript {
         }
         return nullptr;
     }
-    Eigen::Vector2d designated() const { return {msg.designated_x_mm / 1000.0, msg.designated_y_mm / 1000.0}; }
+    Eigen::Vector2d designated() const
+    {
+        return {msg.designated_x_mm / 1000.0, msg.designated_y_mm / 1000.0};
+    }
 };
 
 } // namespace skuba::referee::test

@@ -441,7 +441,7 @@ TEST(AutoRefereeShots, KickTowardsTheGoalIsAShotKickElsewhereIsNot)
     m.to_running();
     touch_and_kick(m, Team::Blue, 3, 0.0, 1.0, 2.0, -0.25); // aimed inside the posts
     m.run_s(0.2);
-    touch_and_kick(m, Team::Blue, 3, 0.0, 1.0, 0.0, 2.0);  // across the field
+    touch_and_kick(m, Team::Blue, 3, 0.0, 1.0, 0.0, 2.0); // across the field
     m.run_s(0.1);
     EXPECT_EQ(m.ref->statistics().shots[0], 1);
     EXPECT_EQ(m.ref->statistics().shots[1], 0);
@@ -472,7 +472,7 @@ TEST(AutoRefereeDefenseArea, AttackerWithinTwentyCentimetresOfTheOpponentAreaInS
     m.ball(1.0, 2.9, -1, 0.0, 1.0);
     m.run_s(0.3);
     ASSERT_EQ(m.msg.command, +R::COMMAND_STOP);
-    m.place(Team::Blue, 4, 3.5 - 0.09 - 0.21, 0.0); // 0.21 m from yellow's area
+    m.place(Team::Blue, 4, 3.5 - 0.09 - 0.21, 0.0);       // 0.21 m from yellow's area
     m.place(Team::Blue, 5, 3.5 - 0.09 - 0.19, 1.0 - 0.5); // 0.19 m
     m.run_s(2.5);
     ASSERT_EQ(m.count(+E::TYPE_ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA), 1);

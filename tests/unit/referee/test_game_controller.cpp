@@ -55,7 +55,7 @@ TEST(GameControllerStart, HaltThenStopThenKickoffPreparationThenNormalStartAndTh
     EXPECT_EQ(m.msg.command, +R::COMMAND_NORMAL_START);
     EXPECT_EQ(m.msg.stage, +R::STAGE_NORMAL_FIRST_HALF);
     EXPECT_LE(m.msg.stage_time_left_us, 300'000'000);
-    EXPECT_GE(m.msg.stage_time_left_us, 299'700'000); // the half's clock runs from NORMAL_START
+    EXPECT_GE(m.msg.stage_time_left_us, 299'700'000);             // the half's clock runs from NORMAL_START
     EXPECT_GT(m.msg.current_action_time_remaining_us, 9'000'000); // 10 s to take the kick-off
     EXPECT_FALSE(m.in_play());
     m.ball(0.049, 0.0);
@@ -321,8 +321,8 @@ TEST(GameControllerPlacement, FiveFailuresInARowEndATeamsPlacementsForTheHalf)
         blue_puts_ball_out(m);
         m.ball(0.0, 1.0);
         ASSERT_TRUE(m.run_until_command(+R::COMMAND_BALL_PLACEMENT_YELLOW, 5.0)) << i;
-        m.run_s(1.1);  // yellow fails
-        m.run_s(1.1);  // blue fails, the controller places
+        m.run_s(1.1); // yellow fails
+        m.run_s(1.1); // blue fails, the controller places
         ASSERT_TRUE(m.run_until_command(+R::COMMAND_DIRECT_FREE_YELLOW, 20.0)) << i;
         m.ball(1.0, 2.8);
         m.run_s(0.1);
@@ -480,7 +480,7 @@ TEST(GameControllerPenalty, PenaltyWaitsForTheKeeperOnItsLineAndTheOthersBehindT
     m.place(Team::Blue, 0, -4.45, 0.0); // the keeper touches its goal line
     ASSERT_TRUE(m.run_until_command(+R::COMMAND_PREPARE_PENALTY_YELLOW, 10.0));
     EXPECT_NEAR((m.w.ball->position.head<2>() - mark).norm(), 0.0, 1e-9); // placed by the referee
-    m.place(Team::Yellow, 1, mark.x() + 0.2, 0.3); // the kicker may come close
+    m.place(Team::Yellow, 1, mark.x() + 0.2, 0.3);                        // the kicker may come close
     m.run_s(2.1);
     EXPECT_EQ(m.msg.command, +R::COMMAND_NORMAL_START);
     // A goal from the penalty counts whatever height the ball reached.

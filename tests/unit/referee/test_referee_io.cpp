@@ -49,13 +49,13 @@ TEST(RefereeInput, HostileRobotsAndBallsAreCountedAndDropped)
 {
     GroundTruthSource src;
     ground_truth_t g = truth(1000, 0.0, 0.0);
-    g.robots.push_back(robot_state(0, 16, 0.0, 0.0));   // id out of range
-    g.robots.push_back(robot_state(0, -1, 0.0, 0.0));   // negative id
-    g.robots.push_back(robot_state(2, 3, 0.0, 0.0));    // no such team
-    g.robots.push_back(robot_state(1, 3, kNaN, 0.0));   // NaN position
-    g.robots.push_back(robot_state(1, 2, 1.0, 1.0));    // the same robot twice
+    g.robots.push_back(robot_state(0, 16, 0.0, 0.0)); // id out of range
+    g.robots.push_back(robot_state(0, -1, 0.0, 0.0)); // negative id
+    g.robots.push_back(robot_state(2, 3, 0.0, 0.0));  // no such team
+    g.robots.push_back(robot_state(1, 3, kNaN, 0.0)); // NaN position
+    g.robots.push_back(robot_state(1, 2, 1.0, 1.0));  // the same robot twice
     g.robots.back().vx = std::numeric_limits<double>::infinity();
-    g.robots.push_back(robot_state(0, 1, 1.0, 1.0));    // a duplicate id
+    g.robots.push_back(robot_state(0, 1, 1.0, 1.0)); // a duplicate id
     g.n_robots = static_cast<int16_t>(g.robots.size());
     g.ball_x = kNaN;
     const auto w = src.convert(g);
@@ -205,7 +205,8 @@ TEST(RefereeOptions, WrongValuesNameTheOptionAndTheAllowedRange)
     EXPECT_FALSE(parse_referee_options({"--half-s"}, err));
     EXPECT_NE(err.find("needs a value"), std::string::npos);
     EXPECT_FALSE(parse_referee_options({"--seed", "1"}, err));
-    const auto ok = parse_referee_options({"--half-s", "60", "--half-time-s", "10", "--lcm-url", "memq://"}, err);
+    const auto ok =
+        parse_referee_options({"--half-s", "60", "--half-time-s", "10", "--lcm-url", "memq://"}, err);
     ASSERT_TRUE(ok);
     EXPECT_EQ(ok->config.rules.half_us, 60'000'000);
     EXPECT_EQ(ok->config.rules.half_time_us, 10'000'000);

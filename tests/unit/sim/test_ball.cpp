@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "sim/world.hpp"
 #include "common/constants.hpp"
+#include "sim/world.hpp"
 
 namespace skuba::sim {
 namespace {

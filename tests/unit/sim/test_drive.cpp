@@ -3,13 +3,12 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "sim/drive.hpp"
 #include "sim/world.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::sim {
 namespace {
-
 
 TEST(SimDrive, OneWheelDrivenAlonePushesRobotAlongMinusSinCosOfItsAngleAndTurnsItCcw)
 {
@@ -62,7 +61,8 @@ TEST(SimDrive, FourEqualPositiveWheelSpeedsTurnRobotCounterClockwise)
         const double ground = (c * u.x() - sn * u.y()) * s.velocity.vx_m_s +
                               (sn * u.x() + c * u.y()) * s.velocity.vy_m_s +
                               p.wheel_distance_m * s.velocity.omega_rad_s;
-        EXPECT_NEAR(world.robot(r).wheel_speed_rad_s(w) * p.wheel_radius_m, ground, 0.034 * std::fabs(ground) + 0.002)
+        EXPECT_NEAR(world.robot(r).wheel_speed_rad_s(w) * p.wheel_radius_m, ground,
+                    0.034 * std::fabs(ground) + 0.002)
             << w;
     }
 }
@@ -221,7 +221,8 @@ namespace {
 TEST(SimDriveCarpet, NormalLoadsSumToTheWeightAndBalanceThePitchAndRollMomentsOfTheInertialForce)
 {
     const ChassisParams p;
-    for (const Eigen::Vector2d &a : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(-3.0, 1.0)}) {
+    for (const Eigen::Vector2d &a :
+         {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(-3.0, 1.0)}) {
         const std::array<double, 4> n = wheel_normal_loads(p, a);
         double sum = 0.0;
         Eigen::Vector2d moment = Eigen::Vector2d::Zero();
@@ -242,7 +243,8 @@ TEST(SimDriveCarpet, NormalLoadsSumToTheWeightAndBalanceThePitchAndRollMomentsOf
     EXPECT_GT(fwd[2], rest[2] + 0.5);
 }
 
-TEST(SimDriveCarpet, RollerDragActsAlongEachWheelsAxisWithoutTorqueAndIsCRollerTimesTheLoadAboveTheSmoothingSpeed)
+TEST(SimDriveCarpet,
+     RollerDragActsAlongEachWheelsAxisWithoutTorqueAndIsCRollerTimesTheLoadAboveTheSmoothingSpeed)
 {
     const ChassisParams p;
     TractionInput in;

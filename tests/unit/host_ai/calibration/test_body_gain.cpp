@@ -100,11 +100,12 @@ TEST(BodyGain, CalibrationFileRoundTripsAndRejectsDamagedFilesWithAReason)
     ASSERT_TRUE(back) << why;
     EXPECT_LT((back->fit.e - c.fit.e).cwiseAbs().maxCoeff(), 1e-8);
     EXPECT_EQ(back->carpet, "2");
-    for (const std::string &bad : {std::string(), std::string("hello"), std::string("skuba-calibration 1\n"),
-                                  std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0\n"),
-                                  std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0 nan\n"),
-                                  std::string("skuba-calibration 1\nE 0 0 0 0 0 0 0 0 0\n"),
-                                  std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0 1\nmax_speed_m_s -1\n")}) {
+    for (const std::string &bad :
+         {std::string(), std::string("hello"), std::string("skuba-calibration 1\n"),
+          std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0\n"),
+          std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0 nan\n"),
+          std::string("skuba-calibration 1\nE 0 0 0 0 0 0 0 0 0\n"),
+          std::string("skuba-calibration 1\nE 1 0 0 0 1 0 0 0 1\nmax_speed_m_s -1\n")}) {
         why.clear();
         EXPECT_FALSE(parse_calibration(bad, &why)) << bad;
         EXPECT_FALSE(why.empty());

@@ -3,16 +3,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/constants.hpp"
 #include "host_ai/control/geometry.hpp"
 #include "host_ai/control/planners.hpp"
 #include "host_ai/control/scenario.hpp"
-#include "common/constants.hpp"
 
 namespace skuba::ai {
 namespace {
 
 using Eigen::Vector2d;
-
 
 // Independent collision check of a path against every obstacle with the robot radius:
 // circles/capsules by closed-form point-segment distance of the obstacle axis sampled

@@ -5,8 +5,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "host_ai/control/trajectory_2d.hpp"
 #include "common/constants.hpp"
+#include "host_ai/control/trajectory_2d.hpp"
 
 namespace skuba::ai {
 namespace {
@@ -113,12 +113,13 @@ double dense_earliest_common(const State2D &s, const State2D &g, const Limits2D 
     for (int i = 1; i < 4000; ++i) {
         const double a = 0.5 * kPi * i / 4000.0;
         const double sa = std::sin(a), ca = std::cos(a);
-        if (std::abs(g.vel_m_s.x()) > lim.max_vel_x_m_s * sa || std::abs(g.vel_m_s.y()) > lim.max_vel_y_m_s * ca)
+        if (std::abs(g.vel_m_s.x()) > lim.max_vel_x_m_s * sa ||
+            std::abs(g.vel_m_s.y()) > lim.max_vel_y_m_s * ca)
             continue;
-        const ArrivalTimes1D fx = arrival_times_1d(d.x(), s.vel_m_s.x(), g.vel_m_s.x(), lim.max_acc_x_m_s2 * sa,
-                                                   lim.max_vel_x_m_s * sa);
-        const ArrivalTimes1D fy = arrival_times_1d(d.y(), s.vel_m_s.y(), g.vel_m_s.y(), lim.max_acc_y_m_s2 * ca,
-                                                   lim.max_vel_y_m_s * ca);
+        const ArrivalTimes1D fx = arrival_times_1d(d.x(), s.vel_m_s.x(), g.vel_m_s.x(),
+                                                   lim.max_acc_x_m_s2 * sa, lim.max_vel_x_m_s * sa);
+        const ArrivalTimes1D fy = arrival_times_1d(d.y(), s.vel_m_s.y(), g.vel_m_s.y(),
+                                                   lim.max_acc_y_m_s2 * ca, lim.max_vel_y_m_s * ca);
         double t = std::max(fx.first_begin_s, fy.first_begin_s);
         for (int k = 0; k < 6; ++k)
             t = fy.earliest_from(fx.earliest_from(t));

@@ -29,8 +29,8 @@ Eigen::Vector2d crossing_ball(double t)
 // Frames of both cameras. Camera 1 captures 4 ms after camera 0 and is calibrated
 // 2 mm off in x and -2 mm in y.
 std::vector<skuba::vision_detection_t> make_crossing_frames(unsigned seed, int n_frames,
-                                                          double noise_m = kPosNoiseM,
-                                                          double angle_noise_rad = kAngleNoiseRad)
+                                                            double noise_m = kPosNoiseM,
+                                                            double angle_noise_rad = kAngleNoiseRad)
 {
     FrameMaker fm(seed, noise_m, angle_noise_rad);
     const Eigen::Vector3d cam1_bias(0.002, -0.002, 0.0);
