@@ -175,6 +175,9 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             args.unknown();
         }
     }
+    if (!o.report_dir.empty() && (o.log.empty() || o.summary_path.empty())) {
+        throw std::invalid_argument("--report needs --log and --summary (the report reads both)");
+    }
     o.referee.blue_on_positive_half = o.sim.blue_on_positive_half;
     o.referee.field = o.sim.world.field;
     if (const std::string bad = o.referee.validate(); !bad.empty()) {

@@ -34,22 +34,27 @@ int main(int argc, char **argv)
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     try {
-        Match match(opt);
-        match.run([] { return g_stop != 0; });
-        std::fputs(match.report_text().c_str(), stdout);
-        if (!opt.summary_path.empty()) {
-            std::ofstream out(opt.summary_path);
-            out << match.summary_json() << "\n";
-            if (!out) {
-                throw std::runtime_error("cannot write the summary to " + opt.summary_path);
+        bool capped = false;
+        {
+            Match match(opt);
+            match.run([] { return g_stop != 0; });
+            capped = match.capped();
+            std::fputs(match.report_text().c_str(), stdout);
+            if (!opt.summary_path.empty()) {
+                std::ofstream out(opt.summary_path);
+                out << match.summary_json() << "\n";
+                if (!out) {
+                    throw std::runtime_error("cannot write the summary to " + opt.summary_path);
+                }
+                std::printf("  summary: %s\n", opt.summary_path.c_str());
             }
-            std::printf("  summary: %s\n", opt.summary_path.c_str());
-        }
-        if (!opt.log.empty()) {
-            std::printf("  LCM log: %s (%llu events): lcm-logplayer %s, and tools/lcm-spy.sh to watch it\n",
-                        opt.log.c_str(), static_cast<unsigned long long>(match.bus().logged_events()),
-                        opt.log.c_str());
-        }
+            if (!opt.log.empty()) {
+                std::printf(
+                    "  LCM log: %s (%llu events): lcm-logplayer %s, and tools/lcm-spy.sh to watch it\n",
+                    opt.log.c_str(), static_cast<unsigned long long>(match.bus().logged_events()),
+                    opt.log.c_str());
+            }
+        } // the match and its log are closed here, before the report reads the log
         if (!opt.report_dir.empty()) {
             // skuba-report sits next to this program (build/native/bin).
             std::string self = argv[0];
@@ -57,17 +62,13 @@ int main(int argc, char **argv)
             const std::string dir = slash == std::string::npos ? "." : self.substr(0, slash);
             const std::string cmd = "'" + dir + "/skuba-report' '" + opt.log + "' '" + opt.summary_path +
                                     "' --out '" + opt.report_dir + "'";
-            if (opt.log.empty() || opt.summary_path.empty()) {
-                std::fprintf(stderr, "skuba-match: --report needs --log and --summary\n");
-                return 2;
-            }
             if (std::system(cmd.c_str()) != 0) {
                 std::fprintf(stderr, "skuba-match: the report failed (%s)\n", cmd.c_str());
                 return 1;
             }
             std::printf("  report: %s/index.html\n", opt.report_dir.c_str());
         }
-        return match.capped() ? 3 : 0;
+        return capped ? 3 : 0;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "skuba-match: %s\n", e.what());
         return 1;

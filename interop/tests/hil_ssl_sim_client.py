@@ -155,7 +155,10 @@ def main():
         x1, y1, th1 = state["robot"]
         check(last is not None and any(f.id.id == 0 and f.id.team == common.BLUE for f in last.feedback),
               "RobotControl is answered with RobotControlResponse feedback for blue 0")
-        check(x1 - x0 > 800 and abs(y1 - y0) < 150,
+        # Open loop (no vision feedback): the carpet model's uneven wheel loads turn a robot
+        # slightly clockwise on a straight run (docs/simulator.md), so the claim is the
+        # direction: mostly along +x.
+        check(x1 - x0 > 800 and abs(y1 - y0) < 0.3 * (x1 - x0),
               "1.5 s at 1 m/s forward moves the robot along +x: dx = %.0f mm, dy = %.0f mm" % (x1 - x0, y1 - y0))
 
         def left_global(m):

@@ -6,4 +6,4 @@ add_test(NAME tournament.local_cluster_survives_a_killed_worker_and_resumes
   COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tournament.py
           $<TARGET_FILE:skuba-match> ${CMAKE_CURRENT_BINARY_DIR}/test-work)
 set_tests_properties(tournament.local_cluster_survives_a_killed_worker_and_resumes PROPERTIES
-  LABELS hil TIMEOUT 900 PASS_REGULAR_EXPRESSION "^ok: ")
+  LABELS hil TIMEOUT 900 PASS_REGULAR_EXPRESSION "ok: 4 matches")
