@@ -12,6 +12,7 @@
 #include "interop/ssl_log/log_format.hpp"
 #include "interop/ssl_log/ssl_log_recorder.hpp"
 #include "sim/fil/run_loop.hpp"
+#include "sim/fil/skuba_sim_options.hpp"
 
 namespace skuba::match {
 
@@ -89,6 +90,7 @@ const char *match_usage()
            "  --realtime             pace by the wall clock (default: as fast as possible)\n"
            "  --url URL              LCM URL (default memq://: one deterministic process)\n"
            "  --ideal                no vision noise, no radio loss\n"
+           "  --physics-per-tick N   ODE steps per 600 Hz firmware tick, 1..8 (default 1)\n"
            "  --threads N            threads for the robots' firmware and plants, 1..64 (default 1);\n"
            "                         the match is bit-identical for every N\n"
            "  --help\n";
@@ -107,10 +109,7 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
         const std::string &a = args.option();
         if (a == "--help" || a == "-h") {
             o.help = true;
-        } else if (a == "--blue") {
-            o.sim.robots_blue = static_cast<int>(cli::integer(a, args.value(), 0, 16));
-        } else if (a == "--yellow") {
-            o.sim.robots_yellow = static_cast<int>(cli::integer(a, args.value(), 0, 16));
+        } else if (sim::parse_simulation_option(args, o.sim)) {
         } else if (a == "--ai") {
             const Team t = cli::team(a, args.value());
             if (!ai_given) {
@@ -139,15 +138,6 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.referee.need_winner = true;
         } else if (a == "--until-goals") {
             o.until_goals = static_cast<int>(cli::integer(a, args.value(), 1, 1000));
-        } else if (a == "--threads") {
-            o.sim.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
-        } else if (a == "--seed") {
-            o.sim.world.seed =
-                static_cast<std::uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
-        } else if (a == "--carpet") {
-            o.sim.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
-        } else if (a == "--blue-side") {
-            o.sim.blue_on_positive_half = cli::side(a, args.value()) == Side::Right;
         } else if (a == "--kickoff") {
             o.referee.first_kickoff = cli::team(a, args.value());
         } else if (a == "--summary") {
@@ -166,11 +156,6 @@ MatchOptions parse_match_options(int argc, const char *const *argv)
             o.fast = false;
         } else if (a == "--url") {
             o.url = args.value();
-        } else if (a == "--ideal") {
-            o.sim.camera.position_sigma_m = 0.0;
-            o.sim.camera.angle_sigma_rad = 0.0;
-            o.sim.camera.drop_probability = 0.0;
-            o.sim.radio.loss_probability = 0.0;
         } else {
             args.unknown();
         }

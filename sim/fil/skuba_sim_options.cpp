@@ -30,6 +30,34 @@ const char *sim_usage()
            "  --help\n";
 }
 
+bool parse_simulation_option(cli::Args &args, SimulationConfig &c)
+{
+    const std::string &a = args.option();
+    if (a == "--blue") {
+        c.robots_blue = static_cast<int>(cli::integer(a, args.value(), 0, 16));
+    } else if (a == "--yellow") {
+        c.robots_yellow = static_cast<int>(cli::integer(a, args.value(), 0, 16));
+    } else if (a == "--seed") {
+        c.world.seed = static_cast<uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
+    } else if (a == "--carpet") {
+        c.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
+    } else if (a == "--blue-side") {
+        c.blue_on_positive_half = cli::side(a, args.value()) == Side::Right;
+    } else if (a == "--ideal") {
+        c.camera.position_sigma_m = 0.0;
+        c.camera.angle_sigma_rad = 0.0;
+        c.camera.drop_probability = 0.0;
+        c.radio.loss_probability = 0.0;
+    } else if (a == "--physics-per-tick") {
+        c.physics_steps_per_tick = static_cast<int>(cli::integer(a, args.value(), 1, 8));
+    } else if (a == "--threads") {
+        c.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
+    } else {
+        return false;
+    }
+    return true;
+}
+
 SimOptions parse_sim_options(int argc, const char *const *argv)
 {
     SimOptions o;
@@ -41,15 +69,6 @@ SimOptions parse_sim_options(int argc, const char *const *argv)
         const std::string &a = args.option();
         if (a == "--help" || a == "-h") {
             o.help = true;
-        } else if (a == "--blue") {
-            o.config.robots_blue = static_cast<int>(cli::integer(a, args.value(), 0, 16));
-        } else if (a == "--yellow") {
-            o.config.robots_yellow = static_cast<int>(cli::integer(a, args.value(), 0, 16));
-        } else if (a == "--seed") {
-            o.config.world.seed =
-                static_cast<uint64_t>(cli::integer(a, args.value(), 0, 9'000'000'000'000'000'000));
-        } else if (a == "--carpet") {
-            o.config.world.carpet = static_cast<int>(cli::integer(a, args.value(), 0, 2));
         } else if (a == "--duration") {
             o.duration_s = cli::number(a, args.value(), 0, 1e7);
         } else if (a == "--fast") {
@@ -62,17 +81,7 @@ SimOptions parse_sim_options(int argc, const char *const *argv)
             o.log = args.value();
         } else if (a == "--replay") {
             o.replay = args.value();
-        } else if (a == "--blue-side") {
-            o.config.blue_on_positive_half = cli::side(a, args.value()) == Side::Right;
-        } else if (a == "--ideal") {
-            o.config.camera.position_sigma_m = 0.0;
-            o.config.camera.angle_sigma_rad = 0.0;
-            o.config.camera.drop_probability = 0.0;
-            o.config.radio.loss_probability = 0.0;
-        } else if (a == "--physics-per-tick") {
-            o.config.physics_steps_per_tick = static_cast<int>(cli::integer(a, args.value(), 1, 8));
-        } else if (a == "--threads") {
-            o.config.threads = static_cast<int>(cli::integer(a, args.value(), 1, 64));
+        } else if (parse_simulation_option(args, o.config)) {
         } else {
             args.unknown();
         }

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "common/cli.hpp"
 #include "sim/fil/simulation.hpp"
 
 namespace skuba::sim {
@@ -20,6 +21,10 @@ struct SimOptions {
 
 // Throws std::invalid_argument with a message naming the bad option.
 SimOptions parse_sim_options(int argc, const char *const *argv);
+// The options of the simulation itself, shared by skuba-sim and skuba-match (--blue,
+// --yellow, --seed, --carpet, --blue-side, --ideal, --physics-per-tick, --threads): true
+// when args' current option was one of them (and its value was taken).
+bool parse_simulation_option(cli::Args &args, SimulationConfig &config);
 const char *sim_usage();
 
 } // namespace skuba::sim
