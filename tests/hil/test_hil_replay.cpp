@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,24 @@ TEST(HilReplay, AReplayOfAMatchLogGivesTheSameVisionGroundTruthAndFeedbackBitFor
                                    << (first_difference < n ? b[first_difference].utime : 0) << " us)";
     std::remove(recorded.c_str());
     std::remove(replayed.c_str());
+}
+
+TEST(HilReplay, AFileOfRandomBytesIsRefusedWithAMessageNotACrash)
+{
+    const std::string path = ::testing::TempDir() + "replay_garbage.lcmlog";
+    {
+        std::FILE *f = std::fopen(path.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        std::uint32_t x = 12345u;
+        for (int i = 0; i < 100000; ++i) {
+            x = x * 1664525u + 1013904223u; // a fixed pseudo-random byte stream
+            std::fputc(static_cast<int>(x >> 24), f);
+        }
+        std::fclose(f);
+    }
+    EXPECT_THROW(read_replay_log(path), std::runtime_error);
+    EXPECT_THROW(read_replay_log(path + ".missing"), std::runtime_error);
+    std::remove(path.c_str());
 }
 
 } // namespace
