@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/constants.hpp"
 
@@ -77,6 +78,113 @@ ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double 
     bounds_ = Box{Vector2d(-hx, -hy), Vector2d(hx, hy)};
 }
 
+namespace {
+
+// Distances within this of an obstacle's inflated surface go through the exact test;
+// beyond it the rounding of the exact test (about 1e-15 m for field coordinates) cannot
+// change its answer, so the cheap tests answer alone.
+constexpr double kSureM = 1e-9;
+
+} // namespace
+
+ObstacleMap::CapsuleQuery ObstacleMap::capsule_query(const Capsule &c, double clearance_m)
+{
+    CapsuleQuery q{};
+    q.r = c.radius_m + clearance_m;
+    q.min_x = std::min(c.a_m.x(), c.b_m.x()) - q.r;
+    q.max_x = std::max(c.a_m.x(), c.b_m.x()) + q.r;
+    q.min_y = std::min(c.a_m.y(), c.b_m.y()) - q.r;
+    q.max_y = std::max(c.a_m.y(), c.b_m.y()) + q.r;
+    q.r2 = q.r * q.r;
+    q.circle = c.a_m == c.b_m;
+    if (q.r > 2.0 * kSureM && std::isfinite(q.r)) {
+        q.sure_free2 = (q.r + kSureM) * (q.r + kSureM);
+        q.sure_blocked2 = (q.r - kSureM) * (q.r - kSureM);
+    } else {
+        // Nothing is sure: the exact test decides every point.
+        q.sure_free2 = std::numeric_limits<double>::infinity();
+        q.sure_blocked2 = -std::numeric_limits<double>::infinity();
+    }
+    return q;
+}
+
+ObstacleMap::BoxQuery ObstacleMap::box_query(const Box &b) const
+{
+    const double g = clearance_ + kSureM;
+    return BoxQuery{b.min_m.x() - g, b.max_m.x() + g, b.min_m.y() - g, b.max_m.y() + g};
+}
+
+Box ObstacleMap::capsule_reach(std::size_t i) const
+{
+    const CapsuleQuery &q = capsule_q_[i];
+    return Box{Vector2d(q.min_x - kSureM, q.min_y - kSureM), Vector2d(q.max_x + kSureM, q.max_y + kSureM)};
+}
+
+Box ObstacleMap::box_reach(std::size_t i) const
+{
+    const BoxQuery &q = box_q_[i];
+    return Box{Vector2d(q.min_x, q.min_y), Vector2d(q.max_x, q.max_y)};
+}
+
+void ObstacleMap::add_capsule(const Capsule &c)
+{
+    capsules_.push_back(c);
+    capsule_q_.push_back(capsule_query(c, clearance_));
+}
+
+void ObstacleMap::add_box(const Box &b)
+{
+    boxes_.push_back(b);
+    box_q_.push_back(box_query(b));
+}
+
+void ObstacleMap::rebuild_queries()
+{
+    capsule_q_.clear();
+    for (const Capsule &c : capsules_)
+        capsule_q_.push_back(capsule_query(c, clearance_));
+    box_q_.clear();
+    for (const Box &b : boxes_)
+        box_q_.push_back(box_query(b));
+}
+
+bool ObstacleMap::capsule_holds(std::size_t i, const Vector2d &p) const
+{
+    const Capsule &c = capsules_[i];
+    const CapsuleQuery &q = capsule_q_[i];
+    // The squared distance as distance_point_segment computes the distance before its root
+    // (for a circle its projection is the centre itself: the same vector).
+    double d2;
+    if (q.circle) {
+        d2 = (c.a_m - p).squaredNorm();
+    } else {
+        const Vector2d ab = c.b_m - c.a_m;
+        const double len2 = ab.squaredNorm();
+        double t = len2 > 0.0 ? (p - c.a_m).dot(ab) / len2 : 0.0;
+        t = std::clamp(t, 0.0, 1.0);
+        d2 = (c.a_m + t * ab - p).squaredNorm();
+    }
+    if (d2 >= q.sure_free2)
+        return false;
+    if (d2 < q.sure_blocked2)
+        return true;
+    // clearance_at's arithmetic for this obstacle.
+    return (std::sqrt(d2) - c.radius_m) - clearance_ < 0.0;
+}
+
+bool ObstacleMap::box_holds(std::size_t i, const Vector2d &p) const
+{
+    const BoxQuery &q = box_q_[i];
+    if (p.x() < q.min_x || p.x() > q.max_x || p.y() < q.min_y || p.y() > q.max_y)
+        return false;
+    const Box &b = boxes_[i];
+    const double dx = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
+    const double dy = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
+    // hypot(x, 0) is |x| exactly.
+    const double d = dx == 0.0 ? dy : dy == 0.0 ? dx : std::hypot(dx, dy);
+    return d - clearance_ < 0.0;
+}
+
 void ObstacleMap::add_robot(const Vector2d &c) { add_circle(Circle{c, field_.robot_radius_m}); }
 void ObstacleMap::add_ball(const Vector2d &c) { add_circle(Circle{c, field_.ball_radius_m}); }
 
@@ -110,42 +218,68 @@ bool ObstacleMap::in_bounds(const Vector2d &p) const { return point_in_box(p, bo
 double ObstacleMap::clearance_at(const Vector2d &p) const
 {
     double d = 1e9;
-    for (const Capsule &c : capsules_)
-        d = std::min(d, distance_point_segment(p, c.a_m, c.b_m) - c.radius_m);
+    for (std::size_t i = 0; i < capsules_.size(); ++i) {
+        const Capsule &c = capsules_[i];
+        // A circle's projection is its centre: the same vector distance_point_segment forms.
+        const double dist =
+            capsule_q_[i].circle ? (c.a_m - p).norm() : distance_point_segment(p, c.a_m, c.b_m);
+        d = std::min(d, dist - c.radius_m);
+    }
     for (const Box &b : boxes_)
         d = std::min(d, distance_point_box(p, b));
     return d - clearance_;
 }
 
-bool ObstacleMap::point_free(const Vector2d &p) const { return in_bounds(p) && clearance_at(p) >= 0.0; }
+// clearance_at(p) >= 0 is min_i(v_i) - clearance >= 0 over the obstacles' values v_i, and
+// rounding is monotonic, so it holds exactly when v_i - clearance >= 0 for every i: the
+// obstacles are tested one by one (each exactly as clearance_at would, after the sure
+// cases) and the first that holds p answers.
+bool ObstacleMap::point_free(const Vector2d &p) const
+{
+    if (!in_bounds(p))
+        return false;
+    for (std::size_t i = 0; i < capsules_.size(); ++i) {
+        if (capsule_holds(i, p))
+            return false;
+    }
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+        if (box_holds(i, p))
+            return false;
+    }
+    return true;
+}
 
 bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
 {
     if (!in_bounds(a) || !in_bounds(b))
         return false; // the bounds are convex
-    for (const Capsule &c : capsules_) {
-        const double r = c.radius_m + clearance_;
+    const double lo_x = std::min(a.x(), b.x()), hi_x = std::max(a.x(), b.x());
+    const double lo_y = std::min(a.y(), b.y()), hi_y = std::max(a.y(), b.y());
+    for (std::size_t i = 0; i < capsules_.size(); ++i) {
+        const CapsuleQuery &q = capsule_q_[i];
         // Cheap reject: the segment's bounding box against the capsule's.
-        if (std::max(a.x(), b.x()) < std::min(c.a_m.x(), c.b_m.x()) - r ||
-            std::min(a.x(), b.x()) > std::max(c.a_m.x(), c.b_m.x()) + r ||
-            std::max(a.y(), b.y()) < std::min(c.a_m.y(), c.b_m.y()) - r ||
-            std::min(a.y(), b.y()) > std::max(c.a_m.y(), c.b_m.y()) + r) {
+        if (hi_x < q.min_x || lo_x > q.max_x || hi_y < q.min_y || lo_y > q.max_y)
             continue;
-        }
-        if (c.a_m == c.b_m) {
+        const Capsule &c = capsules_[i];
+        if (q.circle) {
             // Circle: squared distance from the centre to the segment, no square root.
             const Vector2d ab = b - a;
             const Vector2d ac = c.a_m - a;
             const double len2 = ab.squaredNorm();
             const double t = len2 > 0.0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
-            if ((ac - t * ab).squaredNorm() < r * r)
+            if ((ac - t * ab).squaredNorm() < q.r2)
                 return false;
-        } else if (distance_segment_segment(a, b, c.a_m, c.b_m) < r) {
+        } else if (distance_segment_segment(a, b, c.a_m, c.b_m) < q.r) {
             return false;
         }
     }
-    for (const Box &bx : boxes_) {
-        if (distance_segment_box(a, b, bx) < clearance_)
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+        // A segment whose bounding box keeps more than the clearance from the box (on one
+        // axis) is farther than that from every point of it.
+        const BoxQuery &q = box_q_[i];
+        if (hi_x < q.min_x || lo_x > q.max_x || hi_y < q.min_y || lo_y > q.max_y)
+            continue;
+        if (distance_segment_box(a, b, boxes_[i]) < clearance_)
             return false;
     }
     return true;
@@ -168,6 +302,7 @@ ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
         if (distance_point_box(p, b) >= clearance_)
             m.boxes_.push_back(b);
     }
+    m.rebuild_queries();
     return m;
 }
 
@@ -181,6 +316,7 @@ ObstacleMap ObstacleMap::shrunk_around(const Vector2d &p, double max_depth_m) co
         if (depth > 0.0 && depth <= max_depth_m)
             c.radius_m = std::max(0.0, d - clearance_ - kInside);
     }
+    m.rebuild_queries();
     return m;
 }
 
@@ -244,15 +380,37 @@ std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, doubl
             best = c;
         }
     }
-    // Rings around p, 1 cm apart, while they can still beat the best projection.
+    // Rings around p, 1 cm apart, while they can still beat the best projection. A ring
+    // that lies inside one obstacle (with kSureM to spare) holds no free point and is
+    // skipped: its points are at most r from p.
     constexpr double kRingStep = 0.01;
     constexpr int kAngles = 64;
+    struct Directions {
+        double c[kAngles], s[kAngles];
+        Directions()
+        {
+            for (int k = 0; k < kAngles; ++k) {
+                const double a = kTwoPi * k / kAngles;
+                c[k] = std::cos(a);
+                s[k] = std::sin(a);
+            }
+        }
+    };
+    static const Directions dirs;
+    double inside_r = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < capsules_.size(); ++i) {
+        const Capsule &c = capsules_[i];
+        inside_r = std::max(inside_r, capsule_q_[i].r - kSureM - distance_point_segment(p, c.a_m, c.b_m));
+    }
+    for (const Box &b : boxes_)
+        inside_r = std::max(inside_r, clearance_ - kSureM - distance_point_box(p, b));
     for (double r = kRingStep; r < best_d - kTie; r += kRingStep) {
+        if (r < inside_r)
+            continue;
         std::optional<Vector2d> ring;
         for (int k = 0; k < kAngles; ++k) {
-            const double a = kTwoPi * k / kAngles;
-            const Vector2d c = p + r * Vector2d(std::cos(a), std::sin(a));
-            if (point_free(c) && (!ring || (towards && (c - *towards).norm() < (*ring - *towards).norm()))) {
+            const Vector2d c = p + r * Vector2d(dirs.c[k], dirs.s[k]);
+            if ((!ring || (towards && (c - *towards).norm() < (*ring - *towards).norm())) && point_free(c)) {
                 ring = c;
             }
         }

@@ -68,9 +68,9 @@ public:
 
     void add_robot(const Eigen::Vector2d &centre_m); // a circle of field.robot_radius_m
     void add_ball(const Eigen::Vector2d &centre_m);  // a circle of field.ball_radius_m
-    void add_circle(const Circle &c) { capsules_.push_back(Capsule{c.centre_m, c.centre_m, c.radius_m}); }
-    void add_capsule(const Capsule &c) { capsules_.push_back(c); }
-    void add_box(const Box &b) { boxes_.push_back(b); }
+    void add_circle(const Circle &c) { add_capsule(Capsule{c.centre_m, c.centre_m, c.radius_m}); }
+    void add_capsule(const Capsule &c);
+    void add_box(const Box &b);
     // Both defence areas (own at -x, opponent at +x) in the configured shape; the
     // opponent's grown by opponent_extra_m (the rules' distance during stoppages).
     void add_defense_areas(bool own, bool opponent, double opponent_extra_m = 0.0);
@@ -81,6 +81,11 @@ public:
     const std::vector<Box> &boxes() const { return boxes_; }
     // The region robot centres may use.
     Box bounds() const { return bounds_; }
+    // Where capsules()[i] (boxes()[i]) can matter: its bounding box grown by the clearance
+    // and a margin beyond the rounding of the exact tests. A point or segment outside it is
+    // farther than radius + clearance (the clearance) from the obstacle, also as computed.
+    Box capsule_reach(std::size_t i) const;
+    Box box_reach(std::size_t i) const;
 
     bool in_bounds(const Eigen::Vector2d &p) const;
     bool point_free(const Eigen::Vector2d &p) const;
@@ -106,12 +111,36 @@ public:
                        const std::optional<Eigen::Vector2d> &towards = std::nullopt) const;
 
 private:
+    // What the queries need of one obstacle, computed once when it is added: the
+    // bounding box of its inflated shape (for the cheap rejects), and for the squared
+    // distance tests of point_free the squares of the inflated radius a little larger and
+    // a little smaller (kSureRel: a squared distance beyond them is free or blocked
+    // whatever the rounding of the exact test; between them the exact test decides).
+    struct CapsuleQuery {
+        double min_x, max_x, min_y, max_y; // inflated bounding box (as segment_free tests it)
+        double r;                          // radius + clearance
+        double r2;                         // r * r
+        double sure_free2, sure_blocked2;  // (r (1 + kSureRel))^2, (r (1 - kSureRel))^2
+        bool circle;                       // a == b
+    };
+    struct BoxQuery {
+        double min_x, max_x, min_y, max_y; // the box grown by the clearance and kSureAbs
+    };
+    static CapsuleQuery capsule_query(const Capsule &c, double clearance_m);
+    BoxQuery box_query(const Box &b) const;
+    void rebuild_queries();
+    // Exactly the test clearance_at(p) >= 0 makes for one obstacle.
+    bool capsule_holds(std::size_t i, const Eigen::Vector2d &p) const;
+    bool box_holds(std::size_t i, const Eigen::Vector2d &p) const;
+
     FieldGeometry field_;
     double clearance_;
     double wall_gap_;
     Box bounds_;
     std::vector<Capsule> capsules_;
     std::vector<Box> boxes_;
+    std::vector<CapsuleQuery> capsule_q_; // parallel to capsules_
+    std::vector<BoxQuery> box_q_;         // parallel to boxes_
 };
 
 } // namespace skuba::ai

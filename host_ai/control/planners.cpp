@@ -450,7 +450,14 @@ bool SubGoalPlanner::solve(const ObstacleMap &map, const Vector2d &a, const Vect
     double first_t = std::numeric_limits<double>::infinity();
     int kind = -1; // 0 capsule, 1 box
     std::size_t index = 0;
+    const Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    const auto apart = [&](const Box &reach) {
+        return hi.x() < reach.min_m.x() || lo.x() > reach.max_m.x() || hi.y() < reach.min_m.y() ||
+               lo.y() > reach.max_m.y();
+    };
     for (std::size_t i = 0; i < map.capsules().size(); ++i) {
+        if (apart(map.capsule_reach(i)))
+            continue; // farther than radius + clearance
         const Capsule &c = map.capsules()[i];
         const double d = c.a_m == c.b_m ? distance_point_segment(c.a_m, a, b)
                                         : distance_segment_segment(a, b, c.a_m, c.b_m);
@@ -464,6 +471,8 @@ bool SubGoalPlanner::solve(const ObstacleMap &map, const Vector2d &a, const Vect
         }
     }
     for (std::size_t i = 0; i < map.boxes().size(); ++i) {
+        if (apart(map.box_reach(i)))
+            continue;
         const Box &bx = map.boxes()[i];
         if (distance_segment_box(a, b, bx) >= cl)
             continue;
