@@ -39,29 +39,54 @@ void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
     if (id < 0 || id > kMaxRobotId || !std::isfinite(t_s) || !v.allFinite()) {
         return;
     }
-    auto &c = robots_[static_cast<std::size_t>(id)].commands;
+    Robot &r = robots_[static_cast<std::size_t>(id)];
+    auto &c = r.commands;
     if (!c.empty() && t_s < c.back().t_s) {
         c.clear(); // time went back: start again
+        r.decay.clear();
+    }
+    if (!c.empty()) {
+        const double dt = t_s - c.back().t_s;
+        for (int j = 0; j <= n_taus_; ++j) {
+            const double tau = j < n_taus_ ? candidate_tau_s(j) : params_.tau_max_s;
+            r.decay.push_back(std::exp(-dt / tau));
+        }
     }
     c.push_back(Command{t_s, v});
-    while (c.size() > 2 && c.front().t_s < t_s - 0.7) {
-        c.pop_front();
+    std::size_t drop = 0;
+    while (c.size() - drop > 2 && c[drop].t_s < t_s - 0.7) {
+        ++drop;
+    }
+    if (drop > 0) {
+        c.erase(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(drop));
+        r.decay.erase(r.decay.begin(), r.decay.begin() + static_cast<std::ptrdiff_t>(drop) * (n_taus_ + 1));
     }
 }
 
-Vector2d LatencyEstimator::model_velocity(const Robot &r, double t_s, double lag_s, double tau_s) const
+Vector2d LatencyEstimator::model_velocity(const Robot &r, double t_s, double lag_s, double tau_s,
+                                          int tau_index) const
 {
     // First-order response to the piecewise-constant delayed command, from rest 1 s back.
+    // A whole interval between two commands decays by its cached factor (the same
+    // exp(-dt / tau)), only the interval t_cmd falls in needs its own.
     const double t_cmd = t_s - lag_s;
+    const std::size_t stride = static_cast<std::size_t>(n_taus_ + 1);
+    const auto &c = r.commands;
     Vector2d v = Vector2d::Zero();
-    for (std::size_t k = 0; k < r.commands.size(); ++k) {
-        const double a = r.commands[k].t_s;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const double a = c[k].t_s;
         if (a > t_cmd) {
             break;
         }
-        const double b = k + 1 < r.commands.size() ? std::min(r.commands[k + 1].t_s, t_cmd) : t_cmd;
-        const double dt = std::max(0.0, b - a);
-        v = r.commands[k].v + (v - r.commands[k].v) * std::exp(-dt / tau_s);
+        double f;
+        if (k + 1 < c.size() && !(t_cmd < c[k + 1].t_s)) {
+            f = r.decay[k * stride + static_cast<std::size_t>(tau_index)];
+        } else {
+            const double b = k + 1 < c.size() ? std::min(c[k + 1].t_s, t_cmd) : t_cmd;
+            const double dt = std::max(0.0, b - a);
+            f = std::exp(-dt / tau_s);
+        }
+        v = c[k].v + (v - c[k].v) * f;
     }
     return v;
 }
@@ -105,8 +130,8 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
         return; // not enough command history for the largest lag
     }
     // Information: how much the model velocity differs between the extreme lags.
-    const Vector2d v_lo = model_velocity(r, t_mid, params_.min_s, params_.tau_min_s);
-    const Vector2d v_hi = model_velocity(r, t_mid, params_.max_s, params_.tau_max_s);
+    const Vector2d v_lo = model_velocity(r, t_mid, params_.min_s, params_.tau_min_s, 0);
+    const Vector2d v_hi = model_velocity(r, t_mid, params_.max_s, params_.tau_max_s, n_taus_);
     const double info = (v_lo - v_hi).squaredNorm();
     if (info < 1e-4) {
         return;
@@ -114,17 +139,19 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
     const double forget = has_time_ ? std::exp(-std::max(0.0, t_s - last_t_s_) / params_.forget_s) : 1.0;
     last_t_s_ = has_time_ ? std::max(last_t_s_, t_s) : t_s;
     has_time_ = true;
-    // Per candidate tau: the model velocity at each command's start (one pass), then for
-    // each lag the response inside the segment that holds t_mid - lag.
+    // Per candidate tau: the model velocity at each command's start (one pass, with the
+    // cached decays), then for each lag the response inside the segment that holds
+    // t_mid - lag.
     const auto &c = r.commands;
-    std::vector<Vector2d> start(c.size());
+    const std::size_t stride = static_cast<std::size_t>(n_taus_ + 1);
+    start_.resize(c.size());
     for (int j = 0; j < n_taus_; ++j) {
-        const double tau = params_.tau_min_s + params_.tau_step_s * j;
+        const double tau = candidate_tau_s(j);
         Vector2d v = Vector2d::Zero();
         for (std::size_t k = 0; k < c.size(); ++k) {
-            start[k] = v;
+            start_[k] = v;
             if (k + 1 < c.size()) {
-                v = c[k].v + (v - c[k].v) * std::exp(-(c[k + 1].t_s - c[k].t_s) / tau);
+                v = c[k].v + (v - c[k].v) * r.decay[k * stride + static_cast<std::size_t>(j)];
             }
         }
         std::size_t k = c.size() - 1;
@@ -136,7 +163,7 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
             const Vector2d m =
                 c[k].t_s > t_cmd
                     ? Vector2d::Zero()
-                    : Vector2d(c[k].v + (start[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
+                    : Vector2d(c[k].v + (start_[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
             const std::size_t k2 = static_cast<std::size_t>(j * n_lags_ + i);
             error_[k2] = error_[k2] * forget + (m - v_obs).squaredNorm();
             weight_[k2] = weight_[k2] * forget + 1.0;

@@ -63,10 +63,17 @@ private:
         Eigen::Vector2d v;
     };
     struct Robot {
-        std::deque<Command> commands;
+        std::vector<Command> commands; // oldest first (a few dozen)
+        // Per interval between commands k and k + 1, the first-order decay over it for each
+        // candidate tau and then for tau_max_s: decay[k * (n_taus_ + 1) + j] =
+        // exp(-(t_{k+1} - t_k) / tau_j), computed once when command k + 1 arrives.
+        std::vector<double> decay;
         std::deque<std::pair<double, Eigen::Vector2d>> detections;
     };
-    Eigen::Vector2d model_velocity(const Robot &r, double t_s, double lag_s, double tau_s) const;
+    // tau_index: the candidate tau_s is (n_taus_ for tau_max_s), for the cached decays.
+    Eigen::Vector2d model_velocity(const Robot &r, double t_s, double lag_s, double tau_s,
+                                   int tau_index) const;
+    double candidate_tau_s(int j) const { return params_.tau_min_s + params_.tau_step_s * j; }
     std::size_t best_index() const;
     int n_lags_ = 1;
     int n_taus_ = 1;
@@ -75,6 +82,7 @@ private:
     std::array<Robot, kRobotsPerTeam> robots_{};
     std::vector<double> error_; // per candidate lag
     std::vector<double> weight_;
+    std::vector<Eigen::Vector2d> start_; // scratch: model velocity at each command's start
     double last_t_s_ = 0.0;
     bool has_time_ = false;
     long samples_ = 0;
