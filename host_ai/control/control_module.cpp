@@ -67,6 +67,7 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
 {
     ObstacleMap map(config_.field, config_.margins.planner_clearance_m(config_.field),
                     config_.margins.wall_gap_m);
+    map.reserve(world.robots_m.size() + 2 + goal.keep_out.size(), 2);
     for (const Vector2d &r : world.robots_m)
         map.add_robot(r);
     if (goal.avoid_ball && world.ball_m) {
@@ -121,6 +122,17 @@ std::optional<std::pair<std::size_t, double>> ControlModule::first_conflict(cons
     const double v0 = std::min(robot.vel_m_s.norm(), v_max);
     const double total = path_length_m(path);
     const double contact = 2.0 * config_.field.robot_radius_m + config_.margins.obstacle_gap_m;
+    // The robots that count as moving and the path's segment lengths do not change with t.
+    std::vector<std::size_t> moving;
+    for (std::size_t j = 0; j < world.robots_m.size() && j < world.robots_vel_m_s.size(); ++j) {
+        if (!(world.robots_vel_m_s[j].norm() < config_.prediction_min_speed_m_s))
+            moving.push_back(j);
+    }
+    if (moving.empty())
+        return std::nullopt;
+    std::vector<double> seg(path.size(), 0.0);
+    for (std::size_t k = 1; k < path.size(); ++k)
+        seg[k] = (path[k] - path[k - 1]).norm();
     for (double t = config_.prediction_step_s; t <= config_.prediction_horizon_s + 1e-9;
          t += config_.prediction_step_s) {
         const double t_acc = (v_max - v0) / a;
@@ -132,18 +144,15 @@ std::optional<std::pair<std::size_t, double>> ControlModule::first_conflict(cons
         Vector2d q = path.back();
         double left = s;
         for (std::size_t k = 1; k < path.size(); ++k) {
-            const double l = (path[k] - path[k - 1]).norm();
+            const double l = seg[k];
             if (left <= l) {
                 q = l > 1e-12 ? Vector2d(path[k - 1] + (path[k] - path[k - 1]) * (left / l)) : path[k - 1];
                 break;
             }
             left -= l;
         }
-        for (std::size_t j = 0; j < world.robots_m.size() && j < world.robots_vel_m_s.size(); ++j) {
-            const Vector2d &v = world.robots_vel_m_s[j];
-            if (v.norm() < config_.prediction_min_speed_m_s)
-                continue;
-            if ((world.robots_m[j] + v * t - q).norm() < contact)
+        for (const std::size_t j : moving) {
+            if ((world.robots_m[j] + world.robots_vel_m_s[j] * t - q).norm() < contact)
                 return std::make_pair(j, t);
         }
     }
@@ -242,7 +251,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
             free = map.segment_free(old[i - 1], old[i]);
         // ...and the way to its next waypoint not grazing an obstacle (tracking error).
         for (int k2 = 0; k2 <= 10 && free && old.size() >= 2; ++k2)
-            free = map.clearance_at(old[0] + (old[1] - old[0]) * (k2 / 10.0)) >= config_.keep_path_gap_m;
+            free = map.clear_by(old[0] + (old[1] - old[0]) * (k2 / 10.0), config_.keep_path_gap_m);
         // Only against a flip: the new path passes on the other side of the straight line.
         auto side = [&](const std::vector<Vector2d> &w) {
             const Vector2d d = goal_m - p;

@@ -230,6 +230,37 @@ double ObstacleMap::clearance_at(const Vector2d &p) const
     return d - clearance_;
 }
 
+bool ObstacleMap::clear_by(const Vector2d &p, double gap_m) const
+{
+    // As point_free below, with the obstacles grown by gap_m (no sure cases: the gap
+    // varies, and this runs a few times per frame).
+    if (!(1e9 - clearance_ >= gap_m))
+        return false;
+    for (std::size_t i = 0; i < capsules_.size(); ++i) {
+        const Capsule &c = capsules_[i];
+        const CapsuleQuery &q = capsule_q_[i];
+        if (p.x() < q.min_x - gap_m - kSureM || p.x() > q.max_x + gap_m + kSureM ||
+            p.y() < q.min_y - gap_m - kSureM || p.y() > q.max_y + gap_m + kSureM)
+            continue; // farther than radius + clearance + gap
+        const double dist = q.circle ? (c.a_m - p).norm() : distance_point_segment(p, c.a_m, c.b_m);
+        if ((dist - c.radius_m) - clearance_ < gap_m)
+            return false; // (a NaN, which clearance_at's min skips, is skipped too)
+    }
+    for (const Box &b : boxes_) {
+        if (distance_point_box(p, b) - clearance_ < gap_m)
+            return false;
+    }
+    return true;
+}
+
+void ObstacleMap::reserve(std::size_t capsules, std::size_t boxes)
+{
+    capsules_.reserve(capsules);
+    capsule_q_.reserve(capsules);
+    boxes_.reserve(boxes);
+    box_q_.reserve(boxes);
+}
+
 // clearance_at(p) >= 0 is min_i(v_i) - clearance >= 0 over the obstacles' values v_i, and
 // rounding is monotonic, so it holds exactly when v_i - clearance >= 0 for every i: the
 // obstacles are tested one by one (each exactly as clearance_at would, after the sure

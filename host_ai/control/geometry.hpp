@@ -93,6 +93,10 @@ public:
     bool segment_free(const Eigen::Vector2d &a, const Eigen::Vector2d &b) const;
     // Smallest distance from p to any obstacle surface minus clearance (< 0: in collision).
     double clearance_at(const Eigen::Vector2d &p) const;
+    // clearance_at(p) >= gap_m, exactly, stopping at the first obstacle nearer than that.
+    bool clear_by(const Eigen::Vector2d &p, double gap_m) const;
+    // Room for this many obstacles without reallocation (a map is built every frame).
+    void reserve(std::size_t capsules, std::size_t boxes);
     // A copy in which the obstacles that contain p no longer do (used when a robot starts
     // in collision, e.g. touching another robot or inside the ball's clearance): circles
     // and capsules shrink to just short of p, so that the robot may leave but not cross

@@ -531,9 +531,10 @@ bool SubGoalPlanner::solve(const ObstacleMap &map, const Vector2d &a, const Vect
             continue;
         if (!solve(map, *sub, b, depth - 1, piece, calls))
             continue;
-        std::vector<Vector2d> with_a{a};
-        with_a.insert(with_a.end(), piece.begin(), piece.end());
-        const double l = path_length_m(with_a);
+        // path_length_m of {a, piece...}, summed in the same order.
+        double l = 0.0;
+        for (std::size_t k = 0; k < piece.size(); ++k)
+            l += (piece[k] - (k == 0 ? a : piece[k - 1])).norm();
         if (l < best_len) {
             best_len = l;
             best_path = std::move(piece);
