@@ -31,7 +31,6 @@ LatencyEstimator::LatencyEstimator(const Params &p) : params_(p)
     n_taus_ =
         std::max(1, static_cast<int>(std::floor((p.tau_max_s - p.tau_min_s) / p.tau_step_s + 1e-9)) + 1);
     error_.assign(static_cast<std::size_t>(n_lags_ * n_taus_), 0.0);
-    weight_.assign(error_.size(), 0.0);
 }
 
 void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
@@ -166,9 +165,9 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
                     : Vector2d(c[k].v + (start_[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
             const std::size_t k2 = static_cast<std::size_t>(j * n_lags_ + i);
             error_[k2] = error_[k2] * forget + (m - v_obs).squaredNorm();
-            weight_[k2] = weight_[k2] * forget + 1.0;
         }
     }
+    weight_ = weight_ * forget + 1.0;
     ++samples_;
 }
 

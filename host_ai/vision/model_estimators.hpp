@@ -81,7 +81,7 @@ private:
     Params params_;
     std::array<Robot, kRobotsPerTeam> robots_{};
     std::vector<double> error_; // per candidate lag
-    std::vector<double> weight_;
+    double weight_ = 0.0; // forgetting-weighted count of the observations (the same for every candidate)
     std::vector<Eigen::Vector2d> start_; // scratch: model velocity at each command's start
     double last_t_s_ = 0.0;
     bool has_time_ = false;
