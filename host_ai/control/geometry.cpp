@@ -37,6 +37,17 @@ bool point_in_box(const Vector2d &p, const Box &b)
     return p.x() >= b.min_m.x() && p.x() <= b.max_m.x() && p.y() >= b.min_m.y() && p.y() <= b.max_m.y();
 }
 
+// distance_segment_segment(a0, a1, b0, b1) < r, exactly: its minimum is below r when
+// any of its terms is, so the terms are tried in turn.
+bool segments_closer_than(const Vector2d &a0, const Vector2d &a1, const Vector2d &b0, const Vector2d &b1,
+                          double r)
+{
+    if (segments_intersect(a0, a1, b0, b1))
+        return 0.0 < r;
+    return distance_point_segment(a0, b0, b1) < r || distance_point_segment(a1, b0, b1) < r ||
+           distance_point_segment(b0, a0, a1) < r || distance_point_segment(b1, a0, a1) < r;
+}
+
 } // namespace
 
 double distance_segment_segment(const Vector2d &a0, const Vector2d &a1, const Vector2d &b0,
@@ -67,6 +78,34 @@ double distance_segment_box(const Vector2d &a, const Vector2d &b, const Box &box
     }
     return d;
 }
+
+namespace {
+
+// distance_segment_box(a, b, box) < r, exactly: each of the terms of its minimum is tried
+// in turn, and an edge whose reach (its bounding box grown by r and a margin beyond
+// rounding) the segment's bounding box misses is farther than r.
+bool segment_box_closer_than(const Vector2d &a, const Vector2d &b, const Box &box, double r)
+{
+    if (point_in_box(a, box) || point_in_box(b, box))
+        return 0.0 < r;
+    if (distance_point_box(a, box) < r || distance_point_box(b, box) < r)
+        return true;
+    const Vector2d c[4] = {box.min_m, Vector2d(box.max_m.x(), box.min_m.y()), box.max_m,
+                           Vector2d(box.min_m.x(), box.max_m.y())};
+    const Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    const double g = r + 1e-9;
+    for (int i = 0; i < 4; ++i) {
+        const Vector2d &e0 = c[i], &e1 = c[(i + 1) % 4];
+        if (hi.x() < std::min(e0.x(), e1.x()) - g || lo.x() > std::max(e0.x(), e1.x()) + g ||
+            hi.y() < std::min(e0.y(), e1.y()) - g || lo.y() > std::max(e0.y(), e1.y()) + g)
+            continue;
+        if (segments_closer_than(a, b, e0, e1, r))
+            return true;
+    }
+    return false;
+}
+
+} // namespace
 
 ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double wall_gap_m)
     : field_(field), clearance_(clearance_m), wall_gap_(wall_gap_m)
@@ -300,7 +339,7 @@ bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
             const double t = len2 > 0.0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
             if ((ac - t * ab).squaredNorm() < q.r2)
                 return false;
-        } else if (distance_segment_segment(a, b, c.a_m, c.b_m) < q.r) {
+        } else if (segments_closer_than(a, b, c.a_m, c.b_m, q.r)) {
             return false;
         }
     }
@@ -310,7 +349,7 @@ bool ObstacleMap::segment_free(const Vector2d &a, const Vector2d &b) const
         const BoxQuery &q = box_q_[i];
         if (hi_x < q.min_x || lo_x > q.max_x || hi_y < q.min_y || lo_y > q.max_y)
             continue;
-        if (distance_segment_box(a, b, boxes_[i]) < clearance_)
+        if (segment_box_closer_than(a, b, boxes_[i], clearance_))
             return false;
     }
     return true;
