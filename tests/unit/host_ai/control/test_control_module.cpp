@@ -179,6 +179,33 @@ TEST(ControlModule, AGoalWalledInByRobotsStillMovesTheRobotAlongErrtsPartialPath
     EXPECT_EQ(cm.counts().frames, 1u);
 }
 
+TEST(ControlModule, AGoalEnclosedByRobotsYieldsTheReachablePointNearestItWithin5cm)
+{
+    // 24 robots, centres 0.65 m from the goal and 15 degrees apart: their inflated circles
+    // (robot + robot radius + gap = 0.2 m) overlap, so the goal cannot be reached. The
+    // reachable points nearest to it are in the notches between two neighbours, at
+    // 0.65 cos(7.5 deg) + sqrt(0.2^2 - (0.65 sin(7.5 deg))^2) = 0.826 m from it.
+    ControlModule cm;
+    State2D robot;
+    robot.pos_m = {-2.0, 0.0};
+    NavigationGoal goal;
+    goal.pos_m = {2.0, 0.0};
+    WorldView w;
+    for (int k = 0; k < 24; ++k) {
+        const double a = 2.0 * kPi * k / 24.0;
+        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
+    }
+    const double r = 2.0 * cm.config().field.robot_radius_m + cm.config().margins.obstacle_gap_m;
+    const double h = 0.65 * std::sin(kPi / 24.0);
+    const double nearest_m = 0.65 * std::cos(kPi / 24.0) + std::sqrt(r * r - h * h);
+    const RobotCommand c = cm.step(robot, goal, w);
+    ASSERT_EQ(c.planner, PlannerUsed::ErrtPartial);
+    const Vector2d end = c.path.waypoints_m.back();
+    EXPECT_TRUE(cm.obstacle_map(goal, w).point_free(end));
+    EXPECT_GE((end - goal.pos_m).norm(), nearest_m - 1e-6); // outside the ring, as it must be
+    EXPECT_LE((end - goal.pos_m).norm(), nearest_m + 0.05);
+}
+
 TEST(ControlModule, AGoalThatStaysUnreachableCostsErrtASmallTreeButTheFullOneEvery30Frames)
 {
     ControlModule cm;
