@@ -14,11 +14,12 @@
  *            threshold (the load went away, the cap no longer limits): back to idle.
  * Gains: Q16, duty_q15 per mA (kp) and per mA per tick (ki). The current answers a duty
  * change within the tick (L/R = 50 us for the EC16) with dI/d(duty) = Vbat/R whatever
- * the speed: 0.226 mA per duty_q15 count for the EC16 on 14.8 V (R = 2.0 ohm). With the
- * measurement one tick behind, a P term only slows the loop; the dribbler default is
- * kp = 0, ki = 2.5: loop gain 0.56 per tick, the excess current halves every tick
- * without overshoot; stable up to a loop gain of 2 (3.5x margin for a colder, lower-R
- * motor or a fuller battery).
+ * the speed: 0.133 mA per duty_q15 count for the EC16 on 14.8 V (R = 3.4 ohm,
+ * docs/motor_control.md). With the measurement one tick behind, a P term only slows the
+ * loop; the dribbler default is kp = 0, ki = 2.5: loop gain 0.33 per tick, the excess
+ * current falls by a third every tick without overshoot; stable up to a loop gain of 2
+ * (6x margin for a colder, lower-R motor or a fuller battery; the gain was chosen as
+ * 0.56 per tick with an earlier R of 2.0 ohm).
  */
 #ifndef SKUBA_FW_CONTROL_CURRENT_LIMIT_H
 #define SKUBA_FW_CONTROL_CURRENT_LIMIT_H
