@@ -187,7 +187,8 @@ void ObstacleMap::rebuild_queries()
         box_q_.push_back(box_query(b));
 }
 
-bool ObstacleMap::capsule_holds(std::size_t i, const Vector2d &p) const
+// Inline: point_free calls it for every obstacle of every point it tests.
+inline bool ObstacleMap::capsule_holds(std::size_t i, const Vector2d &p) const
 {
     const Capsule &c = capsules_[i];
     const CapsuleQuery &q = capsule_q_[i];
@@ -211,7 +212,7 @@ bool ObstacleMap::capsule_holds(std::size_t i, const Vector2d &p) const
     return (std::sqrt(d2) - c.radius_m) - clearance_ < 0.0;
 }
 
-bool ObstacleMap::box_holds(std::size_t i, const Vector2d &p) const
+inline bool ObstacleMap::box_holds(std::size_t i, const Vector2d &p) const
 {
     const BoxQuery &q = box_q_[i];
     if (p.x() < q.min_x || p.x() > q.max_x || p.y() < q.min_y || p.y() > q.max_y)

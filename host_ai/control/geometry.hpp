@@ -118,17 +118,17 @@ private:
     // What the queries need of one obstacle, computed once when it is added: the
     // bounding box of its inflated shape (for the cheap rejects), and for the squared
     // distance tests of point_free the squares of the inflated radius a little larger and
-    // a little smaller (kSureRel: a squared distance beyond them is free or blocked
+    // a little smaller (by kSureM: a squared distance beyond them is free or blocked
     // whatever the rounding of the exact test; between them the exact test decides).
     struct CapsuleQuery {
         double min_x, max_x, min_y, max_y; // inflated bounding box (as segment_free tests it)
         double r;                          // radius + clearance
         double r2;                         // r * r
-        double sure_free2, sure_blocked2;  // (r (1 + kSureRel))^2, (r (1 - kSureRel))^2
+        double sure_free2, sure_blocked2;  // (r + kSureM)^2, (r - kSureM)^2 (geometry.cpp)
         bool circle;                       // a == b
     };
     struct BoxQuery {
-        double min_x, max_x, min_y, max_y; // the box grown by the clearance and kSureAbs
+        double min_x, max_x, min_y, max_y; // the box grown by the clearance and kSureM
     };
     static CapsuleQuery capsule_query(const Capsule &c, double clearance_m);
     BoxQuery box_query(const Box &b) const;
