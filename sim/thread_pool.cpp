@@ -110,6 +110,9 @@ void ThreadPool::worker()
 
 void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_t)> &fn)
 {
+    if (n > 0) {
+        ++regions_;
+    }
     if (threads_ == 1 || n <= 1) {
         for (std::size_t i = 0; i < n; ++i) {
             fn(i);

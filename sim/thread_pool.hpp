@@ -32,6 +32,9 @@ public:
     ThreadPool &operator=(const ThreadPool &) = delete;
 
     int threads() const { return threads_; }
+    // parallel_for calls with n > 0 so far (on one thread too): each is one synchronisation
+    // of the pool's threads when there are workers.
+    std::uint64_t regions() const { return regions_; }
 
     // fn(i) for every i in [0, n), n < 65536; the caller takes part. An exception thrown
     // by fn is rethrown here (that of the lowest index) after every index has finished.
@@ -43,6 +46,7 @@ private:
     void take_indices(std::uint32_t generation) noexcept;
 
     int threads_;
+    std::uint64_t regions_ = 0;
     std::vector<std::thread> workers_;
     const std::function<void(std::size_t)> *job_ = nullptr;
     std::size_t chunk_ = 1; // indices per claim of the region (written before it starts)

@@ -689,11 +689,15 @@ struct World::Impl {
     // The plants' steps: motors and traction of every robot (in parallel when a pool is
     // set: each touches only its own plant), then in robot order what touches the ball
     // (dribbler contact, kick). Each robot's loads on its chassis are kept for the step.
-    void step_robots(double h)
+    // before_robot(i) (if set) runs first in the same region, for robot i only.
+    void step_robots(double h, const std::function<void(std::size_t)> *before_robot)
     {
         const Carpet &cp = kCarpets[static_cast<std::size_t>(carpet)];
         states.resize(plants.size());
         for_each_robot([&](std::size_t i) {
+            if (before_robot != nullptr && *before_robot) {
+                (*before_robot)(i);
+            }
             states[i] = state(i);
             plants[i]->step_motors(states[i], bodies[i]->present, cp, h);
         });
@@ -905,10 +909,11 @@ struct World::Impl {
         dBodyAddTorque(ball_body.get(), -tau * w[0] / wh, -tau * w[1] / wh, 0.0);
     }
 
-    void step(std::int64_t h_us, const std::function<void(std::size_t)> *after_robot = nullptr)
+    void step(std::int64_t h_us, const std::function<void(std::size_t)> *after_robot = nullptr,
+              const std::function<void(std::size_t)> *before_robot = nullptr)
     {
         const double h = static_cast<double>(h_us) * 1e-6;
-        step_robots(h);
+        step_robots(h, before_robot);
         broadphase();
         hand_robots_to_ode();
         apply_ball_rolling_resistance(h);
@@ -1023,6 +1028,15 @@ void World::step_to(std::int64_t time_us, const std::function<void(std::size_t)>
         throw std::invalid_argument("World::step_to: time must advance");
     }
     impl_->step(time_us - impl_->time_us, &after_robot);
+}
+
+void World::step_to(std::int64_t time_us, const std::function<void(std::size_t)> &before_robot,
+                    const std::function<void(std::size_t)> &after_robot)
+{
+    if (time_us <= impl_->time_us) {
+        throw std::invalid_argument("World::step_to: time must advance");
+    }
+    impl_->step(time_us - impl_->time_us, &after_robot, &before_robot);
 }
 
 void World::run_for(double seconds)

@@ -300,6 +300,11 @@ public:
     // sensors are latched, in the same parallel region (on the pool, if set): it may touch
     // only robot i's own state (e.g. its FPGA models).
     void step_to(std::int64_t time_us, const std::function<void(std::size_t)> &after_robot);
+    // The same, with before_robot(i) run for every robot i in the region of the motors and
+    // traction, before robot i's (it may touch only robot i's own state and must not move
+    // its body, e.g. its firmware's ticks since the last step): one region fewer per step.
+    void step_to(std::int64_t time_us, const std::function<void(std::size_t)> &before_robot,
+                 const std::function<void(std::size_t)> &after_robot);
     // Whole steps covering at least `seconds`.
     void run_for(double seconds);
     std::int64_t time_us() const;

@@ -9,6 +9,7 @@
 //             [--threads N, default 1]
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -70,7 +71,9 @@ int main(int argc, char **argv)
     sim.advance(0.5); // boot, first commands
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
+    const std::uint64_t regions0 = sim.parallel_regions();
     bench_measured_run(sim, seconds);
+    const std::uint64_t regions = sim.parallel_regions() - regions0;
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const SimulationStats s = sim.stats();
@@ -81,5 +84,8 @@ int main(int argc, char **argv)
                 static_cast<unsigned long long>(s.radio_to_robot_sent));
     std::printf("real_time_factor: %.1f\n", seconds / wall);
     std::printf("sim_s_per_cpu_s: %.1f\n", cpu > 0.0 ? seconds / cpu : 0.0);
+    // Each region is one synchronisation of the pool's threads (with more than one).
+    std::printf("parallel_regions_per_sim_s: %.0f\n",
+                seconds > 0.0 ? static_cast<double>(regions) / seconds : 0.0);
     return 0;
 }

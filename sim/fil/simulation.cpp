@@ -122,11 +122,19 @@ FirmwareRobot *Simulation::robot(Team team, int id)
 
 size_t Simulation::add_task(std::string name, std::int64_t period_clocks, Scheduler::Task task)
 {
-    return scheduler_.add(std::move(name), period_clocks, 0, std::move(task));
+    if (!task) {
+        throw std::invalid_argument("Simulation::add_task(" + name + "): no task");
+    }
+    // A caller's task may look at or change any robot: the ticks due before it run first.
+    return scheduler_.add(std::move(name), period_clocks, 0, [this, task = std::move(task)](std::int64_t t) {
+        flush_pending();
+        task(t);
+    });
 }
 
 void Simulation::run_until(std::int64_t until_clocks)
 {
+    flush_pending();
     if (paused_) {
         bus_.handle_ready();
         apply_replay_inputs();
@@ -136,6 +144,8 @@ void Simulation::run_until(std::int64_t until_clocks)
         until_clocks = step_end_clocks_;
     }
     scheduler_.run_until(until_clocks);
+    // The caller sees every robot as of now.
+    flush_pending();
     if (step_end_clocks_ >= 0 && scheduler_.now() >= step_end_clocks_) {
         paused_ = true;
         step_end_clocks_ = -1;
@@ -148,6 +158,18 @@ void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
     int64_t start_us = world_->time_us();
+    // A queued main-board tick (at start_us or before) either kicks its watchdog, which
+    // then expires after end_us (a step is shorter than its timeout), or leaves the
+    // deadline as it is: a cut this step is possible only if the deadline before the
+    // ticks falls in it; then the ticks run first and the cut is found as before.
+    if (!pending_.empty()) {
+        for (const auto &r : robots_) {
+            if (r.watchdog_deadline_in(start_us, end_us)) {
+                flush_pending();
+                break;
+            }
+        }
+    }
     // A watchdog that runs out inside the step cuts its robot's gates at its own instant:
     // the step ends there first (only ever with a halted or stalled soft core).
     for (;;) {
@@ -172,7 +194,15 @@ void Simulation::physics_step(std::int64_t now_clocks)
     }
     // The FPGA models see the step in the world's own parallel region (robots_[i] drives
     // the world's robot i).
-    world_->step_to(end_us, [&](std::size_t i) { robots_[i].after_physics_step(start_us, end_us); });
+    const auto after = [&](std::size_t i) { robots_[i].after_physics_step(start_us, end_us); };
+    if (pending_.empty()) {
+        world_->step_to(end_us, after);
+    } else {
+        // The ticks since the last step, in the region of this step's motors.
+        world_->step_to(
+            end_us, [&](std::size_t i) { run_pending(robots_[i]); }, after);
+        finish_pending();
+    }
     bus_.set_time(end_us);
     for (const auto &frame : cameras_->update(world_->vision_scene())) {
         bus_.publish(channel::kVision, frame);
@@ -183,17 +213,58 @@ void Simulation::physics_step(std::int64_t now_clocks)
 void Simulation::main_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
+    flush_pending(); // (nothing is queued here unless a task of the caller's ran between)
     bus_.set_time(now_us);
     bus_.handle_ready();
     apply_replay_inputs();
-    // In parallel: each robot's radio deliveries (its own channel) and firmware tick (each
-    // touches only its own robot); in robot order: what the robots send, onto the bus.
-    for_each_robot([this, now_us](FirmwareRobot &r) {
+    // Each robot's radio deliveries (its own channel) into its radio module now; its tick
+    // is queued (pending_) and what it sends goes onto the bus once it has run.
+    for (auto &r : robots_) {
         for (const RadioDelivery &d : links_[r.index()]->to_robot.receive(now_us)) {
             r.radio_receive(d.payload);
         }
-        r.main_board_tick(now_us);
-    });
+    }
+    pending_.push_back(PendingTick{true, now_us});
+}
+
+void Simulation::run_pending(FirmwareRobot &r) const
+{
+    for (const PendingTick &p : pending_) {
+        if (p.main_board) {
+            r.main_board_tick(p.now_us);
+        } else {
+            r.kicker_board_tick(p.now_us);
+        }
+    }
+}
+
+void Simulation::finish_pending()
+{
+    // At most one main-board tick is queued (main_boards runs the queue first), so what a
+    // robot sent is that tick's.
+    const std::vector<PendingTick> done = std::move(pending_);
+    pending_.clear();
+    for (const PendingTick &p : done) {
+        if (p.main_board) {
+            transmit_radio(p.now_us);
+        }
+    }
+}
+
+void Simulation::flush_pending()
+{
+    if (pending_.empty()) {
+        return;
+    }
+    for_each_robot([this](FirmwareRobot &r) { run_pending(r); });
+    finish_pending();
+}
+
+void Simulation::transmit_radio(std::int64_t now_us)
+{
+    // In robot order: what the robots sent, onto the bus at the tick's instant.
+    const std::int64_t bus_time = bus_.time();
+    bus_.set_time(now_us);
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         std::vector<uint8_t> tx = r.radio_transmit();
@@ -213,6 +284,7 @@ void Simulation::main_boards(std::int64_t now_clocks)
             bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
+    bus_.set_time(bus_time);
 }
 
 void Simulation::for_each_robot(const std::function<void(FirmwareRobot &)> &fn)
@@ -345,11 +417,12 @@ SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
 void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    for_each_robot([now_us](FirmwareRobot &r) { r.kicker_board_tick(now_us); });
+    pending_.push_back(PendingTick{false, now_us}); // run with the next region (pending_)
 }
 
 void Simulation::publish_truth()
 {
+    flush_pending();
     bus_.set_time(now_us());
     bus_.publish(channel::kGroundTruth, world_->ground_truth());
 }
@@ -368,6 +441,7 @@ SimulationStats Simulation::stats() const
 
 void Simulation::control(const skuba::sim_control_t &m)
 {
+    flush_pending(); // the robots as of now, before anything moves
     switch (m.run) {
     case skuba::sim_control_t::RUN_PAUSE:
         paused_ = true;

@@ -107,9 +107,28 @@ public:
     std::vector<FirmwareRobot> &robots() { return robots_; }
     FirmwareRobot *robot(Team team, int id);
     SimulationStats stats() const;
+    // Parallel regions of the robots' work so far (ThreadPool::regions), on any thread count.
+    std::uint64_t parallel_regions() const { return pool_->regions(); }
 
 private:
     void physics_step(std::int64_t now_clocks);
+    // The boards' ticks are queued (pending_) and run, each robot's in their order, in
+    // the next parallel region of the robots: normally the region of the next physics
+    // step's motors, so that one synchronisation serves the ticks and the motors. Every
+    // serial part that could see or change a robot's boards runs them first
+    // (flush_pending): a caller's task, ground truth, a control, the end of run_until,
+    // a physics step the watchdog may cut. Results are those of running each tick at its
+    // instant, for any number of threads.
+    struct PendingTick {
+        bool main_board = false; // else the kicker board
+        std::int64_t now_us = 0;
+    };
+    void run_pending(FirmwareRobot &r) const;
+    // After run_pending on every robot: what the main boards sent, onto the bus at their
+    // tick's instant, in robot order (as a tick at its instant sends it).
+    void finish_pending();
+    void flush_pending();
+    void transmit_radio(std::int64_t now_us);
     void main_boards(std::int64_t now_clocks);
     void kicker_boards(std::int64_t now_clocks);
     // fn on every robot, on the pool (each call touches only its robot).
@@ -141,6 +160,7 @@ private:
     std::vector<skuba::sim_input_t> replay_;
     std::size_t replay_next_ = 0;
     bool replaying_ = false;
+    std::vector<PendingTick> pending_;
 };
 
 } // namespace skuba::sim
