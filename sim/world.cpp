@@ -446,6 +446,12 @@ struct World::Impl {
     std::vector<std::unique_ptr<RobotPlant>> plants;
 
     std::vector<RobotState> states; // of the step being taken, per robot
+    // Per robot: the work after the latest ODE step still left for the caller
+    // (World::step_to_leaving_robots): the body's planar step or fix-up, and the charger,
+    // battery and sensor latch; the step's length.
+    std::vector<char> body_left;
+    std::vector<char> rest_left;
+    double left_h = 0.0;
     ThreadPool *pool = nullptr;
     int carpet = 1;
     std::int64_t time_us = 0;
@@ -617,14 +623,18 @@ struct World::Impl {
         dGeomSetCollideBits(rb->geom.get(), kCatWall | kCatBall | kCatRobot);
         rb->plane.reset(dJointCreatePlane2D(world.get(), nullptr));
         dJointAttach(rb->plane.get(), rb->body.get(), nullptr);
+        finish_all();
         bodies.push_back(std::move(rb));
         plants.push_back(std::make_unique<RobotPlant>(cfg, team, id));
+        body_left.push_back(0);
+        rest_left.push_back(0);
         place_robot(static_cast<std::size_t>(index), pose, {});
         return static_cast<std::size_t>(index);
     }
 
     void place_robot(std::size_t i, const Pose2d &pose, const Twist2d &v)
     {
+        finish_all();
         dBodyID b = bodies.at(i)->body.get();
         dBodySetPosition(b, pose.x_m, pose.y_m, 0.0);
         bodies.at(i)->yaw = set_yaw(b, pose.theta_rad); // wrapped to (-pi, pi]
@@ -646,6 +656,7 @@ struct World::Impl {
 
     void set_present(std::size_t i, bool present)
     {
+        finish_all();
         RobotBody &rb = *bodies.at(i);
         rb.present = present;
         if (present) {
@@ -698,6 +709,7 @@ struct World::Impl {
             if (before_robot != nullptr && *before_robot) {
                 (*before_robot)(i);
             }
+            finish_robot(i); // what the caller left of the last step, if anything
             states[i] = state(i);
             plants[i]->step_motors(states[i], bodies[i]->present, cp, h);
         });
@@ -909,8 +921,51 @@ struct World::Impl {
         dBodyAddTorque(ball_body.get(), -tau * w[0] / wh, -tau * w[1] / wh, 0.0);
     }
 
+    // Robot i's work left after the last step (see body_left): only robot i's state.
+    void finish_robot(std::size_t i)
+    {
+        if (body_left[i]) {
+            finish_robot_step(*bodies[i], left_h);
+            body_left[i] = 0;
+        }
+        if (rest_left[i]) {
+            plants[i]->step_power(left_h);
+            refresh_sensors(i);
+            rest_left[i] = 0;
+        }
+    }
+
+    void finish_bodies()
+    {
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            if (body_left[i]) {
+                finish_robot_step(*bodies[i], left_h);
+                body_left[i] = 0;
+            }
+        }
+    }
+
+    void finish_all()
+    {
+        for (std::size_t i = 0; i < plants.size(); ++i) {
+            finish_robot(i);
+        }
+    }
+
+    bool bodies_finished() const
+    {
+        return std::none_of(body_left.begin(), body_left.end(), [](char c) { return c != 0; });
+    }
+
+    bool all_finished() const
+    {
+        return bodies_finished() &&
+               std::none_of(rest_left.begin(), rest_left.end(), [](char c) { return c != 0; });
+    }
+
+    // leave_robots: the per-robot work after the ODE step is left for finish_robot.
     void step(std::int64_t h_us, const std::function<void(std::size_t)> *after_robot = nullptr,
-              const std::function<void(std::size_t)> *before_robot = nullptr)
+              const std::function<void(std::size_t)> *before_robot = nullptr, bool leave_robots = false)
     {
         const double h = static_cast<double>(h_us) * 1e-6;
         step_robots(h, before_robot);
@@ -923,6 +978,12 @@ struct World::Impl {
         dWorldQuickStep(world.get(), h);
         dJointGroupEmpty(contacts.get());
         time_us += h_us;
+        if (leave_robots) {
+            left_h = h;
+            std::fill(body_left.begin(), body_left.end(), 1);
+            std::fill(rest_left.begin(), rest_left.end(), 1);
+            return;
+        }
         // Each robot's body, charger and battery, sensors and the caller's hook touch only
         // that robot (and read the ball): one parallel region.
         for_each_robot([&](std::size_t i) {
@@ -980,6 +1041,7 @@ void World::set_robot_present(std::size_t index, bool present) { impl_->set_pres
 void World::place_ball(const Eigen::Vector3d &position_m, const Eigen::Vector3d &velocity_m_s,
                        const Eigen::Vector3d &spin_rad_s)
 {
+    impl_->finish_all(); // the sensors of the last step see the ball where it was
     dBodyID b = impl_->ball_body.get();
     dBodySetPosition(b, position_m.x(), position_m.y(), position_m.z());
     dBodySetLinearVel(b, velocity_m_s.x(), velocity_m_s.y(), velocity_m_s.z());
@@ -1001,9 +1063,14 @@ BallState World::ball_state() const
 
 void World::set_thread_pool(ThreadPool *pool) { impl_->pool = pool; }
 
-void World::set_carpet(int index) { impl_->carpet = std::clamp(index, 0, 2); }
+void World::set_carpet(int index)
+{
+    impl_->finish_all();
+    impl_->carpet = std::clamp(index, 0, 2);
+}
 void World::set_pwm_mode(PwmMode mode)
 {
+    impl_->finish_all();
     impl_->cfg.pwm_mode = mode;
     for (auto &p : impl_->plants) {
         p->set_pwm_mode(mode);
@@ -1039,6 +1106,18 @@ void World::step_to(std::int64_t time_us, const std::function<void(std::size_t)>
     impl_->step(time_us - impl_->time_us, &after_robot, &before_robot);
 }
 
+void World::step_to_leaving_robots(std::int64_t time_us, const std::function<void(std::size_t)> &before_robot)
+{
+    if (time_us <= impl_->time_us) {
+        throw std::invalid_argument("World::step_to_leaving_robots: time must advance");
+    }
+    impl_->step(time_us - impl_->time_us, nullptr, &before_robot, true);
+}
+
+void World::finish_robot(std::size_t index) { impl_->finish_robot(index); }
+void World::finish_bodies() { impl_->finish_bodies(); }
+void World::finish_robots() { impl_->finish_all(); }
+
 void World::run_for(double seconds)
 {
     const auto steps =
@@ -1053,6 +1132,9 @@ double World::time_s() const { return static_cast<double>(impl_->time_us) * 1e-6
 
 VisionScene World::vision_scene() const
 {
+    if (!impl_->bodies_finished()) {
+        throw std::logic_error("World::vision_scene: robots' bodies left unfinished (finish_bodies)");
+    }
     VisionScene scene;
     scene.time_us = impl_->time_us;
     const BallState b = ball_state();
@@ -1068,6 +1150,9 @@ VisionScene World::vision_scene() const
 
 skuba::ground_truth_t World::ground_truth() const
 {
+    if (!impl_->all_finished()) {
+        throw std::logic_error("World::ground_truth: robots left unfinished (finish_robots)");
+    }
     skuba::ground_truth_t gt{};
     gt.utime = impl_->time_us;
     for (std::size_t i = 0; i < impl_->plants.size(); ++i) {

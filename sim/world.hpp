@@ -305,6 +305,17 @@ public:
     // its body, e.g. its firmware's ticks since the last step): one region fewer per step.
     void step_to(std::int64_t time_us, const std::function<void(std::size_t)> &before_robot,
                  const std::function<void(std::size_t)> &after_robot);
+    // The same as step_to(time_us, before_robot, after_robot), except that each robot's
+    // work after the ODE step (its body's planar step or fix-up, charger and battery,
+    // sensor latch) is left for the caller: finish_robot(i) for every robot i (it touches
+    // only robot i, so robots may take it in parallel, e.g. in the next step's
+    // before_robot) before robot i is read; finish_bodies() (serially) before the bodies
+    // are (vision_scene). The next step, place_robot and set_robot_present finish what
+    // is left first. The results are those of step_to.
+    void step_to_leaving_robots(std::int64_t time_us, const std::function<void(std::size_t)> &before_robot);
+    void finish_robot(std::size_t index);
+    void finish_bodies();
+    void finish_robots(); // every robot, serially
     // Whole steps covering at least `seconds`.
     void run_for(double seconds);
     std::int64_t time_us() const;

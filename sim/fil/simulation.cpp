@@ -192,19 +192,22 @@ void Simulation::physics_step(std::int64_t now_clocks)
         }
         start_us = *cut;
     }
-    // The FPGA models see the step in the world's own parallel region (robots_[i] drives
-    // the world's robot i).
-    const auto after = [&](std::size_t i) { robots_[i].after_physics_step(start_us, end_us); };
-    if (pending_.empty()) {
-        world_->step_to(end_us, after);
-    } else {
-        // The ticks since the last step, in the region of this step's motors.
-        world_->step_to(
-            end_us, [&](std::size_t i) { run_pending(robots_[i]); }, after);
-        finish_pending();
-    }
+    // What is queued (the last step's after-work, the ticks since) runs in the region of
+    // this step's motors (robots_[i] drives the world's robot i); this step's after-work
+    // (the world's finish_robot, the FPGA models) is queued in turn.
+    world_->step_to_leaving_robots(end_us, [&](std::size_t i) { run_pending(robots_[i]); });
+    finish_pending();
+    pending_.push_back(PendingTick{PendingTick::Kind::Physics, end_us, start_us});
     bus_.set_time(end_us);
-    for (const auto &frame : cameras_->update(world_->vision_scene())) {
+    // The cameras see the bodies only when they capture.
+    VisionScene scene;
+    if (cameras_->next_capture_us() <= end_us) {
+        world_->finish_bodies();
+        scene = world_->vision_scene();
+    } else {
+        scene.time_us = world_->time_us();
+    }
+    for (const auto &frame : cameras_->update(scene)) {
         bus_.publish(channel::kVision, frame);
         ++stats_.vision_frames;
     }
@@ -213,7 +216,6 @@ void Simulation::physics_step(std::int64_t now_clocks)
 void Simulation::main_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    flush_pending(); // (nothing is queued here unless a task of the caller's ran between)
     bus_.set_time(now_us);
     bus_.handle_ready();
     apply_replay_inputs();
@@ -224,16 +226,23 @@ void Simulation::main_boards(std::int64_t now_clocks)
             r.radio_receive(d.payload);
         }
     }
-    pending_.push_back(PendingTick{true, now_us});
+    pending_.push_back(PendingTick{PendingTick::Kind::MainBoard, now_us, now_us});
 }
 
 void Simulation::run_pending(FirmwareRobot &r) const
 {
     for (const PendingTick &p : pending_) {
-        if (p.main_board) {
+        switch (p.kind) {
+        case PendingTick::Kind::Physics:
+            world_->finish_robot(r.index());
+            r.after_physics_step(p.start_us, p.now_us);
+            break;
+        case PendingTick::Kind::MainBoard:
             r.main_board_tick(p.now_us);
-        } else {
+            break;
+        case PendingTick::Kind::KickerBoard:
             r.kicker_board_tick(p.now_us);
+            break;
         }
     }
 }
@@ -245,7 +254,7 @@ void Simulation::finish_pending()
     const std::vector<PendingTick> done = std::move(pending_);
     pending_.clear();
     for (const PendingTick &p : done) {
-        if (p.main_board) {
+        if (p.kind == PendingTick::Kind::MainBoard) {
             transmit_radio(p.now_us);
         }
     }
@@ -417,7 +426,8 @@ SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
 void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    pending_.push_back(PendingTick{false, now_us}); // run with the next region (pending_)
+    // Run with the next region (pending_).
+    pending_.push_back(PendingTick{PendingTick::Kind::KickerBoard, now_us, now_us});
 }
 
 void Simulation::publish_truth()

@@ -112,16 +112,20 @@ public:
 
 private:
     void physics_step(std::int64_t now_clocks);
-    // The boards' ticks are queued (pending_) and run, each robot's in their order, in
-    // the next parallel region of the robots: normally the region of the next physics
-    // step's motors, so that one synchronisation serves the ticks and the motors. Every
-    // serial part that could see or change a robot's boards runs them first
+    // What touches one robot only is queued (pending_) and run, each robot's in the
+    // queue's order, in the next parallel region of the robots: normally the region of
+    // the next physics step's motors, so that one synchronisation per step serves all of
+    // it. The queue holds the work after the latest physics step (the world's
+    // finish_robot and the FPGA models, after_physics_step) and the boards' ticks since.
+    // Every serial part that could see or change a robot runs the queue first
     // (flush_pending): a caller's task, ground truth, a control, the end of run_until,
-    // a physics step the watchdog may cut. Results are those of running each tick at its
-    // instant, for any number of threads.
+    // a physics step the watchdog may cut. Results are those of running each part at
+    // its instant, for any number of threads.
     struct PendingTick {
-        bool main_board = false; // else the kicker board
-        std::int64_t now_us = 0;
+        enum class Kind { Physics, MainBoard, KickerBoard };
+        Kind kind = Kind::Physics;
+        std::int64_t now_us = 0;   // the tick's instant; the physics step's end
+        std::int64_t start_us = 0; // the physics step's start
     };
     void run_pending(FirmwareRobot &r) const;
     // After run_pending on every robot: what the main boards sent, onto the bus at their
