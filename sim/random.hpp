@@ -41,27 +41,17 @@ inline double uniform01(std::mt19937_64 &rng)
 // to keep the stream stateless).
 double standard_normal(std::mt19937_64 &rng);
 
-// Standard normals from one stream by the polar form of Box-Muller, both values of each
-// pair used (fewer generator draws and transcendental calls per value than
-// standard_normal): for the noise drawn every physics step.
+// Standard normals from one stream by Marsaglia and Tsang's ziggurat: one generator draw
+// per value for almost every value, no transcendental call but in the rare wedge and
+// tail cases (fewer instructions per value than standard_normal): for the noise drawn
+// every physics step. The values are exact draws of the standard normal distribution.
 class NormalStream {
 public:
     explicit NormalStream(std::mt19937_64 rng) : rng_(rng) {}
-    double next()
-    {
-        if (has_spare_) {
-            has_spare_ = false;
-            return spare_;
-        }
-        return next_pair();
-    }
+    double next();
 
 private:
-    double next_pair();
-
     std::mt19937_64 rng_;
-    double spare_ = 0.0;
-    bool has_spare_ = false;
 };
 
 } // namespace skuba::sim

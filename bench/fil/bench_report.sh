@@ -14,7 +14,7 @@ seconds=${2:-3}
 echo "== bench_fil ${seconds} s, 1 thread"
 "$bench" "$seconds" | grep -E 'real_time_factor|sim_s_per_cpu_s'
 echo "== bench_fil ${seconds} s, 2 threads"
-"$bench" "$seconds" --threads 2 | grep -E 'real_time_factor|sim_s_per_cpu_s'
+"$bench" "$seconds" --threads 2 | grep -E 'real_time_factor|sim_s_per_cpu_s|parallel_regions_per_sim_s'
 if command -v valgrind >/dev/null 2>&1; then
     out=$(mktemp)
     valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*bench_measured_run*' \
