@@ -22,7 +22,8 @@ set_target_properties(skuba-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BI
 # code (-ffat-lto-objects): an executable with the property SKUBA_LTO (bench_fil,
 # skuba-sim; `set_target_properties(X PROPERTIES SKUBA_LTO ON)` for another) links them
 # with -flto, every other one (the tests) with -fno-lto, from the native code, as fast as
-# before. No fast-math and no FMA contraction on x86-64's baseline: the same IEEE results.
+# before (unless it is built with INTERPROCEDURAL_OPTIMIZATION itself). No fast-math and
+# no FMA contraction on x86-64's baseline: the same IEEE results.
 set(skuba_sim_lto_targets skuba_sim skuba_sim_fil skuba_fw_app skuba_fw_robot skuba_fw_kicker skuba_fw_motor
     skuba_fw_control skuba_fw_common skuba_hal_sim skuba_kicker_hal_sim)
 include(CheckIPOSupported)
@@ -35,7 +36,7 @@ foreach(t ${skuba_sim_lto_targets})
     target_compile_options(${t} PRIVATE -O3)
     if(skuba_sim_lto)
       target_compile_options(${t} PRIVATE -flto=auto -ffat-lto-objects)
-      target_link_options(${t} INTERFACE "$<IF:$<BOOL:$<TARGET_PROPERTY:SKUBA_LTO>>,-flto=auto,-fno-lto>")
+      target_link_options(${t} INTERFACE "$<IF:$<OR:$<BOOL:$<TARGET_PROPERTY:SKUBA_LTO>>,$<BOOL:$<TARGET_PROPERTY:INTERPROCEDURAL_OPTIMIZATION>>>,-flto=auto,-fno-lto>")
     endif()
   endif()
 endforeach()
