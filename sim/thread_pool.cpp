@@ -58,7 +58,9 @@ void ThreadPool::take_indices(std::uint32_t generation) noexcept
         if (first >= n) {
             return;
         }
-        const std::size_t count = std::min(chunk_, n - first);
+        // Guided: a share of what is left, so the last claims are single indices and the
+        // threads finish together (the regions are few and long: one per physics step).
+        const std::size_t count = std::max<std::size_t>(1, (n - first) / chunk_);
         if (!ticket_.compare_exchange_weak(t, t + count)) {
             continue; // t now holds the current ticket
         }
@@ -125,7 +127,7 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
     job_ = &fn;
     // A few claims per thread: fewer atomic operations on the shared ticket than one per
     // index, and still a share left for the caller if a worker is descheduled.
-    chunk_ = std::max<std::size_t>(1, n / (2 * static_cast<std::size_t>(threads_)));
+    chunk_ = 2 * static_cast<std::size_t>(threads_);
     done_.store(0);
     const std::uint32_t g = generation_.load() + 1;
     ticket_.store(make_ticket(g, n, 0));

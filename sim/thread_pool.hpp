@@ -1,11 +1,11 @@
-// A small persistent pool for the simulator's short per-robot parallel regions (a few
-// thousand per simulated second): threads - 1 workers that spin briefly on a generation
+// A small persistent pool for the simulator's per-robot parallel regions (one per physics
+// step, several hundred per simulated second): threads - 1 workers that spin briefly on a generation
 // counter between regions, then yield, then sleep, so an idle simulator does not burn
 // its cores.
 //
 // Determinism: parallel_for(n, fn) runs every index exactly once and returns only when
-// all have run; which thread runs an index is not fixed (threads claim the next few
-// indices from a shared ticket, n / (2 threads) at a time, so a worker the OS has
+// all have run; which thread runs an index is not fixed (threads claim the next indices
+// from a shared ticket, 1 / (2 threads) of those left at a time, so a worker the OS has
 // descheduled delays at most its claim: the caller takes the rest). A region whose
 // indices touch disjoint state therefore computes exactly what the serial loop computes,
 // for any number of threads.
@@ -49,7 +49,7 @@ private:
     std::uint64_t regions_ = 0;
     std::vector<std::thread> workers_;
     const std::function<void(std::size_t)> *job_ = nullptr;
-    std::size_t chunk_ = 1; // indices per claim of the region (written before it starts)
+    std::size_t chunk_ = 2; // a claim takes what is left / chunk_ (at least 1) indices
     // (generation << 32) | (n << 16) | next index: a thread takes an index only from the
     // region it woke for (compare-and-swap on the whole word).
     std::atomic<std::uint64_t> ticket_{0};
