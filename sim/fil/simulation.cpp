@@ -1,5 +1,6 @@
 #include "sim/fil/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -220,7 +221,12 @@ void Simulation::main_boards(std::int64_t now_clocks)
     bus_.handle_ready();
     apply_replay_inputs();
     // Each robot's radio deliveries (its own channel) into its radio module now; its tick
-    // is queued (pending_) and what it sends goes onto the bus once it has run.
+    // is queued (pending_) and what it sends goes onto the bus once it has run. (A physics
+    // step runs the queue at every tick's instant first, so no other tick is queued.)
+    if (std::any_of(pending_.begin(), pending_.end(),
+                    [](const PendingTick &p) { return p.kind == PendingTick::Kind::MainBoard; })) {
+        flush_pending();
+    }
     for (auto &r : robots_) {
         for (const RadioDelivery &d : links_[r.index()]->to_robot.receive(now_us)) {
             r.radio_receive(d.payload);
@@ -249,8 +255,8 @@ void Simulation::run_pending(FirmwareRobot &r) const
 
 void Simulation::finish_pending()
 {
-    // At most one main-board tick is queued (main_boards runs the queue first), so what a
-    // robot sent is that tick's.
+    // At most one main-board tick is queued (main_boards sees to it), so what a robot
+    // sent is that tick's.
     const std::vector<PendingTick> done = std::move(pending_);
     pending_.clear();
     for (const PendingTick &p : done) {

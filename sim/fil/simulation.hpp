@@ -11,6 +11,9 @@
 //   4. truth        ground truth at 60 Hz
 //   5. tasks added by the caller (add_task), e.g. an in-process AI at 60 Hz
 // LCM messages that arrive on the bus are handled at the start of every main-board tick.
+// The work of one robot alone (the FPGA models and the rest of its physics step, its
+// boards' ticks) runs later than its instant but in this order and with what it would
+// have seen then (pending_, below), in one parallel region per physics step.
 //
 // The simulator knows physics, not football: stages, commands, fouls and restarts belong
 // to the referee (referee/), which watches the ground truth like any other client. The
