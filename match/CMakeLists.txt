@@ -9,5 +9,6 @@ add_dependencies(skuba_match skuba_gc_proto)
 add_executable(skuba-match skuba_match_main.cpp)
 target_link_libraries(skuba-match PRIVATE skuba_match)
 target_compile_options(skuba-match PRIVATE -Wall -Wextra -Werror)
-set_target_properties(skuba-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set_target_properties(skuba-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
+                                             SKUBA_LTO ON) # sim/fil/CMakeLists.txt: link-time optimisation
 add_subdirectory(tournament)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -35,7 +36,9 @@ std::string slurp(const std::string &path)
 ToolRun run_tool(const std::string &args, const std::string &input)
 {
     static int counter = 0;
-    const std::string base = ::testing::TempDir() + "skuba_traj_" + std::to_string(++counter);
+    // ctest runs each test in its own process, in parallel: the pid keeps their files apart.
+    const std::string base =
+        ::testing::TempDir() + "skuba_traj_" + std::to_string(::getpid()) + "_" + std::to_string(++counter);
     {
         std::ofstream in(base + ".in");
         in << input;
