@@ -11,6 +11,9 @@
 //   4. truth        ground truth at 60 Hz
 //   5. tasks added by the caller (add_task), e.g. an in-process AI at 60 Hz
 // LCM messages that arrive on the bus are handled at the start of every main-board tick.
+// The work of one robot alone (the FPGA models and the rest of its physics step, its
+// boards' ticks) runs later than its instant but in this order and with what it would
+// have seen then (pending_, below), in one parallel region per physics step.
 //
 // The simulator knows physics, not football: stages, commands, fouls and restarts belong
 // to the referee (referee/), which watches the ground truth like any other client. The
@@ -107,9 +110,32 @@ public:
     std::vector<FirmwareRobot> &robots() { return robots_; }
     FirmwareRobot *robot(Team team, int id);
     SimulationStats stats() const;
+    // Parallel regions of the robots' work so far (ThreadPool::regions), on any thread count.
+    std::uint64_t parallel_regions() const { return pool_->regions(); }
 
 private:
     void physics_step(std::int64_t now_clocks);
+    // What touches one robot only is queued (pending_) and run, each robot's in the
+    // queue's order, in the next parallel region of the robots: normally the region of
+    // the next physics step's motors, so that one synchronisation per step serves all of
+    // it. The queue holds the work after the latest physics step (the world's
+    // finish_robot and the FPGA models, after_physics_step) and the boards' ticks since.
+    // Every serial part that could see or change a robot runs the queue first
+    // (flush_pending): a caller's task, ground truth, a control, the end of run_until,
+    // a physics step the watchdog may cut. Results are those of running each part at
+    // its instant, for any number of threads.
+    struct PendingTick {
+        enum class Kind { Physics, MainBoard, KickerBoard };
+        Kind kind = Kind::Physics;
+        std::int64_t now_us = 0;   // the tick's instant; the physics step's end
+        std::int64_t start_us = 0; // the physics step's start
+    };
+    void run_pending(FirmwareRobot &r) const;
+    // After run_pending on every robot: what the main boards sent, onto the bus at their
+    // tick's instant, in robot order (as a tick at its instant sends it).
+    void finish_pending();
+    void flush_pending();
+    void transmit_radio(std::int64_t now_us);
     void main_boards(std::int64_t now_clocks);
     void kicker_boards(std::int64_t now_clocks);
     // fn on every robot, on the pool (each call touches only its robot).
@@ -141,6 +167,7 @@ private:
     std::vector<skuba::sim_input_t> replay_;
     std::size_t replay_next_ = 0;
     bool replaying_ = false;
+    std::vector<PendingTick> pending_;
 };
 
 } // namespace skuba::sim
