@@ -397,6 +397,17 @@ State2D TeamAI::Impl::start_state(const RobotView &me, double omega_rad_s) const
 {
     State2D s;
     s.pos_m = me.pos_m;
+    if (cfg.policy != Policy::Simple) {
+        // A robot flush against the wall stands up to wall_gap_m beyond what the planner
+        // lets robot centres use; planned from there, the first waypoint was an escape
+        // point centimetres away that moved with the robot, and the robot slid along the
+        // wall (or pushed into a ball in a corner) instead of leaving it. Plan from the
+        // nearest usable point. (The fixed baseline's motion stays as it was.)
+        const FieldGeometry &f = cfg.strategy.field;
+        const double runoff = cfg.strategy.margins.runoff_m(f) - 1e-3;
+        s.pos_m.x() = std::clamp(s.pos_m.x(), -f.half_length_m() - runoff, f.half_length_m() + runoff);
+        s.pos_m.y() = std::clamp(s.pos_m.y(), -f.half_width_m() - runoff, f.half_width_m() + runoff);
+    }
     s.vel_m_s = me.vel_m_s;
     s.angle_rad = me.theta_rad;
     s.ang_vel_rad_s = omega_rad_s;
@@ -428,7 +439,7 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     // crossing the ball: the planners shrink an obstacle that holds the start to just
     // short of it (ObstacleMap::without_obstacles_at).
     goal.avoid_own_defense_area = task.avoid_defense_areas;
-    goal.avoid_opponent_defense_area = task.role != Role::Goalie;
+    goal.avoid_opponent_defense_area = task.role != Role::Goalie && task.avoid_opponent_defense_area;
     goal.opponent_defense_extra_m =
         task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
     goal.keep_out = task.keep_out;

@@ -982,9 +982,11 @@ void StrategyModule::placer_task(const StrategyInput &in, const RobotView &me, R
     t.target_theta_rad = heading_of(face);
     t.avoid_ball = false;
     t.kick = KickKind::None;
-    // A ball in our defence area (or behind our goal line beside it) is fetched from there:
-    // the rules bind defenders in their area only while the ball is in play.
+    // A ball in a defence area (or behind a goal line beside it) is fetched from there:
+    // the rules bind robots to the defence areas only while the ball is in play and, for
+    // the opponent's, at a stoppage (STOP, free kick), not during ball placement.
     t.avoid_defense_areas = false;
+    t.avoid_opponent_defense_area = false;
     if (d > R.placement_tolerance_m) {
         placement_left_ = false; // the ball moved off the target again
     }
@@ -1123,9 +1125,11 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
         if (t.avoid_defense_areas) {
             t.target_m = push_out_of_defense_area(f, t.target_m, Side::Left, margin);
         }
-        t.avoid_opponent_defense_area_extra = stopped;
-        t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right,
-                                              margin + (stopped ? R.defense_area_distance_m : 0.0));
+        t.avoid_opponent_defense_area_extra = stopped && t.avoid_opponent_defense_area;
+        if (t.avoid_opponent_defense_area) {
+            t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right,
+                                                  margin + (stopped ? R.defense_area_distance_m : 0.0));
+        }
         if (play == Play::Stop || play == Play::BallPlacement) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);
         }

@@ -61,7 +61,10 @@ struct RobotTask {
     bool avoid_ball = true; // keep ball_clearance_m from the ball while moving
     double ball_clearance_m = 0.0;
     bool avoid_defense_areas = true; // only the goalie may enter our defence area
-    double dribbler = 0.0;           // 0..1 of the dribbler's top speed
+    // Theirs: no robot enters it, except our placer during our ball placement (the rules
+    // bind robots to it only while the ball is in play or at a stoppage's restart).
+    bool avoid_opponent_defense_area = true;
+    double dribbler = 0.0; // 0..1 of the dribbler's top speed
     KickKind kick = KickKind::None;
     double kick_speed_m_s = 0.0;
     bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam

@@ -203,6 +203,53 @@ TEST(HilAiSkills, OurBallPlacementPutsTheBallWithin0p15mAndLeavesItWithinTheRule
     EXPECT_GE(done_s, 0.0) << "ball at " << s.ball().transpose();
 }
 
+// Our placement to `target` from a scene; the time until the ball lies within 0.15 m of
+// it, still, with the placer gone 0.05 m from it (-1: not within the rule's 30 s).
+double placement_done_s(AiScene &s, const Vector2d &target, int placer)
+{
+    s.referee(static_cast<std::int8_t>(skuba::referee_t::COMMAND_BALL_PLACEMENT_BLUE), target);
+    while (s.sim->now_s() < 30.0) {
+        s.sim->advance(0.1);
+        if (std::getenv("HIL_DBG"))
+            std::printf("t %.2f ball %.3f %.3f robot %.3f %.3f %s\n", s.sim->now_s(), s.ball().x(),
+                        s.ball().y(), s.robot(Team::Blue, placer).x(), s.robot(Team::Blue, placer).y(),
+                        s.note(placer).c_str());
+        const bool placed = (s.ball() - target).norm() < 0.15 && s.ball_vel().norm() < 0.05;
+        if (placed && (s.robot(Team::Blue, placer) - s.ball()).norm() > 0.05 + 0.09) {
+            return s.sim->now_s();
+        }
+    }
+    return -1.0;
+}
+
+// Seen in matches: the ball rolled into the corner with the placer flush against both
+// walls; planned from where it stood (just beyond what the planner lets robot centres
+// use), the robot kept pushing into the ball until the 30 s ran out.
+TEST(HilAiSkills, OurPlacementOfABallInTheCornerWithThePlacerAgainstTheWallsEndsWithin0p15mWithin30s)
+{
+    AiScene s(2, 0);
+    s.place(Team::Blue, 0, -4.3, 0.0);
+    s.place(Team::Blue, 1, 4.5 + 0.3 - 0.09, -3.0 - 0.3 + 0.09, -0.89); // against both walls
+    s.ball({4.5 + 0.3 - 0.03, -3.0 - 0.3 + 0.03});                      // in the corner, in front of it
+    const double done_s = placement_done_s(s, {4.3, -2.8}, 1);
+    std::printf("corner placement done after %.1f s\n", done_s);
+    EXPECT_GE(done_s, 0.0) << "ball at " << s.ball().transpose();
+}
+
+// Seen in matches: a ball inside the opponent's defence area was never reached (the
+// placer's spot by it was kept 0.2 m out of the area as in STOP); no rule binds robots to
+// that area during ball placement.
+TEST(HilAiSkills, OurPlacementOfABallInTheOpponentsDefenceAreaEndsWithin0p15mWithin30s)
+{
+    AiScene s(2, 0);
+    s.place(Team::Blue, 0, -4.3, 0.0);
+    s.place(Team::Blue, 1, 3.0, -1.5, 0.0);
+    s.ball({3.76, -0.78});
+    const double done_s = placement_done_s(s, {4.3, -2.8}, 1);
+    std::printf("placement from their defence area done after %.1f s\n", done_s);
+    EXPECT_GE(done_s, 0.0) << "ball at " << s.ball().transpose();
+}
+
 TEST(HilAiSkills, ARobotWhoseTargetIsInsideAnotherRobotStillDrivesToTheNearestFreeSpot)
 {
     // One robot driven by the ControlModule from ground truth; its goal is the centre of a

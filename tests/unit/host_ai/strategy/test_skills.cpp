@@ -348,6 +348,33 @@ TEST(StrategySkills, OurPlacerFetchesABallFromOurDefenceAreaAndNobodyElseGoesIn)
     }
 }
 
+// Seen in matches: a ball in (or within 0.31 m of) the opponent's defence area was never
+// reached, because the placer's spot by the ball was pushed 0.2 m out of the area as in
+// STOP; no rule binds robots to that area during ball placement.
+TEST(StrategySkills, OurPlacerFetchesABallFromTheOpponentsDefenceAreaAndNobodyElseGoesIn)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = true;
+    in.game.placement_target_m = {4.3, -2.8};
+    in.ball_m = {3.76, -0.78}; // inside their defence area
+    in.own[1].pos_m = {3.0, -1.5};
+    const FieldGeometry &f = s.config().field;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    for (const auto &t : s.step(in)) {
+        if (t.role == Role::Attacker) {
+            EXPECT_FALSE(t.avoid_opponent_defense_area);
+            EXPECT_FALSE(t.avoid_opponent_defense_area_extra);
+            // The spot on the target side of the ball, within 0.2 m of it (inside the area).
+            EXPECT_LT((t.target_m - in.ball_m).norm(), reach + 0.1) << t.note;
+            EXPECT_TRUE(f.in_defense_area(t.target_m, Side::Right)) << t.note;
+        } else if (t.role != Role::Goalie) {
+            EXPECT_TRUE(t.avoid_opponent_defense_area);
+            EXPECT_FALSE(f.in_defense_area(t.target_m, Side::Right, 0.2)) << t.note;
+        }
+    }
+}
+
 TEST(StrategySkills, TheirPlacementAlongOurGoalLineSendsUsToTheFieldSideOfTheLine)
 {
     StrategyModule s;
