@@ -304,6 +304,14 @@ void StrategyModule::remember(const StrategyInput &in)
             kicker_guard_id_ = -1;
         }
     }
+    // How long the ball has been in our defence area in running play (Keeper Held Ball).
+    if (g.play == Play::Running && cfg_.field.in_defense_area(in.ball_m, Side::Left)) {
+        if (ball_in_area_since_s_ < 0.0) {
+            ball_in_area_since_s_ = in.t_s;
+        }
+    } else {
+        ball_in_area_since_s_ = -1.0;
+    }
     if (g.play != Play::BallPlacement) {
         placement_dir_ = Eigen::Vector2d::Zero();
         placement_left_ = false;
@@ -458,12 +466,17 @@ void StrategyModule::goalie_task(const StrategyInput &in, RobotTask &t) const
         return;
     }
     // A slow ball in our defence area, no opponent near it: clear it (the goalie leaves
-    // its line only then, and only inside the area).
+    // its line only then, and only inside the area). With an opponent near, once the ball
+    // has lain there keeper_clear_after_s: nobody else may play it there, and at 10 s the
+    // controller calls Keeper Held Ball (seen in matches: the ball lay by the area's
+    // edge, an opponent beside it, until the call).
     bool opponent_near = false;
     for (const RobotView &o : in.opponents) {
         opponent_near |= (o.pos_m - b).norm() < 0.4;
     }
-    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5 && !opponent_near) {
+    const bool lying =
+        ball_in_area_since_s_ >= 0.0 && in.t_s - ball_in_area_since_s_ >= cfg_.keeper_clear_after_s;
+    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5 && (!opponent_near || lying)) {
         Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
         if (const auto d = reachable_kick_direction(f, cfg_.margins, b, u, reach + 0.06, 1.2)) {
             u = *d;
@@ -1092,6 +1105,23 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
         }
         t.ball_clearance_m = corridor;
         t.avoid_ball = true;
+        if (segment_distance(b, target, me.pos_m) < corridor) {
+            // Inside the corridor (caught there when the placement began): out by the
+            // shortest way, straight across the line when this side has no room (between
+            // the line and a wall), not round the corridor's ends; the rule allows 2 s in
+            // it. Only the ball and the robots are in the way meanwhile.
+            const double out_m = corridor + 0.05;
+            const Eigen::Vector2d here = push_out_of_capsule(me.pos_m, b, target, out_m);
+            const Eigen::Vector2d across = push_out_of_capsule(
+                me.pos_m + 2.0 * (closest_on_segment(b, target, me.pos_m) - me.pos_m), b, target, out_m);
+            const bool here_ok = usable(here), across_ok = usable(across);
+            t.target_m = here_ok && (!across_ok || (here - me.pos_m).norm() <= (across - me.pos_m).norm())
+                             ? here
+                             : (across_ok ? across : t.target_m);
+            t.ball_clearance_m = f.robot_radius_m + f.ball_radius_m + 0.15;
+            t.note += " (leave the placement corridor)";
+            continue;
+        }
         t.keep_out.push_back(
             Capsule{b, target, std::max(0.0, corridor - cfg_.margins.planner_clearance_m(f))});
         if (t.note.find("placement") == std::string::npos) {

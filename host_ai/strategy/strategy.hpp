@@ -112,6 +112,9 @@ struct StrategyConfig {
     // Double touch: after our restart kick the kicker leaves the ball to others for this
     // long at most (or until another robot touched it).
     double double_touch_guard_s = 3.0;
+    // The goalie clears a still ball in our defence area with an opponent near once it
+    // has lain there this long (the controller calls Keeper Held Ball at 10 s).
+    double keeper_clear_after_s = 3.0;
 };
 
 // Skill geometry that needs the strategy's types (see skills.hpp for the rest): how good
@@ -176,6 +179,8 @@ private:
     bool placement_left_ = false;
     bool placement_holding_ = false;
     double placement_let_go_s_ = 0.0;
+    // Since when the ball is in our defence area in running play (< 0: it is not).
+    double ball_in_area_since_s_ = -1.0;
     // Pass-receiving spots of the supporters, for hysteresis.
     std::map<int, Eigen::Vector2d> support_spot_;
 };

@@ -257,6 +257,28 @@ TEST(StrategySkills, TargetsAreNotClampedInsideTheFieldLinesForABallOnTheLine)
     }
 }
 
+// A still ball in our defence area with an opponent beside it: the goalie covers the goal
+// at first, and clears the ball after 3 s, well before the controller's 10 s Keeper Held Ball.
+TEST(StrategySkills, GoalieClearsABallLyingInOurDefenceAreaWithAnOpponentBesideItAfter3s)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::Running);
+    in.ball_m = {-3.92, 0.89};
+    in.opponents.push_back(RobotView{2, {-3.7, 0.95}, kPi, {0.0, 0.0}, false});
+    in.t_s = 10.0;
+    auto tasks = s.step(in);
+    EXPECT_EQ(tasks[0].role, Role::Goalie);
+    EXPECT_EQ(tasks[0].note, "cover goal");
+    in.t_s = 12.5;
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[0].note, "cover goal");
+    in.t_s = 13.1;
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[0].note, "clear ball");
+    EXPECT_EQ(tasks[0].kick, KickKind::Chip);
+    EXPECT_LT((tasks[0].target_m - in.ball_m).norm(), 0.2);
+}
+
 TEST(StrategySkills, GoalieStandsOnThePredictedPathOfA4mpsShot)
 {
     StrategyModule s;
@@ -404,15 +426,43 @@ TEST(StrategySkills, TheirPlacementKeepsUsHalfAMetreFromTheBallToTargetLine)
     in.ball_m = {-2.0, 0.0};
     in.game.placement_target_m = {1.0, 0.0};
     in.own[1].pos_m = {-1.0, 0.1}; // on the line
-    for (const auto &t : s.step(in)) {
+    const auto tasks = s.step(in);
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        const RobotTask &t = tasks[i];
         if (t.role == Role::Goalie) {
             continue;
         }
         const Vector2d ab = in.game.placement_target_m - in.ball_m;
         const double u = std::clamp((t.target_m - in.ball_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
         EXPECT_GE((in.ball_m + u * ab - t.target_m).norm(), 0.5) << t.note;
-        ASSERT_EQ(t.keep_out.size(), 1u);
+        if (i == 1) {
+            // Inside the corridor: out by the shortest way (0.1 m from the line: 0.55 m
+            // sideways), not kept out of the corridor it stands in.
+            EXPECT_LT((t.target_m - in.own[1].pos_m).norm(), 0.6) << t.note;
+            EXPECT_TRUE(t.keep_out.empty());
+        } else {
+            ASSERT_EQ(t.keep_out.size(), 1u);
+        }
     }
+}
+
+// Caught between the line and the touch-line wall when their placement began (seen in
+// matches: the robot stayed there looking for a way round the corridor's ends, 2 s, a
+// foul): straight across the line to the field side.
+TEST(StrategySkills, TheirPlacementAlongTheTouchLineSendsARobotCaughtAtTheWallAcrossTheLine)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = false;
+    in.ball_m = {4.0, 2.87};
+    in.game.placement_target_m = {1.82, 2.8};
+    in.own[3].pos_m = {3.25, 3.19}; // at the wall, 0.4 m from the line
+    const auto tasks = s.step(in);
+    const RobotTask &t = tasks[3];
+    EXPECT_TRUE(t.keep_out.empty()) << t.note;
+    // The field side, 0.6 m from the line and more, at most 1.2 m from where it stands.
+    EXPECT_LT(t.target_m.y(), 2.8 - 0.6) << t.note;
+    EXPECT_LT((t.target_m - in.own[3].pos_m).norm(), 1.2) << t.note;
 }
 
 TEST(StrategySkills, WithOneRobotTooManyTheHighestIdLeavesTheFieldAtTheTouchLine)
