@@ -441,7 +441,9 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     goal.avoid_own_defense_area = task.avoid_defense_areas;
     goal.avoid_opponent_defense_area = task.role != Role::Goalie && task.avoid_opponent_defense_area;
     goal.opponent_defense_extra_m =
-        task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
+        task.avoid_opponent_defense_area_extra
+            ? cfg.strategy.rules.defense_area_distance_m + cfg.strategy.rules.defense_area_margin_m
+            : 0.0;
     goal.keep_out = task.keep_out;
     return goal;
 }

@@ -813,6 +813,27 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     }
     u = *dir;
 
+    // The spot behind the ball taken by an opponent (both attackers at the ball, each in
+    // the other's spot: the ball lay still until the controller's No Progress, seen in
+    // matches): poke it from where we stand, unless that sends it towards our goal.
+    const auto taken_by_opponent = [&](const Eigen::Vector2d &p) {
+        for (const RobotView &o : in.opponents) {
+            if ((o.pos_m - p).norm() < 2.0 * f.robot_radius_m + 0.02) {
+                return true;
+            }
+        }
+        return false;
+    };
+    const Eigen::Vector2d poke = unit_or(b - me.pos_m, u);
+    if (taken_by_opponent(b - u * (reach + 0.06)) && (me.pos_m - b).norm() < 0.4 && poke.x() > -0.3 &&
+        !taken_by_opponent(b + poke * (reach + 0.02)) &&
+        reachable_kick_direction(f, cfg_.margins, b, poke, reach + 0.06, 0.0)) {
+        u = poke;
+        kick = KickKind::Flat;
+        speed = std::min(speed, 3.0);
+        t.note += " (spot taken: poke)";
+    }
+
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
     const double along = rel.dot(-u); // how far behind the ball
@@ -1157,8 +1178,9 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
         }
         t.avoid_opponent_defense_area_extra = stopped && t.avoid_opponent_defense_area;
         if (t.avoid_opponent_defense_area) {
-            t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right,
-                                                  margin + (stopped ? R.defense_area_distance_m : 0.0));
+            t.target_m = push_out_of_defense_area(
+                f, t.target_m, Side::Right,
+                margin + (stopped ? R.defense_area_distance_m + R.defense_area_margin_m : 0.0));
         }
         if (play == Play::Stop || play == Play::BallPlacement) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);

@@ -90,6 +90,10 @@ struct RuleNumbers {
     double penalty_behind_mark_m = 0.4;    // Penalty Kick: others 0.4 m behind the mark
     // Margins the AI keeps on them.
     double distance_margin_m = 0.1;
+    // On the defence-area distance, for the planner's keep-out and (on top of the target
+    // clearance) the targets: with the planner 2 cm outside the rule's 0.2 m, robots
+    // braking or swerving at a STOP came within it (Attacker Too Close To Defense Area).
+    double defense_area_margin_m = 0.06;
     double speed_margin_m_s = 0.3;
 };
 

@@ -279,6 +279,36 @@ TEST(StrategySkills, GoalieClearsABallLyingInOurDefenceAreaWithAnOpponentBesideI
     EXPECT_LT((tasks[0].target_m - in.ball_m).norm(), 0.2);
 }
 
+// Both attackers at a still ball, the opponent in our spot behind it: we poke the ball
+// from where we stand (here sideways, away from neither goal) instead of waiting for the
+// spot, which left the ball lying until the controller's No Progress.
+TEST(StrategySkills, AttackerWhoseSpotBehindTheBallIsTakenByAnOpponentPokesTheBallFromWhereItStands)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::Running);
+    in.ball_m = {0.0, 0.0};
+    in.own[1].pos_m = {0.0, -0.2};
+    in.opponents.push_back(RobotView{4, {-0.17, 0.0}, 0.0, {0.0, 0.0}, false}); // behind the ball
+    const auto tasks = s.step(in);
+    const RobotTask &t = tasks[1];
+    ASSERT_EQ(t.role, Role::Attacker);
+    EXPECT_NE(t.note.find("poke"), std::string::npos) << t.note;
+    EXPECT_NEAR(wrap_angle(t.target_theta_rad - kPi / 2.0), 0.0, 1e-6);
+    EXPECT_LT((t.target_m - Vector2d(0.0, -0.17)).norm(), 0.03);
+    // Facing the ball and lined up, it kicks (flat, at most 3 m/s).
+    in.own[1].pos_m = {0.0, -0.12};
+    in.own[1].theta_rad = kPi / 2.0;
+    const RobotTask t2 = s.step(in)[1];
+    EXPECT_EQ(t2.kick, KickKind::Flat) << t2.note;
+    EXPECT_LE(t2.kick_speed_m_s, 3.0);
+    // With nobody in the spot, it goes behind the ball as before.
+    in.opponents.clear();
+    in.own[1].pos_m = {0.0, -0.2};
+    in.own[1].theta_rad = 0.0;
+    const RobotTask t3 = s.step(in)[1];
+    EXPECT_EQ(t3.note.find("poke"), std::string::npos) << t3.note;
+}
+
 TEST(StrategySkills, GoalieStandsOnThePredictedPathOfA4mpsShot)
 {
     StrategyModule s;

@@ -206,6 +206,23 @@ TEST(Strategy, OnlyTheGoalieTargetsOurDefenceAreaAndNobodyTheirs)
     }
 }
 
+// In STOP the rule keeps robot edges 0.2 m from the opponent's defence area; every target
+// keeps the robot's edge a margin beyond that, and the planner is told to as well.
+TEST(Strategy, InStopEveryTargetKeepsTheRobotEdgeMoreThan0p2mFromTheirDefenceArea)
+{
+    StrategyModule s;
+    StrategyInput in = six_robots(Play::Stop);
+    in.ball_m = {3.3, 0.9}; // just outside their defence area
+    const FieldGeometry &f = s.config().field;
+    const RuleNumbers &r = s.config().rules;
+    for (const auto &t : s.step(in)) {
+        EXPECT_FALSE(f.in_defense_area(
+            t.target_m, Side::Right, f.robot_radius_m + r.defense_area_distance_m + r.defense_area_margin_m))
+            << t.note << " at " << t.target_m.transpose();
+        EXPECT_TRUE(t.avoid_opponent_defense_area_extra || t.role == Role::Goalie) << t.note;
+    }
+}
+
 TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoal)
 {
     StrategyModule s;
