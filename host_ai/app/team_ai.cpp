@@ -33,6 +33,10 @@ namespace {
 // its 60 Hz frames 16 or 17 ms apart).
 constexpr double kJitterToleranceShare = 0.25;
 
+// No kicker launches a ball faster (the rules allow 6.5 m/s; the kicker's top is about
+// 8 m/s): a chip fit beyond this is a misfit.
+constexpr double kMaxPlausibleChipSpeedMps = 9.0;
+
 // Field frame <-> team frame: the identity, or a rotation by 180 deg (its own inverse).
 struct Frame {
     bool flip = false;
@@ -373,8 +377,10 @@ StrategyInput TeamAI::Impl::strategy_input(const WorldState &ws, double t_s, std
         tracker.on_ball(last_ball_team_m);
     }
     // A chip in the air: the strategy sees the ball where and when it lands (its rolling
-    // path from there), since nobody can take it before.
-    if (const auto chip = chips.flight(ws.t_predicted_s)) {
+    // path from there), since nobody can take it before. Only a flight that could be one:
+    // a rolling ball near the cameras' seam was once fitted as a chip at 11 m/s landing
+    // 40 m away, and the attacker raced towards the corner (a crash).
+    if (const auto chip = chips.flight(ws.t_predicted_s); chip && plausible_chip(*chip, cfg.strategy.field)) {
         last_ball_team_m = frame_conv.vec(chip->landing_point_m());
         in.ball_vel_m_s = frame_conv.vec(chip->v_m_s);
     }
@@ -676,5 +682,13 @@ std::optional<double> TeamAI::first_vision_time_s() const { return impl_->first_
 std::optional<double> TeamAI::last_vision_time_s() const { return impl_->last_vision_s; }
 std::string TeamAI::command_channel() const { return impl_->cmd_channel; }
 std::string TeamAI::debug_channel() const { return impl_->debug_channel; }
+
+bool plausible_chip(const ChipFit &fit, const FieldGeometry &field)
+{
+    const Eigen::Vector2d land = fit.landing_point_m();
+    return fit.speed_m_s() <= kMaxPlausibleChipSpeedMps &&
+           std::abs(land.x()) <= field.half_length_m() + field.boundary_width_m &&
+           std::abs(land.y()) <= field.half_width_m() + field.boundary_width_m;
+}
 
 } // namespace skuba::ai

@@ -29,6 +29,7 @@
 #include "host_ai/radio/robot_health.hpp"
 #include "host_ai/strategy/strategy.hpp"
 #include "host_ai/vision/config.hpp"
+#include "host_ai/vision/model_estimators.hpp"
 
 namespace skuba {
 class Bus;
@@ -160,5 +161,9 @@ private:
 };
 
 const char *play_name(Play p);
+
+// Whether a chip fit could be a real chip (launch speed within what a kicker gives,
+// landing inside the field's boundary); the AI ignores the others.
+bool plausible_chip(const ChipFit &fit, const FieldGeometry &field);
 
 } // namespace skuba::ai

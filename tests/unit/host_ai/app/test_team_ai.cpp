@@ -842,6 +842,26 @@ TEST(ControlModuleBallClearance, PathAroundTheBallKeeps0p5mFromItsCentre)
     EXPECT_LT(closest, 0.2);
 }
 
+// Seen in a match: a rolling ball fitted as a chip at 11.6 m/s landing 40 m away; the
+// attacker raced to the corner. A 4 m/s chip landing in the field counts.
+TEST(TeamAI, AChipFitAt11mpsLandingOffTheFieldIsIgnoredA4mpsChipIsNot)
+{
+    const FieldGeometry f;
+    ChipFit wild;
+    wild.p0_m = {0.5, -1.8};
+    wild.v_m_s = {-8.62, -7.76};
+    wild.vz_m_s = 2.0;
+    EXPECT_FALSE(plausible_chip(wild, f));
+    ChipFit chip;
+    chip.p0_m = {0.0, 0.0};
+    chip.v_m_s = {2.83, 0.0};
+    chip.vz_m_s = 2.83; // 4 m/s at 45 deg: lands about 1.6 m away
+    EXPECT_TRUE(plausible_chip(chip, f));
+    ChipFit far = chip;
+    far.p0_m = {4.0, 0.0}; // lands behind their goal, beyond the boundary
+    EXPECT_FALSE(plausible_chip(far, f));
+}
+
 TEST(TeamAI, TeamAIDestroyedBeforeTheBusLeavesHandlersHarmless)
 {
     Bus bus("memq://");
