@@ -1068,6 +1068,37 @@ void StrategyModule::placer_task(const StrategyInput &in, const RobotView &me, R
         t.straight_only = true;
         t.max_speed_m_s = std::clamp(0.1 + 0.4 * d, 0.1, 0.4);
         t.note = "pull ball to placement";
+        // Straight back only as far as the way is free: with a robot on the line the
+        // planner went round it, sideways, which the straight drive cannot follow, and the
+        // placer stood still (seen against robots that keep 0.6 m from the ball and make
+        // way only when it comes nearer).
+        const double len = back.norm();
+        if (len > 1e-6) {
+            const Eigen::Vector2d dir = back / len;
+            const double keep =
+                2.0 * f.robot_radius_m + cfg_.margins.obstacle_gap_m + cfg_.margins.target_gap_m;
+            double free = len;
+            const auto limit = [&](const Eigen::Vector2d &o) {
+                const Eigen::Vector2d rel_o = o - me.pos_m;
+                const double s_along = rel_o.dot(dir);
+                const double off = std::abs(rel_o.dot(Eigen::Vector2d(-dir.y(), dir.x())));
+                if (s_along > 0.0 && off < keep) {
+                    free = std::min(free, std::max(0.0, s_along - std::sqrt(keep * keep - off * off)));
+                }
+            };
+            for (const RobotView &o : in.opponents) {
+                limit(o.pos_m);
+            }
+            for (const RobotView &o : in.own) {
+                if (o.id != me.id) {
+                    limit(o.pos_m);
+                }
+            }
+            if (free < len) {
+                t.target_m = me.pos_m + dir * free;
+                t.note = "pull ball to placement (way blocked)";
+            }
+        }
     } else if (lined_up) {
         // Onto the ball, slowly, dribbler on.
         t.target_m = b + u * (hold - 0.01);

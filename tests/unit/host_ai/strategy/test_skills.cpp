@@ -427,6 +427,30 @@ TEST(StrategySkills, OurPlacerFetchesABallFromTheOpponentsDefenceAreaAndNobodyEl
     }
 }
 
+// Pulling the ball with an opponent on the line 0.5 m behind (one that keeps 0.6 m from
+// the ball and makes way only as it comes nearer): the placer drives straight back up to
+// the robot's clearance from it, not round it (which it cannot do holding the ball).
+TEST(StrategySkills, OurPlacerPullingTowardsARobotOnTheLineDrivesStraightUpToItsClearance)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = true;
+    in.game.placement_target_m = {2.0, 0.0};
+    in.own[1].pos_m = {0.0, 0.0};
+    in.own[1].theta_rad = kPi; // facing the ball at -x, the target behind
+    in.own[1].has_ball = true;
+    in.ball_m = {-0.09, 0.0};
+    in.opponents.push_back(RobotView{3, {0.5, 0.02}, kPi, {0.0, 0.0}, false});
+    const RobotTask t = s.step(in)[1];
+    EXPECT_EQ(t.note, "pull ball to placement (way blocked)");
+    EXPECT_TRUE(t.straight_only);
+    EXPECT_NEAR(t.target_m.y(), 0.0, 1e-9);      // on the line
+    EXPECT_GT(t.target_m.x(), 0.2);              // it goes on...
+    EXPECT_LT(t.target_m.x(), 0.5 - 2.0 * 0.09); // ...short of touching the robot
+    in.opponents.clear();
+    EXPECT_EQ(s.step(in)[1].note, "pull ball to placement");
+}
+
 TEST(StrategySkills, TheirPlacementAlongOurGoalLineSendsUsToTheFieldSideOfTheLine)
 {
     StrategyModule s;
