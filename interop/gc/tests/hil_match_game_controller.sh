@@ -46,8 +46,10 @@ check "every tracker packet has the 4 robots and 1 ball" grep -q "tracker robots
 check "the summary names the controller and its score" grep -q '"referee": "ssl-game-controller (ci)", "score": {"blue": 0, "yellow": 1}' "$out/play.json"
 check "the league log has the controller's referee messages" test -s "$out/play.log"
 
-# The project's auto-referee as the controller's autoref: 15 s of 3 v 3 play (no goal).
-SKUBA_FAKE_GC_GOAL_AFTER_S=100 SKUBA_FAKE_GC_END_AFTER_S=15 match autoref --blue 3 --yellow 3 --game-controller "$fake"
+# The project's auto-referee as the controller's autoref: 30 s of 3 v 3 play (no goal; at least
+# one event: the AI of commit 34073a3 played the first 15 s of this seed without a foul or
+# the ball leaving the field).
+SKUBA_FAKE_GC_GOAL_AFTER_S=100 SKUBA_FAKE_GC_END_AFTER_S=30 match autoref --blue 3 --yellow 3 --game-controller "$fake"
 sent=$(grep -o '[0-9]* game events from the auto-referee' "$out/autoref.out" | awk '{print $1}')
 got=$(grep -c 'fake-gc: game event' "$out/autoref-gc/ssl-game-controller.log")
 check "the auto-referee's game events reach the controller as game event changes ($sent sent, $got received)" \
