@@ -1,5 +1,6 @@
 #include "sim/fil/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -122,11 +123,19 @@ FirmwareRobot *Simulation::robot(Team team, int id)
 
 size_t Simulation::add_task(std::string name, std::int64_t period_clocks, Scheduler::Task task)
 {
-    return scheduler_.add(std::move(name), period_clocks, 0, std::move(task));
+    if (!task) {
+        throw std::invalid_argument("Simulation::add_task(" + name + "): no task");
+    }
+    // A caller's task may look at or change any robot: the ticks due before it run first.
+    return scheduler_.add(std::move(name), period_clocks, 0, [this, task = std::move(task)](std::int64_t t) {
+        flush_pending();
+        task(t);
+    });
 }
 
 void Simulation::run_until(std::int64_t until_clocks)
 {
+    flush_pending();
     if (paused_) {
         bus_.handle_ready();
         apply_replay_inputs();
@@ -136,6 +145,8 @@ void Simulation::run_until(std::int64_t until_clocks)
         until_clocks = step_end_clocks_;
     }
     scheduler_.run_until(until_clocks);
+    // The caller sees every robot as of now.
+    flush_pending();
     if (step_end_clocks_ >= 0 && scheduler_.now() >= step_end_clocks_) {
         paused_ = true;
         step_end_clocks_ = -1;
@@ -148,6 +159,18 @@ void Simulation::physics_step(std::int64_t now_clocks)
 {
     const int64_t end_us = now_clocks / kClocksPerUs;
     int64_t start_us = world_->time_us();
+    // A queued main-board tick (at start_us or before) either kicks its watchdog, which
+    // then expires after end_us (a step is shorter than its timeout), or leaves the
+    // deadline as it is: a cut this step is possible only if the deadline before the
+    // ticks falls in it; then the ticks run first and the cut is found as before.
+    if (!pending_.empty()) {
+        for (const auto &r : robots_) {
+            if (r.watchdog_deadline_in(start_us, end_us)) {
+                flush_pending();
+                break;
+            }
+        }
+    }
     // A watchdog that runs out inside the step cuts its robot's gates at its own instant:
     // the step ends there first (only ever with a halted or stalled soft core).
     for (;;) {
@@ -170,11 +193,22 @@ void Simulation::physics_step(std::int64_t now_clocks)
         }
         start_us = *cut;
     }
-    // The FPGA models see the step in the world's own parallel region (robots_[i] drives
-    // the world's robot i).
-    world_->step_to(end_us, [&](std::size_t i) { robots_[i].after_physics_step(start_us, end_us); });
+    // What is queued (the last step's after-work, the ticks since) runs in the region of
+    // this step's motors (robots_[i] drives the world's robot i); this step's after-work
+    // (the world's finish_robot, the FPGA models) is queued in turn.
+    world_->step_to_leaving_robots(end_us, [&](std::size_t i) { run_pending(robots_[i]); });
+    finish_pending();
+    pending_.push_back(PendingTick{PendingTick::Kind::Physics, end_us, start_us});
     bus_.set_time(end_us);
-    for (const auto &frame : cameras_->update(world_->vision_scene())) {
+    // The cameras see the bodies only when they capture.
+    VisionScene scene;
+    if (cameras_->next_capture_us() <= end_us) {
+        world_->finish_bodies();
+        scene = world_->vision_scene();
+    } else {
+        scene.time_us = world_->time_us();
+    }
+    for (const auto &frame : cameras_->update(scene)) {
         bus_.publish(channel::kVision, frame);
         ++stats_.vision_frames;
     }
@@ -186,14 +220,66 @@ void Simulation::main_boards(std::int64_t now_clocks)
     bus_.set_time(now_us);
     bus_.handle_ready();
     apply_replay_inputs();
-    // In parallel: each robot's radio deliveries (its own channel) and firmware tick (each
-    // touches only its own robot); in robot order: what the robots send, onto the bus.
-    for_each_robot([this, now_us](FirmwareRobot &r) {
+    // Each robot's radio deliveries (its own channel) into its radio module now; its tick
+    // is queued (pending_) and what it sends goes onto the bus once it has run. (A physics
+    // step runs the queue at every tick's instant first, so no other tick is queued.)
+    if (std::any_of(pending_.begin(), pending_.end(),
+                    [](const PendingTick &p) { return p.kind == PendingTick::Kind::MainBoard; })) {
+        flush_pending();
+    }
+    for (auto &r : robots_) {
         for (const RadioDelivery &d : links_[r.index()]->to_robot.receive(now_us)) {
             r.radio_receive(d.payload);
         }
-        r.main_board_tick(now_us);
-    });
+    }
+    pending_.push_back(PendingTick{PendingTick::Kind::MainBoard, now_us, now_us});
+}
+
+void Simulation::run_pending(FirmwareRobot &r) const
+{
+    for (const PendingTick &p : pending_) {
+        switch (p.kind) {
+        case PendingTick::Kind::Physics:
+            world_->finish_robot(r.index());
+            r.after_physics_step(p.start_us, p.now_us);
+            break;
+        case PendingTick::Kind::MainBoard:
+            r.main_board_tick(p.now_us);
+            break;
+        case PendingTick::Kind::KickerBoard:
+            r.kicker_board_tick(p.now_us);
+            break;
+        }
+    }
+}
+
+void Simulation::finish_pending()
+{
+    // At most one main-board tick is queued (main_boards sees to it), so what a robot
+    // sent is that tick's.
+    const std::vector<PendingTick> done = std::move(pending_);
+    pending_.clear();
+    for (const PendingTick &p : done) {
+        if (p.kind == PendingTick::Kind::MainBoard) {
+            transmit_radio(p.now_us);
+        }
+    }
+}
+
+void Simulation::flush_pending()
+{
+    if (pending_.empty()) {
+        return;
+    }
+    for_each_robot([this](FirmwareRobot &r) { run_pending(r); });
+    finish_pending();
+}
+
+void Simulation::transmit_radio(std::int64_t now_us)
+{
+    // In robot order: what the robots sent, onto the bus at the tick's instant.
+    const std::int64_t bus_time = bus_.time();
+    bus_.set_time(now_us);
     for (auto &r : robots_) {
         RadioLink &link = *links_[r.index()];
         std::vector<uint8_t> tx = r.radio_transmit();
@@ -213,6 +299,7 @@ void Simulation::main_boards(std::int64_t now_clocks)
             bus_.publish(channel::radio_feedback(p.team()), f);
         }
     }
+    bus_.set_time(bus_time);
 }
 
 void Simulation::for_each_robot(const std::function<void(FirmwareRobot &)> &fn)
@@ -345,11 +432,13 @@ SimulationConfig Simulation::config_from(const skuba::sim_config_t &c)
 void Simulation::kicker_boards(std::int64_t now_clocks)
 {
     const int64_t now_us = now_clocks / kClocksPerUs;
-    for_each_robot([now_us](FirmwareRobot &r) { r.kicker_board_tick(now_us); });
+    // Run with the next region (pending_).
+    pending_.push_back(PendingTick{PendingTick::Kind::KickerBoard, now_us, now_us});
 }
 
 void Simulation::publish_truth()
 {
+    flush_pending();
     bus_.set_time(now_us());
     bus_.publish(channel::kGroundTruth, world_->ground_truth());
 }
@@ -368,6 +457,7 @@ SimulationStats Simulation::stats() const
 
 void Simulation::control(const skuba::sim_control_t &m)
 {
+    flush_pending(); // the robots as of now, before anything moves
     switch (m.run) {
     case skuba::sim_control_t::RUN_PAUSE:
         paused_ = true;
