@@ -33,6 +33,10 @@ namespace {
 // its 60 Hz frames 16 or 17 ms apart).
 constexpr double kJitterToleranceShare = 0.25;
 
+// No kicker launches a ball faster (the rules allow 6.5 m/s; the kicker's top is about
+// 8 m/s): a chip fit beyond this is a misfit.
+constexpr double kMaxPlausibleChipSpeedMps = 9.0;
+
 // Field frame <-> team frame: the identity, or a rotation by 180 deg (its own inverse).
 struct Frame {
     bool flip = false;
@@ -373,8 +377,10 @@ StrategyInput TeamAI::Impl::strategy_input(const WorldState &ws, double t_s, std
         tracker.on_ball(last_ball_team_m);
     }
     // A chip in the air: the strategy sees the ball where and when it lands (its rolling
-    // path from there), since nobody can take it before.
-    if (const auto chip = chips.flight(ws.t_predicted_s)) {
+    // path from there), since nobody can take it before. Only a flight that could be one:
+    // a rolling ball near the cameras' seam was once fitted as a chip at 11 m/s landing
+    // 40 m away, and the attacker raced towards the corner (a crash).
+    if (const auto chip = chips.flight(ws.t_predicted_s); chip && plausible_chip(*chip, cfg.strategy.field)) {
         last_ball_team_m = frame_conv.vec(chip->landing_point_m());
         in.ball_vel_m_s = frame_conv.vec(chip->v_m_s);
     }
@@ -397,6 +403,17 @@ State2D TeamAI::Impl::start_state(const RobotView &me, double omega_rad_s) const
 {
     State2D s;
     s.pos_m = me.pos_m;
+    if (cfg.policy != Policy::Simple) {
+        // A robot flush against the wall stands up to wall_gap_m beyond what the planner
+        // lets robot centres use; planned from there, the first waypoint was an escape
+        // point centimetres away that moved with the robot, and the robot slid along the
+        // wall (or pushed into a ball in a corner) instead of leaving it. Plan from the
+        // nearest usable point. (The fixed baseline's motion stays as it was.)
+        const FieldGeometry &f = cfg.strategy.field;
+        const double runoff = cfg.strategy.margins.runoff_m(f) - 1e-3;
+        s.pos_m.x() = std::clamp(s.pos_m.x(), -f.half_length_m() - runoff, f.half_length_m() + runoff);
+        s.pos_m.y() = std::clamp(s.pos_m.y(), -f.half_width_m() - runoff, f.half_width_m() + runoff);
+    }
     s.vel_m_s = me.vel_m_s;
     s.angle_rad = me.theta_rad;
     s.ang_vel_rad_s = omega_rad_s;
@@ -428,9 +445,11 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     // crossing the ball: the planners shrink an obstacle that holds the start to just
     // short of it (ObstacleMap::without_obstacles_at).
     goal.avoid_own_defense_area = task.avoid_defense_areas;
-    goal.avoid_opponent_defense_area = task.role != Role::Goalie;
+    goal.avoid_opponent_defense_area = task.role != Role::Goalie && task.avoid_opponent_defense_area;
     goal.opponent_defense_extra_m =
-        task.avoid_opponent_defense_area_extra ? cfg.strategy.rules.defense_area_distance_m : 0.0;
+        task.avoid_opponent_defense_area_extra
+            ? cfg.strategy.rules.defense_area_distance_m + cfg.strategy.rules.defense_area_margin_m
+            : 0.0;
     goal.keep_out = task.keep_out;
     return goal;
 }
@@ -663,5 +682,13 @@ std::optional<double> TeamAI::first_vision_time_s() const { return impl_->first_
 std::optional<double> TeamAI::last_vision_time_s() const { return impl_->last_vision_s; }
 std::string TeamAI::command_channel() const { return impl_->cmd_channel; }
 std::string TeamAI::debug_channel() const { return impl_->debug_channel; }
+
+bool plausible_chip(const ChipFit &fit, const FieldGeometry &field)
+{
+    const Eigen::Vector2d land = fit.landing_point_m();
+    return fit.speed_m_s() <= kMaxPlausibleChipSpeedMps &&
+           std::abs(land.x()) <= field.half_length_m() + field.boundary_width_m &&
+           std::abs(land.y()) <= field.half_width_m() + field.boundary_width_m;
+}
 
 } // namespace skuba::ai

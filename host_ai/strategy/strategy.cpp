@@ -304,6 +304,14 @@ void StrategyModule::remember(const StrategyInput &in)
             kicker_guard_id_ = -1;
         }
     }
+    // How long the ball has been in our defence area in running play (Keeper Held Ball).
+    if (g.play == Play::Running && cfg_.field.in_defense_area(in.ball_m, Side::Left)) {
+        if (ball_in_area_since_s_ < 0.0) {
+            ball_in_area_since_s_ = in.t_s;
+        }
+    } else {
+        ball_in_area_since_s_ = -1.0;
+    }
     if (g.play != Play::BallPlacement) {
         placement_dir_ = Eigen::Vector2d::Zero();
         placement_left_ = false;
@@ -458,12 +466,17 @@ void StrategyModule::goalie_task(const StrategyInput &in, RobotTask &t) const
         return;
     }
     // A slow ball in our defence area, no opponent near it: clear it (the goalie leaves
-    // its line only then, and only inside the area).
+    // its line only then, and only inside the area). With an opponent near, once the ball
+    // has lain there keeper_clear_after_s: nobody else may play it there, and at 10 s the
+    // controller calls Keeper Held Ball (seen in matches: the ball lay by the area's
+    // edge, an opponent beside it, until the call).
     bool opponent_near = false;
     for (const RobotView &o : in.opponents) {
         opponent_near |= (o.pos_m - b).norm() < 0.4;
     }
-    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5 && !opponent_near) {
+    const bool lying =
+        ball_in_area_since_s_ >= 0.0 && in.t_s - ball_in_area_since_s_ >= cfg_.keeper_clear_after_s;
+    if (f.in_defense_area(b, Side::Left) && v.norm() < 0.5 && (!opponent_near || lying)) {
         Eigen::Vector2d u = unit_or(b - goal, Eigen::Vector2d(1.0, 0.0));
         if (const auto d = reachable_kick_direction(f, cfg_.margins, b, u, reach + 0.06, 1.2)) {
             u = *d;
@@ -800,6 +813,27 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     }
     u = *dir;
 
+    // The spot behind the ball taken by an opponent (both attackers at the ball, each in
+    // the other's spot: the ball lay still until the controller's No Progress, seen in
+    // matches): poke it from where we stand, unless that sends it towards our goal.
+    const auto taken_by_opponent = [&](const Eigen::Vector2d &p) {
+        for (const RobotView &o : in.opponents) {
+            if ((o.pos_m - p).norm() < 2.0 * f.robot_radius_m + 0.02) {
+                return true;
+            }
+        }
+        return false;
+    };
+    const Eigen::Vector2d poke = unit_or(b - me.pos_m, u);
+    if (taken_by_opponent(b - u * (reach + 0.06)) && (me.pos_m - b).norm() < 0.4 && poke.x() > -0.3 &&
+        !taken_by_opponent(b + poke * (reach + 0.02)) &&
+        reachable_kick_direction(f, cfg_.margins, b, poke, reach + 0.06, 0.0)) {
+        u = poke;
+        kick = KickKind::Flat;
+        speed = std::min(speed, 3.0);
+        t.note += " (spot taken: poke)";
+    }
+
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
     const double along = rel.dot(-u); // how far behind the ball
@@ -982,9 +1016,11 @@ void StrategyModule::placer_task(const StrategyInput &in, const RobotView &me, R
     t.target_theta_rad = heading_of(face);
     t.avoid_ball = false;
     t.kick = KickKind::None;
-    // A ball in our defence area (or behind our goal line beside it) is fetched from there:
-    // the rules bind defenders in their area only while the ball is in play.
+    // A ball in a defence area (or behind a goal line beside it) is fetched from there:
+    // the rules bind robots to the defence areas only while the ball is in play and, for
+    // the opponent's, at a stoppage (STOP, free kick), not during ball placement.
     t.avoid_defense_areas = false;
+    t.avoid_opponent_defense_area = false;
     if (d > R.placement_tolerance_m) {
         placement_left_ = false; // the ball moved off the target again
     }
@@ -1032,6 +1068,37 @@ void StrategyModule::placer_task(const StrategyInput &in, const RobotView &me, R
         t.straight_only = true;
         t.max_speed_m_s = std::clamp(0.1 + 0.4 * d, 0.1, 0.4);
         t.note = "pull ball to placement";
+        // Straight back only as far as the way is free: with a robot on the line the
+        // planner went round it, sideways, which the straight drive cannot follow, and the
+        // placer stood still (seen against robots that keep 0.6 m from the ball and make
+        // way only when it comes nearer).
+        const double len = back.norm();
+        if (len > 1e-6) {
+            const Eigen::Vector2d dir = back / len;
+            const double keep =
+                2.0 * f.robot_radius_m + cfg_.margins.obstacle_gap_m + cfg_.margins.target_gap_m;
+            double free = len;
+            const auto limit = [&](const Eigen::Vector2d &o) {
+                const Eigen::Vector2d rel_o = o - me.pos_m;
+                const double s_along = rel_o.dot(dir);
+                const double off = std::abs(rel_o.dot(Eigen::Vector2d(-dir.y(), dir.x())));
+                if (s_along > 0.0 && off < keep) {
+                    free = std::min(free, std::max(0.0, s_along - std::sqrt(keep * keep - off * off)));
+                }
+            };
+            for (const RobotView &o : in.opponents) {
+                limit(o.pos_m);
+            }
+            for (const RobotView &o : in.own) {
+                if (o.id != me.id) {
+                    limit(o.pos_m);
+                }
+            }
+            if (free < len) {
+                t.target_m = me.pos_m + dir * free;
+                t.note = "pull ball to placement (way blocked)";
+            }
+        }
     } else if (lined_up) {
         // Onto the ball, slowly, dribbler on.
         t.target_m = b + u * (hold - 0.01);
@@ -1090,6 +1157,23 @@ void StrategyModule::placement(const StrategyInput &in, std::vector<RobotTask> &
         }
         t.ball_clearance_m = corridor;
         t.avoid_ball = true;
+        if (segment_distance(b, target, me.pos_m) < corridor) {
+            // Inside the corridor (caught there when the placement began): out by the
+            // shortest way, straight across the line when this side has no room (between
+            // the line and a wall), not round the corridor's ends; the rule allows 2 s in
+            // it. Only the ball and the robots are in the way meanwhile.
+            const double out_m = corridor + 0.05;
+            const Eigen::Vector2d here = push_out_of_capsule(me.pos_m, b, target, out_m);
+            const Eigen::Vector2d across = push_out_of_capsule(
+                me.pos_m + 2.0 * (closest_on_segment(b, target, me.pos_m) - me.pos_m), b, target, out_m);
+            const bool here_ok = usable(here), across_ok = usable(across);
+            t.target_m = here_ok && (!across_ok || (here - me.pos_m).norm() <= (across - me.pos_m).norm())
+                             ? here
+                             : (across_ok ? across : t.target_m);
+            t.ball_clearance_m = f.robot_radius_m + f.ball_radius_m + 0.15;
+            t.note += " (leave the placement corridor)";
+            continue;
+        }
         t.keep_out.push_back(
             Capsule{b, target, std::max(0.0, corridor - cfg_.margins.planner_clearance_m(f))});
         if (t.note.find("placement") == std::string::npos) {
@@ -1123,9 +1207,12 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
         if (t.avoid_defense_areas) {
             t.target_m = push_out_of_defense_area(f, t.target_m, Side::Left, margin);
         }
-        t.avoid_opponent_defense_area_extra = stopped;
-        t.target_m = push_out_of_defense_area(f, t.target_m, Side::Right,
-                                              margin + (stopped ? R.defense_area_distance_m : 0.0));
+        t.avoid_opponent_defense_area_extra = stopped && t.avoid_opponent_defense_area;
+        if (t.avoid_opponent_defense_area) {
+            t.target_m = push_out_of_defense_area(
+                f, t.target_m, Side::Right,
+                margin + (stopped ? R.defense_area_distance_m + R.defense_area_margin_m : 0.0));
+        }
         if (play == Play::Stop || play == Play::BallPlacement) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);
         }

@@ -61,7 +61,10 @@ struct RobotTask {
     bool avoid_ball = true; // keep ball_clearance_m from the ball while moving
     double ball_clearance_m = 0.0;
     bool avoid_defense_areas = true; // only the goalie may enter our defence area
-    double dribbler = 0.0;           // 0..1 of the dribbler's top speed
+    // Theirs: no robot enters it, except our placer during our ball placement (the rules
+    // bind robots to it only while the ball is in play or at a stoppage's restart).
+    bool avoid_opponent_defense_area = true;
+    double dribbler = 0.0; // 0..1 of the dribbler's top speed
     KickKind kick = KickKind::None;
     double kick_speed_m_s = 0.0;
     bool kick_on_breakbeam = true; // fire when the ball is in the breakbeam
@@ -87,6 +90,10 @@ struct RuleNumbers {
     double penalty_behind_mark_m = 0.4;    // Penalty Kick: others 0.4 m behind the mark
     // Margins the AI keeps on them.
     double distance_margin_m = 0.1;
+    // On the defence-area distance, for the planner's keep-out and (on top of the target
+    // clearance) the targets: with the planner 2 cm outside the rule's 0.2 m, robots
+    // braking or swerving at a STOP came within it (Attacker Too Close To Defense Area).
+    double defense_area_margin_m = 0.06;
     double speed_margin_m_s = 0.3;
 };
 
@@ -109,6 +116,9 @@ struct StrategyConfig {
     // Double touch: after our restart kick the kicker leaves the ball to others for this
     // long at most (or until another robot touched it).
     double double_touch_guard_s = 3.0;
+    // The goalie clears a still ball in our defence area with an opponent near once it
+    // has lain there this long (the controller calls Keeper Held Ball at 10 s).
+    double keeper_clear_after_s = 3.0;
 };
 
 // Skill geometry that needs the strategy's types (see skills.hpp for the rest): how good
@@ -173,6 +183,8 @@ private:
     bool placement_left_ = false;
     bool placement_holding_ = false;
     double placement_let_go_s_ = 0.0;
+    // Since when the ball is in our defence area in running play (< 0: it is not).
+    double ball_in_area_since_s_ = -1.0;
     // Pass-receiving spots of the supporters, for hysteresis.
     std::map<int, Eigen::Vector2d> support_spot_;
 };

@@ -257,6 +257,58 @@ TEST(StrategySkills, TargetsAreNotClampedInsideTheFieldLinesForABallOnTheLine)
     }
 }
 
+// A still ball in our defence area with an opponent beside it: the goalie covers the goal
+// at first, and clears the ball after 3 s, well before the controller's 10 s Keeper Held Ball.
+TEST(StrategySkills, GoalieClearsABallLyingInOurDefenceAreaWithAnOpponentBesideItAfter3s)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::Running);
+    in.ball_m = {-3.92, 0.89};
+    in.opponents.push_back(RobotView{2, {-3.7, 0.95}, kPi, {0.0, 0.0}, false});
+    in.t_s = 10.0;
+    auto tasks = s.step(in);
+    EXPECT_EQ(tasks[0].role, Role::Goalie);
+    EXPECT_EQ(tasks[0].note, "cover goal");
+    in.t_s = 12.5;
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[0].note, "cover goal");
+    in.t_s = 13.1;
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[0].note, "clear ball");
+    EXPECT_EQ(tasks[0].kick, KickKind::Chip);
+    EXPECT_LT((tasks[0].target_m - in.ball_m).norm(), 0.2);
+}
+
+// Both attackers at a still ball, the opponent in our spot behind it: we poke the ball
+// from where we stand (here sideways, away from neither goal) instead of waiting for the
+// spot, which left the ball lying until the controller's No Progress.
+TEST(StrategySkills, AttackerWhoseSpotBehindTheBallIsTakenByAnOpponentPokesTheBallFromWhereItStands)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::Running);
+    in.ball_m = {0.0, 0.0};
+    in.own[1].pos_m = {0.0, -0.2};
+    in.opponents.push_back(RobotView{4, {-0.17, 0.0}, 0.0, {0.0, 0.0}, false}); // behind the ball
+    const auto tasks = s.step(in);
+    const RobotTask &t = tasks[1];
+    ASSERT_EQ(t.role, Role::Attacker);
+    EXPECT_NE(t.note.find("poke"), std::string::npos) << t.note;
+    EXPECT_NEAR(wrap_angle(t.target_theta_rad - kPi / 2.0), 0.0, 1e-6);
+    EXPECT_LT((t.target_m - Vector2d(0.0, -0.17)).norm(), 0.03);
+    // Facing the ball and lined up, it kicks (flat, at most 3 m/s).
+    in.own[1].pos_m = {0.0, -0.12};
+    in.own[1].theta_rad = kPi / 2.0;
+    const RobotTask t2 = s.step(in)[1];
+    EXPECT_EQ(t2.kick, KickKind::Flat) << t2.note;
+    EXPECT_LE(t2.kick_speed_m_s, 3.0);
+    // With nobody in the spot, it goes behind the ball as before.
+    in.opponents.clear();
+    in.own[1].pos_m = {0.0, -0.2};
+    in.own[1].theta_rad = 0.0;
+    const RobotTask t3 = s.step(in)[1];
+    EXPECT_EQ(t3.note.find("poke"), std::string::npos) << t3.note;
+}
+
 TEST(StrategySkills, GoalieStandsOnThePredictedPathOfA4mpsShot)
 {
     StrategyModule s;
@@ -348,6 +400,57 @@ TEST(StrategySkills, OurPlacerFetchesABallFromOurDefenceAreaAndNobodyElseGoesIn)
     }
 }
 
+// Seen in matches: a ball in (or within 0.31 m of) the opponent's defence area was never
+// reached, because the placer's spot by the ball was pushed 0.2 m out of the area as in
+// STOP; no rule binds robots to that area during ball placement.
+TEST(StrategySkills, OurPlacerFetchesABallFromTheOpponentsDefenceAreaAndNobodyElseGoesIn)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = true;
+    in.game.placement_target_m = {4.3, -2.8};
+    in.ball_m = {3.76, -0.78}; // inside their defence area
+    in.own[1].pos_m = {3.0, -1.5};
+    const FieldGeometry &f = s.config().field;
+    const double reach = f.robot_radius_m + f.ball_radius_m;
+    for (const auto &t : s.step(in)) {
+        if (t.role == Role::Attacker) {
+            EXPECT_FALSE(t.avoid_opponent_defense_area);
+            EXPECT_FALSE(t.avoid_opponent_defense_area_extra);
+            // The spot on the target side of the ball, within 0.2 m of it (inside the area).
+            EXPECT_LT((t.target_m - in.ball_m).norm(), reach + 0.1) << t.note;
+            EXPECT_TRUE(f.in_defense_area(t.target_m, Side::Right)) << t.note;
+        } else if (t.role != Role::Goalie) {
+            EXPECT_TRUE(t.avoid_opponent_defense_area);
+            EXPECT_FALSE(f.in_defense_area(t.target_m, Side::Right, 0.2)) << t.note;
+        }
+    }
+}
+
+// Pulling the ball with an opponent on the line 0.5 m behind (one that keeps 0.6 m from
+// the ball and makes way only as it comes nearer): the placer drives straight back up to
+// the robot's clearance from it, not round it (which it cannot do holding the ball).
+TEST(StrategySkills, OurPlacerPullingTowardsARobotOnTheLineDrivesStraightUpToItsClearance)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = true;
+    in.game.placement_target_m = {2.0, 0.0};
+    in.own[1].pos_m = {0.0, 0.0};
+    in.own[1].theta_rad = kPi; // facing the ball at -x, the target behind
+    in.own[1].has_ball = true;
+    in.ball_m = {-0.09, 0.0};
+    in.opponents.push_back(RobotView{3, {0.5, 0.02}, kPi, {0.0, 0.0}, false});
+    const RobotTask t = s.step(in)[1];
+    EXPECT_EQ(t.note, "pull ball to placement (way blocked)");
+    EXPECT_TRUE(t.straight_only);
+    EXPECT_NEAR(t.target_m.y(), 0.0, 1e-9);      // on the line
+    EXPECT_GT(t.target_m.x(), 0.2);              // it goes on...
+    EXPECT_LT(t.target_m.x(), 0.5 - 2.0 * 0.09); // ...short of touching the robot
+    in.opponents.clear();
+    EXPECT_EQ(s.step(in)[1].note, "pull ball to placement");
+}
+
 TEST(StrategySkills, TheirPlacementAlongOurGoalLineSendsUsToTheFieldSideOfTheLine)
 {
     StrategyModule s;
@@ -377,15 +480,43 @@ TEST(StrategySkills, TheirPlacementKeepsUsHalfAMetreFromTheBallToTargetLine)
     in.ball_m = {-2.0, 0.0};
     in.game.placement_target_m = {1.0, 0.0};
     in.own[1].pos_m = {-1.0, 0.1}; // on the line
-    for (const auto &t : s.step(in)) {
+    const auto tasks = s.step(in);
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        const RobotTask &t = tasks[i];
         if (t.role == Role::Goalie) {
             continue;
         }
         const Vector2d ab = in.game.placement_target_m - in.ball_m;
         const double u = std::clamp((t.target_m - in.ball_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
         EXPECT_GE((in.ball_m + u * ab - t.target_m).norm(), 0.5) << t.note;
-        ASSERT_EQ(t.keep_out.size(), 1u);
+        if (i == 1) {
+            // Inside the corridor: out by the shortest way (0.1 m from the line: 0.55 m
+            // sideways), not kept out of the corridor it stands in.
+            EXPECT_LT((t.target_m - in.own[1].pos_m).norm(), 0.6) << t.note;
+            EXPECT_TRUE(t.keep_out.empty());
+        } else {
+            ASSERT_EQ(t.keep_out.size(), 1u);
+        }
     }
+}
+
+// Caught between the line and the touch-line wall when their placement began (seen in
+// matches: the robot stayed there looking for a way round the corridor's ends, 2 s, a
+// foul): straight across the line to the field side.
+TEST(StrategySkills, TheirPlacementAlongTheTouchLineSendsARobotCaughtAtTheWallAcrossTheLine)
+{
+    StrategyModule s;
+    StrategyInput in = scene(Play::BallPlacement);
+    in.game.ours = false;
+    in.ball_m = {4.0, 2.87};
+    in.game.placement_target_m = {1.82, 2.8};
+    in.own[3].pos_m = {3.25, 3.19}; // at the wall, 0.4 m from the line
+    const auto tasks = s.step(in);
+    const RobotTask &t = tasks[3];
+    EXPECT_TRUE(t.keep_out.empty()) << t.note;
+    // The field side, 0.6 m from the line and more, at most 1.2 m from where it stands.
+    EXPECT_LT(t.target_m.y(), 2.8 - 0.6) << t.note;
+    EXPECT_LT((t.target_m - in.own[3].pos_m).norm(), 1.2) << t.note;
 }
 
 TEST(StrategySkills, WithOneRobotTooManyTheHighestIdLeavesTheFieldAtTheTouchLine)
