@@ -18,18 +18,19 @@ inline void cpu_relax()
 #endif
 }
 
-constexpr std::uint64_t make_ticket(std::uint32_t generation, std::size_t n, std::size_t next)
+constexpr std::uint64_t make_claim(std::uint32_t generation, std::size_t end, std::size_t next)
 {
-    return (static_cast<std::uint64_t>(generation) << 32) | (static_cast<std::uint64_t>(n) << 16) |
+    return (static_cast<std::uint64_t>(generation) << 32) | (static_cast<std::uint64_t>(end) << 16) |
            static_cast<std::uint64_t>(next);
 }
 
 } // namespace
 
-ThreadPool::ThreadPool(int threads) : threads_(threads < 1 ? 1 : threads)
+ThreadPool::ThreadPool(int threads)
+    : threads_(threads < 1 ? 1 : threads), blocks_(static_cast<std::size_t>(threads_))
 {
     for (int rank = 1; rank < threads_; ++rank) {
-        workers_.emplace_back([this] { worker(); });
+        workers_.emplace_back([this, rank] { worker(rank); });
     }
 }
 
@@ -46,27 +47,27 @@ ThreadPool::~ThreadPool()
     }
 }
 
-void ThreadPool::take_indices(std::uint32_t generation) noexcept
+void ThreadPool::take_indices(std::uint32_t generation, int rank) noexcept
 {
-    std::uint64_t t = ticket_.load();
-    for (;;) {
-        if (static_cast<std::uint32_t>(t >> 32) != generation) {
-            return;
-        }
-        const std::size_t n = static_cast<std::size_t>((t >> 16) & 0xFFFFu);
-        const std::size_t first = static_cast<std::size_t>(t & 0xFFFFu);
-        if (first >= n) {
-            return;
-        }
-        // Guided: a share of what is left, so the last claims are single indices and the
-        // threads finish together (the regions are few and long: one per physics step).
-        const std::size_t count = std::max<std::size_t>(1, (n - first) / chunk_);
-        if (!ticket_.compare_exchange_weak(t, t + count)) {
-            continue; // t now holds the current ticket
-        }
-        // Indices [first, first + count) of this region are ours: the caller waits for
-        // them, so job_ stays valid.
-        for (std::size_t i = first; i < first + count; ++i) {
+    bool late = false;
+    std::size_t ran = 0; // counted once at the end: done_ is shared by every thread
+    for (int k = 0; k < threads_ && !late; ++k) {
+        std::atomic<std::uint64_t> &word = blocks_[static_cast<std::size_t>((rank + k) % threads_)].word;
+        std::uint64_t t = word.load();
+        for (;;) {
+            if (static_cast<std::uint32_t>(t >> 32) != generation) {
+                late = true; // the region is over (this thread woke late for it)
+                break;
+            }
+            const std::size_t end = static_cast<std::size_t>((t >> 16) & 0xFFFFu);
+            const std::size_t i = static_cast<std::size_t>(t & 0xFFFFu);
+            if (i >= end) {
+                break; // this block is taken: the next one
+            }
+            if (!word.compare_exchange_weak(t, t + 1)) {
+                continue; // t now holds the current word
+            }
+            // Index i of this region is ours: the caller waits for it, so job_ stays valid.
             try {
                 (*job_)(i);
             } catch (...) {
@@ -76,13 +77,16 @@ void ThreadPool::take_indices(std::uint32_t generation) noexcept
                     error_index_ = i;
                 }
             }
+            ++ran;
+            t = word.load();
         }
-        done_.fetch_add(count);
-        t = ticket_.load();
+    }
+    if (ran > 0) {
+        done_.fetch_add(ran);
     }
 }
 
-void ThreadPool::worker()
+void ThreadPool::worker(int rank)
 {
     std::uint32_t seen = 0;
     for (;;) {
@@ -106,7 +110,7 @@ void ThreadPool::worker()
         if (stop_.load()) {
             return;
         }
-        take_indices(g);
+        take_indices(g, rank);
     }
 }
 
@@ -125,12 +129,12 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
         throw std::invalid_argument("ThreadPool::parallel_for: more than 65535 indices");
     }
     job_ = &fn;
-    // A few claims per thread: fewer atomic operations on the shared ticket than one per
-    // index, and still a share left for the caller if a worker is descheduled.
-    chunk_ = 2 * static_cast<std::size_t>(threads_);
     done_.store(0);
     const std::uint32_t g = generation_.load() + 1;
-    ticket_.store(make_ticket(g, n, 0));
+    const std::size_t threads = static_cast<std::size_t>(threads_);
+    for (std::size_t r = 0; r < threads; ++r) {
+        blocks_[r].word.store(make_claim(g, n * (r + 1) / threads, n * r / threads));
+    }
     if (sleepers_.load() > 0) {
         {
             std::lock_guard<std::mutex> lock(sleep_mutex_);
@@ -146,7 +150,7 @@ void ThreadPool::parallel_for(std::size_t n, const std::function<void(std::size_
             wake_.notify_all();
         }
     }
-    take_indices(g);
+    take_indices(g, 0);
     int polls = 0;
     while (done_.load() != n) {
         if (++polls < kSpinPolls) {

@@ -4,11 +4,13 @@
 // its cores.
 //
 // Determinism: parallel_for(n, fn) runs every index exactly once and returns only when
-// all have run; which thread runs an index is not fixed (threads claim the next indices
-// from a shared ticket, 1 / (2 threads) of those left at a time, so a worker the OS has
-// descheduled delays at most its claim: the caller takes the rest). A region whose
-// indices touch disjoint state therefore computes exactly what the serial loop computes,
-// for any number of threads.
+// all have run; which thread runs an index is not fixed. Each thread owns a contiguous
+// block of the indices (thread r of T: [n r / T, n (r + 1) / T)), so a robot's state
+// stays in the caches of the core that ran it last region; a thread that has finished
+// its block takes indices from the others' (a worker the OS has descheduled delays the
+// region by at most the index it is running). A region whose indices touch disjoint
+// state therefore computes exactly what the serial loop computes, for any number of
+// threads.
 #pragma once
 
 #include <atomic>
@@ -41,18 +43,22 @@ public:
     void parallel_for(std::size_t n, const std::function<void(std::size_t)> &fn);
 
 private:
-    void worker();
-    // Takes indices of region `generation` from the ticket until none is left.
-    void take_indices(std::uint32_t generation) noexcept;
+    void worker(int rank);
+    // Runs indices of region `generation`: this thread's block first, then what is left
+    // of the others'.
+    void take_indices(std::uint32_t generation, int rank) noexcept;
 
     int threads_;
     std::uint64_t regions_ = 0;
     std::vector<std::thread> workers_;
     const std::function<void(std::size_t)> *job_ = nullptr;
-    std::size_t chunk_ = 2; // a claim takes what is left / chunk_ (at least 1) indices
-    // (generation << 32) | (n << 16) | next index: a thread takes an index only from the
+    // One claim word per thread's block, each on its own cache line:
+    // (generation << 32) | (end << 16) | next index. A thread takes an index only from the
     // region it woke for (compare-and-swap on the whole word).
-    std::atomic<std::uint64_t> ticket_{0};
+    struct alignas(64) Block {
+        std::atomic<std::uint64_t> word{0};
+    };
+    std::vector<Block> blocks_;
     std::atomic<std::uint32_t> generation_{0};
     std::atomic<std::size_t> done_{0};
     std::atomic<bool> stop_{false};
