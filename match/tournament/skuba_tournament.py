@@ -283,7 +283,7 @@ def write_outputs(out_dir, rows, agg, summaries):
     ax.set_ylim(0, 1.1)
     ax.set_ylabel("share of matches")
     ax.legend(fontsize=8, loc="lower right")
-    ax.set_title("results per matchup (bar: blue win share with 95 % interval)")
+    ax.set_title("results per matchup\n(bar: blue win share with 95 % interval)", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "aggregate.png"), dpi=110)
 
