@@ -10,6 +10,18 @@ namespace {
 
 using Eigen::Vector2d;
 
+// 24 robots, centres 0.65 m from (2, 0) and 15 degrees apart: their inflated circles
+// overlap, so nothing reaches (2, 0).
+WorldView ring_around_goal()
+{
+    WorldView w;
+    for (int k = 0; k < 24; ++k) {
+        const double a = 2.0 * kPi * k / 24.0;
+        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
+    }
+    return w;
+}
+
 struct SimResult {
     bool reached = false;
     int frames = 0;
@@ -167,11 +179,7 @@ TEST(ControlModule, AGoalWalledInByRobotsStillMovesTheRobotAlongErrtsPartialPath
     robot.pos_m = {-2.0, 0.0};
     NavigationGoal goal;
     goal.pos_m = {2.0, 0.0};
-    WorldView w; // a closed ring of robots (centres 0.18 m apart) around the goal
-    for (int k = 0; k < 24; ++k) {
-        const double a = 2.0 * kPi * k / 24.0;
-        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
-    }
+    const WorldView w = ring_around_goal(); // a closed ring of robots (centres 0.17 m apart)
     const RobotCommand c = cm.step(robot, goal, w);
     EXPECT_EQ(c.planner, PlannerUsed::ErrtPartial);
     EXPECT_GT(c.vel_field_m_s.x(), 0.01);
@@ -190,11 +198,7 @@ TEST(ControlModule, AGoalEnclosedByRobotsYieldsTheReachablePointNearestItWithin5
     robot.pos_m = {-2.0, 0.0};
     NavigationGoal goal;
     goal.pos_m = {2.0, 0.0};
-    WorldView w;
-    for (int k = 0; k < 24; ++k) {
-        const double a = 2.0 * kPi * k / 24.0;
-        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
-    }
+    const WorldView w = ring_around_goal();
     const double r = 2.0 * cm.config().field.robot_radius_m + cm.config().margins.obstacle_gap_m;
     const double h = 0.65 * std::sin(kPi / 24.0);
     const double nearest_m = 0.65 * std::cos(kPi / 24.0) + std::sqrt(r * r - h * h);
@@ -213,11 +217,7 @@ TEST(ControlModule, AGoalThatStaysUnreachableCostsErrtASmallTreeButTheFullOneEve
     robot.pos_m = {-2.0, 0.0};
     NavigationGoal goal;
     goal.pos_m = {2.0, 0.0};
-    WorldView w; // the closed ring of the test above
-    for (int k = 0; k < 24; ++k) {
-        const double a = 2.0 * kPi * k / 24.0;
-        w.robots_m.push_back(Vector2d(2.0, 0.0) + 0.65 * Vector2d(std::cos(a), std::sin(a)));
-    }
+    const WorldView w = ring_around_goal();
     const int full = 4 * cm.config().errt.max_nodes;
     const int small = 4 * cm.config().errt_retry_nodes;
     const RobotCommand first = cm.step(robot, goal, w);
