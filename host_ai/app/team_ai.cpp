@@ -94,6 +94,9 @@ struct TeamAI::Impl {
         if (cfg.max_robots < 0) {
             throw std::invalid_argument("TeamAI: max_robots must be >= 0");
         }
+        if (cfg.policy != Policy::Simple) {
+            tracker.set_relocation_jump_m(cfg.ball_relocation_jump_m);
+        }
         radio.set_body_correction(cfg.body_correction); // section 3.5 (host_ai/calibration)
         if (cfg.start_running) {
             // A counter no game controller sends first: the first real message replaces it.
@@ -504,6 +507,18 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     }
     if (task.max_speed_m_s >= 0.0 && v.norm() > task.max_speed_m_s) {
         v *= task.max_speed_m_s / v.norm();
+    }
+    if (cfg.policy != Policy::Simple && cfg.limit_closing_speed && !in.opponents.empty()) {
+        std::vector<Eigen::Vector2d> others, others_vel;
+        for (const RobotView &o : in.opponents) {
+            others.push_back(o.pos_m);
+            others_vel.push_back(o.vel_m_s);
+        }
+        const Eigen::Vector2d v_team = rotate(v, me.theta_rad);
+        const StrategyConfig &sc = cfg.strategy;
+        v = rotate(limit_closing_speed(me.pos_m, v_team, others, others_vel, sc.rules.crash_speed_m_s,
+                                       2.0 * sc.field.robot_radius_m, cfg.closing_limit),
+                   -me.theta_rad);
     }
     rc.vx_m_s = v.x();
     rc.vy_m_s = v.y();

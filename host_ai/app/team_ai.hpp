@@ -27,6 +27,7 @@
 #include "host_ai/control/control_module.hpp"
 #include "host_ai/radio/radio_link.hpp"
 #include "host_ai/radio/robot_health.hpp"
+#include "host_ai/strategy/skills.hpp"
 #include "host_ai/strategy/strategy.hpp"
 #include "host_ai/vision/config.hpp"
 #include "host_ai/vision/model_estimators.hpp"
@@ -74,6 +75,14 @@ struct TeamConfig {
     // follow_tolerance_rad_s). Otherwise the predicted velocity. See docs/host_ai.md.
     double follow_tolerance_m_s = 0.5;
     double follow_tolerance_rad_s = 2.0;
+    // The full policy's commands close on an opponent no faster than a braking profile
+    // that reaches the touch below the rules' crash speed (skills.hpp,
+    // limit_closing_speed); the simple baseline's are left as they are.
+    bool limit_closing_speed = true;
+    // The full policy's game state treats a ball jump above this between frames as a
+    // relocation, not a kick (GameStateTracker::set_relocation_jump_m); 0: off (simple).
+    double ball_relocation_jump_m = 0.5;
+    ClosingSpeedLimit closing_limit;
     // Start in normal play (FORCE_START) instead of HALT until the first referee message
     // (for runs without a game controller).
     bool start_running = false;

@@ -78,12 +78,16 @@ void GameStateTracker::on_referee(int8_t command, int32_t command_counter,
 
 void GameStateTracker::on_ball(const Eigen::Vector2d &ball_m)
 {
+    const bool jumped =
+        relocation_jump_m_ > 0.0 && last_ball_set_ && (ball_m - last_ball_m_).norm() > relocation_jump_m_;
+    last_ball_m_ = ball_m;
+    last_ball_set_ = true;
     const bool waiting =
         state_.play == Play::Kickoff || state_.play == Play::Penalty || state_.play == Play::FreeKick;
     if (!waiting) {
         return;
     }
-    if (!ball_reference_set_) {
+    if (!ball_reference_set_ || jumped) {
         ball_reference_m_ = ball_m;
         ball_reference_set_ = true;
         return;

@@ -70,6 +70,14 @@ public:
     // in play once the ball moved 0.05 m from where it lay at NORMAL_START / the free kick.
     void on_ball(const Eigen::Vector2d &ball_m);
 
+    // When > 0: a ball that jumps more than this between two frames while we wait for a
+    // restart was relocated (the controller placed it, or vision re-found it), not kicked
+    // (6.5 m/s is 0.11 m per frame at 60 Hz): the in-play reference moves with it. Without
+    // this, the ball the controller put at the kick point read as "moved 0.05 m" and the
+    // opponent's free kick as running play (our attacker went for the ball: Defender Too
+    // Close To Ball). 0 (default): the reference is the first ball seen.
+    void set_relocation_jump_m(double jump_m) { relocation_jump_m_ = jump_m; }
+
     // The referee's max_allowed_bots for our team (-1: not known).
     void set_max_robots(int n) { state_.max_robots = n; }
 
@@ -85,6 +93,9 @@ private:
     int32_t last_counter_ = -1;
     bool ball_reference_set_ = false;
     Eigen::Vector2d ball_reference_m_{0.0, 0.0};
+    double relocation_jump_m_ = 0.0;
+    bool last_ball_set_ = false;
+    Eigen::Vector2d last_ball_m_{0.0, 0.0};
 };
 
 } // namespace skuba::ai

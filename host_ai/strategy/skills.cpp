@@ -234,4 +234,36 @@ Vector2d push_out_of_defense_area(const FieldGeometry &field, const Vector2d &p,
     return {s * best.x(), best.y()};
 }
 
+Eigen::Vector2d limit_closing_speed(const Eigen::Vector2d &pos_m, const Eigen::Vector2d &vel_m_s,
+                                    const std::vector<Eigen::Vector2d> &others_m,
+                                    const std::vector<Eigen::Vector2d> &others_vel_m_s,
+                                    double crash_speed_m_s, double contact_distance_m,
+                                    const ClosingSpeedLimit &limit)
+{
+    const double contact = std::max(0.0, crash_speed_m_s - limit.margin_m_s);
+    Eigen::Vector2d v = vel_m_s;
+    for (std::size_t k = 0; k < others_m.size(); ++k) {
+        const Eigen::Vector2d d = others_m[k] - pos_m;
+        const double dist = d.norm();
+        if (dist > limit.range_m || dist < 1e-9) {
+            continue;
+        }
+        const Eigen::Vector2d n = d / dist;
+        const Eigen::Vector2d vo = k < others_vel_m_s.size() ? others_vel_m_s[k] : Eigen::Vector2d::Zero();
+        const double own = v.dot(n);
+        if (own <= 0.0) {
+            continue; // moving away or sideways
+        }
+        const double closing = own - vo.dot(n);
+        const double gap =
+            std::max(0.0, dist - contact_distance_m - std::max(0.0, closing) * limit.latency_s);
+        const double allowed = std::sqrt(contact * contact + 2.0 * limit.decel_m_s2 * gap);
+        if (closing > allowed) {
+            const double new_own = std::max(0.0, own - (closing - allowed));
+            v += (new_own - own) * n;
+        }
+    }
+    return v;
+}
+
 } // namespace skuba::ai

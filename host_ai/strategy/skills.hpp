@@ -83,4 +83,24 @@ Eigen::Vector2d defense_area_exit(const FieldGeometry &field, const Eigen::Vecto
 Eigen::Vector2d push_out_of_defense_area(const FieldGeometry &field, const Eigen::Vector2d &p, Side side,
                                          double margin_m);
 
+// Crash avoidance: the rules call a crash when two robots of different teams touch with a
+// relative speed along the line between them above crash_speed_m_s. Each opponent within
+// range_m allows a closing speed of sqrt(c^2 + 2 decel_m_s2 gap), c = crash_speed_m_s less
+// margin_m_s, gap = centre distance less contact_distance_m (both radii) less what the
+// closing speed covers in latency_s: the speed from which braking at decel_m_s2 touches at
+// c. The robot's velocity `vel_m_s` (same frame as the positions) loses just the part
+// along each line that exceeds it, given the opponent's own velocity along that line; it
+// is never turned into a retreat, and motion sideways or away stays as it was.
+struct ClosingSpeedLimit {
+    double margin_m_s = 0.5; // below the rule's crash speed at the touch
+    double decel_m_s2 = 2.0; // braking assumed in the profile
+    double latency_s = 0.05; // command to motion
+    double range_m = 5.0;    // centre distance beyond which an opponent is ignored
+};
+Eigen::Vector2d limit_closing_speed(const Eigen::Vector2d &pos_m, const Eigen::Vector2d &vel_m_s,
+                                    const std::vector<Eigen::Vector2d> &others_m,
+                                    const std::vector<Eigen::Vector2d> &others_vel_m_s,
+                                    double crash_speed_m_s, double contact_distance_m,
+                                    const ClosingSpeedLimit &limit);
+
 } // namespace skuba::ai

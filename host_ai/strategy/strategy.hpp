@@ -88,6 +88,7 @@ struct RuleNumbers {
     double max_dribbling_m = 1.0;          // Dribbling: 1 m from where it began
     double defense_area_distance_m = 0.2;  // Attacker Too Close To Defense Area: 0.2 m
     double penalty_behind_mark_m = 0.4;    // Penalty Kick: others 0.4 m behind the mark
+    double crash_speed_m_s = 1.5;          // Crashing: 1.5 m/s relative speed along the line
     // Margins the AI keeps on them.
     double distance_margin_m = 0.1;
     // On the defence-area distance, for the planner's keep-out and (on top of the target

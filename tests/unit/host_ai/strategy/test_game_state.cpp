@@ -61,5 +61,35 @@ TEST(GameState, AnUnknownCommandMeansStop)
     EXPECT_EQ(g.state().play, Play::Stop);
 }
 
+TEST(GameState, ABallRelocated3mToTheKickPointIsNoKickButMoving5cmFromThereIs)
+{
+    // The controller puts the ball at the kick point as the free kick starts; the first
+    // frame still shows it where it was. A jump of 3 m between 60 Hz frames is no kick
+    // (a 6.5 m/s ball moves 0.11 m per frame).
+    GameStateTracker g(Team::Blue);
+    g.set_relocation_jump_m(0.5);
+    send(g, RefereeCommand::DirectFreeYellow, 1);
+    EXPECT_EQ(g.state().play, Play::FreeKick);
+    EXPECT_FALSE(g.state().ours);
+    g.on_ball({4.76, 0.07});
+    g.on_ball({3.50, -2.80});
+    g.on_ball({3.50, -2.80});
+    EXPECT_EQ(g.state().play, Play::FreeKick);
+    g.on_ball({3.54, -2.80});
+    EXPECT_EQ(g.state().play, Play::FreeKick);
+    g.on_ball({3.60, -2.80}); // kicked: 0.1 m in one frame
+    EXPECT_EQ(g.state().play, Play::Running);
+}
+
+TEST(GameState, WithoutTheRelocationCheckTheFirstBallSeenIsTheReference)
+{
+    // The fixed baseline (--policy simple) keeps its reading of the referee.
+    GameStateTracker g(Team::Blue);
+    send(g, RefereeCommand::DirectFreeYellow, 1);
+    g.on_ball({4.76, 0.07});
+    g.on_ball({3.50, -2.80});
+    EXPECT_EQ(g.state().play, Play::Running);
+}
+
 } // namespace
 } // namespace skuba::ai

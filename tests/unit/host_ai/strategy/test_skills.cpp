@@ -561,3 +561,77 @@ TEST(SimplePolicy, EveryFieldRobotGoesForTheBallAndKeepsHalfAMetreInStop)
 
 } // namespace
 } // namespace skuba::ai
+
+namespace skuba::ai {
+namespace {
+
+// Two robots 8 m apart driven towards each other along x at 3 m/s command, each step of 1/60 s
+// limited by limit_closing_speed; each robot follows its command 0.05 s late with at most
+// 2 m/s^2. Returns the closing speed when the centres are 0.18 m apart.
+double closing_speed_at_touch_m_s(bool b_moves, bool b_limited)
+{
+    const double dt = 1.0 / 60.0, delay = 0.05, accel = 2.0; // sideways limit
+    const ClosingSpeedLimit lim;
+    Vector2d pa(0.0, 0.0), va(3.0, 0.0), pb(8.0, 0.0), vb(b_moves ? -3.0 : 0.0, 0.0);
+    std::vector<Vector2d> qa, qb; // commands in flight
+    for (int step = 0; step < 600; ++step) {
+        if ((pb - pa).norm() <= 0.18) {
+            return (va - vb).dot((pb - pa).normalized());
+        }
+        qa.push_back(limit_closing_speed(pa, {3.0, 0.0}, {pb}, {vb}, 1.5, 0.18, lim));
+        const Vector2d want_b(b_moves ? -3.0 : 0.0, 0.0);
+        qb.push_back(b_limited ? limit_closing_speed(pb, want_b, {pa}, {va}, 1.5, 0.18, lim) : want_b);
+        const std::size_t lag = static_cast<std::size_t>(std::lround(delay / dt));
+        auto follow = [&](Vector2d &v, const std::vector<Vector2d> &q) {
+            if (q.size() > lag) {
+                const Vector2d dv = q[q.size() - 1 - lag] - v;
+                v += dv.norm() > accel * dt ? Vector2d(dv.normalized() * accel * dt) : dv;
+            }
+        };
+        follow(va, qa);
+        follow(vb, qb);
+        pa += va * dt;
+        pb += vb * dt;
+    }
+    return 0.0; // they stopped short
+}
+
+TEST(Skills, ARobotAt3mpsTowardsAStandingOpponentTouchesItBelowTheCrashSpeedOf1p5mps)
+{
+    const double c = closing_speed_at_touch_m_s(false, false);
+    EXPECT_GT(c, 0.3); // it still gets there (a ball contest), not stopping short
+    EXPECT_LT(c, 1.5);
+}
+
+TEST(Skills, TwoLimitedRobotsAt3mpsHeadOnTouchBelowTheCrashSpeedOf1p5mps)
+{
+    const double c = closing_speed_at_touch_m_s(true, true);
+    EXPECT_GT(c, 0.3);
+    EXPECT_LT(c, 1.5);
+}
+
+TEST(Skills, ClosingSpeedLimitLeavesSidewaysAndAwayMotionAndNeverRetreats)
+{
+    const ClosingSpeedLimit lim;
+    // An opponent 0.3 m ahead (+x): 3 m/s along y passes it untouched, and so does 3 m/s away.
+    const Vector2d side = limit_closing_speed({0, 0}, {0.0, 3.0}, {{0.3, 0.0}}, {{0.0, 0.0}}, 1.5, 0.18, lim);
+    EXPECT_NEAR((side - Vector2d(0.0, 3.0)).norm(), 0.0, 1e-12);
+    const Vector2d away =
+        limit_closing_speed({0, 0}, {-3.0, 0.0}, {{0.3, 0.0}}, {{0.0, 0.0}}, 1.5, 0.18, lim);
+    EXPECT_NEAR((away - Vector2d(-3.0, 0.0)).norm(), 0.0, 1e-12);
+    // Diagonal at 3 m/s: the part towards the opponent is cut, the sideways 2.12 m/s kept.
+    const Vector2d diag = limit_closing_speed({0, 0}, Vector2d(1.0, 1.0).normalized() * 3.0, {{0.3, 0.0}},
+                                              {{0.0, 0.0}}, 1.5, 0.18, lim);
+    EXPECT_NEAR(diag.y(), 3.0 / std::sqrt(2.0), 1e-12);
+    EXPECT_LT(diag.x(), 1.5);
+    // An opponent ramming at 3 m/s: we stand (no retreat ordered), at 0 along the line.
+    const Vector2d rammed =
+        limit_closing_speed({0, 0}, {1.0, 0.0}, {{0.3, 0.0}}, {{-3.0, 0.0}}, 1.5, 0.18, lim);
+    EXPECT_NEAR(rammed.x(), 0.0, 1e-12);
+    // Beyond 5 m nothing changes.
+    const Vector2d far = limit_closing_speed({0, 0}, {3.0, 0.0}, {{5.1, 0.0}}, {{-3.0, 0.0}}, 1.5, 0.18, lim);
+    EXPECT_NEAR(far.x(), 3.0, 1e-12);
+}
+
+} // namespace
+} // namespace skuba::ai
