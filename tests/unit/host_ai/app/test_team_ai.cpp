@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -434,6 +436,19 @@ TEST(TeamAI, DebugHasOneEntryPerRobotWithGoalieAttackerDefenderAndFieldFrameBall
     }
 }
 
+// A robot-to-host radio frame on the bus, as the simulator publishes it.
+radio_frame_t robot_to_host(int team, int id, std::int64_t utime, std::vector<std::uint8_t> payload)
+{
+    radio_frame_t f{};
+    f.utime = utime;
+    f.team = static_cast<int8_t>(team);
+    f.robot_id = static_cast<int8_t>(id);
+    f.direction = radio_frame_t::DIR_ROBOT_TO_HOST;
+    f.length = static_cast<int16_t>(payload.size());
+    f.payload = std::move(payload);
+    return f;
+}
+
 radio_frame_t feedback_frame(int team, int id, int ack, bool ball)
 {
     radio_feedback_t fb{};
@@ -444,15 +459,9 @@ radio_frame_t feedback_frame(int team, int id, int ack, bool ball)
     fb.battery_mv = 15000;
     fb.capacitor_v = 200;
     fb.status = ball ? RADIO_STATUS_BALL : 0;
-    radio_frame_t f{};
-    f.utime = 1000 + ack;
-    f.team = static_cast<int8_t>(team);
-    f.robot_id = static_cast<int8_t>(id);
-    f.direction = radio_frame_t::DIR_ROBOT_TO_HOST;
-    f.payload.resize(RADIO_FEEDBACK_BYTES);
-    EXPECT_EQ(radio_encode_feedback(&fb, f.payload.data()), RADIO_OK);
-    f.length = static_cast<int16_t>(f.payload.size());
-    return f;
+    std::vector<std::uint8_t> payload(RADIO_FEEDBACK_BYTES);
+    EXPECT_EQ(radio_encode_feedback(&fb, payload.data()), RADIO_OK);
+    return robot_to_host(team, id, 1000 + ack, std::move(payload));
 }
 
 TEST(TeamAI, FeedbackFramesAreDecodedRepublishedAndAckGapsCountAsLostFrames)
@@ -505,14 +514,9 @@ radio_frame_t telemetry_frame(int id, std::uint16_t motor1_faults, std::uint16_t
     t.robot_id = static_cast<uint8_t>(id);
     t.motor_faults[1] = motor1_faults;
     t.radio_rejected = radio_rejected;
-    radio_frame_t f{};
-    f.team = 0;
-    f.robot_id = static_cast<int8_t>(id);
-    f.direction = radio_frame_t::DIR_ROBOT_TO_HOST;
-    f.payload.resize(RADIO_TELEMETRY_BYTES);
-    EXPECT_EQ(radio_encode_telemetry(&t, f.payload.data()), RADIO_OK);
-    f.length = static_cast<int16_t>(f.payload.size());
-    return f;
+    std::vector<std::uint8_t> payload(RADIO_TELEMETRY_BYTES);
+    EXPECT_EQ(radio_encode_telemetry(&t, payload.data()), RADIO_OK);
+    return robot_to_host(0, id, 0, std::move(payload));
 }
 
 TEST(TeamAI, TelemetryIsCountedNotRejectedAndALatchedFaultGetsOneClearFaultsCommandPerSecond)
