@@ -19,7 +19,7 @@ set_target_properties(skuba-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BI
 # Link-time optimisation across them (GCC): the firmware's and the HAL's small functions
 # (quadrature_step, pi_step, the queues, the frame parser) are inlined into the
 # simulator's calls across translation units. The objects carry both GCC's IR and native
-# code (-ffat-lto-objects): an executable with the property SKUBA_LTO (bench_fil,
+# code (-ffat-lto-objects): an executable with the property SKUBA_LTO (bench_fil, skuba-match,
 # skuba-sim; `set_target_properties(X PROPERTIES SKUBA_LTO ON)` for another) links them
 # with -flto, every other one (the tests) with -fno-lto, from the native code, as fast as
 # before (unless it is built with INTERPROCEDURAL_OPTIMIZATION itself). No fast-math and
