@@ -1,6 +1,7 @@
 #include "host_ai/strategy/strategy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -100,41 +101,79 @@ std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vec
         return std::nullopt;
     }
     // Open angular intervals of the goal mouth, narrowed by the ball's radius at the posts.
+    // At most one more interval than opponents: on the stack (two buffers, swapped) for
+    // any team of SSL size, on the heap only beyond that.
+    struct Interval {
+        double lo, hi;
+    };
+    constexpr std::size_t kStack = 24;
+    std::array<Interval, 2 * kStack> stack_buf; // uninitialised: written before read
+    std::vector<Interval> heap_buf;
+    Interval *open = stack_buf.data();
+    Interval *next = stack_buf.data() + kStack;
+    if (opponents.size() + 1 > kStack) {
+        heap_buf.resize(2 * (opponents.size() + 1));
+        open = heap_buf.data();
+        next = heap_buf.data() + opponents.size() + 1;
+    }
     const double post = field.goal_width_m / 2.0 - field.ball_radius_m;
-    std::vector<std::pair<double, double>> open = {
-        {std::atan2(-post - from.y(), gx - from.x()), std::atan2(post - from.y(), gx - from.x())}};
+    const Eigen::Vector2d to_lo(gx - from.x(), -post - from.y());
+    const Eigen::Vector2d to_hi(gx - from.x(), post - from.y());
+    open[0] = {std::atan2(to_lo.y(), to_lo.x()), std::atan2(to_hi.y(), to_hi.x())};
+    std::size_t n_open = 1;
     const double block_r = field.robot_radius_m + field.ball_radius_m;
+    const double r2 = block_r * block_r;
+    // An opponent whose disc lies wholly clockwise of the lower post's ray or
+    // counter-clockwise of the upper one cannot narrow any interval (they all lie between
+    // the posts): told by cross products, without its angles. Only when it is so by a
+    // relative margin (1e-6 in sin^2) far beyond the rounding of the angles, and farther
+    // than 2 block radii (asin well conditioned), so the result is the same as with the
+    // angles.
+    constexpr double kMargin = 1.0 + 1e-6;
+    const double lo2 = r2 * to_lo.squaredNorm() * kMargin;
+    const double hi2 = r2 * to_hi.squaredNorm() * kMargin;
     for (const auto &o : opponents) {
         const Eigen::Vector2d d = o.pos_m - from;
         if (d.x() <= -block_r || d.norm() < 1e-6) {
             continue; // behind the shooter
         }
+        if (d.squaredNorm() > 4.0 * r2) {
+            const double cross_hi = to_hi.x() * d.y() - to_hi.y() * d.x();
+            if (cross_hi > 0.0 && to_hi.dot(d) > 0.0 && cross_hi * cross_hi > hi2) {
+                continue;
+            }
+            const double cross_lo = to_lo.x() * d.y() - to_lo.y() * d.x();
+            if (cross_lo < 0.0 && to_lo.dot(d) > 0.0 && cross_lo * cross_lo > lo2) {
+                continue;
+            }
+        }
         const double c = heading_of(d);
         const double half = std::asin(std::min(1.0, block_r / d.norm()));
-        std::vector<std::pair<double, double>> next;
-        for (const auto &[lo, hi] : open) {
+        std::size_t n_next = 0;
+        for (std::size_t i = 0; i < n_open; ++i) {
+            const double lo = open[i].lo, hi = open[i].hi;
             if (c + half <= lo || c - half >= hi) {
-                next.emplace_back(lo, hi);
+                next[n_next++] = {lo, hi};
                 continue;
             }
             if (c - half > lo) {
-                next.emplace_back(lo, c - half);
+                next[n_next++] = {lo, c - half};
             }
             if (c + half < hi) {
-                next.emplace_back(c + half, hi);
+                next[n_next++] = {c + half, hi};
             }
         }
-        open = std::move(next);
+        std::swap(open, next);
+        n_open = n_next;
     }
-    const auto widest = std::max_element(open.begin(), open.end(), [](const auto &a, const auto &b) {
-        return a.second - a.first < b.second - b.first;
-    });
-    if (widest == open.end() || widest->second <= widest->first) {
+    const Interval *widest = std::max_element(
+        open, open + n_open, [](const Interval &a, const Interval &b) { return a.hi - a.lo < b.hi - b.lo; });
+    if (widest == open + n_open || widest->hi <= widest->lo) {
         return std::nullopt;
     }
-    const double mid = 0.5 * (widest->first + widest->second);
+    const double mid = 0.5 * (widest->lo + widest->hi);
     const double y = from.y() + std::tan(mid) * (gx - from.x());
-    return ShotTarget{Eigen::Vector2d(gx, y), widest->second - widest->first};
+    return ShotTarget{Eigen::Vector2d(gx, y), widest->hi - widest->lo};
 }
 
 bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
@@ -608,16 +647,23 @@ void StrategyModule::marker_tasks(const StrategyInput &in, std::vector<RobotTask
 void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTask> &tasks)
 {
     const FieldGeometry &f = cfg_.field;
-    // Candidate spots on a 0.5 m grid in the field, clear of both defence areas.
-    std::vector<Eigen::Vector2d> grid;
-    for (double x = -1.0; x <= f.half_length_m() - 0.4; x += 0.5) {
-        for (double y = -f.half_width_m() + 0.4; y <= f.half_width_m() - 0.4 + 1e-9; y += 0.5) {
-            const Eigen::Vector2d p(x, y);
-            if (!f.in_defense_area(p, Side::Right, cfg_.margins.target_clearance_m(f) + 0.2)) {
-                grid.push_back(p);
+    // Candidate spots on a 0.5 m grid in the field, clear of both defence areas (they
+    // depend on the configuration only: built once).
+    std::vector<Eigen::Vector2d> &grid = support_grid_;
+    if (!support_grid_built_) {
+        for (double x = -1.0; x <= f.half_length_m() - 0.4; x += 0.5) {
+            for (double y = -f.half_width_m() + 0.4; y <= f.half_width_m() - 0.4 + 1e-9; y += 0.5) {
+                const Eigen::Vector2d p(x, y);
+                if (!f.in_defense_area(p, Side::Right, cfg_.margins.target_clearance_m(f) + 0.2)) {
+                    grid.push_back(p);
+                }
             }
         }
+        support_grid_built_ = true;
     }
+    // Each spot's receive score is the same for every supporter of this frame: computed
+    // once, when the first supporter asks (the buffer is the module's, reused).
+    bool scored = false;
     std::vector<Eigen::Vector2d> taken;
     for (size_t i = 0; i < tasks.size(); ++i) {
         if (tasks[i].role == Role::Attacker) {
@@ -629,20 +675,29 @@ void StrategyModule::support_tasks(const StrategyInput &in, std::vector<RobotTas
         if (t.role != Role::SupportAttacker) {
             continue;
         }
-        auto score = [&](const Eigen::Vector2d &p) {
-            double s = receive_score(cfg_, p, in.ball_m, in.opponents);
+        auto taken_penalty = [&](const Eigen::Vector2d &p, double s) {
             for (const Eigen::Vector2d &q : taken) {
                 s -= (p - q).norm() < 1.2 ? 1.0 : 0.0;
             }
             return s;
         };
+        auto score = [&](const Eigen::Vector2d &p) {
+            return taken_penalty(p, receive_score(cfg_, p, in.ball_m, in.opponents));
+        };
+        if (!scored) {
+            support_score_.resize(grid.size());
+            for (std::size_t g = 0; g < grid.size(); ++g) {
+                support_score_[g] = receive_score(cfg_, grid[g], in.ball_m, in.opponents);
+            }
+            scored = true;
+        }
         Eigen::Vector2d best = grid.empty() ? in.own[i].pos_m : grid.front();
         double best_s = -std::numeric_limits<double>::infinity();
-        for (const Eigen::Vector2d &p : grid) {
-            const double s = score(p);
+        for (std::size_t g = 0; g < grid.size(); ++g) {
+            const double s = taken_penalty(grid[g], support_score_[g]);
             if (s > best_s) {
                 best_s = s;
-                best = p;
+                best = grid[g];
             }
         }
         // Hysteresis: keep the previous spot unless the new one is clearly better.

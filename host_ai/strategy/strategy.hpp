@@ -188,6 +188,11 @@ private:
     double ball_in_area_since_s_ = -1.0;
     // Pass-receiving spots of the supporters, for hysteresis.
     std::map<int, Eigen::Vector2d> support_spot_;
+    // The supporters' candidate spots (from the configuration) and, per frame, their
+    // receive scores: buffers kept across frames.
+    std::vector<Eigen::Vector2d> support_grid_;
+    bool support_grid_built_ = false;
+    std::vector<double> support_score_;
 };
 
 } // namespace skuba::ai

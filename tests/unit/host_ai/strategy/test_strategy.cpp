@@ -1,7 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "common/constants.hpp"
 #include "host_ai/strategy/strategy.hpp"
@@ -281,6 +286,88 @@ TEST(Strategy, PenaltyPositionsPutTheOthersBehindTheBall)
             EXPECT_GE(behind, 0.4) << "ours=" << ours;
         }
     }
+}
+
+// best_shot as it was written first: an atan2 and an asin per opponent, the intervals in
+// vectors. The module's version skips the opponents outside the goal's cone by cross
+// products and keeps the intervals on the stack; it must give the same shot, bit for bit.
+std::optional<ShotTarget> reference_best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
+                                              const std::vector<RobotView> &opponents)
+{
+    const double gx = field.length_m / 2.0;
+    if (from.x() >= gx) {
+        return std::nullopt;
+    }
+    const double post = field.goal_width_m / 2.0 - field.ball_radius_m;
+    std::vector<std::pair<double, double>> open = {
+        {std::atan2(-post - from.y(), gx - from.x()), std::atan2(post - from.y(), gx - from.x())}};
+    const double block_r = field.robot_radius_m + field.ball_radius_m;
+    for (const auto &o : opponents) {
+        const Eigen::Vector2d d = o.pos_m - from;
+        if (d.x() <= -block_r || d.norm() < 1e-6) {
+            continue;
+        }
+        const double c = std::atan2(d.y(), d.x());
+        const double half = std::asin(std::min(1.0, block_r / d.norm()));
+        std::vector<std::pair<double, double>> next;
+        for (const auto &[lo, hi] : open) {
+            if (c + half <= lo || c - half >= hi) {
+                next.emplace_back(lo, hi);
+                continue;
+            }
+            if (c - half > lo) {
+                next.emplace_back(lo, c - half);
+            }
+            if (c + half < hi) {
+                next.emplace_back(c + half, hi);
+            }
+        }
+        open = std::move(next);
+    }
+    const auto widest = std::max_element(open.begin(), open.end(), [](const auto &a, const auto &b) {
+        return a.second - a.first < b.second - b.first;
+    });
+    if (widest == open.end() || widest->second <= widest->first) {
+        return std::nullopt;
+    }
+    const double mid = 0.5 * (widest->first + widest->second);
+    const double y = from.y() + std::tan(mid) * (gx - from.x());
+    return ShotTarget{Eigen::Vector2d(gx, y), widest->second - widest->first};
+}
+
+TEST(Strategy, BestShotWithoutAnglesOutsideTheGoalConeIsBitIdenticalOn20000Scenes)
+{
+    FieldGeometry f;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> x(-4.6, 4.6), y(-3.1, 3.1), near(-0.4, 0.4);
+    std::uniform_int_distribution<int> count(0, 11);
+    int open = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const Eigen::Vector2d from(x(rng), y(rng));
+        std::vector<RobotView> opp;
+        const int k = count(rng);
+        for (int i = 0; i < k; ++i) {
+            // Half anywhere, half near the shooter or near the goal's mouth (the cases at
+            // the cone's edge and inside a robot's radius).
+            Eigen::Vector2d p(x(rng), y(rng));
+            if (i % 4 == 1) {
+                p = from + Eigen::Vector2d(near(rng), near(rng));
+            } else if (i % 4 == 2) {
+                p = Eigen::Vector2d(4.3 + 0.5 * near(rng), 2.0 * near(rng));
+            }
+            opp.push_back(RobotView{i, p, 0.0, {0.0, 0.0}, false});
+        }
+        const auto a = best_shot(f, from, opp);
+        const auto b = reference_best_shot(f, from, opp);
+        ASSERT_EQ(a.has_value(), b.has_value()) << "scene " << n;
+        if (a) {
+            ++open;
+            ASSERT_EQ(a->open_angle_rad, b->open_angle_rad) << "scene " << n;
+            ASSERT_EQ(a->point_m.x(), b->point_m.x()) << "scene " << n;
+            ASSERT_EQ(a->point_m.y(), b->point_m.y()) << "scene " << n;
+        }
+    }
+    EXPECT_GT(open, 5000); // the scenes include open goals, not only closed ones
 }
 
 } // namespace
