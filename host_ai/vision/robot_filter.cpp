@@ -26,6 +26,28 @@ void add_cv_noise(RobotCov &P, int i, double q, double dt)
 
 } // namespace
 
+RobotCov propagate_robot_cov(const RobotCov &F, const RobotCov &P)
+{
+    const double f02 = F(0, 2), f12 = F(1, 2), f32 = F(3, 2), f42 = F(4, 2);
+    const double f03 = F(0, 3), f14 = F(1, 4), f25 = F(2, 5);
+    const double f33 = F(3, 3), f44 = F(4, 4), f55 = F(5, 5);
+    RobotCov G; // F P
+    G.row(0) = P.row(0) + f02 * P.row(2) + f03 * P.row(3);
+    G.row(1) = P.row(1) + f12 * P.row(2) + f14 * P.row(4);
+    G.row(2) = P.row(2) + f25 * P.row(5);
+    G.row(3) = f32 * P.row(2) + f33 * P.row(3);
+    G.row(4) = f42 * P.row(2) + f44 * P.row(4);
+    G.row(5) = f55 * P.row(5);
+    RobotCov R; // (F P) Fᵀ
+    R.col(0) = G.col(0) + f02 * G.col(2) + f03 * G.col(3);
+    R.col(1) = G.col(1) + f12 * G.col(2) + f14 * G.col(4);
+    R.col(2) = G.col(2) + f25 * G.col(5);
+    R.col(3) = f32 * G.col(2) + f33 * G.col(3);
+    R.col(4) = f42 * G.col(2) + f44 * G.col(4);
+    R.col(5) = f55 * G.col(5);
+    return R;
+}
+
 // ---- CommandHistory ----------------------------------------------------------------
 
 void CommandHistory::add(double t_s, const Eigen::Vector3d &cmd)
@@ -93,7 +115,7 @@ void RobotFilter::step_cv(const RobotFilterParams &p, double dt, bool with_cov)
         return;
     RobotCov F = RobotCov::Identity();
     F.topRightCorner<3, 3>() = dt * Eigen::Matrix3d::Identity();
-    P_ = F * P_ * F.transpose();
+    P_ = propagate_robot_cov(F, P_);
     const double q_lin = p.accel_std_m_s2 * p.accel_std_m_s2;
     const double q_ang = p.ang_accel_std_rad_s2 * p.ang_accel_std_rad_s2;
     add_cv_noise(P_, 0, q_lin, dt);
@@ -130,7 +152,7 @@ void RobotFilter::step_cmd(const RobotFilterParams &p, double h, const Eigen::Ve
     F.block<2, 1>(3, 2) = a_lin * dtarget;
     F(3, 3) = F(4, 4) = 1.0 - a_lin;
     F(5, 5) = 1.0 - a_ang;
-    P_ = F * P_ * F.transpose();
+    P_ = propagate_robot_cov(F, P_);
     const double q_lin = p.cmd_accel_std_m_s2 * p.cmd_accel_std_m_s2;
     const double q_ang = p.cmd_ang_accel_std_rad_s2 * p.cmd_ang_accel_std_rad_s2;
     add_cv_noise(P_, 0, q_lin, h);

@@ -38,6 +38,12 @@ private:
     std::deque<Entry> cmds_;
 };
 
+// F P Fᵀ for a transition F of the robot model: the identity except F(0,2), F(1,2), F(3,2),
+// F(4,2), F(0,3), F(1,4), F(2,5), F(3,3), F(4,4), F(5,5) (other entries of F are not read).
+// Written out for that sparsity (a sixth of the dense product's multiplications); each
+// entry sums its non-zero terms in the order of the dense product.
+RobotCov propagate_robot_cov(const RobotCov &F, const RobotCov &P);
+
 class RobotFilter {
 public:
     RobotFilter() = default;

@@ -2,10 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "host_ai/vision/robot_filter.hpp"
 #include "synthetic.hpp"
 
 namespace skuba::ai::test {
@@ -253,6 +255,33 @@ TEST(VisionLatency, OwnRobotBlockedWhileCommandedStaysTrackedWithin1cmAndCommand
     EXPECT_LT(blocked_filt_m.max, 0.01);   // 45 mm if the commands were believed
     EXPECT_LT(blocked_pred_m.rms(), 0.03); // believing the commands would be 14 cm ahead
     EXPECT_LT(after_pred_m.rms(), 0.005);
+}
+
+TEST(RobotFilter, SparseCovariancePropagationEqualsTheDenseFPFtWithin1e12)
+{
+    // Random covariances (A Aᵀ) and transitions with the robot model's sparsity (the
+    // identity but for the command model's and the constant-velocity model's entries).
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int n = 0; n < 2000; ++n) {
+        RobotCov A;
+        for (int i = 0; i < 36; ++i) {
+            A(i / 6, i % 6) = u(rng);
+        }
+        const RobotCov P = A * A.transpose();
+        RobotCov F = RobotCov::Identity();
+        F(0, 2) = u(rng);
+        F(1, 2) = u(rng);
+        F(3, 2) = u(rng);
+        F(4, 2) = u(rng);
+        F(0, 3) = F(1, 4) = u(rng);
+        F(2, 5) = u(rng);
+        F(3, 3) = F(4, 4) = u(rng);
+        F(5, 5) = u(rng);
+        const RobotCov dense = F * P * F.transpose();
+        const RobotCov sparse = propagate_robot_cov(F, P);
+        ASSERT_LE((dense - sparse).cwiseAbs().maxCoeff(), 1e-12) << "case " << n;
+    }
 }
 
 } // namespace
