@@ -568,6 +568,8 @@ std::string Match::summary_json()
               ", \"commands_sent\": " + json_uint(c.commands_sent) +
               ", \"commands_acknowledged\": " + json_uint(c.commands_acknowledged) +
               ", \"frames_lost_estimate\": " + json_uint(c.frames_lost_estimate) +
+              ", \"actuation_latency_ms\": " + json_number(1e3 * c.actuation_latency_s) +
+              ", \"latency_converged\": " + (c.latency_converged ? "true" : "false") +
               ", \"telemetry\": {\"frames\": " + json_uint(c.telemetry.frames) +
               ", \"fault_reports\": " + json_uint(c.telemetry.fault_reports) +
               ", \"clear_faults_sent\": " + json_uint(c.telemetry.clear_faults_sent) +

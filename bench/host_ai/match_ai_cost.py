@@ -35,8 +35,10 @@ HANDLERS = (r'^std::_Function_handler<void \(skuba::(vision_detection_t|referee_
 
 
 def inclusive_costs(profile):
-    out = subprocess.run(['callgrind_annotate', '--inclusive=yes', '--threshold=100', '--auto=no', profile],
-                         capture_output=True, text=True, check=True).stdout
+    # Run from outside the source tree: there callgrind_annotate finds the sources by
+    # their relative names and splits a function's cost between the two spellings.
+    out = subprocess.run(['callgrind_annotate', '--inclusive=yes', '--threshold=100', '--auto=no',
+                          os.path.abspath(profile)], capture_output=True, text=True, check=True, cwd='/').stdout
     costs = {}
     for line in out.splitlines():
         # Function lines end with the object in brackets; inlined parts attributed to other
