@@ -31,6 +31,9 @@ LatencyEstimator::LatencyEstimator(const Params &p) : params_(p)
     n_taus_ =
         std::max(1, static_cast<int>(std::floor((p.tau_max_s - p.tau_min_s) / p.tau_step_s + 1e-9)) + 1);
     error_.assign(static_cast<std::size_t>(n_lags_ * n_taus_), 0.0);
+    for (int j = 0; j < n_taus_; ++j) {
+        lag_step_decay_.push_back(std::exp(p.step_s / candidate_tau_s(j)));
+    }
 }
 
 void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
@@ -135,12 +138,16 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
     if (info < 1e-4) {
         return;
     }
+    if (r.informative++ % std::max(1, params_.use_every) != 0) {
+        return;
+    }
     const double forget = has_time_ ? std::exp(-std::max(0.0, t_s - last_t_s_) / params_.forget_s) : 1.0;
     last_t_s_ = has_time_ ? std::max(last_t_s_, t_s) : t_s;
     has_time_ = true;
     // Per candidate tau: the model velocity at each command's start (one pass, with the
     // cached decays), then for each lag the response inside the segment that holds
-    // t_mid - lag.
+    // t_mid - lag: its decay exp(-(t_mid - lag - t_k) / tau) computed at the segment's
+    // first (smallest) lag, then at each next lag, step_s earlier, times exp(step_s / tau).
     const auto &c = r.commands;
     const std::size_t stride = static_cast<std::size_t>(n_taus_ + 1);
     start_.resize(c.size());
@@ -153,16 +160,25 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
                 v = c[k].v + (v - c[k].v) * r.decay[k * stride + static_cast<std::size_t>(j)];
             }
         }
+        const double up = lag_step_decay_[static_cast<std::size_t>(j)];
         std::size_t k = c.size() - 1;
+        std::size_t k_decay = c.size(); // the segment `decay` belongs to (none yet)
+        double decay = 0.0;
         for (int i = 0; i < n_lags_; ++i) {
             const double t_cmd = t_mid - (params_.min_s + params_.step_s * i);
             while (k > 0 && c[k].t_s > t_cmd) {
                 --k;
             }
+            if (c[k].t_s <= t_cmd) {
+                if (k != k_decay) {
+                    decay = std::exp(-(t_cmd - c[k].t_s) / tau);
+                    k_decay = k;
+                } else {
+                    decay *= up;
+                }
+            }
             const Vector2d m =
-                c[k].t_s > t_cmd
-                    ? Vector2d::Zero()
-                    : Vector2d(c[k].v + (start_[k] - c[k].v) * std::exp(-(t_cmd - c[k].t_s) / tau));
+                c[k].t_s > t_cmd ? Vector2d::Zero() : Vector2d(c[k].v + (start_[k] - c[k].v) * decay);
             const std::size_t k2 = static_cast<std::size_t>(j * n_lags_ + i);
             error_[k2] = error_[k2] * forget + (m - v_obs).squaredNorm();
         }

@@ -40,6 +40,10 @@ public:
         double min_samples = 120;         // observations before the estimate is used
         double default_s = 0.07;          // until then
         double max_robot_speed_m_s = 4.0; // larger observed speeds are outliers (teleports)
+        // Of each robot's informative detections one in this many updates the statistics
+        // (consecutive ones, a camera frame apart, tell nearly the same; the forgetting is
+        // in time, so the estimate is the same in expectation with fewer of them).
+        int use_every = 2;
     };
 
     LatencyEstimator() : LatencyEstimator(Params{}) {}
@@ -69,6 +73,7 @@ private:
         // exp(-(t_{k+1} - t_k) / tau_j), computed once when command k + 1 arrives.
         std::vector<double> decay;
         std::deque<std::pair<double, Eigen::Vector2d>> detections;
+        int informative = 0; // informative detections seen (for use_every)
     };
     // tau_index: the candidate tau_s is (n_taus_ for tau_max_s), for the cached decays.
     Eigen::Vector2d model_velocity(const Robot &r, double t_s, double lag_s, double tau_s,
@@ -83,6 +88,7 @@ private:
     std::vector<double> error_; // per candidate lag
     double weight_ = 0.0; // forgetting-weighted count of the observations (the same for every candidate)
     std::vector<Eigen::Vector2d> start_; // scratch: model velocity at each command's start
+    std::vector<double> lag_step_decay_; // per candidate tau: exp(step_s / tau)
     double last_t_s_ = 0.0;
     bool has_time_ = false;
     long samples_ = 0;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "common/constants.hpp"
 #include "host_ai/vision/model_estimators.hpp"
@@ -145,6 +147,69 @@ TEST(ChipTracker, AFlatKickIsNotTakenForAChip)
     }
     EXPECT_EQ(tr.chips(), 0u);
     EXPECT_FALSE(tr.flight(0.4));
+}
+
+} // namespace
+} // namespace skuba::ai
+namespace skuba::ai {
+namespace {
+
+// Six robots, each with a first-order velocity response (tau) after a dead time, a random
+// command every second or so (60 Hz frames) and cameras at 60 Hz between the frames: the
+// learnt latency after `secs` (-1 when not converged).
+double run_latency_scene(int use_every, double dead, double tau, unsigned seed, int robots, double secs)
+{
+    LatencyEstimator::Params p;
+    p.use_every = use_every;
+    LatencyEstimator est(p);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    std::normal_distribution<double> noise(0.0, 0.001);
+    const double dt = 1.0 / 600.0;
+    std::vector<Vector2d> cmd(robots, Vector2d::Zero()), v(robots, Vector2d::Zero()),
+        pos(robots, Vector2d::Zero());
+    std::vector<std::vector<std::pair<double, Vector2d>>> sent(robots);
+    for (int k = 0; k < static_cast<int>(600 * secs); ++k) {
+        const double t = k * dt;
+        for (int r = 0; r < robots; ++r) {
+            if (k % 10 == 0) {
+                if ((k + 37 * r) % 60 == 0 && u(rng) > 0.0) {
+                    cmd[r] = Vector2d(u(rng), u(rng));
+                }
+                est.note_command(r, t, cmd[r]);
+                sent[r].emplace_back(t, cmd[r]);
+            }
+            Vector2d active = Vector2d::Zero();
+            for (const auto &[ts, c] : sent[r]) {
+                if (ts <= t - dead) {
+                    active = c;
+                }
+            }
+            v[r] += (active - v[r]) * (1.0 - std::exp(-dt / tau));
+            pos[r] += v[r] * dt;
+            if (k % 10 == 5) {
+                est.note_detection(r, t, pos[r] + Vector2d(noise(rng), noise(rng)));
+            }
+            while (sent[r].size() > 60) {
+                sent[r].erase(sent[r].begin());
+            }
+        }
+    }
+    return est.converged() ? est.latency_s() : -1.0;
+}
+TEST(LatencyEstimator, SixRobotsDeadTimes15To90msWithin5msFromOneInTwoInformativeDetections)
+{
+    // The default uses one in two of each robot's informative detections; the estimate is
+    // as close as with all of them (about 2 ms either way here, the model's own bias).
+    ASSERT_EQ(LatencyEstimator::Params{}.use_every, 2);
+    for (const double dead : {0.015, 0.045, 0.09}) {
+        for (unsigned seed = 0; seed < 3; ++seed) {
+            const double every_one = run_latency_scene(1, dead, 0.08, seed, 6, 15.0);
+            const double every_two = run_latency_scene(2, dead, 0.08, seed, 6, 15.0);
+            EXPECT_NEAR(every_two, dead, 0.005) << "dead time " << dead << " s, seed " << seed;
+            EXPECT_NEAR(every_one, dead, 0.005) << "dead time " << dead << " s, seed " << seed;
+        }
+    }
 }
 
 } // namespace
