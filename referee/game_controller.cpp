@@ -819,7 +819,7 @@ void GameController::Impl::update(const WorldSnapshot &w, ControllerOutput &out)
 
     // ---- ball placement
     if (is_placement(command) && placing && designated) {
-        const std::int8_t after = next.value_or(R::COMMAND_FORCE_START);
+        const std::int8_t after = next.value_or(std::int8_t{R::COMMAND_FORCE_START});
         const double clearance = after == R::COMMAND_FORCE_START ? r.placement_clearance_force_start_m
                                                                  : r.placement_clearance_free_kick_m;
         if (ball_near(w, *designated, r.placement_tolerance_m) && ball_stationary(w) &&
