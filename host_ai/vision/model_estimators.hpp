@@ -41,9 +41,10 @@ public:
         double default_s = 0.07;          // until then
         double max_robot_speed_m_s = 4.0; // larger observed speeds are outliers (teleports)
         // Of each robot's informative detections one in this many updates the statistics
-        // (consecutive ones, a camera frame apart, tell nearly the same; the forgetting is
-        // in time, so the estimate is the same in expectation with fewer of them).
-        int use_every = 2;
+        // (the forgetting is in time, so the estimate is the same in expectation with fewer
+        // of them; 2 halves note_detection's cost, but over ten matches the learnt latency
+        // spread more and the fouls rose: docs/performance.md, "The host AI in a match").
+        int use_every = 1;
     };
 
     LatencyEstimator() : LatencyEstimator(Params{}) {}

@@ -197,11 +197,10 @@ double run_latency_scene(int use_every, double dead, double tau, unsigned seed, 
     }
     return est.converged() ? est.latency_s() : -1.0;
 }
-TEST(LatencyEstimator, SixRobotsDeadTimes15To90msWithin5msFromOneInTwoInformativeDetections)
+TEST(LatencyEstimator, SixRobotsDeadTimes15To90msWithin5msFromAllOrOneInTwoInformativeDetections)
 {
-    // The default uses one in two of each robot's informative detections; the estimate is
-    // as close as with all of them (about 2 ms either way here, the model's own bias).
-    ASSERT_EQ(LatencyEstimator::Params{}.use_every, 2);
+    // With all informative detections (the default) and with one in two of them
+    // (Params::use_every = 2), about 2 ms either way here: the model's own bias.
     for (const double dead : {0.015, 0.045, 0.09}) {
         for (unsigned seed = 0; seed < 3; ++seed) {
             const double every_one = run_latency_scene(1, dead, 0.08, seed, 6, 15.0);
