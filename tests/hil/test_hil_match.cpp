@@ -137,11 +137,17 @@ TEST(HilMatch, TwoShortHalvesArePlayedAndEveryBallOutIsFollowedByAPlacementOrAFr
                     continue;
                 }
                 ++ball_outs;
+                // A ball out in the last moments of a half is followed by the half's end (the
+                // next half starts with a kick-off): no restart is due then.
                 bool restarted = false;
-                for (std::size_t j = i + 1; j < f.referee.size() && !restarted; ++j) {
-                    restarted = is_placement(f.referee[j].command) || is_free_kick(f.referee[j].command);
+                bool half_ended = false;
+                for (std::size_t j = i + 1; j < f.referee.size() && !restarted && !half_ended; ++j) {
+                    half_ended = f.referee[j].stage != f.referee[i].stage;
+                    restarted = !half_ended &&
+                                (is_placement(f.referee[j].command) || is_free_kick(f.referee[j].command));
                 }
-                EXPECT_TRUE(restarted) << "seed " << seed << ": ball out at " << e.utime << " us";
+                EXPECT_TRUE(restarted || half_ended)
+                    << "seed " << seed << ": ball out at " << e.utime << " us";
                 break; // one check per message
             }
         }
