@@ -220,7 +220,7 @@ struct TeamAI::Impl {
     std::vector<RobotTask> decide(const StrategyInput &in);
     State2D start_state(const RobotView &me, double omega_rad_s) const;
     NavigationGoal navigation_goal(const RobotTask &task, const StrategyInput &in) const;
-    WorldView obstacles(const StrategyInput &in, std::size_t self) const;
+    WorldView obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m = 0.0) const;
     RadioCommand drive(const RobotTask &task, const RobotView &me, double omega_rad_s,
                        const StrategyInput &in, ai_robot_debug_t &rd);
     void send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime);
@@ -457,16 +457,24 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     return goal;
 }
 
-WorldView TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self) const
+WorldView TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m) const
 {
     WorldView world;
+    // Robots at the ball are no obstacles when the task says so (the stand-off tie-breaker).
+    const auto ignored = [&](const RobotView &r) {
+        return ignore_near_ball_m > 0.0 && in.ball_visible &&
+               (r.pos_m - in.ball_m).norm() < ignore_near_ball_m;
+    };
     for (size_t j = 0; j < in.own.size(); ++j) {
-        if (j != self) {
+        if (j != self && !ignored(in.own[j])) {
             world.robots_m.push_back(in.own[j].pos_m);
             world.robots_vel_m_s.push_back(in.own[j].vel_m_s);
         }
     }
     for (const RobotView &o : in.opponents) {
+        if (ignored(o)) {
+            continue;
+        }
         world.robots_m.push_back(o.pos_m);
         world.robots_vel_m_s.push_back(o.vel_m_s);
     }
@@ -489,8 +497,8 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     const std::size_t self = static_cast<std::size_t>(&me - in.own.data());
     ControlModule &cm = control(task.id);
     const PlannerCounts before = cm.counts();
-    const RobotCommand cmd =
-        cm.step(start_state(me, omega_rad_s), navigation_goal(task, in), obstacles(in, self));
+    const RobotCommand cmd = cm.step(start_state(me, omega_rad_s), navigation_goal(task, in),
+                                     obstacles(in, self, task.ignore_robots_near_ball_m));
     PlannerCounts delta = cm.counts();
     delta.frames -= before.frames;
     delta.subgoal -= before.subgoal;

@@ -92,7 +92,12 @@ void GameStateTracker::on_ball(const Eigen::Vector2d &ball_m)
         ball_reference_set_ = true;
         return;
     }
-    if ((ball_m - ball_reference_m_).norm() >= kInPlayDistance_m) {
+    // The opponent's restart is in play for us only a margin later than for the referee:
+    // a placed ball creeping on after the placer let go read 0.05 m in our prediction
+    // (ahead of the ball by the latency, on a velocity lagging its deceleration) before the
+    // referee's did, and our robots closed in during the free kick.
+    const double in_play_m = state_.ours ? kInPlayDistance_m : kInPlayDistance_m + kTheirInPlayMargin_m;
+    if ((ball_m - ball_reference_m_).norm() >= in_play_m) {
         state_.play = Play::Running;
     }
 }

@@ -84,6 +84,8 @@ public:
     const GameState &state() const { return state_; }
 
     static constexpr double kInPlayDistance_m = 0.05;
+    // Added for the opponent's kick-off, free kick or penalty (on_ball).
+    static constexpr double kTheirInPlayMargin_m = 0.03;
 
 private:
     bool is_ours(RefereeCommand yellow_variant, RefereeCommand cmd) const;

@@ -166,6 +166,81 @@ double receive_score(const StrategyConfig &cfg, const Eigen::Vector2d &p, const 
     return score;
 }
 
+std::optional<Eigen::Vector2d> standoff_direction(const FieldGeometry &field, const MotionMargins &margins,
+                                                  const Eigen::Vector2d &ball_m, const Eigen::Vector2d &me_m,
+                                                  const std::vector<Eigen::Vector2d> &others_m,
+                                                  const Eigen::Vector2d &aim_dir, double spot_m,
+                                                  double lane_m, double max_turn_rad, double min_x)
+{
+    const Eigen::Vector2d bearing = unit_or(ball_m - me_m, unit_or(aim_dir, Eigen::Vector2d(1.0, 0.0)));
+    const Eigen::Vector2d aim = unit_or(aim_dir, bearing);
+    const double lane_r = field.robot_radius_m + field.ball_radius_m + 0.02;
+    const double spot_r = 2.0 * field.robot_radius_m + 0.01;
+    constexpr double kStep = 0.13; // about 7.5 degrees
+    std::optional<Eigen::Vector2d> best;
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (double a = -max_turn_rad; a <= max_turn_rad + 1e-9; a += kStep) {
+        const Eigen::Vector2d d(std::cos(a) * bearing.x() - std::sin(a) * bearing.y(),
+                                std::sin(a) * bearing.x() + std::cos(a) * bearing.y());
+        if (d.x() < min_x) {
+            continue;
+        }
+        const Eigen::Vector2d spot = ball_m - d * spot_m;
+        const Eigen::Vector2d lane_end = ball_m + d * lane_m;
+        bool blocked = false;
+        for (const Eigen::Vector2d &o : others_m) {
+            // Robots behind the ball (seen along d) are not in the lane: the ball rolls off them.
+            const bool ahead = (o - ball_m).dot(d) > 0.0;
+            blocked |=
+                (ahead && segment_distance(ball_m, lane_end, o) < lane_r) || (o - spot).norm() < spot_r;
+        }
+        if (blocked || !reachable_kick_direction(field, margins, ball_m, d, spot_m, 0.0)) {
+            continue;
+        }
+        // Inside the field after the lane (not kicked out over a line at once).
+        const Eigen::Vector2d end = ball_m + d * lane_m;
+        const double out = std::max(std::abs(end.x()) - field.half_length_m(), 0.0) +
+                           std::max(std::abs(end.y()) - field.half_width_m(), 0.0);
+        const double score = -0.6 * std::abs(a) + 0.4 * d.x() + 0.4 * d.dot(aim) - 2.0 * out;
+        if (score > best_score) {
+            best_score = score;
+            best = d;
+        }
+    }
+    return best;
+}
+
+Eigen::Vector2d keep_from_ball(const FieldGeometry &field, const MotionMargins &margins,
+                               const Eigen::Vector2d &target_m, const Eigen::Vector2d &ball_m, double keep_m,
+                               double margin_m, double opponent_margin_m)
+{
+    const double hx = field.half_length_m() + margins.runoff_m(field);
+    const double hy = field.half_width_m() + margins.runoff_m(field);
+    const auto usable = [&](const Eigen::Vector2d &p) {
+        return std::abs(p.x()) <= hx && std::abs(p.y()) <= hy &&
+               (margin_m < 0.0 || !field.in_defense_area(p, Side::Left, margin_m)) &&
+               (opponent_margin_m < 0.0 || !field.in_defense_area(p, Side::Right, opponent_margin_m));
+    };
+    if ((target_m - ball_m).norm() >= keep_m - 1e-6) {
+        return target_m;
+    }
+    constexpr int kAngles = 96;
+    std::optional<Eigen::Vector2d> best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const double extra : {0.02, 0.15, 0.3, 0.6, 1.0, 1.5}) {
+        for (int k = 0; k < kAngles; ++k) {
+            const double a = 2.0 * kPi * k / kAngles;
+            const Eigen::Vector2d p = ball_m + (keep_m + extra) * Eigen::Vector2d(std::cos(a), std::sin(a));
+            const double d = (p - target_m).norm();
+            if (d < best_d && usable(p)) {
+                best_d = d;
+                best = p;
+            }
+        }
+    }
+    return best.value_or(target_m);
+}
+
 double StrategyModule::decel(const StrategyInput &in) const
 {
     return in.ball_decel_m_s2 > 0.0 ? in.ball_decel_m_s2 : cfg_.ball_rolling_decel_m_s2;
@@ -186,6 +261,7 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     remember(in);
     substitutes(in, tasks);
     assign_roles(in, tasks);
+    update_standoff(in);
     const FieldGeometry &f = cfg_.field;
     const GameState &g = in.game;
     const RuleNumbers &R = cfg_.rules;
@@ -219,8 +295,11 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
     case Play::FreeKick:
         normal_play(in, tasks);
         if (!g.ours) {
-            const double keep = R.free_kick_distance_m + R.distance_margin_m;
+            const double keep = R.free_kick_distance_m + R.distance_margin_m + R.kick_wait_margin_m;
             for (auto &t : tasks) {
+                if (t.role == Role::Substitute) {
+                    continue;
+                }
                 if (t.role == Role::Attacker) {
                     // Stand between the ball and our goal, at the legal distance.
                     const Eigen::Vector2d u =
@@ -234,6 +313,10 @@ std::vector<RobotTask> StrategyModule::step(const StrategyInput &in)
                 t.ball_clearance_m = std::max(t.ball_clearance_m, keep);
                 t.avoid_ball = true;
                 t.target_m = push_out(t.target_m, in.ball_m, keep);
+                if ((in.own[static_cast<size_t>(&t - tasks.data())].pos_m - in.ball_m).norm() <
+                    R.kick_wait_slow_within_m) {
+                    t.max_speed_m_s = std::min(t.max_speed_m_s, R.kick_wait_speed_m_s);
+                }
             }
         }
         break;
@@ -319,6 +402,64 @@ void StrategyModule::remember(const StrategyInput &in)
     }
     last_play_ = g.play;
     last_ours_ = g.ours;
+}
+
+void StrategyModule::update_standoff(const StrategyInput &in)
+{
+    const RobotView *att = nullptr;
+    for (const RobotView &r : in.own) {
+        att = r.id == attacker_id_ ? &r : att;
+    }
+    const Eigen::Vector2d &b = in.ball_m;
+    // Another robot at the ball too (an opponent pressing it, or one of ours in the way);
+    // alone, the attacker gets behind the ball as usual.
+    bool crowded = false;
+    for (const RobotView &r : in.own) {
+        crowded |= att != nullptr && r.id != att->id && (r.pos_m - b).norm() < cfg_.standoff_near_m;
+    }
+    for (const RobotView &r : in.opponents) {
+        crowded |= (r.pos_m - b).norm() < cfg_.standoff_near_m;
+    }
+    const bool near = in.game.play == Play::Running && att != nullptr && crowded &&
+                      (att->pos_m - b).norm() < cfg_.standoff_near_m && in.ball_vel_m_s.norm() < 0.5;
+    if (standoff_active_) {
+        const bool over = !near || att->id != standoff_robot_ || (b - standoff_anchor_).norm() > 0.25 ||
+                          in.t_s - standoff_active_since_s_ > cfg_.standoff_for_s;
+        if (!over) {
+            return;
+        }
+        standoff_active_ = false;
+        standoff_since_s_ = -1.0;
+        standoff_dir_.reset();
+    }
+    if (!near) {
+        standoff_since_s_ = -1.0;
+        return;
+    }
+    if (standoff_since_s_ < 0.0 || (b - standoff_anchor_).norm() > cfg_.standoff_radius_m) {
+        standoff_anchor_ = b;
+        standoff_since_s_ = in.t_s;
+        return;
+    }
+    if (in.t_s - standoff_since_s_ < cfg_.standoff_after_s) {
+        return;
+    }
+    // The ball has not moved with our attacker at it: break the tie.
+    const FieldGeometry &f = cfg_.field;
+    std::vector<Eigen::Vector2d> others;
+    for (const RobotView &r : in.own) {
+        if (r.id != att->id) {
+            others.push_back(r.pos_m);
+        }
+    }
+    for (const RobotView &r : in.opponents) {
+        others.push_back(r.pos_m);
+    }
+    standoff_active_ = true;
+    standoff_active_since_s_ = in.t_s;
+    standoff_robot_ = att->id;
+    standoff_dir_ = standoff_direction(f, cfg_.margins, b, att->pos_m, others, f.goal_centre(Side::Right) - b,
+                                       f.robot_radius_m + f.ball_radius_m + 0.05);
 }
 
 void StrategyModule::substitutes(const StrategyInput &in, std::vector<RobotTask> &tasks) const
@@ -813,6 +954,58 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
     }
     u = *dir;
 
+    // The stand-off tie-breaker (update_standoff): the ball has not moved for a while with
+    // us at it (two attackers pressing it from opposite sides, each in the other's way, or
+    // boxed in by robots the planner keeps us off): kick it aside from where we stand, in
+    // the freest direction near our bearing, driving onto it through the robots at it;
+    // with no free direction, take it on the dribbler and pull it back.
+    if (standoff_active_ && standoff_robot_ == me.id) {
+        t.ignore_robots_near_ball_m = 0.4;
+        t.kick_on_breakbeam = true;
+        if (standoff_dir_) {
+            const Eigen::Vector2d d = *standoff_dir_;
+            const Eigen::Vector2d rel = me.pos_m - b;
+            const double along = rel.dot(-d);
+            const double lateral = std::abs(rel.dot(Eigen::Vector2d(-d.y(), d.x())));
+            const double err = facing_error(me.theta_rad, d);
+            t.target_theta_rad = heading_of(d);
+            if (me.has_ball || (along > 0.0 && lateral < 0.07 && err < 0.35)) {
+                t.target_m = b - d * (reach - 0.02);
+                t.avoid_ball = false;
+                t.dribbler = 0.3;
+                t.max_speed_m_s = std::min(t.max_speed_m_s, 0.8);
+                t.kick = err < 0.3 ? KickKind::Flat : KickKind::None;
+                t.kick_speed_m_s = std::min(cfg_.standoff_kick_speed_m_s, cfg_.max_kick_speed_m_s);
+                t.note = "stand-off: kick aside";
+            } else {
+                t.target_m = b - d * (reach + 0.05);
+                t.avoid_ball = true;
+                t.dribbler = 0.0;
+                t.kick = KickKind::None;
+                t.max_speed_m_s = std::min(t.max_speed_m_s, 1.0);
+                t.note = "stand-off: to the free side";
+            }
+            return;
+        }
+        const Eigen::Vector2d heading(std::cos(me.theta_rad), std::sin(me.theta_rad));
+        t.kick = KickKind::None;
+        t.dribbler = 1.0;
+        t.avoid_ball = false;
+        t.max_speed_m_s = std::min(t.max_speed_m_s, 0.5);
+        if (me.has_ball || in_contact) {
+            t.target_m = me.pos_m - heading * 0.3;
+            t.target_theta_rad = me.theta_rad;
+            t.straight_only = true;
+            t.note = "stand-off: pull the ball back";
+        } else {
+            const Eigen::Vector2d bearing = unit_or(b - me.pos_m, heading);
+            t.target_m = b - bearing * (reach - 0.02);
+            t.target_theta_rad = heading_of(bearing);
+            t.note = "stand-off: take the ball";
+        }
+        return;
+    }
+
     // The spot behind the ball taken by an opponent (both attackers at the ball, each in
     // the other's spot: the ball lay still until the controller's No Progress, seen in
     // matches): poke it from where we stand, unless that sends it towards our goal.
@@ -1212,6 +1405,20 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
             t.target_m = push_out_of_defense_area(
                 f, t.target_m, Side::Right,
                 margin + (stopped ? R.defense_area_distance_m + R.defense_area_margin_m : 0.0));
+        }
+        // The distance from the ball after the clamps above (which pull a target pushed
+        // out towards a line, a wall or a defence area back towards the ball): at STOP
+        // and at the opponent's free kick, the nearest usable point far enough.
+        const double keep = play == Play::Stop ? R.stop_ball_distance_m + R.distance_margin_m
+                            : play == Play::FreeKick && !in.game.ours
+                                ? R.free_kick_distance_m + R.distance_margin_m + R.kick_wait_margin_m
+                                : 0.0;
+        if (keep > 0.0) {
+            t.target_m = keep_from_ball(
+                f, cfg_.margins, t.target_m, in.ball_m, keep, t.avoid_defense_areas ? margin : -1.0,
+                t.avoid_opponent_defense_area
+                    ? margin + (stopped ? R.defense_area_distance_m + R.defense_area_margin_m : 0.0)
+                    : -1.0);
         }
         if (play == Play::Stop || play == Play::BallPlacement) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);

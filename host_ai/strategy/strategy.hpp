@@ -71,7 +71,11 @@ struct RobotTask {
     bool straight_only = false;    // move along the robot's axis only (a ball held on the dribbler)
     std::vector<Capsule> keep_out; // further regions to stay out of (robot centre, planner's clearance added)
     bool avoid_opponent_defense_area_extra = false; // keep the rule's distance from it too
-    std::string note;                               // why: for the debug channel
+    // > 0: robots (either team) whose centre lies this close to the ball are no obstacles
+    // to the planner (the stand-off tie-breaker drives onto a ball an opponent presses;
+    // the closing-speed limit still keeps the touch below the crash speed).
+    double ignore_robots_near_ball_m = 0.0;
+    std::string note; // why: for the debug channel
 };
 
 // The rule book's numbers the AI plays by (RoboCup SSL rules, Division B; the referee's
@@ -96,6 +100,14 @@ struct RuleNumbers {
     // braking or swerving at a STOP came within it (Attacker Too Close To Defense Area).
     double defense_area_margin_m = 0.06;
     double speed_margin_m_s = 0.3;
+    // On top of distance_margin_m at the opponent's free kick and kick-off (the rule is
+    // judged from the command on, with no grace): robots arriving at 0.6 m overshot
+    // their spots by up to 0.1 m towards the ball (Defender Too Close To Kick Point).
+    double kick_wait_margin_m = 0.15;
+    // Speed near the ball at the opponent's free kick: within kick_wait_slow_within_m of
+    // it, at most kick_wait_speed_m_s (less overshoot).
+    double kick_wait_slow_within_m = 1.5;
+    double kick_wait_speed_m_s = 1.2;
 };
 
 struct StrategyConfig {
@@ -120,7 +132,39 @@ struct StrategyConfig {
     // The goalie clears a still ball in our defence area with an opponent near once it
     // has lain there this long (the controller calls Keeper Held Ball at 10 s).
     double keeper_clear_after_s = 3.0;
+    // The stand-off tie-breaker: our attacker and another robot within standoff_near_m of
+    // a slow ball that stayed within standoff_radius_m for standoff_after_s (two attackers pressing it
+    // from opposite sides, or our attacker boxed in) kicks it from where it stands in the
+    // freest direction near its bearing, for at most standoff_for_s.
+    double standoff_after_s = 0.8;
+    double standoff_for_s = 2.5;
+    double standoff_near_m = 0.45;
+    double standoff_radius_m = 0.1;
+    double standoff_kick_speed_m_s = 2.5;
 };
+
+// The stand-off tie-breaker's direction: of the directions within max_turn_rad of the
+// robot's bearing to the ball (robot -> ball), the one whose lane from the ball (lane_m
+// long) and whose kicking spot behind the ball (robot centre spot_m behind it) no other
+// robot blocks, that the field's walls allow, and that does not point at our own goal
+// (x component >= min_x); preferred: near the bearing, forward, towards `aim_dir`.
+// nullopt when none.
+std::optional<Eigen::Vector2d> standoff_direction(const FieldGeometry &field, const MotionMargins &margins,
+                                                  const Eigen::Vector2d &ball_m, const Eigen::Vector2d &me_m,
+                                                  const std::vector<Eigen::Vector2d> &others_m,
+                                                  const Eigen::Vector2d &aim_dir, double spot_m,
+                                                  double lane_m = 0.6, double max_turn_rad = 1.6,
+                                                  double min_x = -0.3);
+
+// A target at least keep_m from the ball: the target itself when it is, else the nearest
+// point on rings round the ball that robot centres may use (in the run-off area less the
+// robot and the wall gap; when margin_m >= 0 outside our defence area by that, when
+// opponent_margin_m >= 0 outside theirs by that) (a ball by a line, a wall or a defence area
+// clamps the plain push-out back towards the ball). Depends on target and ball only, so
+// it does not oscillate with the robot.
+Eigen::Vector2d keep_from_ball(const FieldGeometry &field, const MotionMargins &margins,
+                               const Eigen::Vector2d &target_m, const Eigen::Vector2d &ball_m, double keep_m,
+                               double margin_m, double opponent_margin_m);
 
 // Skill geometry that needs the strategy's types (see skills.hpp for the rest): how good
 // a place is to receive a pass, higher is better (open angle at the goal, a clear or
@@ -166,6 +210,7 @@ private:
     void placement(const StrategyInput &in, std::vector<RobotTask> &tasks);
     void placer_task(const StrategyInput &in, const RobotView &me, RobotTask &t);
     void keep_rules(const StrategyInput &in, std::vector<RobotTask> &tasks) const;
+    void update_standoff(const StrategyInput &in);
     double decel(const StrategyInput &in) const;
 
     StrategyConfig cfg_;
@@ -188,6 +233,14 @@ private:
     double ball_in_area_since_s_ = -1.0;
     // Pass-receiving spots of the supporters, for hysteresis.
     std::map<int, Eigen::Vector2d> support_spot_;
+    // The stand-off tie-breaker: where the slow ball lies since when with our attacker
+    // near, and whether (and since when, which way) the tie-breaker acts.
+    Eigen::Vector2d standoff_anchor_{0.0, 0.0};
+    double standoff_since_s_ = -1.0;
+    bool standoff_active_ = false;
+    double standoff_active_since_s_ = 0.0;
+    int standoff_robot_ = -1;
+    std::optional<Eigen::Vector2d> standoff_dir_;
 };
 
 } // namespace skuba::ai

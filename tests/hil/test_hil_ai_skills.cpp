@@ -30,7 +30,7 @@ namespace {
 using Eigen::Vector2d;
 
 struct AiScene {
-    AiScene(int blue, int yellow, std::uint64_t seed = 1) : bus("memq://")
+    AiScene(int blue, int yellow, std::uint64_t seed = 1, bool yellow_ai = false) : bus("memq://")
     {
         SimulationConfig cfg = quiet_config(blue, yellow);
         cfg.world.seed = seed;
@@ -40,7 +40,18 @@ struct AiScene {
         tc.team = Team::Blue;
         tc.errt_seed = seed;
         team = std::make_unique<ai::TeamAI>(tc, bus);
-        sim->add_task("ai", clocks_per_period(60), [this](int64_t) { team->frame(sim->now_s()); });
+        if (yellow_ai) {
+            ai::TeamConfig yc;
+            yc.team = Team::Yellow;
+            yc.errt_seed = seed + 1;
+            yellow_team = std::make_unique<ai::TeamAI>(yc, bus);
+        }
+        sim->add_task("ai", clocks_per_period(60), [this](int64_t) {
+            team->frame(sim->now_s());
+            if (yellow_team) {
+                yellow_team->frame(sim->now_s());
+            }
+        });
         bus.subscribe<skuba::ai_debug_t>(channel::ai_debug(Team::Blue),
                                          [this](const skuba::ai_debug_t &m) { debug = m; });
     }
@@ -94,6 +105,7 @@ struct AiScene {
     Bus bus;
     std::unique_ptr<Simulation> sim;
     std::unique_ptr<ai::TeamAI> team;
+    std::unique_ptr<ai::TeamAI> yellow_team; // the opponent's AI, when the scene has one
     std::int32_t counter = 0;
     skuba::ai_debug_t debug{};
 };
@@ -248,6 +260,48 @@ TEST(HilAiSkills, OurPlacementOfABallInTheOpponentsDefenceAreaEndsWithin0p15mWit
     const double done_s = placement_done_s(s, {4.3, -2.8}, 1);
     std::printf("placement from their defence area done after %.1f s\n", done_s);
     EXPECT_GE(done_s, 0.0) << "ball at " << s.ball().transpose();
+}
+
+// Seen in matches (most of the stalled running play): the two attackers at a still ball,
+// one per team, pressing it from opposite sides, each in the other's way, until the
+// controller's No Progress. Both teams run the full AI here; the tie-breaker moves the
+// ball more than 0.5 m within 3 s, for each of a few ways the two can stand.
+TEST(HilAiSkills, TwoAttackersPressingTheBallFromOppositeSidesMoveItMoreThan0p5mWithin3s)
+{
+    struct Pose {
+        double x, y, theta;
+    };
+    const Vector2d ball(0.5, 0.8);
+    // Blue at the ball from -x facing +x, yellow from +x facing -x; then sideways; then
+    // each on the side of the other's spot.
+    const std::array<std::array<Pose, 2>, 3> stands = {{
+        {{{0.5 - 0.12, 0.8, 0.0}, {0.5 + 0.12, 0.8, kPi}}},
+        {{{0.5, 0.8 - 0.12, kPi / 2}, {0.5, 0.8 + 0.12, -kPi / 2}}},
+        {{{0.5 + 0.12, 0.8 + 0.02, kPi}, {0.5 - 0.12, 0.8 - 0.02, 0.0}}},
+    }};
+    for (size_t k = 0; k < stands.size(); ++k) {
+        AiScene s(2, 2, 1, true);
+        s.place(Team::Blue, 0, -4.3, 0.0);
+        s.place(Team::Yellow, 0, 4.3, 0.0, kPi);
+        s.place(Team::Blue, 1, stands[k][0].x, stands[k][0].y, stands[k][0].theta);
+        s.place(Team::Yellow, 1, stands[k][1].x, stands[k][1].y, stands[k][1].theta);
+        s.ball(ball);
+        s.referee(kForceStart);
+        double moved_s = -1.0;
+        while (s.sim->now_s() < 3.0 && moved_s < 0.0) {
+            s.sim->advance(0.05);
+            if (std::getenv("HIL_DBG"))
+                std::printf("t %.2f ball %.3f %.3f blue %.3f %.3f yellow %.3f %.3f %s\n", s.sim->now_s(),
+                            s.ball().x(), s.ball().y(), s.robot(Team::Blue, 1).x(),
+                            s.robot(Team::Blue, 1).y(), s.robot(Team::Yellow, 1).x(),
+                            s.robot(Team::Yellow, 1).y(), s.note(1).c_str());
+            if ((s.ball() - ball).norm() > 0.5) {
+                moved_s = s.sim->now_s();
+            }
+        }
+        std::printf("stand-off %zu: ball moved 0.5 m after %.2f s\n", k, moved_s);
+        EXPECT_GE(moved_s, 0.0) << "stand-off " << k << ": ball at " << s.ball().transpose();
+    }
 }
 
 TEST(HilAiSkills, ARobotWhoseTargetIsInsideAnotherRobotStillDrivesToTheNearestFreeSpot)

@@ -25,6 +25,21 @@ TEST(GameState, KickoffForUsBecomesRunningOnceTheBallMoves5cm)
     EXPECT_EQ(g.state().play, Play::Running);
 }
 
+// Seen in a match: the placed ball crept 0.048 m on after the free kick was given; both
+// AIs read it as in play (0.05 m), the referee did not, and the defender closed in.
+TEST(GameState, TheirFreeKickIsInPlayForUsOnlyOnceTheBallMoved8cm)
+{
+    GameStateTracker g(Team::Yellow);
+    send(g, RefereeCommand::DirectFreeBlue, 1);
+    EXPECT_EQ(g.state().play, Play::FreeKick);
+    EXPECT_FALSE(g.state().ours);
+    g.on_ball({1.0, 0.0});
+    g.on_ball({1.06, 0.0});
+    EXPECT_EQ(g.state().play, Play::FreeKick);
+    g.on_ball({1.081, 0.0});
+    EXPECT_EQ(g.state().play, Play::Running);
+}
+
 TEST(GameState, CommandsNameTheirTeamFromOurColour)
 {
     GameStateTracker blue(Team::Blue);

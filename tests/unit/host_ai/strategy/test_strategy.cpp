@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -231,12 +232,110 @@ TEST(Strategy, TheirFreeKickKeepsUsHalfAMetreAwayAndTheAttackerBlocksTheWayToGoa
     for (const auto &t : s.step(in)) {
         if (t.role == Role::Attacker) {
             const RuleNumbers &r = s.config().rules;
-            EXPECT_NEAR((t.target_m - in.ball_m).norm(), r.free_kick_distance_m + r.distance_margin_m, 1e-9);
+            EXPECT_NEAR((t.target_m - in.ball_m).norm(),
+                        r.free_kick_distance_m + r.distance_margin_m + r.kick_wait_margin_m, 1e-9);
             EXPECT_LT(t.target_m.x(), in.ball_m.x());
         }
         EXPECT_GE(t.ball_clearance_m, 0.5);
         EXPECT_EQ(t.kick, KickKind::None);
     }
+}
+
+// Their free kick by the touch line and by our defence area: every target, after the
+// clamps to the usable field and out of the defence area, keeps 0.5 m and the margins
+// from the ball, and it does not move while robots and ball stand still (no wobble).
+TEST(Strategy, TheirFreeKickByTheTouchLineOrOurDefenceAreaKeepsEveryTargetMoreThan0p55mFromTheBall)
+{
+    const FieldGeometry f;
+    for (const Eigen::Vector2d &ball : {Eigen::Vector2d(-0.5, 2.95), Eigen::Vector2d(-3.3, 1.05),
+                                        Eigen::Vector2d(-4.4, 2.9), Eigen::Vector2d(-3.4, -0.2)}) {
+        StrategyModule s;
+        StrategyInput in = six_robots(Play::FreeKick, false);
+        in.ball_m = ball;
+        // Robots crowding the ball from every side.
+        for (size_t i = 1; i < in.own.size(); ++i) {
+            const double a = 1.2 * static_cast<double>(i);
+            in.own[i].pos_m = ball + 0.4 * Eigen::Vector2d(std::cos(a), std::sin(a));
+        }
+        const auto first = s.step(in);
+        const auto again = s.step(in);
+        for (size_t i = 0; i < first.size(); ++i) {
+            const RobotTask &t = first[i];
+            EXPECT_GT((t.target_m - ball).norm(), 0.55) << role_name(t.role) << " ball " << ball.transpose();
+            EXPECT_LE(std::abs(t.target_m.y()), f.half_width_m() + f.boundary_width_m - f.robot_radius_m);
+            if (t.role != Role::Goalie) {
+                EXPECT_FALSE(f.in_defense_area(t.target_m, Side::Left)) << ball.transpose();
+            }
+            EXPECT_LT((again[i].target_m - t.target_m).norm(), 1e-9) << role_name(t.role);
+        }
+    }
+}
+
+TEST(Strategy, KeepFromBallMovesATargetClampedAtTheWallOntoTheNearestUsablePointFarEnough)
+{
+    const FieldGeometry f;
+    const MotionMargins m;
+    const Eigen::Vector2d ball(0.0, 3.1); // beyond the touch line
+    // Straight out from the ball would be beyond the wall; clamped it is 0.29 m from it.
+    const Eigen::Vector2d clamped(0.0, f.half_width_m() + m.runoff_m(f));
+    const Eigen::Vector2d p = keep_from_ball(f, m, clamped, ball, 0.6, 0.1, -1.0);
+    EXPECT_GE((p - ball).norm(), 0.6 - 1e-9);
+    EXPECT_LE(p.y(), f.half_width_m() + m.runoff_m(f) + 1e-9);
+    EXPECT_LT((p - clamped).norm(), 0.8);
+    // Already far enough: unchanged.
+    EXPECT_EQ(keep_from_ball(f, m, Eigen::Vector2d(1.0, 0.0), ball, 0.6, 0.1, -1.0),
+              Eigen::Vector2d(1.0, 0.0));
+}
+
+// The stand-off: an opponent presses the ball from the far side; the tie-breaker's
+// direction avoids it and our own goal, and no robot stands in its lane or kicking spot.
+TEST(Strategy, StandoffDirectionAvoidsTheOpponentPressingTheBallAndPointsAwayFromOurGoal)
+{
+    const FieldGeometry f;
+    const MotionMargins m;
+    const Eigen::Vector2d ball(0.0, 0.0);
+    const Eigen::Vector2d me(-0.13, 0.0);
+    const std::vector<Eigen::Vector2d> others = {{0.13, 0.0}};
+    const auto d = standoff_direction(f, m, ball, me, others, Eigen::Vector2d(1.0, 0.0), 0.16);
+    ASSERT_TRUE(d.has_value());
+    EXPECT_GT(d->x(), -0.3);
+    // The opponent's centre is more than a robot radius and the ball's off the lane.
+    const Eigen::Vector2d o = others[0];
+    const double along = std::clamp(o.dot(*d), 0.0, 0.6);
+    EXPECT_GT((o - along * *d).norm(), f.robot_radius_m + f.ball_radius_m);
+    // Boxed in all round near the bearing: none.
+    std::vector<Eigen::Vector2d> ring;
+    for (int k = 0; k < 12; ++k) {
+        const double a = 2.0 * kPi * k / 12.0;
+        ring.push_back(0.2 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+    EXPECT_FALSE(standoff_direction(f, m, ball, me, ring, Eigen::Vector2d(1.0, 0.0), 0.16).has_value());
+}
+
+// Two attackers pressing a still ball from opposite sides: after standoff_after_s with
+// the ball unmoved, our attacker kicks it aside (a lane no robot blocks), driving onto it
+// through the robots at the ball.
+TEST(Strategy, AnAttackerWhoseBallHasNotMovedFor1sWithAnOpponentAtItKicksItAside)
+{
+    StrategyModule s;
+    StrategyInput in = six_robots(Play::Running);
+    in.ball_m = {1.0, 0.5};
+    in.own[1].pos_m = {1.0 - 0.13, 0.5};
+    in.opponents.push_back(RobotView{3, {1.0 + 0.13, 0.5}, kPi, {0.0, 0.0}, false});
+    std::vector<RobotTask> tasks;
+    bool aside = false;
+    for (int k = 0; k <= 90 && !aside; ++k) {
+        in.t_s = k / 60.0;
+        tasks = s.step(in);
+        for (const auto &t : tasks) {
+            if (t.id == 1 && t.note.rfind("stand-off", 0) == 0) {
+                aside = true;
+                EXPECT_GE(in.t_s, s.config().standoff_after_s - 1e-9);
+                EXPECT_GT(t.ignore_robots_near_ball_m, 0.2);
+            }
+        }
+    }
+    EXPECT_TRUE(aside);
 }
 
 TEST(Strategy, OurBallPlacementCarriesTheBallAndOthersKeepClear)
