@@ -14,6 +14,9 @@ namespace {
 
 double heading_of(const Eigen::Vector2d &v) { return std::atan2(v.y(), v.x()); }
 
+// Our placer's top speed while it pulls the ball on the dribbler.
+constexpr double kPullMaxSpeed_m_s = 0.6;
+
 Eigen::Vector2d unit_or(const Eigen::Vector2d &v, const Eigen::Vector2d &fallback)
 {
     const double n = v.norm();
@@ -1259,7 +1262,7 @@ void StrategyModule::placer_task(const StrategyInput &in, const RobotView &me, R
             t.target_theta_rad = heading_of(-back);
         }
         t.straight_only = true;
-        t.max_speed_m_s = std::clamp(0.1 + 0.4 * d, 0.1, 0.4);
+        t.max_speed_m_s = std::clamp(0.1 + 0.4 * d, 0.1, kPullMaxSpeed_m_s);
         t.note = "pull ball to placement";
         // Straight back only as far as the way is free: with a robot on the line the
         // planner went round it, sideways, which the straight drive cannot follow, and the
@@ -1420,7 +1423,11 @@ void StrategyModule::keep_rules(const StrategyInput &in, std::vector<RobotTask> 
                     ? margin + (stopped ? R.defense_area_distance_m + R.defense_area_margin_m : 0.0)
                     : -1.0);
         }
-        if (play == Play::Stop || play == Play::BallPlacement) {
+        // The STOP speed: in STOP, and in ball placement for all but our placer (the rule
+        // binds robots in STOP only; with the placer at STOP speed too, placements took
+        // about a third of the match).
+        const bool placer = play == Play::BallPlacement && in.game.ours && t.role == Role::Attacker;
+        if (play == Play::Stop || (play == Play::BallPlacement && !placer)) {
             t.max_speed_m_s = std::min(t.max_speed_m_s, R.stop_max_speed_m_s - R.speed_margin_m_s);
         }
     }

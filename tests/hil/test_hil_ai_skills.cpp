@@ -3,6 +3,7 @@
 // publishes (no game controller). Each scene runs a few simulated seconds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -301,6 +302,39 @@ TEST(HilAiSkills, TwoAttackersPressingTheBallFromOppositeSidesMoveItMoreThan0p5m
         }
         std::printf("stand-off %zu: ball moved 0.5 m after %.2f s\n", k, moved_s);
         EXPECT_GE(moved_s, 0.0) << "stand-off " << k << ": ball at " << s.ball().transpose();
+    }
+}
+
+// Seen in matches (Defender Too Close To Kick Point, most of the fouls): at the
+// opponent's free kick by the touch line our robots, moving round the ball from where
+// they waited at STOP to the blocking spot, came within 0.5 m of it. No blue robot comes
+// within 0.55 m of the ball in 4 s, from either side.
+TEST(HilAiSkills, AtTheirFreeKickByTheTouchLineNoRobotOfOursComesWithin0p55mOfTheBall)
+{
+    constexpr auto kTheirFreeKick = static_cast<std::int8_t>(skuba::referee_t::COMMAND_DIRECT_FREE_YELLOW);
+    for (const double side : {1.0, -1.0}) {
+        AiScene s(4, 1);
+        s.place(Team::Blue, 0, -4.3, 0.0);
+        const Vector2d ball(-0.5, side * 2.85);
+        // Where STOP left them: behind the ball (seen from their goal) and beside it.
+        s.place(Team::Blue, 1, ball.x() + 0.6, ball.y() - side * 0.05, kPi);
+        s.place(Team::Blue, 2, ball.x() + 0.35, ball.y() - side * 0.5, kPi);
+        s.place(Team::Blue, 3, ball.x() - 0.3, ball.y() - side * 0.55, 0.0);
+        s.place(Team::Yellow, 0, 4.3, 0.0, kPi);
+        s.ball(ball);
+        s.referee(kTheirFreeKick, ball);
+        double nearest = 1e9;
+        while (s.sim->now_s() < 4.0) {
+            s.sim->advance(0.02);
+            for (int id = 1; id <= 3; ++id) {
+                nearest = std::min(nearest, (s.robot(Team::Blue, id) - s.ball()).norm());
+            }
+            if (std::getenv("HIL_DBG"))
+                std::printf("t %.2f nearest %.3f robot1 %.3f %.3f %s\n", s.sim->now_s(), nearest,
+                            s.robot(Team::Blue, 1).x(), s.robot(Team::Blue, 1).y(), s.note(1).c_str());
+        }
+        std::printf("their free kick at y = %.2f: nearest robot %.3f m from the ball\n", ball.y(), nearest);
+        EXPECT_GT(nearest, 0.55) << "ball at y = " << ball.y();
     }
 }
 

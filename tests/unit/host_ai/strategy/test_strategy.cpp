@@ -364,6 +364,29 @@ TEST(Strategy, OurBallPlacementCarriesTheBallAndOthersKeepClear)
     }
 }
 
+// The rules limit the speed in STOP only: our placer fetches the ball faster than the
+// STOP speed (the others keep it), and pulls it at up to 0.6 m/s.
+TEST(Strategy, OurPlacerFetchesTheBallAbove1p5mpsAndPullsItAtMost0p6mps)
+{
+    StrategyModule s;
+    const RuleNumbers &r = s.config().rules;
+    StrategyInput in = six_robots(Play::BallPlacement, true);
+    in.game.placement_target_m = {1.0, -1.0};
+    in.ball_m = {-1.2, 2.2};
+    auto tasks = s.step(in);
+    ASSERT_EQ(tasks[1].role, Role::Attacker);
+    EXPECT_GT(tasks[1].max_speed_m_s, r.stop_max_speed_m_s);
+    for (size_t i = 2; i < tasks.size(); ++i) {
+        EXPECT_LE(tasks[i].max_speed_m_s, r.stop_max_speed_m_s - r.speed_margin_m_s);
+    }
+    in.own[1].has_ball = true;
+    in.own[1].pos_m = in.ball_m + Eigen::Vector2d(0.09, -0.05);
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[1].note.rfind("pull ball to placement", 0), 0u);
+    EXPECT_LE(tasks[1].max_speed_m_s, 0.6 + 1e-9);
+    EXPECT_GT(tasks[1].max_speed_m_s, 0.4);
+}
+
 TEST(Strategy, PenaltyPositionsPutTheOthersBehindTheBall)
 {
     for (const bool ours : {true, false}) {
