@@ -173,7 +173,8 @@ std::optional<Eigen::Vector2d> standoff_direction(const FieldGeometry &field, co
                                                   const Eigen::Vector2d &ball_m, const Eigen::Vector2d &me_m,
                                                   const std::vector<Eigen::Vector2d> &others_m,
                                                   const Eigen::Vector2d &aim_dir, double spot_m,
-                                                  double lane_m, double max_turn_rad, double min_x)
+                                                  double lane_m, double max_turn_rad, double min_x,
+                                                  double roll_m)
 {
     const Eigen::Vector2d bearing = unit_or(ball_m - me_m, unit_or(aim_dir, Eigen::Vector2d(1.0, 0.0)));
     const Eigen::Vector2d aim = unit_or(aim_dir, bearing);
@@ -200,8 +201,8 @@ std::optional<Eigen::Vector2d> standoff_direction(const FieldGeometry &field, co
         if (blocked || !reachable_kick_direction(field, margins, ball_m, d, spot_m, 0.0)) {
             continue;
         }
-        // Inside the field after the lane (not kicked out over a line at once).
-        const Eigen::Vector2d end = ball_m + d * lane_m;
+        // Inside the field where it stops rolling (not kicked out over a line).
+        const Eigen::Vector2d end = ball_m + d * std::max(lane_m, roll_m);
         const double out = std::max(std::abs(end.x()) - field.half_length_m(), 0.0) +
                            std::max(std::abs(end.y()) - field.half_width_m(), 0.0);
         const double score = -0.6 * std::abs(a) + 0.4 * d.x() + 0.4 * d.dot(aim) - 2.0 * out;
@@ -461,8 +462,10 @@ void StrategyModule::update_standoff(const StrategyInput &in)
     standoff_active_ = true;
     standoff_active_since_s_ = in.t_s;
     standoff_robot_ = att->id;
+    const double v = cfg_.standoff_kick_speed_m_s;
     standoff_dir_ = standoff_direction(f, cfg_.margins, b, att->pos_m, others, f.goal_centre(Side::Right) - b,
-                                       f.robot_radius_m + f.ball_radius_m + 0.05);
+                                       f.robot_radius_m + f.ball_radius_m + 0.05, 0.6, 1.6, -0.3,
+                                       0.5 * v * v / decel(in));
 }
 
 void StrategyModule::substitutes(const StrategyInput &in, std::vector<RobotTask> &tasks) const
@@ -977,9 +980,12 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
                 t.avoid_ball = false;
                 t.dribbler = 0.3;
                 t.max_speed_m_s = std::min(t.max_speed_m_s, 0.8);
-                t.kick = err < 0.3 ? KickKind::Flat : KickKind::None;
-                t.kick_speed_m_s = std::min(cfg_.standoff_kick_speed_m_s, cfg_.max_kick_speed_m_s);
-                t.note = "stand-off: kick aside";
+                // Towards the aim chosen above (the shot or the pass is free now): that kick.
+                const bool at_aim = facing_error(heading_of(d), u) < 0.2;
+                t.kick = err < 0.3 ? (at_aim ? kick : KickKind::Flat) : KickKind::None;
+                t.kick_speed_m_s =
+                    std::min(at_aim ? speed : cfg_.standoff_kick_speed_m_s, cfg_.max_kick_speed_m_s);
+                t.note = at_aim ? "stand-off: kick at the aim" : "stand-off: kick aside";
             } else {
                 t.target_m = b - d * (reach + 0.05);
                 t.avoid_ball = true;

@@ -140,21 +140,24 @@ struct StrategyConfig {
     double standoff_for_s = 2.5;
     double standoff_near_m = 0.45;
     double standoff_radius_m = 0.1;
-    double standoff_kick_speed_m_s = 2.5;
+    // The kick aside (rolls about 4 m at the default deceleration); towards the aim (the
+    // shot or pass chosen before) the kick chosen before.
+    double standoff_kick_speed_m_s = 1.8;
 };
 
 // The stand-off tie-breaker's direction: of the directions within max_turn_rad of the
 // robot's bearing to the ball (robot -> ball), the one whose lane from the ball (lane_m
 // long) and whose kicking spot behind the ball (robot centre spot_m behind it) no other
 // robot blocks, that the field's walls allow, and that does not point at our own goal
-// (x component >= min_x); preferred: near the bearing, forward, towards `aim_dir`.
+// (x component >= min_x); preferred: near the bearing, forward, towards `aim_dir`, and
+// with the ball still in the field after rolling roll_m.
 // nullopt when none.
 std::optional<Eigen::Vector2d> standoff_direction(const FieldGeometry &field, const MotionMargins &margins,
                                                   const Eigen::Vector2d &ball_m, const Eigen::Vector2d &me_m,
                                                   const std::vector<Eigen::Vector2d> &others_m,
                                                   const Eigen::Vector2d &aim_dir, double spot_m,
                                                   double lane_m = 0.6, double max_turn_rad = 1.6,
-                                                  double min_x = -0.3);
+                                                  double min_x = -0.3, double roll_m = 0.6);
 
 // A target at least keep_m from the ball: the target itself when it is, else the nearest
 // point on rings round the ball that robot centres may use (in the run-off area less the
