@@ -533,9 +533,14 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
             best = i;
         }
     }
+    // Our placer keeps the ball longer: a placer swapped while it pulled the ball (it lost
+    // it for a moment, another robot was nearer) started the placement over, and one ran
+    // out of the rule's 30 s with the ball 0.12 m from the target.
+    const double hysteresis = in.game.play == Play::BallPlacement && in.game.ours ? cfg_.placer_hysteresis
+                                                                                  : cfg_.attacker_hysteresis;
     for (size_t i : free) {
         if (in.own[i].id == attacker_id_ && in.own[i].id != kicker_guard_id_ &&
-            times[best] > cfg_.attacker_hysteresis * times[i] - 0.05) {
+            times[best] > hysteresis * times[i] - 0.05) {
             best = i;
         }
     }

@@ -115,6 +115,7 @@ struct StrategyConfig {
     MotionMargins margins; // shared with the planner (ControlConfig::margins)
     RuleNumbers rules;
     double attacker_hysteresis = 0.8;     // a new attacker must reach the ball in this share of the time
+    double placer_hysteresis = 0.4;       // the same for our placer during our ball placement
     double shoot_min_open_rad = 0.04;     // below this open angle, pass instead if possible
     double shot_speed_m_s = 4.5;          // flat shots: the kicker exceeded 6.5 m/s when asked 5.5
     double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver

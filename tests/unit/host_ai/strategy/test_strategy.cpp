@@ -61,6 +61,31 @@ TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
     EXPECT_EQ(s.step(in)[3].role, Role::Attacker);
 }
 
+// Our placer keeps its role while another robot is nearer the ball, unless that one
+// reaches it in well under half the time (a swapped placer started over).
+TEST(Strategy, OurPlacerKeepsItsRoleWhenAnotherRobotComesSomewhatNearerTheBall)
+{
+    StrategyModule s;
+    StrategyInput in = six_robots(Play::BallPlacement, true);
+    in.game.placement_target_m = {1.0, -1.0};
+    in.ball_m = {-0.5, 0.5};
+    in.own[1].pos_m = {-0.5 + 0.5, 0.5};
+    auto tasks = s.step(in);
+    ASSERT_EQ(tasks[1].role, Role::Attacker);
+    in.own[3].pos_m = {-0.5, 0.5 + 0.2}; // nearer, but not reaching it in 40 % of the time
+    tasks = s.step(in);
+    EXPECT_EQ(tasks[1].role, Role::Attacker);
+    EXPECT_NE(tasks[3].role, Role::Attacker);
+    // With the running play's hysteresis the nearer robot would take over.
+    StrategyConfig c;
+    c.placer_hysteresis = c.attacker_hysteresis;
+    StrategyModule plain(c);
+    in.own[3].pos_m = {2.5, 2.5};
+    plain.step(in);
+    in.own[3].pos_m = {-0.5, 0.5 + 0.2};
+    EXPECT_EQ(plain.step(in)[3].role, Role::Attacker);
+}
+
 TEST(Strategy, HaltStopsEveryRobot)
 {
     StrategyModule s;
