@@ -277,8 +277,10 @@ def write_outputs(out_dir, rows, agg, summaries):
         bottom = [b + v for b, v in zip(bottom, vals)]
     for i, n in enumerate(names):
         lo, hi = agg[n]["blue_win_ci95"]
-        ax.errorbar(i, agg[n]["blue_win_share"], yerr=[[agg[n]["blue_win_share"] - lo], [hi - agg[n]["blue_win_share"]]],
-                    color="black", capsize=4)
+        share = agg[n]["blue_win_share"]
+        # The interval's rounded ends can lie a hair inside the share (all matches won:
+        # the upper end 0.9999... below 1.0), which matplotlib refuses as a negative error.
+        ax.errorbar(i, share, yerr=[[max(0.0, share - lo)], [max(0.0, hi - share)]], color="black", capsize=4)
         ax.text(i, 1.02, f"n={agg[n]['matches']}", ha="center", fontsize=8)
     ax.set_ylim(0, 1.1)
     ax.set_ylabel("share of matches")
