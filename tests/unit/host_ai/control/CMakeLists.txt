@@ -8,3 +8,6 @@ skuba_gtest(test_ai_control_module SOURCES test_control_module.cpp LIBS skuba_ai
 skuba_gtest(test_ai_skuba_traj SOURCES test_skuba_traj.cpp LIBS skuba_ai_control)
 target_compile_definitions(test_ai_skuba_traj PRIVATE SKUBA_TRAJ_EXE="$<TARGET_FILE:skuba-traj>")
 add_dependencies(test_ai_skuba_traj skuba-traj)
+# The library's Trajectory_2D against the implementation it replaced (kept in the test).
+skuba_gtest(test_ai_trajectory_2d_reference
+  SOURCES test_trajectory_2d_reference.cpp trajectory_2d_reference.cpp LIBS skuba_ai_control)
