@@ -16,6 +16,12 @@ namespace {
 
 using detail::kInf;
 
+#if defined(__GNUC__)
+#define SKUBA_BB_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define SKUBA_BB_LAMBDA_INLINE
+#endif
+
 constexpr int kMaxSearch = 40;
 // Bound on |u| (u = log tan alpha relative to the first guess, which lies within e^+-30):
 // shares down to about 1e-13.
@@ -36,13 +42,59 @@ struct SyncResult {
     bool x_slowed = false, y_slowed = false;
 };
 
-// Minimum time of one axis at a split limit (+inf when its final velocity exceeds the cap).
-SKUBA_BB_INLINE double axis_time(const AxisProblem &p, double a, double v)
-{
-    if (std::abs(p.v1) > v)
-        return kInf;
-    return detail::solve_shape(p.d, p.v0, p.v1, a, v).total();
-}
+// One axis of the split search: its problem and what does not depend on the split.
+struct SearchAxis {
+    double d, v0, v1;
+    double a_full, v_full;         // the axis' whole limits
+    double inv_a_full, inv_v_full; // their reciprocals
+    double abs_v0, abs_v1;
+    double sum;      // v0 + v1
+    double ramp_num; // (v0 + v1)/2 |v1 - v0|: the direct ramp's distance times the acceleration
+    double half_sq;  // (v0^2 + v1^2)/2
+
+    SearchAxis(const AxisProblem &p, double a, double v)
+        : d(p.d), v0(p.v0), v1(p.v1), a_full(a), v_full(v), inv_a_full(1.0 / a), inv_v_full(1.0 / v),
+          abs_v0(std::abs(p.v0)), abs_v1(std::abs(p.v1)), sum(p.v0 + p.v1),
+          ramp_num((p.v0 + p.v1) * 0.5 * std::abs(p.v1 - p.v0)), half_sq(0.5 * (p.v0 * p.v0 + p.v1 * p.v1))
+    {
+    }
+
+    // Minimum time at the share `share` of the limits (1/share given): the closed form of
+    // detail::solve_shape(...).total() (same cases, the same result up to rounding), +inf
+    // when the final velocity exceeds the cap.
+    SKUBA_BB_INLINE double time(double share, double inv_share) const
+    {
+        const double v = v_full * share;
+        if (abs_v1 > v)
+            return kInf;
+        const double a = a_full * share;
+        const double inv_a = inv_a_full * inv_share;
+        double dist = d, u = v0, s = sum, rn = ramp_num, hs = half_sq, brake = 0.0;
+        if (abs_v0 > v) {
+            // A start above the cap brakes first at full deceleration to the cap.
+            brake = (abs_v0 - v) * inv_a;
+            u = v0 > 0.0 ? v : -v;
+            dist -= (v0 + u) * 0.5 * brake;
+            s = u + v1;
+            rn = s * 0.5 * std::abs(v1 - u);
+            hs = 0.5 * (v * v + v1 * v1);
+        }
+        // Direction (detail::direction): up when the distance exceeds the direct ramp's.
+        const double ramp_dist = rn * inv_a;
+        const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
+        const double sgn = up ? 1.0 : -1.0;
+        const double dd = sgn * dist, u0 = sgn * u, u1 = sgn * v1, su = sgn * s; // su = u0 + u1
+        const double x = a * dd + hs;
+        double peak = x > 0.0 ? std::sqrt(x) : 0.0;
+        const double u_hi = u0 > u1 ? u0 : u1;
+        peak = peak > u_hi ? peak : u_hi; // guards rounding at the branch boundary
+        if (peak <= v)
+            return brake + (2.0 * peak - su) * inv_a;
+        double cruise = (dd - (v * v - hs) * inv_a) * (inv_v_full * inv_share);
+        cruise = cruise > 0.0 ? cruise : 0.0;
+        return brake + (cruise + (2.0 * v - su) * inv_a);
+    }
+};
 
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
 // it gives is checked on the axes' times), so for |u| <= 8, where the search spends its
@@ -156,19 +208,21 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
         c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
+    const SearchAxis sx(px, ax, vx), sy(py, ay, vy);
     SyncResult r;
     // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
     // terms of its series near q = 1 (only the search's guidance depends on it, the result
     // is checked on t_x - t_y itself).
     double w_cur = 0.0, u_cur = 0.0;
-    auto eval = [&](double u) {
+    auto eval = [&](double u) SKUBA_BB_LAMBDA_INLINE {
         if (u != u_cur)
             w_cur = w0 * exp_search(u);
         u_cur = u;
-        const double c = 1.0 / std::sqrt(1.0 + w_cur * w_cur);
+        const double r = std::sqrt(1.0 + w_cur * w_cur);
+        const double c = 1.0 / r;
         const double s = w_cur * c;
-        const double tx = axis_time(px, ax * s, vx * s);
-        const double ty = axis_time(py, ay * c, vy * c);
+        const double tx = sx.time(s, r / w_cur);
+        const double ty = sy.time(c, r);
         const double q = tx / ty;
         double g;
         if (q > 0.6 && q < 1.6) {
@@ -433,7 +487,14 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
     double dth = goal.angle_rad - start.angle_rad;
-    if (!(dth <= kPi && dth > -kPi))
+    // wrap_angle(dth) without its library call for the differences of two wrapped angles:
+    // remainder(dth, 2 pi) is dth -+ 2 pi for pi < |dth| < 3 pi, and that subtraction is
+    // exact (Sterbenz: the operands are within a factor 2); dth = -pi maps to pi as there.
+    if (dth > kPi && dth < 9.0)
+        dth -= kTwoPi;
+    else if (dth <= -kPi && dth > -9.0)
+        dth += kTwoPi;
+    else if (!(dth <= kPi && dth > -kPi))
         dth = wrap_angle(dth);
     const double w0 = start.ang_vel_rad_s;
     const double w1 = std::clamp(goal.ang_vel_rad_s, -lim.max_ang_vel_rad_s, lim.max_ang_vel_rad_s);

@@ -1,7 +1,8 @@
 // Trajectory_2D against the implementation it replaced (tests/unit/host_ai/control/
 // trajectory_2d_reference.cpp): the cheaper split search takes the same steps, so on
 // random cases the results agree to rounding: the same synchronisation status and slowed
-// axis, the total and translation times within 1e-9 s, the split within 1e-9.
+// axis (up to an axis slowed by a rounding error), the total, translation and axis times
+// within 1e-9 s, the split and the rotation's acceleration factor within 1e-9.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,9 +62,21 @@ void expect_agrees(const Case2D &c, const Trajectory2DOptions &opt, Agreement &a
     const Trajectory2D n = trajectory_2d(c.start, c.goal, c.lim, opt);
     const Trajectory2D r = reference::trajectory_2d_reference(c.start, c.goal, c.lim, opt);
     ++a.cases;
-    EXPECT_EQ(n.sync, r.sync) << to_string(n.sync) << " vs " << to_string(r.sync);
-    EXPECT_EQ(n.x_slowed, r.x_slowed);
-    EXPECT_EQ(n.y_slowed, r.y_slowed);
+    // An axis counts as slowed when the common time exceeds its minimum time, also by a
+    // rounding error; then it runs the fixed-duration profile of (nearly) its minimum time.
+    // The flag may differ only for such an axis.
+    if (n.x_slowed != r.x_slowed) {
+        EXPECT_NEAR(r.x.total_time_s, r.translation_time_s, 1e-9) << "x slowed differs";
+    }
+    if (n.y_slowed != r.y_slowed) {
+        EXPECT_NEAR(r.y.total_time_s, r.translation_time_s, 1e-9) << "y slowed differs";
+    }
+    if (n.sync != r.sync && n.sync != SyncStatus::Unsynchronised && r.sync != SyncStatus::Unsynchronised) {
+        // Synchronised against SynchronisedSlowedAxis: only through such a flag.
+        EXPECT_NE(n.x_slowed || n.y_slowed, r.x_slowed || r.y_slowed);
+    } else {
+        EXPECT_EQ(n.sync, r.sync) << to_string(n.sync) << " vs " << to_string(r.sync);
+    }
     EXPECT_EQ(n.final_vel_scale, r.final_vel_scale);
     EXPECT_EQ(n.final_velocity_clamped, r.final_velocity_clamped);
     EXPECT_EQ(n.rotation_fits, r.rotation_fits);
