@@ -258,12 +258,11 @@ SKUBA_BB_INLINE Shape solve_fixed_time(double d, double v0, double v1, double a_
     return s;
 }
 
-// The profile of a shape.
-SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s,
-                                             double max_vel_m_s)
+// The profile of a shape, written into a default-initialised profile (phases beyond the
+// count stay zero).
+SKUBA_BB_INLINE void fill_profile(Profile1D &p, const Shape &s, double start_vel_m_s, double final_vel_m_s,
+                                  double max_vel_m_s)
 {
-    Profile1D p;
-    p.start_pos_m = 0.0;
     p.start_vel_m_s = start_vel_m_s;
     p.final_vel_m_s = s.v1;
     p.final_velocity_clamped = s.v1 != final_vel_m_s;
@@ -284,6 +283,14 @@ SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_
     const double vmin = std::min({start_vel_m_s, s.cruise_vel, s.v1});
     const double vmax = std::max({start_vel_m_s, s.cruise_vel, s.v1});
     p.reverses = vmin < -eps && vmax > eps;
+}
+
+// The profile of a shape.
+SKUBA_BB_INLINE Profile1D profile_from_shape(const Shape &s, double start_vel_m_s, double final_vel_m_s,
+                                             double max_vel_m_s)
+{
+    Profile1D p;
+    fill_profile(p, s, start_vel_m_s, final_vel_m_s, max_vel_m_s);
     return p;
 }
 

@@ -94,6 +94,47 @@ struct SearchAxis {
         cruise = cruise > 0.0 ? cruise : 0.0;
         return brake + (cruise + (2.0 * v - su) * inv_a);
     }
+
+    // The time-optimal shape at the share: detail::solve_shape's, computed as time() does.
+    SKUBA_BB_INLINE detail::Shape shape(double share, double inv_share) const
+    {
+        const double v = v_full * share;
+        const double a = a_full * share;
+        if (abs_v1 > v)
+            return detail::solve_shape(d, v0, v1, a, v); // clamps the final velocity
+        const double inv_a = inv_a_full * inv_share;
+        detail::Shape sh;
+        sh.v1 = v1;
+        double dist = d, u = v0, s = sum, rn = ramp_num, hs = half_sq;
+        if (abs_v0 > v) {
+            sh.brake_s = (abs_v0 - v) * inv_a;
+            sh.brake_acc = v0 > 0.0 ? -a : a;
+            u = v0 > 0.0 ? v : -v;
+            dist -= (v0 + u) * 0.5 * sh.brake_s;
+            s = u + v1;
+            rn = s * 0.5 * std::abs(v1 - u);
+            hs = 0.5 * (v * v + v1 * v1);
+        }
+        const double ramp_dist = rn * inv_a;
+        const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
+        const double sgn = up ? 1.0 : -1.0;
+        const double dd = sgn * dist, u0 = sgn * u, u1 = sgn * v1;
+        const double x = a * dd + hs;
+        double peak = x > 0.0 ? std::sqrt(x) : 0.0;
+        const double u_hi = u0 > u1 ? u0 : u1;
+        peak = peak > u_hi ? peak : u_hi;
+        if (peak > v) {
+            peak = v;
+            const double cruise = (dd - (v * v - hs) * inv_a) * (inv_v_full * inv_share);
+            sh.cruise_s = cruise > 0.0 ? cruise : 0.0;
+        }
+        sh.ramp1_s = (peak - u0) * inv_a;
+        sh.ramp2_s = (peak - u1) * inv_a;
+        sh.ramp1_acc = sgn * a;
+        sh.ramp2_acc = -sgn * a;
+        sh.cruise_vel = sgn * peak;
+        return sh;
+    }
 };
 
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
@@ -147,7 +188,7 @@ struct Eval {
 };
 
 // The earliest duration both axes can reach their end states in, at the split (s, c).
-double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim, double s, double c,
+double earliest_common(const SearchAxis &px, const SearchAxis &py, const Limits2D &lim, double s, double c,
                        double tx, double ty)
 {
     if (!std::isfinite(tx) || !std::isfinite(ty))
@@ -176,7 +217,7 @@ double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limit
 // admit both final velocities. When the minimum times jump (erratum 7) the bracket closes
 // on the jump without |t_x - t_y| getting within the tolerance; then the faster axis is
 // slowed to the earliest common arrival time (candidates below).
-SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim,
+SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2D &lim,
                        const Trajectory2DOptions &opt, bool slow_faster_axis)
 {
     const bool x_idle = px.d == 0.0 && px.v0 == 0.0 && px.v1 == 0.0;
@@ -208,7 +249,7 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
         c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
-    const SearchAxis sx(px, ax, vx), sy(py, ay, vy);
+    const SearchAxis &sx = px, &sy = py;
     SyncResult r;
     // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
     // terms of its series near q = 1 (only the search's guidance depends on it, the result
@@ -394,13 +435,14 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
 
 void check_limits(const Limits2D &l)
 {
-    const double v[] = {l.max_acc_x_m_s2, l.max_acc_y_m_s2,     l.max_vel_x_m_s,
-                        l.max_vel_y_m_s,  l.max_ang_acc_rad_s2, l.max_ang_vel_rad_s};
-    for (double x : v) {
-        if (!(x > 0.0) || !std::isfinite(x)) {
-            throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
-        }
-    }
+    // Each limit in (0, inf): false for zero, negative, infinite and NaN limits.
+    constexpr double kMax = std::numeric_limits<double>::max();
+    const bool ok = (l.max_acc_x_m_s2 > 0.0) & (l.max_acc_x_m_s2 <= kMax) & (l.max_acc_y_m_s2 > 0.0) &
+                    (l.max_acc_y_m_s2 <= kMax) & (l.max_vel_x_m_s > 0.0) & (l.max_vel_x_m_s <= kMax) &
+                    (l.max_vel_y_m_s > 0.0) & (l.max_vel_y_m_s <= kMax) & (l.max_ang_acc_rad_s2 > 0.0) &
+                    (l.max_ang_acc_rad_s2 <= kMax) & (l.max_ang_vel_rad_s > 0.0) & (l.max_ang_vel_rad_s <= kMax);
+    if (!ok)
+        throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
 }
 
 } // namespace
@@ -438,8 +480,8 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         tr.final_velocity_clamped = true;
     }
 
-    AxisProblem px{d.x(), start.vel_m_s.x(), v1.x()};
-    AxisProblem py{d.y(), start.vel_m_s.y(), v1.y()};
+    SearchAxis px(AxisProblem{d.x(), start.vel_m_s.x(), v1.x()}, lim.max_acc_x_m_s2, lim.max_vel_x_m_s);
+    SearchAxis py(AxisProblem{d.y(), start.vel_m_s.y(), v1.y()}, lim.max_acc_y_m_s2, lim.max_vel_y_m_s);
     const bool slow = opt.fallback == SyncFallback::SlowFasterAxis;
     SyncResult sr = synchronise(px, py, lim, opt, slow);
     int total_iterations = sr.iterations;
@@ -448,8 +490,10 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         tr.sync = SyncStatus::Unsynchronised;
         if (opt.fallback == SyncFallback::ReduceFinalVelocity) {
             for (double scale : {0.5, 0.0}) {
-                AxisProblem qx{px.d, px.v0, px.v1 * scale};
-                AxisProblem qy{py.d, py.v0, py.v1 * scale};
+                const SearchAxis qx(AxisProblem{px.d, px.v0, px.v1 * scale}, lim.max_acc_x_m_s2,
+                                    lim.max_vel_x_m_s);
+                const SearchAxis qy(AxisProblem{py.d, py.v0, py.v1 * scale}, lim.max_acc_y_m_s2,
+                                    lim.max_vel_y_m_s);
                 SyncResult q = synchronise(qx, qy, lim, opt, false);
                 total_iterations += q.iterations;
                 if (q.synchronised) {
@@ -475,14 +519,14 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-    tr.x = detail::profile_from_shape(
-        sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                    : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
-        px.v0, px.v1, vxs);
-    tr.y = detail::profile_from_shape(
-        sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                    : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
-        py.v0, py.v1, vys);
+    detail::fill_profile(tr.x,
+                         sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                     : px.shape(sa, 1.0 / sa),
+                         px.v0, px.v1, vxs);
+    detail::fill_profile(tr.y,
+                         sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                     : py.shape(ca, 1.0 / ca),
+                         py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
@@ -527,7 +571,7 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         }
     }
     tr.rot_acc_factor = factor;
-    tr.rot = detail::profile_from_shape(rot, w0, w1, wmax);
+    detail::fill_profile(tr.rot, rot, w0, w1, wmax);
     tr.total_time_s = std::max(T, tr.rot.total_time_s);
     return tr;
 }
