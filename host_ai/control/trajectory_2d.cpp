@@ -11,6 +11,10 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace skuba::ai {
 namespace {
 
@@ -137,6 +141,61 @@ struct SearchAxis {
     }
 };
 
+#if defined(__SSE2__)
+// Both axes' SearchAxis::time in one pass, x in the low lane and y in the high one: the
+// same operations in the same order (so the same results, bit for bit), the branches as
+// lane masks. A start below the cap gives the no-brake terms exactly (the brake time is
+// +0, and the recomputed sums are the ones SearchAxis precomputes).
+struct AxisPair {
+    __m128d d, v0, v1, abs_v0, abs_v1, a_full, v_full, inv_a_full, inv_v_full;
+
+    AxisPair(const SearchAxis &x, const SearchAxis &y)
+        : d(_mm_set_pd(y.d, x.d)), v0(_mm_set_pd(y.v0, x.v0)), v1(_mm_set_pd(y.v1, x.v1)),
+          abs_v0(_mm_set_pd(y.abs_v0, x.abs_v0)), abs_v1(_mm_set_pd(y.abs_v1, x.abs_v1)),
+          a_full(_mm_set_pd(y.a_full, x.a_full)), v_full(_mm_set_pd(y.v_full, x.v_full)),
+          inv_a_full(_mm_set_pd(y.inv_a_full, x.inv_a_full)),
+          inv_v_full(_mm_set_pd(y.inv_v_full, x.inv_v_full))
+    {
+    }
+
+    // (t_x, t_y) at the shares (s, c) with their reciprocals.
+    SKUBA_BB_INLINE __m128d times(__m128d share, __m128d inv_share) const
+    {
+        const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+        const __m128d v = _mm_mul_pd(v_full, share);
+        const __m128d a = _mm_mul_pd(a_full, share);
+        const __m128d inv_a = _mm_mul_pd(inv_a_full, inv_share);
+        const __m128d brakes = _mm_cmpgt_pd(abs_v0, v);
+        const __m128d brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_sub_pd(abs_v0, v), inv_a));
+        const __m128d u =
+            _mm_or_pd(_mm_and_pd(brakes, _mm_or_pd(v, _mm_and_pd(v0, sign))), _mm_andnot_pd(brakes, v0));
+        const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(_mm_add_pd(v0, u), half), brake));
+        const __m128d s = _mm_add_pd(u, v1);
+        const __m128d rn = _mm_mul_pd(_mm_mul_pd(s, half), _mm_andnot_pd(sign, _mm_sub_pd(v1, u)));
+        const __m128d hs = _mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(v1, v1)));
+        const __m128d ramp_dist = _mm_mul_pd(rn, inv_a);
+        const __m128d up = _mm_or_pd(_mm_cmpgt_pd(dist, ramp_dist),
+                                     _mm_and_pd(_mm_cmpnlt_pd(dist, ramp_dist), _mm_cmpge_pd(s, zero)));
+        const __m128d flip = _mm_andnot_pd(up, sign);
+        const __m128d dd = _mm_xor_pd(dist, flip), u0 = _mm_xor_pd(u, flip), u1 = _mm_xor_pd(v1, flip);
+        const __m128d su = _mm_xor_pd(s, flip);
+        const __m128d x = _mm_add_pd(_mm_mul_pd(a, dd), hs);
+        __m128d peak = _mm_sqrt_pd(_mm_max_pd(x, zero));
+        peak = _mm_max_pd(peak, _mm_max_pd(u0, u1));
+        const __m128d tri = _mm_cmple_pd(peak, v);
+        const __m128d t_tri = _mm_add_pd(brake, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(peak, peak), su), inv_a));
+        __m128d cruise = _mm_mul_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)),
+                                    _mm_mul_pd(inv_v_full, inv_share));
+        cruise = _mm_max_pd(cruise, zero);
+        const __m128d t_cru =
+            _mm_add_pd(brake, _mm_add_pd(cruise, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(v, v), su), inv_a)));
+        const __m128d t = _mm_or_pd(_mm_and_pd(tri, t_tri), _mm_andnot_pd(tri, t_cru));
+        const __m128d over = _mm_cmpgt_pd(abs_v1, v); // final velocity above the cap
+        return _mm_or_pd(_mm_andnot_pd(over, t), _mm_and_pd(over, _mm_set1_pd(kInf)));
+    }
+};
+#endif
+
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
 // it gives is checked on the axes' times), so for |u| <= 8, where the search spends its
 // steps, it is (degree-7 Taylor polynomial of u/32)^32, five squarings: relative error
@@ -249,7 +308,11 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
+#if defined(__SSE2__)
+    const AxisPair pair(px, py);
+#else
     const SearchAxis &sx = px, &sy = py;
+#endif
     SyncResult r;
     // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
     // terms of its series near q = 1 (only the search's guidance depends on it, the result
@@ -262,8 +325,14 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         const double r = std::sqrt(1.0 + w_cur * w_cur);
         const double c = 1.0 / r;
         const double s = w_cur * c;
+#if defined(__SSE2__)
+        const __m128d t = pair.times(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur));
+        const double tx = _mm_cvtsd_f64(t);
+        const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
+#else
         const double tx = sx.time(s, r / w_cur);
         const double ty = sy.time(c, r);
+#endif
         const double q = tx / ty;
         double g;
         if (q > 0.6 && q < 1.6) {
@@ -440,7 +509,8 @@ void check_limits(const Limits2D &l)
     const bool ok = (l.max_acc_x_m_s2 > 0.0) & (l.max_acc_x_m_s2 <= kMax) & (l.max_acc_y_m_s2 > 0.0) &
                     (l.max_acc_y_m_s2 <= kMax) & (l.max_vel_x_m_s > 0.0) & (l.max_vel_x_m_s <= kMax) &
                     (l.max_vel_y_m_s > 0.0) & (l.max_vel_y_m_s <= kMax) & (l.max_ang_acc_rad_s2 > 0.0) &
-                    (l.max_ang_acc_rad_s2 <= kMax) & (l.max_ang_vel_rad_s > 0.0) & (l.max_ang_vel_rad_s <= kMax);
+                    (l.max_ang_acc_rad_s2 <= kMax) & (l.max_ang_vel_rad_s > 0.0) &
+                    (l.max_ang_vel_rad_s <= kMax);
     if (!ok)
         throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
 }
