@@ -333,13 +333,15 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         const double tx = sx.time(s, r / w_cur);
         const double ty = sy.time(c, r);
 #endif
-        const double q = tx / ty;
+        // (q - 1)/(q + 1) for q = tx/ty in (0.6, 1.6); outside (or for an infinite time),
+        // log q itself.
+        const double z = (tx - ty) / (tx + ty);
         double g;
-        if (q > 0.6 && q < 1.6) {
-            const double z = (q - 1.0) / (q + 1.0), z2 = z * z;
+        if (z > -0.25 && z < 3.0 / 13.0) {
+            const double z2 = z * z;
             g = 2.0 * z * (1.0 + z2 * (1.0 / 3.0 + z2 * (0.2 + z2 * (1.0 / 7.0))));
         } else {
-            g = log_search(q);
+            g = log_search(tx / ty);
         }
         return Eval{u, g, s, c, tx, ty};
     };
@@ -502,16 +504,25 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     return r;
 }
 
+// A double in (0, inf): its bits as an unsigned integer lie in [1, bits of the largest
+// finite double] (zero, negative numbers, infinities and NaNs fall outside).
+SKUBA_BB_INLINE std::uint64_t limit_bits_minus_one(double x)
+{
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b - 1;
+}
+
 void check_limits(const Limits2D &l)
 {
-    // Each limit in (0, inf): false for zero, negative, infinite and NaN limits.
-    constexpr double kMax = std::numeric_limits<double>::max();
-    const bool ok = (l.max_acc_x_m_s2 > 0.0) & (l.max_acc_x_m_s2 <= kMax) & (l.max_acc_y_m_s2 > 0.0) &
-                    (l.max_acc_y_m_s2 <= kMax) & (l.max_vel_x_m_s > 0.0) & (l.max_vel_x_m_s <= kMax) &
-                    (l.max_vel_y_m_s > 0.0) & (l.max_vel_y_m_s <= kMax) & (l.max_ang_acc_rad_s2 > 0.0) &
-                    (l.max_ang_acc_rad_s2 <= kMax) & (l.max_ang_vel_rad_s > 0.0) &
-                    (l.max_ang_vel_rad_s <= kMax);
-    if (!ok)
+    constexpr std::uint64_t kMaxFiniteBits = 0x7fefffffffffffffULL;
+    const bool bad = (limit_bits_minus_one(l.max_acc_x_m_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_acc_y_m_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_vel_x_m_s) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_vel_y_m_s) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_ang_acc_rad_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_ang_vel_rad_s) >= kMaxFiniteBits);
+    if (bad)
         throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
 }
 
