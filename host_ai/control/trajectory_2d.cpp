@@ -46,43 +46,31 @@ struct SyncResult {
     bool x_slowed = false, y_slowed = false;
 };
 
-// One axis of the split search: its problem and what does not depend on the split.
+// One axis of the split search: its problem and its whole limits.
 struct SearchAxis {
     double d, v0, v1;
-    double a_full, v_full;         // the axis' whole limits
-    double inv_a_full, inv_v_full; // their reciprocals
-    double abs_v0, abs_v1;
-    double sum;      // v0 + v1
-    double ramp_num; // (v0 + v1)/2 |v1 - v0|: the direct ramp's distance times the acceleration
-    double half_sq;  // (v0^2 + v1^2)/2
+    double a_full, v_full; // the axis' whole limits
 
-    SearchAxis(const AxisProblem &p, double a, double v)
-        : d(p.d), v0(p.v0), v1(p.v1), a_full(a), v_full(v), inv_a_full(1.0 / a), inv_v_full(1.0 / v),
-          abs_v0(std::abs(p.v0)), abs_v1(std::abs(p.v1)), sum(p.v0 + p.v1),
-          ramp_num((p.v0 + p.v1) * 0.5 * std::abs(p.v1 - p.v0)), half_sq(0.5 * (p.v0 * p.v0 + p.v1 * p.v1))
-    {
-    }
+    SearchAxis(const AxisProblem &p, double a, double v) : d(p.d), v0(p.v0), v1(p.v1), a_full(a), v_full(v) {}
 
     // Minimum time at the share `share` of the limits (1/share given): the closed form of
     // detail::solve_shape(...).total() (same cases, the same result up to rounding), +inf
-    // when the final velocity exceeds the cap.
-    SKUBA_BB_INLINE double time(double share, double inv_share) const
+    // when the final velocity exceeds the cap. (The search's form where SSE2 is missing.)
+    double time(double share, double inv_share) const
     {
         const double v = v_full * share;
-        if (abs_v1 > v)
+        if (std::abs(v1) > v)
             return kInf;
         const double a = a_full * share;
-        const double inv_a = inv_a_full * inv_share;
-        double dist = d, u = v0, s = sum, rn = ramp_num, hs = half_sq, brake = 0.0;
-        if (abs_v0 > v) {
+        const double inv_a = inv_share / a_full;
+        double dist = d, u = v0, brake = 0.0;
+        if (std::abs(v0) > v) {
             // A start above the cap brakes first at full deceleration to the cap.
-            brake = (abs_v0 - v) * inv_a;
+            brake = (std::abs(v0) - v) * inv_a;
             u = v0 > 0.0 ? v : -v;
             dist -= (v0 + u) * 0.5 * brake;
-            s = u + v1;
-            rn = s * 0.5 * std::abs(v1 - u);
-            hs = 0.5 * (v * v + v1 * v1);
         }
+        const double s = u + v1, rn = s * 0.5 * std::abs(v1 - u), hs = 0.5 * (u * u + v1 * v1);
         // Direction (detail::direction): up when the distance exceeds the direct ramp's.
         const double ramp_dist = rn * inv_a;
         const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
@@ -94,31 +82,30 @@ struct SearchAxis {
         peak = peak > u_hi ? peak : u_hi; // guards rounding at the branch boundary
         if (peak <= v)
             return brake + (2.0 * peak - su) * inv_a;
-        double cruise = (dd - (v * v - hs) * inv_a) * (inv_v_full * inv_share);
+        double cruise = (dd - (v * v - hs) * inv_a) * (inv_share / v_full);
         cruise = cruise > 0.0 ? cruise : 0.0;
         return brake + (cruise + (2.0 * v - su) * inv_a);
     }
 
-    // The time-optimal shape at the share: detail::solve_shape's, computed as time() does.
-    SKUBA_BB_INLINE detail::Shape shape(double share, double inv_share) const
+    // The time-optimal shape at the share: detail::solve_shape's, in the closed form of
+    // time().
+    SKUBA_BB_INLINE detail::Shape shape(double share) const
     {
         const double v = v_full * share;
         const double a = a_full * share;
-        if (abs_v1 > v)
+        if (std::abs(v1) > v)
             return detail::solve_shape(d, v0, v1, a, v); // clamps the final velocity
-        const double inv_a = inv_a_full * inv_share;
+        const double inv_a = 1.0 / a;
         detail::Shape sh;
         sh.v1 = v1;
-        double dist = d, u = v0, s = sum, rn = ramp_num, hs = half_sq;
-        if (abs_v0 > v) {
-            sh.brake_s = (abs_v0 - v) * inv_a;
+        double dist = d, u = v0;
+        if (std::abs(v0) > v) {
+            sh.brake_s = (std::abs(v0) - v) * inv_a;
             sh.brake_acc = v0 > 0.0 ? -a : a;
             u = v0 > 0.0 ? v : -v;
             dist -= (v0 + u) * 0.5 * sh.brake_s;
-            s = u + v1;
-            rn = s * 0.5 * std::abs(v1 - u);
-            hs = 0.5 * (v * v + v1 * v1);
         }
+        const double s = u + v1, rn = s * 0.5 * std::abs(v1 - u), hs = 0.5 * (u * u + v1 * v1);
         const double ramp_dist = rn * inv_a;
         const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
         const double sgn = up ? 1.0 : -1.0;
@@ -129,7 +116,7 @@ struct SearchAxis {
         peak = peak > u_hi ? peak : u_hi;
         if (peak > v) {
             peak = v;
-            const double cruise = (dd - (v * v - hs) * inv_a) * (inv_v_full * inv_share);
+            const double cruise = (dd - (v * v - hs) * inv_a) / v;
             sh.cruise_s = cruise > 0.0 ? cruise : 0.0;
         }
         sh.ramp1_s = (peak - u0) * inv_a;
@@ -151,10 +138,9 @@ struct AxisPair {
 
     AxisPair(const SearchAxis &x, const SearchAxis &y)
         : d(_mm_set_pd(y.d, x.d)), v0(_mm_set_pd(y.v0, x.v0)), v1(_mm_set_pd(y.v1, x.v1)),
-          abs_v0(_mm_set_pd(y.abs_v0, x.abs_v0)), abs_v1(_mm_set_pd(y.abs_v1, x.abs_v1)),
+          abs_v0(_mm_andnot_pd(_mm_set1_pd(-0.0), v0)), abs_v1(_mm_andnot_pd(_mm_set1_pd(-0.0), v1)),
           a_full(_mm_set_pd(y.a_full, x.a_full)), v_full(_mm_set_pd(y.v_full, x.v_full)),
-          inv_a_full(_mm_set_pd(y.inv_a_full, x.inv_a_full)),
-          inv_v_full(_mm_set_pd(y.inv_v_full, x.inv_v_full))
+          inv_a_full(_mm_div_pd(_mm_set1_pd(1.0), a_full)), inv_v_full(_mm_div_pd(_mm_set1_pd(1.0), v_full))
     {
     }
 
@@ -602,11 +588,11 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
     detail::fill_profile(tr.x,
                          sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                                     : px.shape(sa, 1.0 / sa),
+                                     : px.shape(sa),
                          px.v0, px.v1, vxs);
     detail::fill_profile(tr.y,
                          sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                                     : py.shape(ca, 1.0 / ca),
+                                     : py.shape(ca),
                          py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
