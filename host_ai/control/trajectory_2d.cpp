@@ -130,9 +130,8 @@ struct SearchAxis {
 
 #if defined(__SSE2__)
 // Both axes' SearchAxis::time in one pass, x in the low lane and y in the high one: the
-// same operations in the same order (so the same results, bit for bit), the branches as
-// lane masks. A start below the cap gives the no-brake terms exactly (the brake time is
-// +0, and the recomputed sums are the ones SearchAxis precomputes).
+// same formulas (with 1/a as 1/A times 1/share), the branches as lane masks. A start below
+// the cap gives the no-brake terms exactly (the brake time is +0).
 struct AxisPair {
     __m128d d, v0, v1, abs_v0, abs_v1, a_full, v_full, inv_a_full, inv_v_full;
 
