@@ -11,7 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
 #include <emmintrin.h>
 #endif
 
@@ -128,7 +128,7 @@ struct SearchAxis {
     }
 };
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
 // Both axes' SearchAxis::time in one pass, x in the low lane and y in the high one: the
 // same formulas (with 1/a as 1/A times 1/share), the branches as lane masks. A start below
 // the cap gives the no-brake terms exactly (the brake time is +0).
@@ -293,7 +293,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
     const AxisPair pair(px, py);
 #else
     const SearchAxis &sx = px, &sy = py;
@@ -310,7 +310,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         const double r = std::sqrt(1.0 + w_cur * w_cur);
         const double c = 1.0 / r;
         const double s = w_cur * c;
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
         const __m128d t = pair.times(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur));
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));

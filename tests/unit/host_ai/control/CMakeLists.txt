@@ -11,3 +11,9 @@ add_dependencies(test_ai_skuba_traj skuba-traj)
 # The library's Trajectory_2D against the implementation it replaced (kept in the test).
 skuba_gtest(test_ai_trajectory_2d_reference
   SOURCES test_trajectory_2d_reference.cpp trajectory_2d_reference.cpp LIBS skuba_ai_control)
+# The same comparison for the plain search (other targets than x86-64 take it): its own
+# copy of trajectory_2d.cpp, built without the SSE2 pass, ahead of the library's.
+skuba_gtest(test_ai_trajectory_2d_reference_scalar
+  SOURCES test_trajectory_2d_reference.cpp trajectory_2d_reference.cpp ${PROJECT_SOURCE_DIR}/host_ai/control/trajectory_2d.cpp
+  LIBS skuba_ai_control)
+target_compile_definitions(test_ai_trajectory_2d_reference_scalar PRIVATE SKUBA_TRAJ_2D_SCALAR)

@@ -14,6 +14,14 @@
 #include "host_ai/control/trajectory_2d.hpp"
 #include "tests/unit/host_ai/control/trajectory_2d_reference.hpp"
 
+// The library's search (with the SSE2 pass on x86-64), or the plain one in its own build
+// (tests/unit/host_ai/control/CMakeLists.txt).
+#if defined(SKUBA_TRAJ_2D_SCALAR)
+#define SKUBA_REFERENCE_SUITE Trajectory2DReferenceScalar
+#else
+#define SKUBA_REFERENCE_SUITE Trajectory2DReference
+#endif
+
 namespace skuba::ai {
 namespace {
 
@@ -101,7 +109,7 @@ void report(const char *what, const Agreement &a)
                 what, a.cases, a.identical, a.worst_total_s, a.worst_translation_s, a.worst_split);
 }
 
-TEST(Trajectory2DReference, ZeroFinalVelocityAgreesWithThePreviousSearchWithin1nsOnRandomCases)
+TEST(SKUBA_REFERENCE_SUITE, ZeroFinalVelocityAgreesWithThePreviousSearchWithin1nsOnRandomCases)
 {
     std::mt19937_64 rng(20261217);
     Agreement a;
@@ -114,7 +122,7 @@ TEST(Trajectory2DReference, ZeroFinalVelocityAgreesWithThePreviousSearchWithin1n
     report("zero final velocity", a);
 }
 
-TEST(Trajectory2DReference, NonzeroFinalVelocityAgreesWithThePreviousSearchWithin1nsOnRandomCases)
+TEST(SKUBA_REFERENCE_SUITE, NonzeroFinalVelocityAgreesWithThePreviousSearchWithin1nsOnRandomCases)
 {
     std::mt19937_64 rng(20261218);
     Agreement a;
@@ -127,7 +135,7 @@ TEST(Trajectory2DReference, NonzeroFinalVelocityAgreesWithThePreviousSearchWithi
     report("nonzero final velocity", a);
 }
 
-TEST(Trajectory2DReference, OtherFallbacksAndToleranceAgreeWithThePreviousSearchWithin1ns)
+TEST(SKUBA_REFERENCE_SUITE, OtherFallbacksAndToleranceAgreeWithThePreviousSearchWithin1ns)
 {
     std::mt19937_64 rng(20261219);
     Agreement a;
