@@ -11,10 +11,20 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+#include <emmintrin.h>
+#endif
+
 namespace skuba::ai {
 namespace {
 
 using detail::kInf;
+
+#if defined(__GNUC__)
+#define SKUBA_BB_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define SKUBA_BB_LAMBDA_INLINE
+#endif
 
 constexpr int kMaxSearch = 40;
 // Bound on |u| (u = log tan alpha relative to the first guess, which lies within e^+-30):
@@ -36,13 +46,140 @@ struct SyncResult {
     bool x_slowed = false, y_slowed = false;
 };
 
-// Minimum time of one axis at a split limit (+inf when its final velocity exceeds the cap).
-SKUBA_BB_INLINE double axis_time(const AxisProblem &p, double a, double v)
-{
-    if (std::abs(p.v1) > v)
-        return kInf;
-    return detail::solve_shape(p.d, p.v0, p.v1, a, v).total();
-}
+// One axis of the split search: its problem and its whole limits.
+struct SearchAxis {
+    double d, v0, v1;
+    double a_full, v_full; // the axis' whole limits
+
+    SearchAxis(const AxisProblem &p, double a, double v) : d(p.d), v0(p.v0), v1(p.v1), a_full(a), v_full(v) {}
+
+    // Minimum time at the share `share` of the limits (1/share given): the closed form of
+    // detail::solve_shape(...).total() (same cases, the same result up to rounding), +inf
+    // when the final velocity exceeds the cap. (The search's form where SSE2 is missing.)
+    double time(double share, double inv_share) const
+    {
+        const double v = v_full * share;
+        if (std::abs(v1) > v)
+            return kInf;
+        const double a = a_full * share;
+        const double inv_a = inv_share / a_full;
+        double dist = d, u = v0, brake = 0.0;
+        if (std::abs(v0) > v) {
+            // A start above the cap brakes first at full deceleration to the cap.
+            brake = (std::abs(v0) - v) * inv_a;
+            u = v0 > 0.0 ? v : -v;
+            dist -= (v0 + u) * 0.5 * brake;
+        }
+        const double s = u + v1, rn = s * 0.5 * std::abs(v1 - u), hs = 0.5 * (u * u + v1 * v1);
+        // Direction (detail::direction): up when the distance exceeds the direct ramp's.
+        const double ramp_dist = rn * inv_a;
+        const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
+        const double sgn = up ? 1.0 : -1.0;
+        const double dd = sgn * dist, u0 = sgn * u, u1 = sgn * v1, su = sgn * s; // su = u0 + u1
+        const double x = a * dd + hs;
+        double peak = x > 0.0 ? std::sqrt(x) : 0.0;
+        const double u_hi = u0 > u1 ? u0 : u1;
+        peak = peak > u_hi ? peak : u_hi; // guards rounding at the branch boundary
+        if (peak <= v)
+            return brake + (2.0 * peak - su) * inv_a;
+        double cruise = (dd - (v * v - hs) * inv_a) * (inv_share / v_full);
+        cruise = cruise > 0.0 ? cruise : 0.0;
+        return brake + (cruise + (2.0 * v - su) * inv_a);
+    }
+
+    // The time-optimal shape at the share: detail::solve_shape's, in the closed form of
+    // time().
+    SKUBA_BB_INLINE detail::Shape shape(double share) const
+    {
+        const double v = v_full * share;
+        const double a = a_full * share;
+        if (std::abs(v1) > v)
+            return detail::solve_shape(d, v0, v1, a, v); // clamps the final velocity
+        const double inv_a = 1.0 / a;
+        detail::Shape sh;
+        sh.v1 = v1;
+        double dist = d, u = v0;
+        if (std::abs(v0) > v) {
+            sh.brake_s = (std::abs(v0) - v) * inv_a;
+            sh.brake_acc = v0 > 0.0 ? -a : a;
+            u = v0 > 0.0 ? v : -v;
+            dist -= (v0 + u) * 0.5 * sh.brake_s;
+        }
+        const double s = u + v1, rn = s * 0.5 * std::abs(v1 - u), hs = 0.5 * (u * u + v1 * v1);
+        const double ramp_dist = rn * inv_a;
+        const bool up = dist > ramp_dist || (!(dist < ramp_dist) && s >= 0.0);
+        const double sgn = up ? 1.0 : -1.0;
+        const double dd = sgn * dist, u0 = sgn * u, u1 = sgn * v1;
+        const double x = a * dd + hs;
+        double peak = x > 0.0 ? std::sqrt(x) : 0.0;
+        const double u_hi = u0 > u1 ? u0 : u1;
+        peak = peak > u_hi ? peak : u_hi;
+        if (peak > v) {
+            peak = v;
+            const double cruise = (dd - (v * v - hs) * inv_a) / v;
+            sh.cruise_s = cruise > 0.0 ? cruise : 0.0;
+        }
+        sh.ramp1_s = (peak - u0) * inv_a;
+        sh.ramp2_s = (peak - u1) * inv_a;
+        sh.ramp1_acc = sgn * a;
+        sh.ramp2_acc = -sgn * a;
+        sh.cruise_vel = sgn * peak;
+        return sh;
+    }
+};
+
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+// Both axes' SearchAxis::time in one pass, x in the low lane and y in the high one: the
+// same formulas (with 1/a as 1/A times 1/share), the branches as lane masks. A start below
+// the cap gives the no-brake terms exactly (the brake time is +0).
+struct AxisPair {
+    __m128d d, v0, v1, abs_v0, abs_v1, a_full, v_full, inv_a_full, inv_v_full;
+
+    AxisPair(const SearchAxis &x, const SearchAxis &y)
+        : d(_mm_set_pd(y.d, x.d)), v0(_mm_set_pd(y.v0, x.v0)), v1(_mm_set_pd(y.v1, x.v1)),
+          abs_v0(_mm_andnot_pd(_mm_set1_pd(-0.0), v0)), abs_v1(_mm_andnot_pd(_mm_set1_pd(-0.0), v1)),
+          a_full(_mm_set_pd(y.a_full, x.a_full)), v_full(_mm_set_pd(y.v_full, x.v_full)),
+          inv_a_full(_mm_div_pd(_mm_set1_pd(1.0), a_full)), inv_v_full(_mm_div_pd(_mm_set1_pd(1.0), v_full))
+    {
+    }
+
+    // (t_x, t_y) at the shares (s, c) with their reciprocals.
+    SKUBA_BB_INLINE __m128d times(__m128d share, __m128d inv_share) const
+    {
+        const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+        const __m128d v = _mm_mul_pd(v_full, share);
+        const __m128d a = _mm_mul_pd(a_full, share);
+        const __m128d inv_a = _mm_mul_pd(inv_a_full, inv_share);
+        const __m128d brakes = _mm_cmpgt_pd(abs_v0, v);
+        const __m128d brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_sub_pd(abs_v0, v), inv_a));
+        const __m128d u =
+            _mm_or_pd(_mm_and_pd(brakes, _mm_or_pd(v, _mm_and_pd(v0, sign))), _mm_andnot_pd(brakes, v0));
+        const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(_mm_add_pd(v0, u), half), brake));
+        const __m128d s = _mm_add_pd(u, v1);
+        const __m128d rn = _mm_mul_pd(_mm_mul_pd(s, half), _mm_andnot_pd(sign, _mm_sub_pd(v1, u)));
+        const __m128d hs = _mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(v1, v1)));
+        const __m128d ramp_dist = _mm_mul_pd(rn, inv_a);
+        const __m128d up = _mm_or_pd(_mm_cmpgt_pd(dist, ramp_dist),
+                                     _mm_and_pd(_mm_cmpnlt_pd(dist, ramp_dist), _mm_cmpge_pd(s, zero)));
+        const __m128d flip = _mm_andnot_pd(up, sign);
+        const __m128d dd = _mm_xor_pd(dist, flip), u0 = _mm_xor_pd(u, flip), u1 = _mm_xor_pd(v1, flip);
+        const __m128d su = _mm_xor_pd(s, flip);
+        const __m128d x = _mm_add_pd(_mm_mul_pd(a, dd), hs);
+        __m128d peak = _mm_sqrt_pd(_mm_max_pd(x, zero));
+        peak = _mm_max_pd(peak, _mm_max_pd(u0, u1));
+        const __m128d tri = _mm_cmple_pd(peak, v);
+        const __m128d t_tri = _mm_add_pd(brake, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(peak, peak), su), inv_a));
+        __m128d cruise = _mm_mul_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)),
+                                    _mm_mul_pd(inv_v_full, inv_share));
+        cruise = _mm_max_pd(cruise, zero);
+        const __m128d t_cru =
+            _mm_add_pd(brake, _mm_add_pd(cruise, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(v, v), su), inv_a)));
+        const __m128d t = _mm_or_pd(_mm_and_pd(tri, t_tri), _mm_andnot_pd(tri, t_cru));
+        const __m128d over = _mm_cmpgt_pd(abs_v1, v); // final velocity above the cap
+        return _mm_or_pd(_mm_andnot_pd(over, t), _mm_and_pd(over, _mm_set1_pd(kInf)));
+    }
+};
+#endif
 
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
 // it gives is checked on the axes' times), so for |u| <= 8, where the search spends its
@@ -95,7 +232,7 @@ struct Eval {
 };
 
 // The earliest duration both axes can reach their end states in, at the split (s, c).
-double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim, double s, double c,
+double earliest_common(const SearchAxis &px, const SearchAxis &py, const Limits2D &lim, double s, double c,
                        double tx, double ty)
 {
     if (!std::isfinite(tx) || !std::isfinite(ty))
@@ -124,7 +261,7 @@ double earliest_common(const AxisProblem &px, const AxisProblem &py, const Limit
 // admit both final velocities. When the minimum times jump (erratum 7) the bracket closes
 // on the jump without |t_x - t_y| getting within the tolerance; then the faster axis is
 // slowed to the earliest common arrival time (candidates below).
-SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limits2D &lim,
+SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2D &lim,
                        const Trajectory2DOptions &opt, bool slow_faster_axis)
 {
     const bool x_idle = px.d == 0.0 && px.v0 == 0.0 && px.v1 == 0.0;
@@ -156,26 +293,40 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
         c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
     if (u_max < u_min)
         u_max = u_min; // final velocity on the ellipse: a single split
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+    const AxisPair pair(px, py);
+#else
+    const SearchAxis &sx = px, &sy = py;
+#endif
     SyncResult r;
     // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
     // terms of its series near q = 1 (only the search's guidance depends on it, the result
     // is checked on t_x - t_y itself).
     double w_cur = 0.0, u_cur = 0.0;
-    auto eval = [&](double u) {
+    auto eval = [&](double u) SKUBA_BB_LAMBDA_INLINE {
         if (u != u_cur)
             w_cur = w0 * exp_search(u);
         u_cur = u;
-        const double c = 1.0 / std::sqrt(1.0 + w_cur * w_cur);
+        const double r = std::sqrt(1.0 + w_cur * w_cur);
+        const double c = 1.0 / r;
         const double s = w_cur * c;
-        const double tx = axis_time(px, ax * s, vx * s);
-        const double ty = axis_time(py, ay * c, vy * c);
-        const double q = tx / ty;
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+        const __m128d t = pair.times(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur));
+        const double tx = _mm_cvtsd_f64(t);
+        const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
+#else
+        const double tx = sx.time(s, r / w_cur);
+        const double ty = sy.time(c, r);
+#endif
+        // (q - 1)/(q + 1) for q = tx/ty in (0.6, 1.6); outside (or for an infinite time),
+        // log q itself.
+        const double z = (tx - ty) / (tx + ty);
         double g;
-        if (q > 0.6 && q < 1.6) {
-            const double z = (q - 1.0) / (q + 1.0), z2 = z * z;
+        if (z > -0.25 && z < 3.0 / 13.0) {
+            const double z2 = z * z;
             g = 2.0 * z * (1.0 + z2 * (1.0 / 3.0 + z2 * (0.2 + z2 * (1.0 / 7.0))));
         } else {
-            g = log_search(q);
+            g = log_search(tx / ty);
         }
         return Eval{u, g, s, c, tx, ty};
     };
@@ -338,15 +489,26 @@ SyncResult synchronise(const AxisProblem &px, const AxisProblem &py, const Limit
     return r;
 }
 
+// A double in (0, inf): its bits as an unsigned integer lie in [1, bits of the largest
+// finite double] (zero, negative numbers, infinities and NaNs fall outside).
+SKUBA_BB_INLINE std::uint64_t limit_bits_minus_one(double x)
+{
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b - 1;
+}
+
 void check_limits(const Limits2D &l)
 {
-    const double v[] = {l.max_acc_x_m_s2, l.max_acc_y_m_s2,     l.max_vel_x_m_s,
-                        l.max_vel_y_m_s,  l.max_ang_acc_rad_s2, l.max_ang_vel_rad_s};
-    for (double x : v) {
-        if (!(x > 0.0) || !std::isfinite(x)) {
-            throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
-        }
-    }
+    constexpr std::uint64_t kMaxFiniteBits = 0x7fefffffffffffffULL;
+    const bool bad = (limit_bits_minus_one(l.max_acc_x_m_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_acc_y_m_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_vel_x_m_s) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_vel_y_m_s) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_ang_acc_rad_s2) >= kMaxFiniteBits) |
+                     (limit_bits_minus_one(l.max_ang_vel_rad_s) >= kMaxFiniteBits);
+    if (bad)
+        throw std::invalid_argument("trajectory_2d: every limit must be > 0 and finite");
 }
 
 } // namespace
@@ -384,8 +546,8 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         tr.final_velocity_clamped = true;
     }
 
-    AxisProblem px{d.x(), start.vel_m_s.x(), v1.x()};
-    AxisProblem py{d.y(), start.vel_m_s.y(), v1.y()};
+    SearchAxis px(AxisProblem{d.x(), start.vel_m_s.x(), v1.x()}, lim.max_acc_x_m_s2, lim.max_vel_x_m_s);
+    SearchAxis py(AxisProblem{d.y(), start.vel_m_s.y(), v1.y()}, lim.max_acc_y_m_s2, lim.max_vel_y_m_s);
     const bool slow = opt.fallback == SyncFallback::SlowFasterAxis;
     SyncResult sr = synchronise(px, py, lim, opt, slow);
     int total_iterations = sr.iterations;
@@ -394,8 +556,10 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         tr.sync = SyncStatus::Unsynchronised;
         if (opt.fallback == SyncFallback::ReduceFinalVelocity) {
             for (double scale : {0.5, 0.0}) {
-                AxisProblem qx{px.d, px.v0, px.v1 * scale};
-                AxisProblem qy{py.d, py.v0, py.v1 * scale};
+                const SearchAxis qx(AxisProblem{px.d, px.v0, px.v1 * scale}, lim.max_acc_x_m_s2,
+                                    lim.max_vel_x_m_s);
+                const SearchAxis qy(AxisProblem{py.d, py.v0, py.v1 * scale}, lim.max_acc_y_m_s2,
+                                    lim.max_vel_y_m_s);
                 SyncResult q = synchronise(qx, qy, lim, opt, false);
                 total_iterations += q.iterations;
                 if (q.synchronised) {
@@ -421,19 +585,26 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-    tr.x = detail::profile_from_shape(
-        sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                    : detail::solve_shape(px.d, px.v0, px.v1, axs, vxs),
-        px.v0, px.v1, vxs);
-    tr.y = detail::profile_from_shape(
-        sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                    : detail::solve_shape(py.d, py.v0, py.v1, ays, vys),
-        py.v0, py.v1, vys);
+    detail::fill_profile(tr.x,
+                         sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                     : px.shape(sa),
+                         px.v0, px.v1, vxs);
+    detail::fill_profile(tr.y,
+                         sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                     : py.shape(ca),
+                         py.v0, py.v1, vys);
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
     double dth = goal.angle_rad - start.angle_rad;
-    if (!(dth <= kPi && dth > -kPi))
+    // wrap_angle(dth) without its library call for the differences of two wrapped angles:
+    // remainder(dth, 2 pi) is dth -+ 2 pi for pi < |dth| < 3 pi, and that subtraction is
+    // exact (Sterbenz: the operands are within a factor 2); dth = -pi maps to pi as there.
+    if (dth > kPi && dth < 9.0)
+        dth -= kTwoPi;
+    else if (dth <= -kPi && dth > -9.0)
+        dth += kTwoPi;
+    else if (!(dth <= kPi && dth > -kPi))
         dth = wrap_angle(dth);
     const double w0 = start.ang_vel_rad_s;
     const double w1 = std::clamp(goal.ang_vel_rad_s, -lim.max_ang_vel_rad_s, lim.max_ang_vel_rad_s);
@@ -466,7 +637,7 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         }
     }
     tr.rot_acc_factor = factor;
-    tr.rot = detail::profile_from_shape(rot, w0, w1, wmax);
+    detail::fill_profile(tr.rot, rot, w0, w1, wmax);
     tr.total_time_s = std::max(T, tr.rot.total_time_s);
     return tr;
 }
