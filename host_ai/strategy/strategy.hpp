@@ -237,6 +237,11 @@ private:
     double ball_in_area_since_s_ = -1.0;
     // Pass-receiving spots of the supporters, for hysteresis.
     std::map<int, Eigen::Vector2d> support_spot_;
+    // The supporters' candidate spots (from the configuration) and, per frame, their
+    // receive scores: buffers kept across frames.
+    std::vector<Eigen::Vector2d> support_grid_;
+    bool support_grid_built_ = false;
+    std::vector<double> support_score_;
     // The stand-off tie-breaker: where the slow ball lies since when with our attacker
     // near, and whether (and since when, which way) the tie-breaker acts.
     Eigen::Vector2d standoff_anchor_{0.0, 0.0};
