@@ -125,6 +125,7 @@ void BldcMotor::set_angle_rad(double angle)
     const double theta_e = wrap_two_pi(params_.pole_pairs * angle + params_.hall_offset_rad);
     sector_ = std::min(5, static_cast<int>(theta_e / kSectorRad));
     sector_angle_rad_ = std::clamp(theta_e - sector_ * kSectorRad, 0.0, kSectorRad);
+    update_hall();
     // A teleport: the decoder restarts at the lines' new position, its count preset to it.
     encoder_lines_ = encoder_line_position();
     quadrature_init(&quadrature_, kEncoderLineState[static_cast<std::size_t>(encoder_lines_ & 3)]);
@@ -169,10 +170,10 @@ inline void BldcMotor::update_encoder_lines()
 
 double BldcMotor::electrical_angle_rad() const { return sector_ * kSectorRad + sector_angle_rad_; }
 
-std::uint8_t BldcMotor::hall() const
+void BldcMotor::update_hall()
 {
-    return static_cast<std::uint8_t>((kHallOfSector[sector_] & ~hall_stuck_low_ & 7u) |
-                                     (hall_stuck_high_ & 7u));
+    hall_ =
+        static_cast<std::uint8_t>((kHallOfSector[sector_] & ~hall_stuck_low_ & 7u) | (hall_stuck_high_ & 7u));
 }
 
 std::uint16_t BldcMotor::encoder_count() const
@@ -230,6 +231,7 @@ inline void BldcMotor::cross_edge()
         sector_ = (sector_ + 5) % 6;
         sector_angle_rad_ = kSectorRad;
     }
+    update_hall();
 }
 
 double BldcMotor::friction_torque_nm() const
@@ -377,7 +379,7 @@ inline int BldcMotor::conduct(Terminals &terms, bool conducting[3], double suppl
 // The currents the conducting phases head to (star point from the three terminal
 // equations, or the one loop of two phases). A single conducting phase is an open loop.
 inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool conducting[3], int &n,
-                                          const double e[3], double i_inf[3])
+                                          const double e[3], double i_inf[3], int &p, int &q)
 {
     const double r = phase_resistance_ohm_;
     const double *v = terms.v;
@@ -387,8 +389,8 @@ inline void BldcMotor::solve_steady_state(const Terminals &terms, const bool con
             i_inf[x] = (v[x] - vn - e[x]) / r;
         }
     } else if (n == 2) {
-        int p = -1;
-        int q = -1;
+        p = -1;
+        q = -1;
         for (int x = 0; x < 3; ++x) {
             if (conducting[x]) {
                 (p < 0 ? p : q) = x;
@@ -426,12 +428,29 @@ inline double BldcMotor::diode_turn_off_time(const Terminals &terms, const bool 
 }
 
 // The exact RL solution over h: the currents and the integrals of torque and supply current.
-inline void BldcMotor::integrate(double h, const bool conducting[3], const double i_inf[3],
-                                 const double shape[3], const double supply_fraction[3],
-                                 double &torque_integral, double &supply_charge)
+//
+// Two conducting phases p < q carry one loop current: i_q = -i_p and i_inf[q] = -i_inf[p]
+// exactly (solve_steady_state), so q's integral and current are p's negated, bit for bit
+// (IEEE rounding is symmetric in sign), and are not computed again; the sums take p's
+// terms, then q's, as the loop over the phases does.
+inline void BldcMotor::integrate(double h, double decay, int n, int p, int q, const bool conducting[3],
+                                 const double i_inf[3], const double shape[3],
+                                 const double supply_fraction[3], double &torque_integral,
+                                 double &supply_charge)
 {
     const double tau = tau_s_;
-    const double decay = std::exp(-h / tau);
+    if (n == 2) {
+        const double i0 = current_a_[p];
+        const double integral = i_inf[p] * h + (i0 - i_inf[p]) * tau * (1.0 - decay);
+        torque_integral += phase_ke_v_s_ * shape[p] * integral;
+        supply_charge += supply_fraction[p] * integral;
+        torque_integral += phase_ke_v_s_ * shape[q] * -integral;
+        supply_charge += supply_fraction[q] * -integral;
+        const double i = i_inf[p] + (i0 - i_inf[p]) * decay;
+        current_a_[p] = i;
+        current_a_[q] = -i;
+        return;
+    }
     for (int x = 0; x < 3; ++x) {
         if (!conducting[x]) {
             continue;
@@ -512,15 +531,20 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
         const double t_edge = time_to_next_edge();
         h = std::min({h, t_edge, terms.t_pwm_edge});
 
+        // The back-EMF of the conducting phases (nothing reads the others').
         const double theta_mid = electrical_angle_rad() + 0.5 * we * h;
-        double shape[3];
-        double e[3];
+        double shape[3] = {0.0, 0.0, 0.0};
+        double e[3] = {0.0, 0.0, 0.0};
         for (int x = 0; x < 3; ++x) {
-            shape[x] = back_emf_shape(x, theta_mid);
-            e[x] = phase_ke_v_s_ * speed_rad_s_ * shape[x];
+            if (conducting[x]) {
+                shape[x] = back_emf_shape(x, theta_mid);
+                e[x] = phase_ke_v_s_ * speed_rad_s_ * shape[x];
+            }
         }
         double i_inf[3] = {0.0, 0.0, 0.0};
-        solve_steady_state(terms, conducting, n, e, i_inf);
+        int p = -1;
+        int q = -1;
+        solve_steady_state(terms, conducting, n, e, i_inf, p, q);
         if (n == 0) {
             for (int x = 0; x < 3; ++x) {
                 conducting[x] = false;
@@ -536,7 +560,10 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
         }
         const bool edge_event = !zero_event && t_edge <= h;
 
-        integrate(h, conducting, i_inf, shape, terms.supply_fraction, torque_integral, supply_charge);
+        if (n > 0) {
+            integrate(h, std::exp(-h / tau_s_), n, p, q, conducting, i_inf, shape, terms.supply_fraction,
+                      torque_integral, supply_charge);
+        }
         if (zero_event) {
             end_diode_conduction(n, zero_phase);
         }

@@ -111,12 +111,13 @@ public:
 
     // The hall lines as the FPGA sees them: the sector's state with any failed line
     // stuck low or high (set_hall_fault). The power stage commutates from these.
-    std::uint8_t hall() const;
+    std::uint8_t hall() const { return hall_; }
     // A hall sensor failure: bits of stuck_low read 0, bits of stuck_high read 1.
     void set_hall_fault(std::uint8_t stuck_low, std::uint8_t stuck_high)
     {
         hall_stuck_low_ = stuck_low;
         hall_stuck_high_ = stuck_high;
+        update_hall();
     }
     // Every hall edge of the latest advance() call, in order, with its exact time: what
     // the FPGA's edge-capture core timestamps (at most a few per physics step).
@@ -139,12 +140,14 @@ private:
     int pwm_leg_state(double *t_to_edge) const;
     int conduct(Terminals &terms, bool conducting[3], double supply_v);
     void solve_steady_state(const Terminals &terms, const bool conducting[3], int &n, const double e[3],
-                            double i_inf[3]);
+                            double i_inf[3], int &p, int &q);
     double diode_turn_off_time(const Terminals &terms, const bool conducting[3], const double i_inf[3],
                                int *zero_phase) const;
-    void integrate(double h, const bool conducting[3], const double i_inf[3], const double shape[3],
-                   const double supply_fraction[3], double &torque_integral, double &supply_charge);
+    void integrate(double h, double decay, int n, int p, int q, const bool conducting[3],
+                   const double i_inf[3], const double shape[3], const double supply_fraction[3],
+                   double &torque_integral, double &supply_charge);
     void end_diode_conduction(int n, int zero_phase);
+    void update_hall();
     void move_rotor(double h, double t, bool edge_event);
     void update_encoder_lines();
     void refresh_pwm_schedule();
@@ -179,6 +182,7 @@ private:
     std::vector<HallEdge> hall_edges_;
     std::uint8_t hall_stuck_low_ = 0;
     std::uint8_t hall_stuck_high_ = 0;
+    std::uint8_t hall_ = 0; // hall() of the present sector and faults, kept by update_hall()
 };
 
 } // namespace skuba::sim
