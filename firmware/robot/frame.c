@@ -122,7 +122,9 @@ static void drop_candidate(frame_parser_t *p, bool count_as_skipped)
     memmove(p->buf, &p->buf[j], p->len);
 }
 
-bool frame_parser_feed(frame_parser_t *p, uint8_t byte)
+/* Every byte but a frame's body bytes (frame_parser_feed): the header's, the last, the
+ * rejections with their rescans. Out of line, so the body bytes' path saves no registers. */
+__attribute__((noinline)) static bool feed_judged(frame_parser_t *p, uint8_t byte)
 {
     if (p->len >= FRAME_MAX_BYTES) { /* cannot happen with a checked format; stay safe */
         p->len = 0u;
@@ -169,6 +171,20 @@ bool frame_parser_feed(frame_parser_t *p, uint8_t byte)
             return false;
         }
     }
+}
+
+bool frame_parser_feed(frame_parser_t *p, uint8_t byte)
+{
+    /* The bytes held were judged "need more" (every call ends so, or empty). With the
+     * header held and checked (a known length, at most FRAME_MAX_BYTES), a byte before
+     * the frame's last is only stored: what judge_newest finds for it. */
+    const uint8_t n = p->len;
+    if (n > FRAME_OFS_TYPE && n + 1u < p->buf[FRAME_OFS_LENGTH] && n < FRAME_MAX_BYTES) {
+        p->buf[n] = byte;
+        p->len = (uint8_t)(n + 1u);
+        return false;
+    }
+    return feed_judged(p, byte);
 }
 
 void frame_seal(const frame_format_t *format, uint8_t type, uint8_t *frame, uint8_t length)
