@@ -502,6 +502,57 @@ inline void BldcMotor::move_rotor(double h, double t, bool edge_event)
     }
 }
 
+// The common interval in averaged mode: the commutation step drives two legs and the third
+// phase carries no current, so one loop current flows through the two driven phases and no
+// diode can turn off. The same arithmetic, in the same order, as the general interval
+// (power_stage, conduct, solve_steady_state, integrate with two phases, move_rotor), without
+// its tests of every phase. Returns false, having changed nothing, where it does not apply.
+inline bool BldcMotor::two_phase_interval(double &h, double t, double we, double supply_v,
+                                          double &torque_integral, double &supply_charge)
+{
+    const CommutationStep step = cached_commutation(hall_, command_.drive);
+    if (step.high == kNoPhase || step.low == kNoPhase || step.high == step.low) {
+        return false;
+    }
+    const int undriven = 3 - step.high - step.low;
+    if (std::fabs(current_a_[undriven]) > kCurrentEpsA) {
+        return false;
+    }
+    current_a_[undriven] = 0.0;
+    const double duty = static_cast<double>(command_.duty_clocks) / HAL_PWM_PERIOD_CLOCKS;
+    double v[3];
+    double supply_fraction[3];
+    v[step.low] = 0.0;
+    v[step.high] = duty * supply_v;
+    supply_fraction[step.low] = 0.0;
+    supply_fraction[step.high] = duty;
+
+    const double t_edge = time_to_next_edge();
+    h = std::min(h, t_edge);
+    const int p = std::min(step.high, step.low);
+    const int q = std::max(step.high, step.low);
+    const double theta_mid = electrical_angle_rad() + 0.5 * we * h;
+    const double shape_p = back_emf_shape(p, theta_mid);
+    const double shape_q = back_emf_shape(q, theta_mid);
+    const double e_p = phase_ke_v_s_ * speed_rad_s_ * shape_p;
+    const double e_q = phase_ke_v_s_ * speed_rad_s_ * shape_q;
+    const double i0 = 0.5 * (current_a_[p] - current_a_[q]);
+    const double i_inf = (v[p] - v[q] - e_p + e_q) / (2.0 * phase_resistance_ohm_);
+
+    const double tau = tau_s_;
+    const double decay = std::exp(-h / tau);
+    const double integral = i_inf * h + (i0 - i_inf) * tau * (1.0 - decay);
+    torque_integral += phase_ke_v_s_ * shape_p * integral;
+    supply_charge += supply_fraction[p] * integral;
+    torque_integral += phase_ke_v_s_ * shape_q * -integral;
+    supply_charge += supply_fraction[q] * -integral;
+    const double i = i_inf + (i0 - i_inf) * decay;
+    current_a_[p] = i;
+    current_a_[q] = -i;
+    move_rotor(h, t, t_edge <= h);
+    return true;
+}
+
 MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
 {
     MotorStepResult result;
@@ -522,6 +573,11 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
         const bool active = supply_connected_ && command_.drive != HAL_DRIVE_OFF;
         if (!active && current_a_[0] == 0.0 && current_a_[1] == 0.0 && current_a_[2] == 0.0) {
             t += coast(h, t);
+            continue;
+        }
+        if (active && mode_ == PwmMode::Averaged &&
+            two_phase_interval(h, t, we, supply_v, torque_integral, supply_charge)) {
+            t += h;
             continue;
         }
         Terminals terms = power_stage(supply_v);

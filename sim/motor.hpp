@@ -149,6 +149,8 @@ private:
     void end_diode_conduction(int n, int zero_phase);
     void update_hall();
     void move_rotor(double h, double t, bool edge_event);
+    bool two_phase_interval(double &h, double t, double we, double supply_v, double &torque_integral,
+                            double &supply_charge);
     void update_encoder_lines();
     void refresh_pwm_schedule();
     std::int64_t encoder_line_position() const;
