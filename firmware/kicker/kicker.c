@@ -48,15 +48,26 @@ _Static_assert(KICKER_STATE_COUNT <= 256, "states fit a uint8_t");
 
 const size_t kicker_transition_count = sizeof kicker_transitions / sizeof kicker_transitions[0];
 
+/* The rows of state s are kicker_transitions[first_row[s] .. first_row[s + 1] - 1]: the
+ * table holds each state's rows together, in the order of the states, so the lookup tries
+ * only the rows of its state (no other row can match), in order. tests/unit/robot/
+ * test_kicker.cpp compares the lookup with a scan of every row for every state and set of
+ * conditions. */
+static const uint8_t first_row[KICKER_STATE_COUNT + 1] = {0u, 4u, 10u, 16u, 18u, 21u, 23u};
+_Static_assert(sizeof kicker_transitions / sizeof kicker_transitions[0] == 23u,
+               "first_row names the rows of every state");
+
 uint8_t kicker_next_state(uint8_t state, uint16_t conditions, size_t *row)
 {
-    for (size_t i = 0; i < kicker_transition_count; ++i) {
-        const kicker_transition_t *t = &kicker_transitions[i];
-        if (t->from == state && (conditions & t->require) == t->require && (conditions & t->forbid) == 0u) {
-            if (row) {
-                *row = i;
+    if (state < KICKER_STATE_COUNT) {
+        for (size_t i = first_row[state]; i < first_row[state + 1u]; ++i) {
+            const kicker_transition_t *t = &kicker_transitions[i];
+            if ((conditions & t->require) == t->require && (conditions & t->forbid) == 0u) {
+                if (row) {
+                    *row = i;
+                }
+                return t->to;
             }
-            return t->to;
         }
     }
     if (row) {

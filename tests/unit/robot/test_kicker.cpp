@@ -100,6 +100,29 @@ TEST(KickerTable, EveryTransitionRowIsReachable)
     EXPECT_EQ(hit.size(), kicker_transition_count);
 }
 
+// kicker_next_state tries only the rows of its state: the same answer as trying every row
+// in order (the table's definition, firmware/kicker/kicker.h).
+TEST(KickerTable, LookupOfEveryStateAndConditionsEqualsAScanOfEveryRow)
+{
+    for (uint8_t s = 0; s < KICKER_STATE_COUNT; ++s) {
+        for (uint32_t c = 0; c <= kAll; ++c) {
+            size_t want_row = kicker_transition_count;
+            uint8_t want = s;
+            for (size_t i = 0; i < kicker_transition_count; ++i) {
+                const kicker_transition_t &t = kicker_transitions[i];
+                if (t.from == s && (c & t.require) == t.require && (c & t.forbid) == 0u) {
+                    want_row = i;
+                    want = t.to;
+                    break;
+                }
+            }
+            size_t row = 0;
+            EXPECT_EQ(kicker_next_state(s, static_cast<uint16_t>(c), &row), want) << int(s) << " " << c;
+            EXPECT_EQ(row, want_row) << int(s) << " " << c;
+        }
+    }
+}
+
 TEST(KickerTable, AnUnknownStateFallsIntoFault)
 {
     size_t row = 0;
