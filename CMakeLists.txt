@@ -3,6 +3,13 @@ project(skuba VERSION 0.1.0 DESCRIPTION "Skuba-style SSL robot: firmware, HIL si
   LANGUAGES C)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# Python for the build's scripts and tests: Debian's /usr/bin/python3, which sees Debian's
+# python3-matplotlib, -protobuf and -distributed, ahead of another python3 earlier on PATH
+# (a version manager's); on other systems the first python3 found.
+find_program(SKUBA_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SKUBA_DEBIAN_PYTHON AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${SKUBA_DEBIAN_PYTHON})
+endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 if(SKUBA_SOFTCORE)

@@ -9,9 +9,6 @@ add_dependencies(skuba-lcm-example skuba_lcm_cpp_headers)
 add_subdirectory(figures)
 
 # Every repository path named in README.md and docs/*.md exists (also run by .ci/run).
-find_program(SKUBA_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(SKUBA_DEBIAN_PYTHON3)
-  add_test(NAME docs.paths_exist COMMAND ${SKUBA_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check-doc-paths.py
-    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(docs.paths_exist PROPERTIES LABELS unit)
-endif()
+add_test(NAME docs.paths_exist COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check-doc-paths.py
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.paths_exist PROPERTIES LABELS unit)

@@ -28,10 +28,6 @@ add_custom_target(skuba_view_web ALL DEPENDS ${web_copies})
 add_dependencies(skuba-view skuba_view_web)
 
 # skuba-report: Debian's Python (it has matplotlib) with the generated LCM types.
-find_program(SKUBA_DEBIAN_PYTHON python3 HINTS /usr/bin NO_DEFAULT_PATH)
-if(NOT SKUBA_DEBIAN_PYTHON)
-  set(SKUBA_DEBIAN_PYTHON /usr/bin/python3)
-endif()
 set(SKUBA_REPORT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/report/skuba_report.py)
 configure_file(report/skuba-report.in ${PROJECT_BINARY_DIR}/bin/skuba-report @ONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -7,7 +7,6 @@
 #                   multicast adapters, the autoref client, skuba-referee's league link,
 #                   the CI-mode client and the controller process
 find_package(Protobuf REQUIRED)
-find_program(SKUBA_DEBIAN_PYTHON python3 HINTS /usr/bin NO_DEFAULT_PATH)
 
 set(gc_protos common geometry rcon rcon_autoref game_event referee_message tracked state change api ci)
 set(proto_dir ${CMAKE_CURRENT_SOURCE_DIR}/proto)

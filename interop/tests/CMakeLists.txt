@@ -1,10 +1,8 @@
 # Tests of the league's interfaces (docs/ssl_interop.md).
-find_program(SKUBA_DEBIAN_PYTHON python3 HINTS /usr/bin NO_DEFAULT_PATH REQUIRED)
-
 # A grSim-style Python client (generated Python code only) drives a robot of
 # `skuba-sim --ssl` in a private network namespace and sees it move in SSL-Vision.
 add_test(NAME hil.ssl_sim_client
-  COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_ssl_sim_client.py
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hil_ssl_sim_client.py
           --sim $<TARGET_FILE:skuba-sim> --proto-python ${skuba_ssl_proto_PYTHON_DIR}:${SKUBA_GC_PYTHON_DIR})
 set_tests_properties(hil.ssl_sim_client PROPERTIES LABELS hil TIMEOUT 180)
 

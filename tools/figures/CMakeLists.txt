@@ -6,12 +6,9 @@ target_compile_options(fig3_dribbler_stall PRIVATE -Wall -Wextra -Werror)
 # Figs. 15-19 of the paper (trajectories and planners) from skuba-traj, drawn with Debian's
 # matplotlib into docs/figures/ (docs/experiments.md):
 #   cmake --build --preset native --target figures-trajectory
-find_program(SKUBA_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(SKUBA_DEBIAN_PYTHON3)
-  add_custom_target(figures-trajectory
-    COMMAND ${SKUBA_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_figures.py
-            --skuba-traj $<TARGET_FILE:skuba-traj> --out ${PROJECT_SOURCE_DIR}/docs/figures
-    DEPENDS skuba-traj ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_figures.py
-    COMMENT "Drawing Figs. 15-19 into docs/figures/"
-    VERBATIM)
-endif()
+add_custom_target(figures-trajectory
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_figures.py
+          --skuba-traj $<TARGET_FILE:skuba-traj> --out ${PROJECT_SOURCE_DIR}/docs/figures
+  DEPENDS skuba-traj ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_figures.py
+  COMMENT "Drawing Figs. 15-19 into docs/figures/"
+  VERBATIM)

@@ -11,7 +11,7 @@ add_executable(gc_write_referee write_referee.cpp)
 target_link_libraries(gc_write_referee PRIVATE skuba_gc)
 target_compile_options(gc_write_referee PRIVATE -Wall -Wextra -Werror)
 add_test(NAME gc.python_decodes_referee
-  COMMAND ${SKUBA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py $<TARGET_FILE:gc_write_referee>)
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/decode_referee.py $<TARGET_FILE:gc_write_referee>)
 set_tests_properties(gc.python_decodes_referee PROPERTIES LABELS unit
   ENVIRONMENT "PYTHONPATH=${SKUBA_GC_PYTHON_DIR}")
 
