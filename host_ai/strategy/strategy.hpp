@@ -136,8 +136,10 @@ struct StrategyConfig {
     // The stand-off tie-breaker: our attacker and another robot within standoff_near_m of
     // a slow ball that stayed within standoff_radius_m for standoff_after_s (two attackers pressing it
     // from opposite sides, or our attacker boxed in) kicks it from where it stands in the
-    // freest direction near its bearing, for at most standoff_for_s.
-    double standoff_after_s = 0.8;
+    // freest direction near its bearing, for at most standoff_for_s. After 2 s, not sooner:
+    // most presses resolve by themselves (and a forced-through ball is often a shot), and
+    // over twenty seeds 0.8 s halved the goals for no fewer stalls (docs/results.md).
+    double standoff_after_s = 2.0;
     double standoff_for_s = 2.5;
     double standoff_near_m = 0.45;
     double standoff_radius_m = 0.1;

@@ -267,7 +267,7 @@ TEST(HilAiSkills, OurPlacementOfABallInTheOpponentsDefenceAreaEndsWithin0p15mWit
 // one per team, pressing it from opposite sides, each in the other's way, until the
 // controller's No Progress. Both teams run the full AI here; the tie-breaker moves the
 // ball more than 0.5 m within 3 s, for each of a few ways the two can stand.
-TEST(HilAiSkills, TwoAttackersPressingTheBallFromOppositeSidesMoveItMoreThan0p5mWithin3s)
+TEST(HilAiSkills, TwoAttackersPressingTheBallFromOppositeSidesMoveItMoreThan0p5mWithin4p5s)
 {
     struct Pose {
         double x, y, theta;
@@ -289,7 +289,7 @@ TEST(HilAiSkills, TwoAttackersPressingTheBallFromOppositeSidesMoveItMoreThan0p5m
         s.ball(ball);
         s.referee(kForceStart);
         double moved_s = -1.0;
-        while (s.sim->now_s() < 3.0 && moved_s < 0.0) {
+        while (s.sim->now_s() < 4.5 && moved_s < 0.0) { // the 2 s trigger and the 2.5 s tie-breaker
             s.sim->advance(0.05);
             if (std::getenv("HIL_DBG"))
                 std::printf("t %.2f ball %.3f %.3f blue %.3f %.3f yellow %.3f %.3f %s\n", s.sim->now_s(),

@@ -344,16 +344,17 @@ TEST(Strategy, StandoffDirectionAvoidsTheOpponentPressingTheBallAndPointsAwayFro
 // Two attackers pressing a still ball from opposite sides: after standoff_after_s with
 // the ball unmoved, our attacker kicks it aside (a lane no robot blocks), driving onto it
 // through the robots at the ball.
-TEST(Strategy, AnAttackerWhoseBallHasNotMovedFor1sWithAnOpponentAtItKicksItAside)
+TEST(Strategy, AnAttackerWhoseBallHasNotMovedFor2sWithAnOpponentAtItKicksItAside)
 {
     StrategyModule s;
+    const int frames = static_cast<int>(60.0 * (s.config().standoff_after_s + 0.5));
     StrategyInput in = six_robots(Play::Running);
     in.ball_m = {1.0, 0.5};
     in.own[1].pos_m = {1.0 - 0.13, 0.5};
     in.opponents.push_back(RobotView{3, {1.0 + 0.13, 0.5}, kPi, {0.0, 0.0}, false});
     std::vector<RobotTask> tasks;
     bool aside = false;
-    for (int k = 0; k <= 90 && !aside; ++k) {
+    for (int k = 0; k <= frames && !aside; ++k) {
         in.t_s = k / 60.0;
         tasks = s.step(in);
         for (const auto &t : tasks) {
