@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
 #include <emmintrin.h>
@@ -55,8 +56,11 @@ struct SearchAxis {
 
     // Minimum time at the share `share` of the limits (1/share given): the closed form of
     // detail::solve_shape(...).total() (same cases, the same result up to rounding), +inf
-    // when the final velocity exceeds the cap. (The search's form where SSE2 is missing.)
-    double time(double share, double inv_share) const
+    // when the final velocity exceeds the cap. With kSlope, also dT/d(log share) in
+    // `slope` (a, V and the capped start scale with the share; the search's Newton step).
+    // (The search's form where SSE2 is missing.)
+    template <bool kSlope = false>
+    SKUBA_BB_INLINE double time(double share, double inv_share, double *slope = nullptr) const
     {
         const double v = v_full * share;
         if (std::abs(v1) > v)
@@ -64,11 +68,15 @@ struct SearchAxis {
         const double a = a_full * share;
         const double inv_a = inv_share / a_full;
         double dist = d, u = v0, brake = 0.0;
+        double q_brake = 0.0, q_u = 0.0, q_dist = 0.0; // derivatives by log share
         if (std::abs(v0) > v) {
             // A start above the cap brakes first at full deceleration to the cap.
             brake = (std::abs(v0) - v) * inv_a;
             u = v0 > 0.0 ? v : -v;
             dist -= (v0 + u) * 0.5 * brake;
+            q_brake = -std::abs(v0) * inv_a;
+            q_u = u;
+            q_dist = -0.5 * (q_u * brake + (v0 + u) * q_brake);
         }
         const double s = u + v1, rn = s * 0.5 * std::abs(v1 - u), hs = 0.5 * (u * u + v1 * v1);
         // Direction (detail::direction): up when the distance exceeds the direct ramp's.
@@ -80,9 +88,20 @@ struct SearchAxis {
         double peak = x > 0.0 ? std::sqrt(x) : 0.0;
         const double u_hi = u0 > u1 ? u0 : u1;
         peak = peak > u_hi ? peak : u_hi; // guards rounding at the branch boundary
-        if (peak <= v)
-            return brake + (2.0 * peak - su) * inv_a;
-        double cruise = (dd - (v * v - hs) * inv_a) * (inv_share / v_full);
+        const double q_hs = u * q_u, q_su = sgn * q_u, q_dd = sgn * q_dist;
+        if (peak <= v) {
+            const double t = (2.0 * peak - su) * inv_a;
+            if (kSlope)
+                *slope = q_brake + ((a * (dd + q_dd) + q_hs) / peak - q_su) * inv_a - t;
+            return brake + t;
+        }
+        const double inv_v = inv_share / v_full;
+        double cruise = (dd - (v * v - hs) * inv_a) * inv_v;
+        if (kSlope) {
+            const double q_cruise =
+                cruise > 0.0 ? (q_dd - (v * v + hs - q_hs) * inv_a) * inv_v - cruise : 0.0;
+            *slope = q_brake + q_cruise + (su - q_su) * inv_a;
+        }
         cruise = cruise > 0.0 ? cruise : 0.0;
         return brake + (cruise + (2.0 * v - su) * inv_a);
     }
@@ -143,8 +162,10 @@ struct AxisPair {
     {
     }
 
-    // (t_x, t_y) at the shares (s, c) with their reciprocals.
-    SKUBA_BB_INLINE __m128d times(__m128d share, __m128d inv_share) const
+    // (t_x, t_y) at the shares (s, c) with their reciprocals; with kSlope also
+    // (dt_x/d log s, dt_y/d log c) in `slope`, as SearchAxis::time.
+    template <bool kSlope = false>
+    SKUBA_BB_INLINE __m128d times(__m128d share, __m128d inv_share, __m128d *slope = nullptr) const
     {
         const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
         const __m128d v = _mm_mul_pd(v_full, share);
@@ -154,7 +175,8 @@ struct AxisPair {
         const __m128d brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_sub_pd(abs_v0, v), inv_a));
         const __m128d u =
             _mm_or_pd(_mm_and_pd(brakes, _mm_or_pd(v, _mm_and_pd(v0, sign))), _mm_andnot_pd(brakes, v0));
-        const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(_mm_add_pd(v0, u), half), brake));
+        const __m128d v0u = _mm_add_pd(v0, u);
+        const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(v0u, half), brake));
         const __m128d s = _mm_add_pd(u, v1);
         const __m128d rn = _mm_mul_pd(_mm_mul_pd(s, half), _mm_andnot_pd(sign, _mm_sub_pd(v1, u)));
         const __m128d hs = _mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(v1, v1)));
@@ -168,13 +190,37 @@ struct AxisPair {
         __m128d peak = _mm_sqrt_pd(_mm_max_pd(x, zero));
         peak = _mm_max_pd(peak, _mm_max_pd(u0, u1));
         const __m128d tri = _mm_cmple_pd(peak, v);
-        const __m128d t_tri = _mm_add_pd(brake, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(peak, peak), su), inv_a));
-        __m128d cruise = _mm_mul_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)),
-                                    _mm_mul_pd(inv_v_full, inv_share));
-        cruise = _mm_max_pd(cruise, zero);
-        const __m128d t_cru =
-            _mm_add_pd(brake, _mm_add_pd(cruise, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(v, v), su), inv_a)));
-        const __m128d t = _mm_or_pd(_mm_and_pd(tri, t_tri), _mm_andnot_pd(tri, t_cru));
+        const __m128d t_tri = _mm_mul_pd(_mm_sub_pd(_mm_add_pd(peak, peak), su), inv_a);
+        const __m128d inv_v = _mm_mul_pd(inv_v_full, inv_share);
+        const __m128d cruise_raw =
+            _mm_mul_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)), inv_v);
+        const __m128d cruise = _mm_max_pd(cruise_raw, zero);
+        const __m128d t_cru = _mm_add_pd(cruise, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(v, v), su), inv_a));
+        if (kSlope) {
+            // The derivatives by log share (SearchAxis::time): zero for the brake terms of a
+            // start below the cap.
+            const __m128d q_brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_xor_pd(abs_v0, sign), inv_a));
+            const __m128d q_u = _mm_and_pd(brakes, u);
+            const __m128d q_dist =
+                _mm_mul_pd(_mm_set1_pd(-0.5), _mm_add_pd(_mm_mul_pd(q_u, brake), _mm_mul_pd(v0u, q_brake)));
+            const __m128d q_hs = _mm_mul_pd(u, q_u), q_su = _mm_xor_pd(q_u, flip),
+                          q_dd = _mm_xor_pd(q_dist, flip);
+            const __m128d s_tri = _mm_sub_pd(
+                _mm_mul_pd(
+                    _mm_sub_pd(_mm_div_pd(_mm_add_pd(_mm_mul_pd(a, _mm_add_pd(dd, q_dd)), q_hs), peak), q_su),
+                    inv_a),
+                t_tri);
+            const __m128d q_cruise = _mm_and_pd(
+                _mm_cmpgt_pd(cruise_raw, zero),
+                _mm_sub_pd(
+                    _mm_mul_pd(_mm_sub_pd(q_dd, _mm_mul_pd(_mm_sub_pd(_mm_add_pd(_mm_mul_pd(v, v), hs), q_hs),
+                                                           inv_a)),
+                               inv_v),
+                    cruise_raw));
+            const __m128d s_cru = _mm_add_pd(q_cruise, _mm_mul_pd(_mm_sub_pd(su, q_su), inv_a));
+            *slope = _mm_add_pd(q_brake, _mm_or_pd(_mm_and_pd(tri, s_tri), _mm_andnot_pd(tri, s_cru)));
+        }
+        const __m128d t = _mm_add_pd(brake, _mm_or_pd(_mm_and_pd(tri, t_tri), _mm_andnot_pd(tri, t_cru)));
         const __m128d over = _mm_cmpgt_pd(abs_v1, v); // final velocity above the cap
         return _mm_or_pd(_mm_andnot_pd(over, t), _mm_and_pd(over, _mm_set1_pd(kInf)));
     }
@@ -229,6 +275,7 @@ SKUBA_BB_INLINE double log_search(double x)
 
 struct Eval {
     double u, g, s, c, tx, ty;
+    double gp = 0.0; // dg/du (the search's Newton slope; 0 when not computed)
 };
 
 // The earliest duration both axes can reach their end states in, at the split (s, c).
@@ -301,22 +348,33 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     SyncResult r;
     // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
     // terms of its series near q = 1 (only the search's guidance depends on it, the result
-    // is checked on t_x - t_y itself).
+    // is checked on t_x - t_y itself). With kSlope also g' = dg/du: with k = d log t /
+    // d log share per axis, d log s/du = c^2 and d log c/du = -s^2, so g' = k_x c^2 + k_y s^2.
     double w_cur = 0.0, u_cur = 0.0;
-    auto eval = [&](double u) SKUBA_BB_LAMBDA_INLINE {
+    auto eval = [&](double u, auto slope_tag) SKUBA_BB_LAMBDA_INLINE {
+        constexpr bool kSlope = decltype(slope_tag)::value;
         if (u != u_cur)
             w_cur = w0 * exp_search(u);
         u_cur = u;
         const double r = std::sqrt(1.0 + w_cur * w_cur);
         const double c = 1.0 / r;
         const double s = w_cur * c;
+        double gp = 0.0;
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
-        const __m128d t = pair.times(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur));
+        __m128d dt;
+        const __m128d t = pair.times<kSlope>(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur), &dt);
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
+        if (kSlope) {
+            const __m128d k = _mm_mul_pd(_mm_div_pd(dt, t), _mm_set_pd(s * s, c * c));
+            gp = _mm_cvtsd_f64(_mm_add_sd(k, _mm_unpackhi_pd(k, k)));
+        }
 #else
-        const double tx = sx.time(s, r / w_cur);
-        const double ty = sy.time(c, r);
+        double dtx = 0.0, dty = 0.0;
+        const double tx = sx.time<kSlope>(s, r / w_cur, &dtx);
+        const double ty = sy.time<kSlope>(c, r, &dty);
+        if (kSlope)
+            gp = dtx / tx * (c * c) + dty / ty * (s * s);
 #endif
         // (q - 1)/(q + 1) for q = tx/ty in (0.6, 1.6); outside (or for an infinite time),
         // log q itself.
@@ -328,8 +386,10 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         } else {
             g = log_search(tx / ty);
         }
-        return Eval{u, g, s, c, tx, ty};
+        return Eval{u, g, s, c, tx, ty, gp};
     };
+    using WithSlope = std::true_type;
+    using TimesOnly = std::false_type;
     w_cur = w0;
     u_cur = 0.0;
     double u = std::clamp(0.0, u_min, u_max);
@@ -341,7 +401,9 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     const int iters = std::clamp(opt.max_iterations, 1, kMaxSearch);
     int i = 0;
     for (; i < iters; ++i) {
-        cur = eval(u);
+        // The first point with the slope (its Newton step usually brackets the root and
+        // lands near it), the others without (the secant through the last two has it).
+        cur = i == 0 ? eval(u, WithSlope{}) : eval(u, TimesOnly{});
         if (std::abs(cur.tx - cur.ty) <= opt.sync_tolerance_s) {
             r.sin_a = cur.s;
             r.cos_a = cur.c;
@@ -389,13 +451,16 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         } else {
             // Not bracketed yet: secant through the last two points, or slope -3/4 (between the
             // acceleration-limited -1/2 and the cruise-limited -1), then kept inside the bounds.
-            double slope = -0.75;
-            if (have_prev && std::isfinite(prev.g) && std::isfinite(cur.g) && cur.u != prev.u) {
+            double slope = -0.75, overshoot = 1.05;
+            if (cur.gp < -0.05 && cur.gp > -20.0) {
+                slope = cur.gp; // Newton
+                overshoot = 1.0;
+            } else if (have_prev && std::isfinite(prev.g) && std::isfinite(cur.g) && cur.u != prev.u) {
                 const double sl = (cur.g - prev.g) / (cur.u - prev.u);
                 if (sl < -0.05 && sl > -20.0)
                     slope = sl;
             }
-            next = std::isfinite(cur.g) ? cur.u - 1.05 * cur.g / slope : lo.u + 0.5 * w;
+            next = std::isfinite(cur.g) ? cur.u - overshoot * cur.g / slope : lo.u + 0.5 * w;
             // Strictly inside the bounds (progress), but not held a fixed share of the bound
             // interval away from the last point: with the bounds at +-60 that forced the first
             // step to 0.6, past the root of most rest-to-rest cases.
@@ -436,7 +501,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             continue;
         // phi(u) = T_slow(u) - first_end_fast(u): > 0 at the bracket end.
         auto phi = [&](double uu, Eval &out) {
-            out = eval(uu);
+            out = eval(uu, TimesOnly{});
             const detail::Arrival f = x_slow
                                           ? detail::arrival_times(py.d, py.v0, py.v1, ay * out.c, vy * out.c)
                                           : detail::arrival_times(px.d, px.v0, px.v1, ax * out.s, vx * out.s);
