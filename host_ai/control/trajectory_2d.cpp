@@ -604,10 +604,10 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     // A final velocity outside the velocity ellipse cannot be reached by any split: scale it
     // onto (just inside) the ellipse.
     const double ex = v1.x() / lim.max_vel_x_m_s, ey = v1.y() / lim.max_vel_y_m_s;
-    const double e = std::sqrt(ex * ex + ey * ey);
+    const double e2 = ex * ex + ey * ey;
     constexpr double kInside = 0.999;
-    if (e > kInside) {
-        v1 *= kInside / e;
+    if (e2 > kInside * kInside) {
+        v1 *= kInside / std::sqrt(e2);
         tr.final_velocity_clamped = true;
     }
 
