@@ -554,6 +554,31 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     return r;
 }
 
+// The acceleration limit A at which detail::solve_shape(d, v0, v1, A, v_max) takes exactly
+// `t_s` on one branch of its closed form: direction `dir` (+1 up, -1 down) and either the
+// triangle (peak below the cap) or the cruise. Only V is fixed (the rotation's search), so
+// with K = |v0| - V the brake time is K/A and the distance after it d - B/A:
+//   triangle: t A = K - su + 2 sqrt(D A + H)  -> a quadratic in A (the larger root),
+//   cruise:   t = D/V + N/A                    -> A = N / (t - D/V),
+// with D = dir d, H = hs - dir B, su = dir (u + v1), hs = (u^2 + v1^2)/2. NaN or a value
+// the caller rejects when the branch has no such A; the caller checks the branch.
+double acc_for_time(double d, double v0, double v1, double v_max, double t_s, double dir, bool cruise)
+{
+    double k = 0.0, u = v0, b = 0.0;
+    if (std::abs(v0) > v_max) {
+        k = std::abs(v0) - v_max;
+        u = v0 > 0.0 ? v_max : -v_max;
+        b = (v0 + u) * 0.5 * k;
+    }
+    const double hs = 0.5 * (u * u + v1 * v1), su = dir * (u + v1), dd = dir * d, bd = dir * b;
+    if (cruise)
+        return (k - (bd + v_max * v_max - hs) / v_max + 2.0 * v_max - su) / (t_s - dd / v_max);
+    // t^2 A^2 + (2 t c0 - 4 D) A + c0^2 - 4 H = 0 with c0 = su - k.
+    const double c0 = su - k, h = hs - bd;
+    const double disc = dd * dd - t_s * c0 * dd + t_s * t_s * h;
+    return (2.0 * dd - t_s * c0 + 2.0 * std::sqrt(disc)) / (t_s * t_s);
+}
+
 // A double in (0, inf): its bits as an unsigned integer lie in [1, bits of the largest
 // finite double] (zero, negative numbers, infinities and NaNs fall outside).
 SKUBA_BB_INLINE std::uint64_t limit_bits_minus_one(double x)
@@ -687,8 +712,27 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
         if (rot.total() > T) {
             tr.rotation_fits = false;
         } else {
+            // The smallest factor in closed form, on the branch (direction, triangle or
+            // cruise) of the full factor's profile, accepted when the profile there is on
+            // that branch and fits (the factor is then exact); else the bisection.
+            const double dir_full = rot.ramp1_acc > 0.0 ? 1.0 : -1.0;
+            const bool cruise_full = rot.cruise_s > 0.0;
+            bool exact = false;
+            for (int branch = 0; branch < 4 && !exact; ++branch) {
+                const bool cruise = cruise_full != ((branch & 1) != 0);
+                const double dir = branch < 2 ? dir_full : -dir_full;
+                const double a = acc_for_time(dth, w0, w1, wmax, T, dir, cruise) * (1.0 + 1e-12);
+                if (!(a > amax * f_lo && a < amax))
+                    continue;
+                const detail::Shape sh = detail::solve_shape(dth, w0, w1, a, wmax);
+                if (sh.total() <= T && (sh.ramp1_acc > 0.0) == (dir > 0.0) && (sh.cruise_s > 0.0) == cruise) {
+                    rot = sh;
+                    factor = a / amax;
+                    exact = true;
+                }
+            }
             double f_hi = 1.0; // invariant: f_hi fits, f_lo does not
-            for (int i = 0; i < opt.rot_iterations; ++i) {
+            for (int i = 0; i < opt.rot_iterations && !exact; ++i) {
                 const double f = 0.5 * (f_lo + f_hi);
                 const detail::Shape sh = detail::solve_shape(dth, w0, w1, amax * f, wmax);
                 if (sh.total() <= T) {
@@ -698,7 +742,8 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
                     f_lo = f;
                 }
             }
-            factor = f_hi;
+            if (!exact)
+                factor = f_hi;
         }
     }
     tr.rot_acc_factor = factor;

@@ -22,7 +22,9 @@
 // Rotation: the angle error is wrapped to (-pi, pi]; the angular profile starts at the
 // start's angular *velocity* and ends at the goal's (erratum 7), and its acceleration
 // limit is the smallest factor in [min_rot_acc_factor, 1] of the maximum that still ends
-// within the translation time (the paper's 0.1-step search, done as a bisection).
+// within the translation time (the paper's 0.1-step search): in closed form on the branch of
+// the 1D profile (direction, triangle or cruise) where the profile there is on that branch,
+// else a bisection.
 #pragma once
 
 #include <Eigen/Core>
@@ -83,7 +85,8 @@ struct Trajectory2DOptions {
     double sync_tolerance_s = 1e-3; // |t_x - t_y| accepted as synchronised
     SyncFallback fallback = SyncFallback::SlowFasterAxis;
     double min_rot_acc_factor = 0.1; // paper: factor from 0.1 to 1.0
-    int rot_iterations = 5;          // bisection steps of the rotation factor
+    int rot_iterations = 5;          // bisection steps of the rotation factor where the
+                                     // closed form does not apply
 };
 
 struct Command2D {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -276,6 +277,44 @@ TEST(Trajectory2D, RotationStartsAtAngularVelocityNotAngleAndFitsInsideTranslati
         EXPECT_GT(trajectory_1d_time(dth, 2.0, 0.0, lim.max_ang_acc_rad_s2 * smaller, lim.max_ang_vel_rad_s),
                   tr.translation_time_s);
     }
+}
+
+// The rotation's acceleration factor is the smallest that still ends within the translation
+// time: 1e-6 less and the rotation ends later (exact, from the closed form on the profile's
+// branch, or within the bisection's resolution where that does not apply).
+TEST(Trajectory2D, RotationFactorIsTheSmallestThatFitsOnSeededCases)
+{
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const Trajectory2DOptions opt;
+    int interior = 0, exact = 0;
+    for (int i = 0; i < 3000; ++i) {
+        Case2D c = random_case(rng, i % 2 == 1);
+        c.lim.max_ang_acc_rad_s2 = 5.0 + 20.0 * (0.5 + 0.5 * u(rng));
+        c.lim.max_ang_vel_rad_s = 2.0 + 6.0 * (0.5 + 0.5 * u(rng));
+        c.start.ang_vel_rad_s = 1.3 * c.lim.max_ang_vel_rad_s * u(rng); // also above the cap
+        c.goal.ang_vel_rad_s = i % 3 == 0 ? 0.0 : c.lim.max_ang_vel_rad_s * u(rng);
+        SCOPED_TRACE(::testing::Message() << "case " << i);
+        const Trajectory2D tr = trajectory_2d(c.start, c.goal, c.lim, opt);
+        if (!tr.rotation_fits || !(tr.rot_acc_factor > opt.min_rot_acc_factor) || !(tr.rot_acc_factor < 1.0))
+            continue;
+        ++interior;
+        const double dth = wrap_angle(c.goal.angle_rad - c.start.angle_rad);
+        const double w1 = std::clamp(c.goal.ang_vel_rad_s, -c.lim.max_ang_vel_rad_s, c.lim.max_ang_vel_rad_s);
+        const auto t_at = [&](double f) {
+            return trajectory_1d_time(dth, c.start.ang_vel_rad_s, w1, c.lim.max_ang_acc_rad_s2 * f,
+                                      c.lim.max_ang_vel_rad_s);
+        };
+        EXPECT_LE(tr.rot.total_time_s, tr.translation_time_s);
+        EXPECT_NEAR(t_at(tr.rot_acc_factor), tr.rot.total_time_s, 1e-9);
+        const double resolution = (1.0 - opt.min_rot_acc_factor) / (1 << opt.rot_iterations);
+        const bool below_fits_1e6 = t_at(tr.rot_acc_factor * (1.0 - 1e-6)) <= tr.translation_time_s;
+        exact += !below_fits_1e6;
+        EXPECT_GT(t_at(tr.rot_acc_factor - resolution), tr.translation_time_s);
+    }
+    EXPECT_GT(interior, 300);
+    EXPECT_GT(exact, interior * 9 / 10) << "the closed form should give the exact factor in most cases";
+    std::printf("%d cases with a factor inside (min, 1), %d exact to 1e-6\n", interior, exact);
 }
 
 TEST(Trajectory2D, RotationLongerThanTranslationUsesFullAngularAccelerationAndSaysSo)
