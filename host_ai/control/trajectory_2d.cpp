@@ -301,10 +301,12 @@ double earliest_common(const SearchAxis &px, const SearchAxis &py, const Limits2
 // Finds the split s = sin(alpha), c = cos(alpha) with t_x = t_y. t_x is non-increasing and
 // t_y non-decreasing in alpha when the start is within the split caps (larger limits never
 // make an axis slower). The search variable is u = log tan(alpha) (relative to the first
-// guess) and the function g(u) = log(t_x / t_y): an axis limited by its acceleration from
-// rest has log t = const - 1/2 log(share), one limited by its cruise const - log(share), so
-// g is nearly linear and a safeguarded secant / Illinois regula falsi on it needs few
-// steps from the rest-to-rest first guess. The search stays inside the splits whose caps
+// guess) and the function g(u) = 2 (t_x - t_y)/(t_x + t_y) = 2 tanh(log(t_x/t_y)/2): an
+// axis limited by its acceleration from rest has log t = const - 1/2 log(share), one
+// limited by its cruise const - log(share), so log(t_x/t_y) is nearly linear in u and g
+// is that to third order near the root, bounded far from it. The first step is Newton with
+// both axes' slopes in closed form from the rest-to-rest first guess, the next ones a
+// safeguarded secant / Illinois regula falsi. The search stays inside the splits whose caps
 // admit both final velocities. When the minimum times jump (erratum 7) the bracket closes
 // on the jump without |t_x - t_y| getting within the tolerance; then the faster axis is
 // slowed to the earliest common arrival time (candidates below).
@@ -346,10 +348,10 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     const SearchAxis &sx = px, &sy = py;
 #endif
     SyncResult r;
-    // w = tan(alpha) = exp(u); g = log(t_x / t_y) is 2 atanh((q - 1)/(q + 1)) from four
-    // terms of its series near q = 1 (only the search's guidance depends on it, the result
-    // is checked on t_x - t_y itself). With kSlope also g' = dg/du: with k = d log t /
-    // d log share per axis, d log s/du = c^2 and d log c/du = -s^2, so g' = k_x c^2 + k_y s^2.
+    // w = tan(alpha) = exp(u). With kSlope also g' = dg/du (0 otherwise): with k = d log t /
+    // d log share per axis, d log s/du = c^2 and d log c/du = -s^2, so d log(t_x/t_y)/du =
+    // k_x c^2 + k_y s^2. Only the search's guidance depends on g and g', the result is
+    // checked on t_x - t_y itself.
     double w_cur = 0.0, u_cur = 0.0;
     auto eval = [&](double u, auto slope_tag) SKUBA_BB_LAMBDA_INLINE {
         constexpr bool kSlope = decltype(slope_tag)::value;
@@ -376,16 +378,15 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         if (kSlope)
             gp = dtx / tx * (c * c) + dty / ty * (s * s);
 #endif
-        // (q - 1)/(q + 1) for q = tx/ty in (0.6, 1.6); outside (or for an infinite time),
-        // log q itself.
+        // The search function: 2 (t_x - t_y)/(t_x + t_y) = 2 tanh(log(t_x/t_y)/2), log(t_x/t_y)
+        // to third order and bounded (+-inf for an infinite time); its slope is
+        // (1 - z^2) times that of the log ratio.
         const double z = (tx - ty) / (tx + ty);
-        double g;
-        if (z > -0.25 && z < 3.0 / 13.0) {
-            const double z2 = z * z;
-            g = 2.0 * z * (1.0 + z2 * (1.0 / 3.0 + z2 * (0.2 + z2 * (1.0 / 7.0))));
-        } else {
-            g = log_search(tx / ty);
-        }
+        double g = 2.0 * z;
+        if (!(g == g))
+            g = tx > ty ? kInf : -kInf;
+        if (kSlope)
+            gp *= 1.0 - z * z;
         return Eval{u, g, s, c, tx, ty, gp};
     };
     using WithSlope = std::true_type;

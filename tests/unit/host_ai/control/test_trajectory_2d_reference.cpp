@@ -89,12 +89,13 @@ void expect_agrees(const Case2D &c, const Trajectory2DOptions &opt, Agreement &a
     ++a.cases;
     // With fewer steps than the default the two searches can run out of steps on different
     // cases (either way round): the status is compared only with the default budget.
-    if (opt.max_iterations < Trajectory2DOptions{}.max_iterations) {
+    const bool budget_limited = opt.max_iterations < Trajectory2DOptions{}.max_iterations;
+    if (budget_limited) {
         a.budget_status_differs += n.sync != r.sync;
     } else if (synchronised(r.sync)) {
         EXPECT_TRUE(synchronised(n.sync)) << to_string(n.sync) << " where the reference synchronised";
     }
-    if (r.sync != SyncStatus::Unsynchronised && opt.max_iterations >= Trajectory2DOptions{}.max_iterations) {
+    if (r.sync != SyncStatus::Unsynchronised && !budget_limited) {
         EXPECT_NE(n.sync, SyncStatus::Unsynchronised)
             << "reference " << to_string(r.sync) << " after " << r.iterations << " steps, this after "
             << n.iterations << ", |t_x - t_y| " << std::abs(n.x.total_time_s - n.y.total_time_s)
@@ -121,10 +122,10 @@ void expect_agrees(const Case2D &c, const Trajectory2DOptions &opt, Agreement &a
         a.worst_equal_translation_s =
             std::max(a.worst_equal_translation_s, std::abs(n.translation_time_s - r.translation_time_s));
     }
-    if (r.sync != SyncStatus::Unsynchronised && n.sync != SyncStatus::Unsynchronised && n.sync == r.sync) {
+    if (!budget_limited && r.sync != SyncStatus::Unsynchronised && n.sync != SyncStatus::Unsynchronised) {
         EXPECT_LE(n.translation_time_s, r.translation_time_s + kSlowedLaterBoundS);
+        a.worst_later_s = std::max(a.worst_later_s, n.translation_time_s - r.translation_time_s);
     }
-    a.worst_later_s = std::max(a.worst_later_s, n.translation_time_s - r.translation_time_s);
     a.worst_total_s = std::max(a.worst_total_s, std::abs(n.total_time_s - r.total_time_s));
     a.worst_translation_s =
         std::max(a.worst_translation_s, std::abs(n.translation_time_s - r.translation_time_s));
