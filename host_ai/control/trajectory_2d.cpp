@@ -325,15 +325,11 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     }
     const double ax = lim.max_acc_x_m_s2, ay = lim.max_acc_y_m_s2;
     const double vx = lim.max_vel_x_m_s, vy = lim.max_vel_y_m_s;
-    // First guess: equal rest-to-rest times, e_x / s = e_y / c with e = |d'| / A + 2 (v0 / A)^2:
-    // the distance d' counted from where the start velocity would stop, and a start velocity
-    // counted even when it would stop just at the goal (it still takes |v0| / (A share) to
-    // stop; the factor 2 took the fewest steps over the benchmark's cases, of 1/4 to 4).
-    // u is log tan(alpha) relative to it: u = 0 at w0 = tan(alpha_0).
-    const double ex =
-        std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 2.0 * (px.v0 * px.v0) / (ax * ax) + 1e-12;
-    const double ey =
-        std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 2.0 * (py.v0 * py.v0) / (ay * ay) + 1e-12;
+    // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
+    // distance counted from where the start velocity would stop. u is log tan(alpha)
+    // relative to it: u = 0 at w0 = tan(alpha_0).
+    const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
+    const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
     const double w0 = ex / ey;
     // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy, with a
     // margin above the relative error of exp_search (2e-8), so that the split evaluated

@@ -61,8 +61,7 @@ Case2D random_case(std::mt19937_64 &rng, bool nonzero_final_vel)
 
 struct Agreement {
     int cases = 0, identical = 0, both_equal_times = 0, slowed = 0;
-    int budget_status_differs = 0;                    // with fewer steps than the default: status differs
-    int other_root_later = 0, other_root_earlier = 0; // equal minimum times at another split
+    int budget_status_differs = 0; // with fewer steps than the default: status differs
     double worst_total_s = 0.0, worst_translation_s = 0.0, worst_split = 0.0;
     double worst_equal_translation_s = 0.0; // both with equal minimum times
     double worst_later_s = 0.0;             // translation time later than the reference's
@@ -73,14 +72,10 @@ struct Agreement {
 // about that tolerance. Checked: a reference that synchronised is not replaced by a
 // fallback; the axes arrive within the tolerance (exactly together when an axis is
 // slowed); with equal minimum times on both sides the translation times agree within the
-// tolerance, except where the two searches found different splits with equal minimum
-// times (a start above the split caps makes the times non-monotone in the split, so more
-// than one can exist): at most 1 in 2000 cases, and within kOtherRootBoundS either way;
-// otherwise (an axis slowed on either side: the result depends on where the search's
-// bracket closed on the jump) it is never later than the reference's by more than
+// tolerance, and otherwise (an axis slowed on either side: the result depends on where the
+// search's bracket closed on the jump) it is never later than the reference's by more than
 // kSlowedLaterBoundS.
 constexpr double kSlowedLaterBoundS = 5e-3;
-constexpr double kOtherRootBoundS = 0.05;
 
 bool synchronised(SyncStatus s)
 {
@@ -121,20 +116,13 @@ void expect_agrees(const Case2D &c, const Trajectory2DOptions &opt, Agreement &a
         EXPECT_LE(n.rot.total_time_s, n.translation_time_s + 1e-12);
     }
     EXPECT_NEAR(n.total_time_s, std::max(n.translation_time_s, n.rot.total_time_s), 1e-12);
-    const double later_s = n.translation_time_s - r.translation_time_s;
-    bool other_root = false;
     if (n.sync == SyncStatus::Synchronised && r.sync == SyncStatus::Synchronised) {
         ++a.both_equal_times;
-        if (std::abs(later_s) > opt.sync_tolerance_s) {
-            other_root = true;
-            ++(later_s > 0.0 ? a.other_root_later : a.other_root_earlier);
-            EXPECT_LE(std::abs(later_s), kOtherRootBoundS);
-        } else {
-            a.worst_equal_translation_s = std::max(a.worst_equal_translation_s, std::abs(later_s));
-        }
+        EXPECT_NEAR(n.translation_time_s, r.translation_time_s, opt.sync_tolerance_s);
+        a.worst_equal_translation_s =
+            std::max(a.worst_equal_translation_s, std::abs(n.translation_time_s - r.translation_time_s));
     }
-    if (!budget_limited && !other_root && r.sync != SyncStatus::Unsynchronised &&
-        n.sync != SyncStatus::Unsynchronised) {
+    if (!budget_limited && r.sync != SyncStatus::Unsynchronised && n.sync != SyncStatus::Unsynchronised) {
         EXPECT_LE(n.translation_time_s, r.translation_time_s + kSlowedLaterBoundS);
         a.worst_later_s = std::max(a.worst_later_s, n.translation_time_s - r.translation_time_s);
     }
@@ -147,15 +135,13 @@ void expect_agrees(const Case2D &c, const Trajectory2DOptions &opt, Agreement &a
 
 void report(const char *what, const Agreement &a)
 {
-    EXPECT_LE(a.other_root_later + a.other_root_earlier, a.cases / 2000);
-    std::printf(
-        "%s: %d cases (%d with another status within a smaller step budget), %d bit-identical, %d "
-        "with an axis slowed; both with equal minimum times: %d, translation times within %.3g s "
-        "(another such split: %d later, %d earlier); worst differences: total %.3g s, translation %.3g s "
-        "(at most %.3g s later), split %.3g\n",
-        what, a.cases, a.budget_status_differs, a.identical, a.slowed, a.both_equal_times,
-        a.worst_equal_translation_s, a.other_root_later, a.other_root_earlier, a.worst_total_s,
-        a.worst_translation_s, a.worst_later_s, a.worst_split);
+    std::printf("%s: %d cases (%d with another status within a smaller step budget), %d bit-identical, %d "
+                "with an axis slowed; both with equal minimum times: %d, "
+                "translation times within %.3g s; worst differences: total %.3g s, translation %.3g s "
+                "(at most %.3g s later), split %.3g\n",
+                what, a.cases, a.budget_status_differs, a.identical, a.slowed, a.both_equal_times,
+                a.worst_equal_translation_s, a.worst_total_s, a.worst_translation_s, a.worst_later_s,
+                a.worst_split);
 }
 
 TEST(SKUBA_REFERENCE_SUITE, ZeroFinalVelocityMeetsThePreviousSearchsContractWithin1msOnRandomCases)
