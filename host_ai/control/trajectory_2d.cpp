@@ -450,8 +450,10 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             lo.g = g_lo;
             hi.g = g_hi;
         } else {
-            // Not bracketed yet: secant through the last two points, or slope -3/4 (between the
-            // acceleration-limited -1/2 and the cruise-limited -1), then kept inside the bounds.
+            // Not bracketed yet: Newton at the first point (its slope in [-20, -0.05]), else
+            // the secant through the last two points stepped 5 % further, or slope -3/4
+            // (between the acceleration-limited -1/2 and the cruise-limited -1); then kept
+            // inside the bounds.
             double slope = -0.75, overshoot = 1.05;
             if (cur.gp < -0.05 && cur.gp > -20.0) {
                 slope = cur.gp; // Newton
