@@ -83,7 +83,7 @@ add_custom_command(
 add_custom_target(skuba_lcm_java ALL DEPENDS ${SKUBA_LCM_JAR})
 
 # The project's LCM bus for C++ programs (publish, subscribe, log in simulated time).
-add_library(skuba_bus STATIC bus/bus.cpp)
+add_library(skuba_bus STATIC bus/bus.cpp bus/outbox.cpp)
 target_include_directories(skuba_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skuba_bus PUBLIC skuba_lcm_cpp PkgConfig::LCM)
 target_compile_options(skuba_bus PRIVATE -Wall -Wextra -Werror)

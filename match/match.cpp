@@ -259,8 +259,9 @@ const char *match_usage()
            "  --url URL              LCM URL (default memq://: one deterministic process)\n"
            "  --ideal                no vision noise, no radio loss\n"
            "  --physics-per-tick N   ODE steps per 600 Hz firmware tick, 1..8 (default 1)\n"
-           "  --threads N            threads for the robots' firmware and plants, 1..64 (default 1);\n"
-           "                         the match is bit-identical for every N\n"
+           "  --threads N            threads for the robots' firmware and plants and, from 2, the two\n"
+           "                         AIs' frames side by side, 1..64 (default 1); the match is\n"
+           "                         bit-identical for every N\n"
            "  --help\n";
 }
 
@@ -394,10 +395,29 @@ Match::Match(const MatchOptions &options) : opt_(options), bus_(options.url)
         tc.our_goal_at_positive_x = (t == Team::Blue) == opt_.sim.blue_on_positive_half;
         tc.errt_seed = opt_.sim.world.seed + static_cast<std::uint64_t>(team_index(t)) * 1000;
         tc.measure_frame_time = false; // wall-clock figures would make the log irreproducible
+        tc.vision_in_frame = true;     // the vision handler's work in compute() too (ai_frames)
         teams_.push_back(std::make_unique<ai::TeamAI>(tc, bus_));
-        ai::TeamAI *team = teams_.back().get();
-        sim_->add_task(std::string("ai ") + std::string(team_name(t)), sim::clocks_per_period(60),
-                       [team, this](std::int64_t) { team->frame(sim_->now_s()); });
+    }
+    if (!teams_.empty()) {
+        // Every team's 60 Hz frame at the same instants, as one task (ai_frames).
+        sim_->add_task("ai", sim::clocks_per_period(60), [this](std::int64_t) { ai_frames(); });
+    }
+}
+
+void Match::ai_frames()
+{
+    // The teams' frames side by side on the simulator's pool (with --threads 2: the first
+    // team's on the calling thread, the second's on the worker), then their messages onto
+    // the bus in team order. A frame reads only its own TeamAI, which the bus changes only
+    // in handle_ready (on this thread, not during the region), and holds what it sends in
+    // its outbox, so each computes what it computes alone, and the bus gets the bytes in
+    // the order of frames run one after the other: the same run for every thread count.
+    // (Each takes in the vision messages held since its previous frame first, so the
+    // vision filter's and estimators' work runs in the region too: TeamConfig::vision_in_frame.)
+    const double t_s = sim_->now_s();
+    sim_->thread_pool().parallel_for(teams_.size(), [&](std::size_t i) { teams_[i]->compute(t_s); });
+    for (const auto &team : teams_) {
+        team->flush();
     }
 }
 

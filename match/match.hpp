@@ -100,6 +100,8 @@ private:
     bool finished() const;
     void start_game_controller();
     bool game_controller_failed();
+    // The AIs' frames due now: computed concurrently, published in team order.
+    void ai_frames();
 
     MatchOptions opt_;
     Bus bus_;

@@ -17,6 +17,7 @@
 #include "host_ai/vision/model_estimators.hpp"
 #include "host_ai/vision/vision_module.hpp"
 #include "lcm_types/bus/bus.hpp"
+#include "lcm_types/bus/outbox.hpp"
 #include "skuba/ai_debug_t.hpp"
 #include "skuba/ai_robot_debug_t.hpp"
 #include "skuba/radio_frame_t.hpp"
@@ -143,6 +144,25 @@ struct TeamAI::Impl {
 
     void on_vision(const vision_detection_t &msg)
     {
+        if (cfg.vision_in_frame && !vision_driven) {
+            held_vision.push_back(msg); // taken in by the next frame (take_in_vision)
+            return;
+        }
+        take_in_vision();
+        take_in(msg);
+    }
+
+    // The vision messages held since the previous frame, in the order they arrived.
+    void take_in_vision()
+    {
+        for (const vision_detection_t &m : held_vision) {
+            take_in(m);
+        }
+        held_vision.clear();
+    }
+
+    void take_in(const vision_detection_t &msg)
+    {
         ++counters.vision_frames;
         vision.add_detection(msg);
         const double t = msg.t_capture + cfg.vision.capture_time_offset_s;
@@ -157,6 +177,7 @@ struct TeamAI::Impl {
         if (vision_driven &&
             (!last_frame_s || t >= *last_frame_s + (1.0 - kJitterToleranceShare) / cfg.frame_rate_hz)) {
             run_frame(t);
+            outbox.publish_to(bus);
         }
     }
 
@@ -237,7 +258,9 @@ struct TeamAI::Impl {
     };
 
     TeamConfig cfg;
-    Bus &bus;
+    Bus &bus; // the handlers' and flush()'s only: a frame's messages go to the outbox
+    Outbox outbox;
+    std::vector<vision_detection_t> held_vision; // cfg.vision_in_frame: not yet taken in
     Frame frame_conv;
     VisionModule vision;
     GameStateTracker tracker;
@@ -557,7 +580,7 @@ void TeamAI::Impl::send(const RobotTask &task, const RadioCommand &rc, const Wor
     out.clear_faults = health.take_clear_request(task.id, utime * 1e-6);
     counters.telemetry = health.counters();
     const radio_frame_t rf = radio.encode(out, utime);
-    bus.publish(cmd_channel, rf);
+    outbox.add(cmd_channel, rf);
     ++counters.commands_sent;
     const Eigen::Vector3d sent =
         rc.stop ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rc.vx_m_s, rc.vy_m_s, rc.omega_rad_s);
@@ -591,6 +614,7 @@ ai_debug_t TeamAI::Impl::debug_header(const StrategyInput &in, std::int64_t utim
 void TeamAI::Impl::run_frame(double t_s)
 {
     const auto wall_start = std::chrono::steady_clock::now(); // informational only
+    take_in_vision(); // first: what the handler would have done before this frame
     last_frame_s = t_s;
     ++counters.frames;
     const std::int64_t utime = std::llround(t_s * 1e6);
@@ -631,7 +655,7 @@ void TeamAI::Impl::run_frame(double t_s)
             std::chrono::steady_clock::now() - wall_start);
         dbg.frame_time_us = static_cast<int32_t>(std::min<long long>(us_spent.count(), INT32_MAX));
     }
-    bus.publish(debug_channel, dbg);
+    outbox.add(debug_channel, dbg);
 }
 
 TeamAI::TeamAI(TeamConfig config, Bus &bus) : impl_(std::make_shared<Impl>(std::move(config), bus))
@@ -663,8 +687,20 @@ void TeamAI::frame(double t_s)
     if (!std::isfinite(t_s)) {
         throw std::invalid_argument("TeamAI::frame: time must be finite");
     }
+    compute(t_s);
+    flush();
+}
+
+void TeamAI::compute(double t_s)
+{
+    if (!std::isfinite(t_s)) {
+        throw std::invalid_argument("TeamAI::compute: time must be finite");
+    }
     impl_->run_frame(t_s);
 }
+
+void TeamAI::flush() { impl_->outbox.publish_to(impl_->bus); }
+std::size_t TeamAI::held_messages() const { return impl_->outbox.size(); }
 
 void TeamAI::set_vision_driven(bool on) { impl_->vision_driven = on; }
 bool TeamAI::vision_driven() const { return impl_->vision_driven; }

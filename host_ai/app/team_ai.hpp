@@ -18,6 +18,7 @@
 // frames and debug messages carry utime = t_s in microseconds.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -86,6 +87,13 @@ struct TeamConfig {
     // Start in normal play (FORCE_START) instead of HALT until the first referee message
     // (for runs without a game controller).
     bool start_running = false;
+    // Vision messages are taken in (the filter, the latency and ball-model estimators) at
+    // the start of the next frame instead of in the bus handler, so that their work runs
+    // in compute() (match/match.cpp runs the teams' compute side by side). The same
+    // results: only frames read what they change, and in the same order. The counters'
+    // vision figures and first/last_vision_time_s then count what frames took in.
+    // Not in vision-driven mode (the handler runs the frames there).
+    bool vision_in_frame = false;
     // Measure the wall time of each frame for ai_debug_t.frame_time_us (informational;
     // false writes 0, e.g. for byte-exact debug logs).
     bool measure_frame_time = true;
@@ -138,8 +146,21 @@ public:
     TeamAI &operator=(const TeamAI &) = delete;
 
     // Runs one AI frame at t_s (capture time base, s): estimate, strategy, control,
-    // radio, debug. Robots not seen by vision get no command.
+    // radio, debug. Robots not seen by vision get no command. The same as compute(t_s)
+    // followed by flush().
     void frame(double t_s);
+
+    // The frame in its two parts, so that several teams' frames can run at once
+    // (match/match.cpp). compute(t_s) does all of the frame's work and holds its messages
+    // (the radio commands in robot order, then the debug message) in this team's outbox:
+    // it reads only this TeamAI's own state (what the bus dispatched to it before) and
+    // changes nothing outside it, not the bus either. So compute() of different TeamAIs
+    // may run concurrently on different threads while no bus handler runs. flush()
+    // publishes the held messages on the bus in the order computed (on the bus's thread).
+    void compute(double t_s);
+    void flush();
+    // Messages computed and not yet flushed.
+    std::size_t held_messages() const;
 
     // Vision-driven mode: a frame runs (inside the vision handler, after the detection
     // is added) when a vision message arrives whose capture time is at least one frame

@@ -110,8 +110,12 @@ public:
     std::vector<FirmwareRobot> &robots() { return robots_; }
     FirmwareRobot *robot(Team team, int id);
     SimulationStats stats() const;
-    // Parallel regions of the robots' work so far (ThreadPool::regions), on any thread count.
+    // Parallel regions so far (ThreadPool::regions), on any thread count.
     std::uint64_t parallel_regions() const { return pool_->regions(); }
+    // The pool of the robots' work (SimulationConfig::threads), for a caller's task whose
+    // parts touch disjoint state (an in-process match's AI frames, match/match.cpp). Only
+    // from the calling thread: in a task or between run_until calls, never from a region.
+    ThreadPool &thread_pool() { return *pool_; }
 
 private:
     void physics_step(std::int64_t now_clocks);

@@ -12,7 +12,7 @@ skuba_gtest(test_hil_kicker SOURCES test_hil_kicker.cpp hil_rig.hpp hil_fixture.
 skuba_gtest(test_hil_determinism SOURCES test_hil_determinism.cpp hil_rig.hpp hil_fixture.hpp
   LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_threads SOURCES test_hil_threads.cpp
-  LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 900)
+  LIBS skuba_sim_fil skuba_ai_radio skuba_match LABELS hil TIMEOUT 900)
 skuba_gtest(test_hil_match SOURCES test_hil_match.cpp LIBS skuba_match LABELS hil TIMEOUT 900)
 skuba_gtest(test_hil_match_faults SOURCES test_hil_match_faults.cpp LIBS skuba_match skuba_fw_app skuba_fw_robot LABELS hil TIMEOUT 600)
 skuba_gtest(test_hil_sim_control SOURCES test_hil_sim_control.cpp LIBS skuba_sim_fil skuba_ai_radio LABELS hil TIMEOUT 600)

@@ -670,6 +670,70 @@ TEST(TeamAI, TwoTeamAIsOnOneBusWithTheSameInputsSendIdenticalRadioBytes)
     EXPECT_GT(moving, 100);
 }
 
+// compute() holds the frame's messages (the commands in robot order, then the debug
+// message) until flush(); with vision_in_frame the vision messages are taken in by the
+// next frame instead of the handler. Either way the bus gets the bytes of frame() with
+// the handler taking vision in, in the same order.
+TEST(TeamAI, ComputeHoldsTheFramesMessagesUntilFlushAndVisionInFrameSendsTheSameBytes)
+{
+    struct Run {
+        explicit Run(bool split) : bus("memq://"), sink(bus, Team::Blue), ai(config(split), bus) {}
+        static TeamConfig config(bool split)
+        {
+            TeamConfig c;
+            c.planner = PlannerChoice::Errt;
+            c.measure_frame_time = false;
+            c.vision_in_frame = split;
+            return c;
+        }
+        Bus bus;
+        Sink sink;
+        TeamAI ai;
+    };
+    Run direct(false), split(true);
+    for (Run *r : {&direct, &split}) {
+        publish_referee(r->bus, RefereeCommand::ForceStart, 1, 0, 0);
+        r->bus.handle_ready();
+    }
+    for (int k = 0; k < 90; ++k) {
+        const double t = k * kFrameS;
+        Scene s = three_blue_robots();
+        s.robots[1].pose = {-0.6 + 0.3 * t, 0.4 - 0.2 * t, 0.5 * t};
+        s.ball_m = {0.2 * t, -0.1 * t};
+        for (Run *r : {&direct, &split}) {
+            publish_vision(r->bus, s, t, k);
+            r->bus.handle_ready();
+        }
+        direct.ai.frame(t);
+        const std::size_t debug_before = split.sink.debug.size();
+        split.ai.compute(t);
+        EXPECT_EQ(split.bus.handle_ready(), 0) << "frame " << k; // nothing published yet
+        EXPECT_EQ(split.sink.debug.size(), debug_before);
+        if (k >= 3) { // tracks confirmed: a command per robot, then the debug message
+            EXPECT_EQ(split.ai.held_messages(), 4u) << "frame " << k;
+        }
+        split.ai.flush();
+        EXPECT_EQ(split.ai.held_messages(), 0u);
+        direct.bus.handle_ready();
+        split.bus.handle_ready();
+    }
+    EXPECT_EQ(split.ai.counters().vision_frames, direct.ai.counters().vision_frames);
+    ASSERT_GT(direct.sink.radio.size(), 200u);
+    ASSERT_EQ(split.sink.radio.size(), direct.sink.radio.size());
+    for (std::size_t i = 0; i < direct.sink.radio.size(); ++i) {
+        EXPECT_EQ(split.sink.radio[i].payload, direct.sink.radio[i].payload) << "command " << i;
+        EXPECT_EQ(split.sink.radio[i].utime, direct.sink.radio[i].utime) << "command " << i;
+    }
+    ASSERT_EQ(split.sink.debug.size(), direct.sink.debug.size());
+    for (std::size_t i = 0; i < direct.sink.debug.size(); ++i) {
+        std::vector<std::uint8_t> a(static_cast<std::size_t>(direct.sink.debug[i].getEncodedSize()));
+        std::vector<std::uint8_t> b(static_cast<std::size_t>(split.sink.debug[i].getEncodedSize()));
+        direct.sink.debug[i].encode(a.data(), 0, static_cast<int>(a.size()));
+        split.sink.debug[i].encode(b.data(), 0, static_cast<int>(b.size()));
+        EXPECT_EQ(a, b) << "debug message " << i;
+    }
+}
+
 // Closed loop: the robots of `team` in the scene follow the decoded commands. A command
 // takes effect delay_frames frames after it was sent (4 frames = 67 ms, about the AI's
 // 70 ms latency); the body velocity (robot frame) follows it with a first-order lag.
