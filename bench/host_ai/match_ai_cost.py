@@ -5,9 +5,10 @@
     bench/host_ai/match_ai_cost.py --profile callgrind.out.PID --simulated-s 53.6  # an existing profile
 
 Runs the match under valgrind --tool=callgrind (all of it is collected), then sums the
-inclusive cost of the AI's entry points: TeamAI::frame (the 60 Hz frame: strategy,
-control, radio, debug) and the TeamAI bus handlers (vision, referee, radio feedback: the
-vision filter and the model estimators). Instruction counts do not depend on the
+inclusive cost of the AI's entry points: TeamAI::compute and TeamAI::flush (the 60 Hz
+frame: strategy, control, radio, debug; in skuba-match also the vision filter and the model
+estimators, taken in at the frame's start) and the TeamAI bus handlers (vision, referee,
+radio feedback). Instruction counts do not depend on the
 machine's load, unlike wall-clock time (docs/performance.md, "The host AI in a match").
 """
 import argparse
@@ -29,7 +30,7 @@ PARTS = [
     ('VisionModule::estimate', r'^skuba::ai::VisionModule::estimate\('),
     ('StrategyModule::step', r'^skuba::ai::StrategyModule::step\('),
 ]
-FRAME = r'^skuba::ai::TeamAI::frame\(double\)$'
+FRAME = r'^skuba::ai::TeamAI::(compute\(double\)|flush\(\))$'  # TeamAI::frame calls both
 HANDLERS = (r'^std::_Function_handler<void \(skuba::(vision_detection_t|referee_t|radio_frame_t) const&\), '
             r'skuba::ai::TeamAI::TeamAI\(.*\{lambda.*_M_invoke')
 
@@ -87,6 +88,11 @@ def main():
     print(f'simulated: {sim_s:.1f} s')
     print(f'match: {total / sim_s / 1e6:.1f} M instructions per simulated second')
     print(f'AI: {ai / sim_s / 1e6:.1f} M (frame {frame / sim_s / 1e6:.1f} M, handlers {handlers / sim_s / 1e6:.1f} M)')
+    # With --threads 2 the two teams' TeamAI::compute run side by side (docs/performance.md,
+    # "The AIs side by side"); the rest of the match is the simulator's share and serial.
+    compute = pick(costs, r'^skuba::ai::TeamAI::compute\(double\)$')
+    print(f'in the AIs\' parallel region (TeamAI::compute): {compute / sim_s / 1e6:.1f} M; '
+          f'the rest of the match {(total - compute) / sim_s / 1e6:.1f} M')
     for label, pattern in PARTS:
         print(f'  {label:36s} {pick(costs, pattern) / sim_s / 1e6:7.1f} M')
 

@@ -42,6 +42,7 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (std::size_t i = 0; i < world_->robot_count(); ++i) {
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
+    to_host_.resize(robots_.size());
     rebuild_sensors(describe().realism);
 
     place_initial_formation();
@@ -235,8 +236,9 @@ void Simulation::main_boards(std::int64_t now_clocks)
     pending_.push_back(PendingTick{PendingTick::Kind::MainBoard, now_us, now_us});
 }
 
-void Simulation::run_pending(FirmwareRobot &r) const
+void Simulation::run_pending(FirmwareRobot &r)
 {
+    const PendingTick *main_tick = nullptr;
     for (const PendingTick &p : pending_) {
         switch (p.kind) {
         case PendingTick::Kind::Physics:
@@ -245,11 +247,15 @@ void Simulation::run_pending(FirmwareRobot &r) const
             break;
         case PendingTick::Kind::MainBoard:
             r.main_board_tick(p.now_us);
+            main_tick = &p;
             break;
         case PendingTick::Kind::KickerBoard:
             r.kicker_board_tick(p.now_us);
             break;
         }
+    }
+    if (main_tick != nullptr) {
+        radio_to_host(r, main_tick->now_us);
     }
 }
 
@@ -261,7 +267,7 @@ void Simulation::finish_pending()
     pending_.clear();
     for (const PendingTick &p : done) {
         if (p.kind == PendingTick::Kind::MainBoard) {
-            transmit_radio(p.now_us);
+            publish_to_host(p.now_us);
         }
     }
 }
@@ -275,29 +281,38 @@ void Simulation::flush_pending()
     finish_pending();
 }
 
-void Simulation::transmit_radio(std::int64_t now_us)
+void Simulation::radio_to_host(FirmwareRobot &r, std::int64_t now_us)
 {
-    // In robot order: what the robots sent, onto the bus at the tick's instant.
+    // Robot r's link only (its own channel, generator and outbox): what its main board
+    // sent at now_us onto the channel to the host, and the frames that reach the host by
+    // then, encoded for the bus.
+    RadioLink &link = *links_[r.index()];
+    std::vector<uint8_t> tx = r.radio_transmit();
+    if (!tx.empty()) {
+        link.to_host.send(now_us, std::move(tx));
+    }
+    const RobotPlant &p = world_->robot(r.index());
+    Outbox &out = to_host_[r.index()];
+    for (RadioDelivery &d : link.to_host.receive(now_us)) {
+        skuba::radio_frame_t f;
+        f.utime = d.time_us;
+        f.team = static_cast<int8_t>(p.team());
+        f.robot_id = static_cast<int8_t>(p.id());
+        f.direction = skuba::radio_frame_t::DIR_ROBOT_TO_HOST;
+        f.sequence = static_cast<int32_t>(d.sequence);
+        f.payload = std::move(d.payload);
+        f.length = static_cast<int16_t>(f.payload.size());
+        out.add(channel::radio_feedback(p.team()), f);
+    }
+}
+
+void Simulation::publish_to_host(std::int64_t now_us)
+{
+    // In robot order: what reached the host, onto the bus at the tick's instant.
     const std::int64_t bus_time = bus_.time();
     bus_.set_time(now_us);
-    for (auto &r : robots_) {
-        RadioLink &link = *links_[r.index()];
-        std::vector<uint8_t> tx = r.radio_transmit();
-        if (!tx.empty()) {
-            link.to_host.send(now_us, std::move(tx));
-        }
-        const RobotPlant &p = world_->robot(r.index());
-        for (const RadioDelivery &d : link.to_host.receive(now_us)) {
-            skuba::radio_frame_t f;
-            f.utime = d.time_us;
-            f.team = static_cast<int8_t>(p.team());
-            f.robot_id = static_cast<int8_t>(p.id());
-            f.direction = skuba::radio_frame_t::DIR_ROBOT_TO_HOST;
-            f.sequence = static_cast<int32_t>(d.sequence);
-            f.payload = d.payload;
-            f.length = static_cast<int16_t>(f.payload.size());
-            bus_.publish(channel::radio_feedback(p.team()), f);
-        }
+    for (Outbox &out : to_host_) {
+        out.publish_to(bus_);
     }
     bus_.set_time(bus_time);
 }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "lcm_types/bus/bus.hpp"
+#include "lcm_types/bus/outbox.hpp"
 #include "sim/camera.hpp"
 #include "sim/fil/fil_robot.hpp"
 #include "sim/fil/scheduler.hpp"
@@ -134,12 +135,17 @@ private:
         std::int64_t now_us = 0;   // the tick's instant; the physics step's end
         std::int64_t start_us = 0; // the physics step's start
     };
-    void run_pending(FirmwareRobot &r) const;
-    // After run_pending on every robot: what the main boards sent, onto the bus at their
-    // tick's instant, in robot order (as a tick at its instant sends it).
+    // Robot r's queue, in order; after a main-board tick, its radio's side towards the
+    // host (radio_to_host).
+    void run_pending(FirmwareRobot &r);
+    // After run_pending on every robot: what reached the host from the main boards, onto
+    // the bus at their tick's instant, in robot order (as a tick at its instant sends it).
     void finish_pending();
     void flush_pending();
-    void transmit_radio(std::int64_t now_us);
+    // What robot r's main board sent at now_us onto its channel to the host, and the frames
+    // that reach the host by then, into to_host_[r] (touches robot r's link only).
+    void radio_to_host(FirmwareRobot &r, std::int64_t now_us);
+    void publish_to_host(std::int64_t now_us);
     void main_boards(std::int64_t now_clocks);
     void kicker_boards(std::int64_t now_clocks);
     // fn on every robot, on the pool (each call touches only its robot).
@@ -172,6 +178,7 @@ private:
     std::size_t replay_next_ = 0;
     bool replaying_ = false;
     std::vector<PendingTick> pending_;
+    std::vector<Outbox> to_host_; // by robot index: radio frames for the bus (radio_to_host)
 };
 
 } // namespace skuba::sim
