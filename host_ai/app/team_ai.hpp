@@ -10,8 +10,9 @@
 //
 // Inputs arrive through the Bus: SKUBA_VISION, SKUBA_REFEREE, SKUBA_RADIO_FB_<TEAM>
 // (decoded feedback is republished on SKUBA_FEEDBACK_<TEAM>). Frames run either when
-// the caller calls frame(t) (the simulator's in-process mode) or, in vision-driven mode,
-// from the vision handler. Decisions depend only on message contents and the times
+// the caller calls frame(t) (the simulator's in-process mode; or compute(t) and flush(),
+// its two halves, to run several teams' frames at once) or, in vision-driven mode, from
+// the vision handler. Decisions depend only on message contents and the times
 // passed in, never on the wall clock (ai_debug_t.frame_time_us is informational).
 //
 // Times: frame(t_s) takes t_s in the vision capture time base (t_capture, s); radio
