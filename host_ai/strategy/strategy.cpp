@@ -176,7 +176,28 @@ std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vec
     }
     const double mid = 0.5 * (widest->lo + widest->hi);
     const double y = from.y() + std::tan(mid) * (gx - from.x());
-    return ShotTarget{Eigen::Vector2d(gx, y), widest->hi - widest->lo};
+    // An edge no robot narrowed is the post's (the narrowed ones differ from it).
+    const double post_lo = std::atan2(to_lo.y(), to_lo.x()), post_hi = std::atan2(to_hi.y(), to_hi.x());
+    return ShotTarget{Eigen::Vector2d(gx, y), widest->hi - widest->lo, widest->lo, widest->hi,
+                      widest->lo == post_lo,  widest->hi == post_hi};
+}
+
+double shot_aim_rad(const ShotTarget &shot, double margin_rad)
+{
+    const double width = shot.hi_rad - shot.lo_rad;
+    const double mid = 0.5 * (shot.lo_rad + shot.hi_rad);
+    if (shot.lo_is_post == shot.hi_is_post || width < 4.0 * margin_rad) {
+        return mid;
+    }
+    return shot.lo_is_post ? shot.lo_rad + margin_rad : shot.hi_rad - margin_rad;
+}
+
+bool heading_in_gap(const ShotTarget &shot, double heading_rad, double margin_rad)
+{
+    const double m = std::min(margin_rad, 0.25 * (shot.hi_rad - shot.lo_rad));
+    // The gap's headings are those of rays towards +x (|angle| < pi/2): no wrap-around.
+    const double h = wrap_angle(heading_rad);
+    return h >= shot.lo_rad + m && h <= shot.hi_rad - m;
 }
 
 bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,
@@ -586,9 +607,11 @@ void StrategyModule::assign_roles(const StrategyInput &in, std::vector<RobotTask
     attacker_id_ = in.own[best].id;
     tasks[best].role = Role::Attacker;
     free.erase(std::find(free.begin(), free.end(), best));
-    // The rest: defenders first (two of four), then markers while opponents threaten in
+    // The rest: defenders first (cfg_.defenders of three or more), then markers while opponents threaten in
     // our half, then supporters positioned for passes.
-    const size_t n_def = free.size() >= 3 ? 2 : std::min<size_t>(free.size(), 1);
+    const size_t n_def = free.size() >= 3
+                             ? std::min(static_cast<size_t>(std::max(cfg_.defenders, 1)), free.size())
+                             : std::min<size_t>(free.size(), 1);
     size_t threats = 0;
     const RobotView *nearest_opp = nullptr;
     for (const RobotView &o : in.opponents) {
@@ -923,10 +946,21 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
                               std::max(len - 0.5, first + f.robot_radius_m + 0.1), cfg_.chip_angle_rad,
                               cfg_.max_chip_speed_m_s);
     };
+    // A shot goes at the rules' top speed less the margin, towards the corner away from
+    // the robot that bounds the gap (shot_aim_rad); it is fired only with the heading
+    // inside the gap (below).
+    const double shot_speed =
+        std::min(cfg_.shot_speed_m_s, cfg_.rules.max_ball_speed_m_s - cfg_.rules.speed_margin_m_s);
+    const auto shot_point = [&](const ShotTarget &s) {
+        const double a = shot_aim_rad(s, cfg_.shot_post_margin_rad);
+        return Eigen::Vector2d(f.half_length_m(), b.y() + std::tan(a) * (f.half_length_m() - b.x()));
+    };
+    bool shooting = false;
     if (may_shoot && shot && shot->open_angle_rad >= cfg_.shoot_min_open_rad) {
-        aim = shot->point_m;
+        aim = shot_point(*shot);
         kick = KickKind::Flat;
-        speed = std::min(cfg_.shot_speed_m_s, cfg_.max_kick_speed_m_s);
+        speed = shot_speed;
+        shooting = true;
         t.note = "shoot";
     } else {
         double best_open = -1.0;
@@ -964,9 +998,10 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
                 t.note = "pass";
             }
         } else if (may_shoot && shot) {
-            aim = shot->point_m; // a narrow gap: better than nothing
+            aim = shot_point(*shot); // a narrow gap: better than nothing
             kick = KickKind::Flat;
-            speed = std::min(cfg_.shot_speed_m_s, cfg_.max_kick_speed_m_s);
+            speed = shot_speed;
+            shooting = true;
             t.note = "shoot (narrow)";
         } else if (const auto c = may_shoot ? chip_over(aim) : std::nullopt) {
             kick = KickKind::Chip;
@@ -1016,6 +1051,7 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
         // Turned away from the aim: free the ball softly along the wall instead.
         kick = KickKind::Flat;
         speed = 2.0;
+        shooting = false;
         t.note += " (along the wall)";
     }
     u = *dir;
@@ -1093,9 +1129,12 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
         u = poke;
         kick = KickKind::Flat;
         speed = std::min(speed, 3.0);
+        shooting = false;
         t.note += " (spot taken: poke)";
     }
 
+    // Shots go at their own speed, the rest at most max_kick_speed_m_s.
+    const double kick_cap = shooting ? shot_speed : cfg_.max_kick_speed_m_s;
     const Eigen::Vector2d behind = b - u * (reach + 0.06);
     const Eigen::Vector2d rel = me.pos_m - b;
     const double along = rel.dot(-u); // how far behind the ball
@@ -1111,7 +1150,7 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
         t.avoid_ball = false;
         if (facing_err < 0.8) {
             t.kick = kick;
-            t.kick_speed_m_s = std::min(speed, cfg_.max_kick_speed_m_s);
+            t.kick_speed_m_s = std::min(speed, kick_cap);
             t.dribbler = 0.3;
         } else {
             t.kick = KickKind::None;
@@ -1136,8 +1175,13 @@ void StrategyModule::attacker_task(const StrategyInput &in, const RobotView &me,
         t.avoid_ball = false;
         t.dribbler = 0.5;
         t.max_speed_m_s = std::min(t.max_speed_m_s, 0.8); // meet the ball gently
-        t.kick = facing_err < 0.12 ? kick : KickKind::None;
-        t.kick_speed_m_s = std::min(speed, cfg_.max_kick_speed_m_s);
+        // A shot only with the heading inside the gap (0.12 rad off the aim, the old
+        // tolerance, is about the whole gap seen from 3 m); other kicks within 0.12 rad.
+        const bool fire = shooting ? (heading_in_gap(*shot, me.theta_rad, cfg_.shot_fire_margin_rad) ||
+                                      facing_err < cfg_.shot_fire_margin_rad)
+                                   : facing_err < 0.12;
+        t.kick = fire ? kick : KickKind::None;
+        t.kick_speed_m_s = std::min(speed, kick_cap);
         t.kick_on_breakbeam = true;
     } else {
         t.target_m = behind;

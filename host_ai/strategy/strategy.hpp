@@ -114,10 +114,25 @@ struct StrategyConfig {
     FieldGeometry field;
     MotionMargins margins; // shared with the planner (ControlConfig::margins)
     RuleNumbers rules;
-    double attacker_hysteresis = 0.8;     // a new attacker must reach the ball in this share of the time
-    double placer_hysteresis = 0.4;       // the same for our placer during our ball placement
-    double shoot_min_open_rad = 0.04;     // below this open angle, pass instead if possible
-    double shot_speed_m_s = 4.5;          // flat shots: the kicker exceeded 6.5 m/s when asked 5.5
+    // Field robots that defend at the defence area once three or more are free (besides
+    // the goalie and the attacker; one with fewer). One, not two: with the goalie and two
+    // defenders covering it, the goal was shut from most places (shots were rare and
+    // skuba-ai against itself scored a median 2 goals a match); the second joins the
+    // markers and supporters (docs/host_ai.md).
+    int defenders = 1;
+    double attacker_hysteresis = 0.8; // a new attacker must reach the ball in this share of the time
+    double placer_hysteresis = 0.4;   // the same for our placer during our ball placement
+    double shoot_min_open_rad = 0.04; // below this open angle, pass instead if possible
+    // Flat shots: as fast as the rules let (6.5 m/s less the margin; the radio command
+    // takes the robot's own speed off too, host_ai/app/team_ai.cpp), so that a goalie has
+    // the least time. The kick power comes from the solenoid model
+    // (host_ai/calibration/kicker_model.hpp), exact for a charged capacitor, slower
+    // for a less charged one, never faster.
+    double shot_speed_m_s = 6.2;
+    // Shots aim this far inside the post away from the goalie (shot_aim_rad) and fire only
+    // when the robot's heading lies inside the gap by shot_fire_margin_rad (heading_in_gap).
+    double shot_post_margin_rad = 0.03;
+    double shot_fire_margin_rad = 0.012;
     double pass_arrival_speed_m_s = 1.5;  // ball speed wanted at the receiver
     double ball_rolling_decel_m_s2 = 0.4; // when StrategyInput has no estimate
     double max_kick_speed_m_s = 5.0;      // what we ever ask for (rules: 6.5 m/s)
@@ -179,13 +194,29 @@ double receive_score(const StrategyConfig &cfg, const Eigen::Vector2d &p, const 
                      const std::vector<RobotView> &opponents);
 
 // The widest gap of the opponent goal as seen from `from`, with the opponents as
-// circles; nullopt when the whole goal is covered.
+// circles; nullopt when the whole goal is covered. point_m: the gap's middle on the goal
+// line; lo_rad < hi_rad: the gap's edges (headings from `from`), each a post (less the
+// ball's radius) or a robot's edge (its radius and the ball's).
 struct ShotTarget {
     Eigen::Vector2d point_m;
     double open_angle_rad;
+    double lo_rad = 0.0;
+    double hi_rad = 0.0;
+    bool lo_is_post = false;
+    bool hi_is_post = false;
 };
 std::optional<ShotTarget> best_shot(const FieldGeometry &field, const Eigen::Vector2d &from,
                                     const std::vector<RobotView> &opponents);
+
+// Where in a shot's gap to aim (a heading from the shot's origin): away from the robot
+// that bounds the gap, `margin_rad` inside the post on the other side (the corner a
+// goalie has the farthest to go to); the gap's middle when both edges are posts or both
+// robots, or when the gap is narrower than 4 margins.
+double shot_aim_rad(const ShotTarget &shot, double margin_rad);
+
+// True when a ball kicked along `heading_rad` from the shot's origin goes through the
+// gap with `margin_rad` to spare on each side (at most a quarter of the gap).
+bool heading_in_gap(const ShotTarget &shot, double heading_rad, double margin_rad);
 
 // True when a ball from `a` to `b` passes no opponent closer than robot + ball radius.
 bool lane_clear(const FieldGeometry &field, const Eigen::Vector2d &a, const Eigen::Vector2d &b,

@@ -187,6 +187,43 @@ TEST(HilAiSkills, TheGoalieStopsA4mpsShotFrom3mAimedInsideThePosts)
     }
 }
 
+// The shot: at the rules' top speed less the margin, into the corner away from the robot
+// that bounds the gap (a keeper standing a little off the goal's middle), fired only
+// with the heading inside the gap.
+TEST(HilAiSkills, AShotFrom2p5mGoesInTheCornerAwayFromTheKeeperAbove5p5AndBelow6p5mps)
+{
+    AiScene s(2, 1);
+    s.place(Team::Blue, 0, -4.3, 0.0);
+    s.place(Team::Blue, 1, 1.6, 0.0, 0.0);
+    s.place(Team::Yellow, 0, 4.35, -0.12, kPi);
+    s.ball({2.0, 0.0});
+    // STOP first until the kicker's capacitor is charged (about 2 s from empty; in a match
+    // it always is): the attacker waits 0.6 m behind the ball.
+    s.referee(static_cast<std::int8_t>(skuba::referee_t::COMMAND_STOP));
+    s.sim->advance(3.0);
+    s.referee(kForceStart);
+    double top_m_s = 0.0;
+    bool goal = false;
+    double goal_y_m = 0.0;
+    while (s.sim->now_s() < 9.0 && !goal) {
+        s.sim->advance(0.01);
+        top_m_s = std::max(top_m_s, s.ball_vel().norm());
+        const Vector2d b = s.ball();
+        if (b.x() > 4.5 + 0.0215 && std::abs(b.y()) < 0.5) {
+            goal = true;
+            goal_y_m = b.y();
+        }
+    }
+    std::printf("goal %d at y = %.2f m after %.2f s, top ball speed %.2f m/s\n", goal, goal_y_m,
+                s.sim->now_s(), top_m_s);
+    EXPECT_TRUE(goal) << s.note(1);
+    EXPECT_GT(top_m_s, 5.5); // a shot at 6.2 m/s, not a pass
+    EXPECT_LT(top_m_s, 6.5); // the rules' ball speed
+    // The gap above the keeper (aimed 0.03 rad inside the post, 0.40 m; fired once the
+    // heading is inside the gap by 0.012 rad while the robot still turns towards the aim).
+    EXPECT_GT(goal_y_m, 0.15);
+}
+
 // The placer pulls the ball 2.8 m (it loses it sideways a few times on the way and takes
 // it again), lets go, and backs off; the rule allows 30 s.
 TEST(HilAiSkills, OurBallPlacementPutsTheBallWithin0p15mAndLeavesItWithinTheRules30s)

@@ -274,7 +274,7 @@ TEST(TeamAI, AttackerVelocityInRobotFramePointsTowardsBallWithin20Degrees)
     EXPECT_LT(v_robot.y(), 0.0);
 }
 
-TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower22For4p5mpsAndDribbler6000Rpm)
+TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower45For6p2mpsAndDribbler6000Rpm)
 {
     Bus bus("memq://");
     Sink sink(bus, Team::Blue);
@@ -289,11 +289,12 @@ TEST(TeamAI, LinedUpAttackerArmsFlatKickAtPower22For4p5mpsAndDribbler6000Rpm)
     const radio_frame_t &f = sink.radio.back();
     ASSERT_EQ(f.robot_id, 1);
     const radio_command_t c = decode(f);
-    // Strategy: shot at 4.5 m/s, dribbler 0.5. Mapping: the solenoid's pulse for 4.5 m/s,
-    // 0.0846 of the longest (KickerModel), 0.0846 * 255 = 21.6; 0.5 * 12000 rpm.
+    // Strategy: shot at 6.5 - 0.3 m/s (the robot at rest), dribbler 0.5. Mapping: the
+    // solenoid's pulse for 6.2 m/s, 0.178 of the longest (KickerModel), 0.178 * 255 = 45.3;
+    // 0.5 * 12000 rpm.
     EXPECT_EQ(c.kick_device, RADIO_KICK_STRAIGHT);
     EXPECT_EQ(c.kick_trigger, RADIO_TRIGGER_BREAKBEAM);
-    EXPECT_EQ(c.kick_power, 22);
+    EXPECT_EQ(c.kick_power, 45);
     EXPECT_EQ(c.dribbler_rpm, 6000);
     EXPECT_TRUE(c.charge_enable);
     EXPECT_EQ(entry(sink.debug.back(), 1)->kick, 1);

@@ -46,10 +46,21 @@ TEST(Strategy, SixRobotsGetOneGoalieOneAttackerAndDefendersAndSupporters)
     auto n = count_roles(tasks);
     EXPECT_EQ(n[Role::Goalie], 1);
     EXPECT_EQ(n[Role::Attacker], 1);
-    EXPECT_EQ(n[Role::Defender], 2);
-    EXPECT_EQ(n[Role::SupportAttacker], 2);
+    EXPECT_EQ(n[Role::Defender], 1);
+    EXPECT_EQ(n[Role::SupportAttacker], 3);
     EXPECT_EQ(tasks[0].role, Role::Goalie);   // the referee's goalie id
     EXPECT_EQ(tasks[1].role, Role::Attacker); // nearest to the ball (1.1 m)
+    EXPECT_EQ(tasks[4].role, Role::Defender); // nearest to our goal of the rest
+    // Two defenders when configured so: the two nearest to our goal.
+    StrategyConfig two;
+    two.defenders = 2;
+    StrategyModule s2(two);
+    const auto tasks2 = s2.step(six_robots(Play::Running));
+    n = count_roles(tasks2);
+    EXPECT_EQ(n[Role::Defender], 2);
+    EXPECT_EQ(n[Role::SupportAttacker], 2);
+    EXPECT_EQ(tasks2[2].role, Role::Defender);
+    EXPECT_EQ(tasks2[4].role, Role::Defender);
 }
 
 TEST(Strategy, AttackerRoleDoesNotFlapBetweenTwoRobotsAtNearlyEqualDistance)
@@ -156,6 +167,77 @@ TEST(Strategy, ShotAimsAtTheOpenSideOfTheGoal)
            RobotView{2, {4.3, -0.22}, 0, {0, 0}, false}, RobotView{3, {4.3, 0.42}, 0, {0, 0}, false},
            RobotView{4, {4.3, -0.42}, 0, {0, 0}, false}};
     EXPECT_FALSE(best_shot(f, Eigen::Vector2d(2.5, 0.0), opp).has_value());
+}
+
+TEST(Strategy, ShotGapKnowsWhichEdgeIsAPostAndAimsAtTheCornerAwayFromTheGoalie)
+{
+    FieldGeometry f; // goal at x = 4.5, |y| <= 0.5
+    // The goalie on the goal line 0.1 m above the centre: the lower gap is the widest,
+    // bounded by the lower post and the goalie.
+    const Eigen::Vector2d from(2.5, 0.0);
+    std::vector<RobotView> opp = {RobotView{0, {4.4, 0.1}, 0.0, {0.0, 0.0}, false}};
+    const auto shot = best_shot(f, from, opp);
+    ASSERT_TRUE(shot.has_value());
+    EXPECT_TRUE(shot->lo_is_post);
+    EXPECT_FALSE(shot->hi_is_post);
+    EXPECT_NEAR(shot->hi_rad - shot->lo_rad, shot->open_angle_rad, 1e-12);
+    const double post = f.goal_width_m / 2.0 - f.ball_radius_m;
+    EXPECT_NEAR(shot->lo_rad, std::atan2(-post, 2.0), 1e-12);
+    // 0.03 rad inside the lower post: on the goal line 2 m away, 6 cm above the post
+    // less the ball's radius, and farther from the goalie than the gap's middle.
+    const double aim = shot_aim_rad(*shot, 0.03);
+    const double y_m = std::tan(aim) * 2.0;
+    EXPECT_NEAR(y_m, std::tan(std::atan2(-post, 2.0) + 0.03) * 2.0, 1e-12);
+    EXPECT_LT(y_m, shot->point_m.y() - 0.1);
+    EXPECT_GT(y_m, -post);
+    // An empty goal (both edges posts): the middle.
+    const auto open = best_shot(f, from, {});
+    ASSERT_TRUE(open.has_value());
+    EXPECT_TRUE(open->lo_is_post && open->hi_is_post);
+    EXPECT_NEAR(shot_aim_rad(*open, 0.03), 0.0, 1e-12);
+    // A gap narrower than four margins: the middle.
+    EXPECT_NEAR(shot_aim_rad(*shot, shot->open_angle_rad / 3.0), 0.5 * (shot->lo_rad + shot->hi_rad), 1e-12);
+}
+
+TEST(Strategy, AHeadingFiresAShotOnlyInsideTheGapByTheMargin)
+{
+    ShotTarget s{Eigen::Vector2d(4.5, 0.0), 0.2, -0.1, 0.1, true, true};
+    EXPECT_TRUE(heading_in_gap(s, 0.0, 0.02));
+    EXPECT_TRUE(heading_in_gap(s, 0.079, 0.02));
+    EXPECT_FALSE(heading_in_gap(s, 0.081, 0.02));           // within 0.02 rad of the edge
+    EXPECT_FALSE(heading_in_gap(s, -0.15, 0.02));           // outside the gap
+    EXPECT_FALSE(heading_in_gap(s, kPi, 0.02));             // the other way
+    EXPECT_TRUE(heading_in_gap(s, 2.0 * kPi + 0.05, 0.02)); // headings are wrapped
+    // A narrow gap: a quarter of it to spare at most, so its middle half still fires.
+    ShotTarget narrow{Eigen::Vector2d(4.5, 0.0), 0.04, 0.0, 0.04, false, true};
+    EXPECT_TRUE(heading_in_gap(narrow, 0.015, 0.02));
+    EXPECT_FALSE(heading_in_gap(narrow, 0.005, 0.02));
+}
+
+TEST(Strategy, AShotIsAskedAtTheRulesTopSpeedLessTheMarginAndFiredOnlyInsideTheGap)
+{
+    StrategyModule s;
+    StrategyInput in = six_robots(Play::Running);
+    in.ball_m = {2.5, 0.0};
+    in.opponents.push_back(RobotView{0, {4.4, 0.1}, kPi, {0.0, 0.0}, false});
+    const auto shot = best_shot(s.config().field, in.ball_m, in.opponents);
+    ASSERT_TRUE(shot.has_value());
+    const double aim = shot_aim_rad(*shot, s.config().shot_post_margin_rad);
+    // Lined up behind the ball towards the aim: shoots at 6.5 - 0.3 m/s.
+    in.own[1].theta_rad = aim;
+    in.own[1].pos_m = in.ball_m - 0.14 * Eigen::Vector2d(std::cos(aim), std::sin(aim));
+    auto t = s.step(in)[1];
+    ASSERT_EQ(t.role, Role::Attacker);
+    EXPECT_EQ(t.note, "shoot");
+    EXPECT_EQ(t.kick, KickKind::Flat);
+    EXPECT_NEAR(t.kick_speed_m_s, 6.2, 1e-9);
+    EXPECT_NEAR(t.target_theta_rad, aim, 1e-9);
+    // Facing 0.05 rad below the aim: still lined up (0.15 rad), but the ray passes
+    // outside the lower post: no kick yet.
+    in.own[1].theta_rad = shot->lo_rad - 0.02;
+    t = s.step(in)[1];
+    EXPECT_FALSE(t.avoid_ball);
+    EXPECT_EQ(t.kick, KickKind::None);
 }
 
 TEST(Strategy, AttackerPassesToAnOpenSupporterWhenTheGoalIsClosed)
