@@ -148,39 +148,58 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
     // cached decays), then for each lag the response inside the segment that holds
     // t_mid - lag: its decay exp(-(t_mid - lag - t_k) / tau) computed at the segment's
     // first (smallest) lag, then at each next lag, step_s earlier, times exp(step_s / tau).
+    // Which segment holds each lag does not depend on tau: the lags are split once into
+    // runs of one segment each (the same times, compared the same way), and every tau
+    // walks the runs.
     const auto &c = r.commands;
     const std::size_t stride = static_cast<std::size_t>(n_taus_ + 1);
+    runs_.clear();
+    {
+        std::size_t k = c.size() - 1;
+        for (int i = 0; i < n_lags_; ++i) {
+            const double t_cmd = t_mid - (params_.min_s + params_.step_s * i);
+            while (k > 0 && c[k].t_s > t_cmd) {
+                --k;
+            }
+            const bool held = c[k].t_s <= t_cmd;
+            if (runs_.empty() || runs_.back().k != k || runs_.back().held != held) {
+                runs_.push_back(Run{i, i, k, held, -(t_cmd - c[k].t_s)});
+            }
+            runs_.back().end = i + 1;
+        }
+    }
+    // The segments the lags fall in end at the first run's; later starts are not needed.
+    const std::size_t k_last = runs_.front().k;
     start_.resize(c.size());
+    const double unheld = (Vector2d::Zero() - v_obs).squaredNorm(); // before the first command
     for (int j = 0; j < n_taus_; ++j) {
         const double tau = candidate_tau_s(j);
         Vector2d v = Vector2d::Zero();
-        for (std::size_t k = 0; k < c.size(); ++k) {
+        for (std::size_t k = 0; k <= k_last; ++k) {
             start_[k] = v;
             if (k + 1 < c.size()) {
                 v = c[k].v + (v - c[k].v) * r.decay[k * stride + static_cast<std::size_t>(j)];
             }
         }
         const double up = lag_step_decay_[static_cast<std::size_t>(j)];
-        std::size_t k = c.size() - 1;
-        std::size_t k_decay = c.size(); // the segment `decay` belongs to (none yet)
-        double decay = 0.0;
-        for (int i = 0; i < n_lags_; ++i) {
-            const double t_cmd = t_mid - (params_.min_s + params_.step_s * i);
-            while (k > 0 && c[k].t_s > t_cmd) {
-                --k;
+        double *err = error_.data() + static_cast<std::size_t>(j * n_lags_);
+        for (const Run &run : runs_) {
+            if (!run.held) {
+                for (int i = run.begin; i < run.end; ++i) {
+                    err[i] = err[i] * forget + unheld;
+                }
+                continue;
             }
-            if (c[k].t_s <= t_cmd) {
-                if (k != k_decay) {
-                    decay = std::exp(-(t_cmd - c[k].t_s) / tau);
-                    k_decay = k;
-                } else {
+            const Vector2d base = c[run.k].v;
+            const Vector2d diff = start_[run.k] - base;
+            double decay = std::exp(run.neg_dt_s / tau);
+            for (int i = run.begin; i < run.end; ++i) {
+                if (i != run.begin) {
                     decay *= up;
                 }
+                const Vector2d m = base + diff * decay;
+                err[i] = err[i] * forget + (m - v_obs).squaredNorm();
             }
-            const Vector2d m =
-                c[k].t_s > t_cmd ? Vector2d::Zero() : Vector2d(c[k].v + (start_[k] - c[k].v) * decay);
-            const std::size_t k2 = static_cast<std::size_t>(j * n_lags_ + i);
-            error_[k2] = error_[k2] * forget + (m - v_obs).squaredNorm();
         }
     }
     weight_ = weight_ * forget + 1.0;

@@ -89,6 +89,16 @@ private:
     std::vector<double> error_; // per candidate lag
     double weight_ = 0.0; // forgetting-weighted count of the observations (the same for every candidate)
     std::vector<Eigen::Vector2d> start_; // scratch: model velocity at each command's start
+    // Scratch: the candidate lags [begin, end) whose delayed time falls in the segment of
+    // command k (held: at or after it; else before the first command), and
+    // -(t_mid - lag_begin - t_k).
+    struct Run {
+        int begin, end;
+        std::size_t k;
+        bool held;
+        double neg_dt_s;
+    };
+    std::vector<Run> runs_;
     std::vector<double> lag_step_decay_; // per candidate tau: exp(step_s / tau)
     double last_t_s_ = 0.0;
     bool has_time_ = false;
