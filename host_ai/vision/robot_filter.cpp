@@ -85,6 +85,37 @@ double CommandHistory::next_change_after(double t_s) const
     return it->t_s;
 }
 
+std::size_t CommandHistory::first_after(double t_s) const
+{
+    return static_cast<std::size_t>(std::upper_bound(cmds_.begin(), cmds_.end(), t_s,
+                                                     [](double t, const Entry &e) { return t < e.t_s; }) -
+                                    cmds_.begin());
+}
+
+std::size_t CommandHistory::first_after(double t_s, std::size_t next) const
+{
+    // The entries are sorted by time: the first one later than t_s is at or after the
+    // first one later than an earlier time.
+    while (next < cmds_.size() && !(t_s < cmds_[next].t_s))
+        ++next;
+    return next;
+}
+
+const Eigen::Vector3d *CommandHistory::active_at(double t_s, double timeout_s, std::size_t next) const
+{
+    if (next == 0)
+        return nullptr;
+    const Entry &e = cmds_[next - 1];
+    if (t_s - e.t_s > timeout_s)
+        return nullptr;
+    return &e.cmd;
+}
+
+double CommandHistory::next_change_after(std::size_t next) const
+{
+    return next < cmds_.size() ? cmds_[next].t_s : std::numeric_limits<double>::infinity();
+}
+
 void CommandHistory::prune_before(double t_s)
 {
     // Keep the newest entry at or before t_s: it is still in effect at t_s.
@@ -171,9 +202,12 @@ void RobotFilter::predict(const RobotFilterParams &p, double t_s, const CommandH
         step_cv(p, t_s - t_s_, with_covariance);
         t_s_ = t_s;
     } else {
+        // One search for the first command after the start, then moved on as time goes.
+        std::size_t next = commands->first_after(t_s_);
         while (t_s_ < t_s) {
-            const Eigen::Vector3d *cmd = commands->active_at(t_s_, p.cmd_timeout_s);
-            double t_end = std::min(t_s, commands->next_change_after(t_s_));
+            next = commands->first_after(t_s_, next);
+            const Eigen::Vector3d *cmd = commands->active_at(t_s_, p.cmd_timeout_s, next);
+            double t_end = std::min(t_s, commands->next_change_after(next));
             if (cmd != nullptr)
                 t_end = std::min(t_end, t_s_ + kCmdSubstepS);
             const double h = t_end - t_s_;

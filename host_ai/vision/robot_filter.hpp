@@ -30,6 +30,14 @@ public:
     void prune_before(double t_s); // keeps the command in effect at t_s
     std::size_t size() const { return cmds_.size(); }
 
+    // For a walk forward in time (RobotFilter::predict): `next` is the index of the first
+    // command after t_s (as upper_bound finds it), moved on from its value for an earlier
+    // time; active_at and next_change_after from it give those functions' answers.
+    std::size_t first_after(double t_s) const;
+    std::size_t first_after(double t_s, std::size_t next) const;
+    const Eigen::Vector3d *active_at(double t_s, double timeout_s, std::size_t next) const;
+    double next_change_after(std::size_t next) const;
+
 private:
     struct Entry {
         double t_s;

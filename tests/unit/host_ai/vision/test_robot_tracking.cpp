@@ -284,5 +284,32 @@ TEST(RobotFilter, SparseCovariancePropagationEqualsTheDenseFPFtWithin1e12)
     }
 }
 
+// The walk forward of RobotFilter::predict: from one search, the index moved on as time
+// grows gives active_at and next_change_after exactly as their own searches.
+TEST(CommandHistory, WalkForwardFromOneSearchAnswersAsASearchAtEveryTimeOver200Histories)
+{
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int h = 0; h < 200; ++h) {
+        CommandHistory c;
+        double t = u(rng);
+        const int n = h % 40;
+        for (int k = 0; k < n; ++k) {
+            // 60 Hz with jitter, some gaps longer than the timeout, some repeated times.
+            t += k % 7 == 3 ? 0.0 : k % 11 == 5 ? 0.3 : 0.016 * (0.5 + u(rng));
+            c.add(t, Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        }
+        double s = u(rng) - 0.1;
+        std::size_t next = c.first_after(s);
+        for (int step = 0; step < 300; ++step) {
+            next = c.first_after(s, next);
+            ASSERT_EQ(next, c.first_after(s));
+            ASSERT_EQ(c.active_at(s, 0.1, next), c.active_at(s, 0.1));
+            ASSERT_EQ(c.next_change_after(next), c.next_change_after(s));
+            s += step % 5 == 0 ? 0.0 : 0.005 * u(rng);
+        }
+    }
+}
+
 } // namespace
 } // namespace skuba::ai::test
