@@ -117,15 +117,6 @@ ObstacleMap::ObstacleMap(const FieldGeometry &field, double clearance_m, double 
     bounds_ = Box{Vector2d(-hx, -hy), Vector2d(hx, hy)};
 }
 
-namespace {
-
-// Distances within this of an obstacle's inflated surface go through the exact test;
-// beyond it the rounding of the exact test (about 1e-15 m for field coordinates) cannot
-// change its answer, so the cheap tests answer alone.
-constexpr double kSureM = 1e-9;
-
-} // namespace
-
 ObstacleMap::CapsuleQuery ObstacleMap::capsule_query(const Capsule &c, double clearance_m)
 {
     CapsuleQuery q{};
@@ -151,18 +142,6 @@ ObstacleMap::BoxQuery ObstacleMap::box_query(const Box &b) const
 {
     const double g = clearance_ + kSureM;
     return BoxQuery{b.min_m.x() - g, b.max_m.x() + g, b.min_m.y() - g, b.max_m.y() + g};
-}
-
-Box ObstacleMap::capsule_reach(std::size_t i) const
-{
-    const CapsuleQuery &q = capsule_q_[i];
-    return Box{Vector2d(q.min_x - kSureM, q.min_y - kSureM), Vector2d(q.max_x + kSureM, q.max_y + kSureM)};
-}
-
-Box ObstacleMap::box_reach(std::size_t i) const
-{
-    const BoxQuery &q = box_q_[i];
-    return Box{Vector2d(q.min_x, q.min_y), Vector2d(q.max_x, q.max_y)};
 }
 
 void ObstacleMap::add_capsule(const Capsule &c)

@@ -62,6 +62,13 @@ double distance_segment_box(const Eigen::Vector2d &a, const Eigen::Vector2d &b, 
 // obstacle and inside the field boundary (shrunk by nothing: the boundary constrains the
 // centre). Other robots are circles of their radius, the ball a circle of its radius.
 class ObstacleMap {
+    // Distances within this of an obstacle's inflated surface go through the exact test;
+    // beyond it the rounding of the exact test (about 1e-15 m for field coordinates) cannot
+    // change its answer, so the cheap tests answer alone.
+    static constexpr double kSureM = 1e-9;
+    struct CapsuleQuery;
+    struct BoxQuery;
+
 public:
     ObstacleMap(const FieldGeometry &field, double clearance_m,
                 double wall_gap_m = MotionMargins{}.wall_gap_m);
@@ -84,8 +91,17 @@ public:
     // Where capsules()[i] (boxes()[i]) can matter: its bounding box grown by the clearance
     // and a margin beyond the rounding of the exact tests. A point or segment outside it is
     // farther than radius + clearance (the clearance) from the obstacle, also as computed.
-    Box capsule_reach(std::size_t i) const;
-    Box box_reach(std::size_t i) const;
+    Box capsule_reach(std::size_t i) const
+    {
+        const CapsuleQuery &q = capsule_q_[i];
+        return Box{Eigen::Vector2d(q.min_x - kSureM, q.min_y - kSureM),
+                   Eigen::Vector2d(q.max_x + kSureM, q.max_y + kSureM)};
+    }
+    Box box_reach(std::size_t i) const
+    {
+        const BoxQuery &q = box_q_[i];
+        return Box{Eigen::Vector2d(q.min_x, q.min_y), Eigen::Vector2d(q.max_x, q.max_y)};
+    }
 
     bool in_bounds(const Eigen::Vector2d &p) const;
     bool point_free(const Eigen::Vector2d &p) const;
