@@ -488,7 +488,10 @@ bool SubGoalPlanner::solve(const ObstacleMap &map, const Vector2d &a, const Vect
 
     // Candidate sub-goals left (+n) and right (-n) of the line, just clear of the obstacle.
     const double extra = cl + config_.margin_m;
-    std::vector<Vector2d> best_path;
+    // The pieces are built in `out` itself, without a vector per side: the best one so far
+    // stays at [mark, out.size()), the next side is built after it and moved down if shorter.
+    const std::size_t mark = out.size();
+    bool found = false;
     double best_len = std::numeric_limits<double>::infinity();
     for (double side : {1.0, -1.0}) {
         const Vector2d sn = side * n;
@@ -526,24 +529,25 @@ bool SubGoalPlanner::solve(const ObstacleMap &map, const Vector2d &a, const Vect
         }
         if (!sub)
             continue;
-        std::vector<Vector2d> piece;
-        if (!solve(map, a, *sub, depth - 1, piece, calls))
+        const std::size_t begin = out.size();
+        if (!solve(map, a, *sub, depth - 1, out, calls) || !solve(map, *sub, b, depth - 1, out, calls)) {
+            out.resize(begin);
             continue;
-        if (!solve(map, *sub, b, depth - 1, piece, calls))
-            continue;
+        }
         // path_length_m of {a, piece...}, summed in the same order.
         double l = 0.0;
-        for (std::size_t k = 0; k < piece.size(); ++k)
-            l += (piece[k] - (k == 0 ? a : piece[k - 1])).norm();
+        for (std::size_t k = begin; k < out.size(); ++k)
+            l += (out[k] - (k == begin ? a : out[k - 1])).norm();
         if (l < best_len) {
             best_len = l;
-            best_path = std::move(piece);
+            out.erase(out.begin() + static_cast<std::ptrdiff_t>(mark),
+                      out.begin() + static_cast<std::ptrdiff_t>(begin));
+            found = true;
+        } else {
+            out.resize(begin);
         }
     }
-    if (best_path.empty())
-        return false;
-    out.insert(out.end(), best_path.begin(), best_path.end());
-    return true;
+    return found;
 }
 
 // ---- Visibility graph -------------------------------------------------------------------
