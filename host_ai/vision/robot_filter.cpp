@@ -157,9 +157,13 @@ void RobotFilter::step_cv(const RobotFilterParams &p, double dt, bool with_cov)
 void RobotFilter::step_cmd(const RobotFilterParams &p, double h, const Eigen::Vector3d &cmd, bool with_cov)
 {
     // Within the step the heading used to rotate the command is frozen at mid-step.
-    const double a_lin = 1.0 - std::exp(-h / p.tau_lin_s);
+    StepDecay &e = step_decay_;
+    if (!(h == e.h && p.tau_lin_s == e.tau_lin && p.tau_ang_s == e.tau_ang)) {
+        e = StepDecay{h, p.tau_lin_s, p.tau_ang_s, std::exp(-h / p.tau_lin_s), std::exp(-h / p.tau_ang_s)};
+    }
+    const double a_lin = 1.0 - e.lin;
     const double b_lin = p.tau_lin_s * a_lin;
-    const double a_ang = 1.0 - std::exp(-h / p.tau_ang_s);
+    const double a_ang = 1.0 - e.ang;
     const double b_ang = p.tau_ang_s * a_ang;
     const double th_mid = x_(2) + 0.5 * h * x_(5);
     const double c = std::cos(th_mid);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -93,6 +94,15 @@ private:
     int n_updates_ = 0;
     double nis_mean_ = 3.0;
     double distrust_until_s_ = -1e300;
+    // step_cmd's responses exp(-h / tau) of the last step (most steps are kCmdSubstepS
+    // long with the same time constants): reused when h and both taus are the same
+    // numbers, so the same bits as computing them.
+    struct StepDecay {
+        double h = std::numeric_limits<double>::quiet_NaN();
+        double tau_lin = 0.0, tau_ang = 0.0;
+        double lin = 0.0, ang = 0.0;
+    };
+    StepDecay step_decay_;
 };
 
 } // namespace skuba::ai
