@@ -5,6 +5,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -29,6 +30,14 @@ public:
     double next_change_after(double t_s) const;
     void prune_before(double t_s); // keeps the command in effect at t_s
     std::size_t size() const { return cmds_.size(); }
+
+    // For a walk forward in time (RobotFilter::predict): `next` is the index of the first
+    // command after t_s (as upper_bound finds it), moved on from its value for an earlier
+    // time; active_at and next_change_after from it give those functions' answers.
+    std::size_t first_after(double t_s) const;
+    std::size_t first_after(double t_s, std::size_t next) const;
+    const Eigen::Vector3d *active_at(double t_s, double timeout_s, std::size_t next) const;
+    double next_change_after(std::size_t next) const;
 
 private:
     struct Entry {
@@ -85,6 +94,15 @@ private:
     int n_updates_ = 0;
     double nis_mean_ = 3.0;
     double distrust_until_s_ = -1e300;
+    // step_cmd's responses exp(-h / tau) of the last step (most steps are kCmdSubstepS
+    // long with the same time constants): reused when h and both taus are the same
+    // numbers, so the same bits as computing them.
+    struct StepDecay {
+        double h = std::numeric_limits<double>::quiet_NaN();
+        double tau_lin = 0.0, tau_ang = 0.0;
+        double lin = 0.0, ang = 0.0;
+    };
+    StepDecay step_decay_;
 };
 
 } // namespace skuba::ai
