@@ -483,6 +483,8 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
 WorldView TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m) const
 {
     WorldView world;
+    world.robots_m.reserve(in.own.size() + in.opponents.size());
+    world.robots_vel_m_s.reserve(in.own.size() + in.opponents.size());
     // Robots at the ball are no obstacles when the task says so (the stand-off tie-breaker).
     const auto ignored = [&](const RobotView &r) {
         return ignore_near_ball_m > 0.0 && in.ball_visible &&
@@ -541,6 +543,8 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     }
     if (cfg.policy != Policy::Simple && cfg.limit_closing_speed && !in.opponents.empty()) {
         std::vector<Eigen::Vector2d> others, others_vel;
+        others.reserve(in.opponents.size());
+        others_vel.reserve(in.opponents.size());
         for (const RobotView &o : in.opponents) {
             others.push_back(o.pos_m);
             others_vel.push_back(o.vel_m_s);
@@ -565,6 +569,8 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
     rc.kick_on_breakbeam = task.kick_on_breakbeam;
     rc.charge = true;
     rd.planner = to_string(cmd.planner);
+    rd.path_x.reserve(cmd.path.waypoints_m.size());
+    rd.path_y.reserve(cmd.path.waypoints_m.size());
     for (const Eigen::Vector2d &w : cmd.path.waypoints_m) {
         const Eigen::Vector2d wf = frame_conv.vec(w);
         rd.path_x.push_back(wf.x());
