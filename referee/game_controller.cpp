@@ -278,7 +278,7 @@ struct GameController::Impl {
         original_next.reset();
         placement_round = 0;
         ball_placed = false;
-        placing.reset();
+        drop_placement(out);
         status = why;
         set_command(R::COMMAND_STOP, out); // a new stoppage: a new STOP (its grace starts again)
     }
@@ -468,13 +468,22 @@ struct GameController::Impl {
         m.set_realism = false;
         out.place_ball = m;
         ball_placed = true;
-        placing.reset();
+        drop_placement(out);
         out.place_reason = reason;
         status = std::string("the game controller placed the ball: ") + reason;
         if (command != R::COMMAND_STOP) {
             set_command(R::COMMAND_STOP, out);
         }
         out.changed = true;
+    }
+
+    // A placement under way ends unfinished (neither placed nor failed).
+    void drop_placement(ControllerOutput &out)
+    {
+        if (placing) {
+            out.placement_cut = placing;
+            placing.reset();
+        }
     }
 
     void start_placement(Team t, const WorldSnapshot &w, ControllerOutput &out)
@@ -507,6 +516,7 @@ void GameController::Impl::begin_stage(std::int8_t s, ControllerOutput &out)
     stage = s;
     out.changed = true;
     in_play = false;
+    drop_placement(out); // the stage's end cuts a placement short
     game_events.clear(); // a new stage starts without the last stoppage's events
     for (auto &t : teams) {
         if (s == R::STAGE_NORMAL_SECOND_HALF_PRE || s == R::STAGE_EXTRA_FIRST_HALF_PRE ||

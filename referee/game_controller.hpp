@@ -56,6 +56,8 @@ struct ControllerOutput {
     std::optional<Team> placement_started;   // a team was asked to place the ball
     std::optional<std::pair<Team, bool>> placement_done; // a team's placement ended: succeeded?
     double placement_time_s = 0.0;                       // of a succeeded placement
+    std::optional<Team>
+        placement_cut; // a team's placement ended unfinished: a new stoppage or the stage's end
 };
 
 class GameController {

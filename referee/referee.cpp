@@ -75,6 +75,9 @@ RefereeOutput Referee::step(const WorldSnapshot &input)
     if (c.placement_done) {
         stats_.placement_done(c.placement_done->first, c.placement_done->second, c.placement_time_s);
     }
+    if (c.placement_cut) {
+        stats_.placement_cut(*c.placement_cut);
+    }
     if (c.place_ball) {
         stats_.auto_placement(c.place_reason);
     }

@@ -113,6 +113,8 @@ void MatchStatistics::placement_done(Team t, bool success, double time_s)
     }
 }
 
+void MatchStatistics::placement_cut(Team t) { ++placements[team_index(t)].cut; }
+
 void MatchStatistics::finish() { close_stall(); }
 
 namespace {
@@ -217,7 +219,7 @@ std::string summary_json(const MatchStatistics &stats,
         const auto &p = st.placements[team_index(t)];
         o << (t == Team::Blue ? "" : ", ") << quoted(std::string(team_name(t)))
           << ": {\"attempted\": " << p.attempted << ", \"succeeded\": " << p.succeeded
-          << ", \"failed\": " << p.failed
+          << ", \"failed\": " << p.failed << ", \"cut_short\": " << p.cut
           << ", \"mean_time_s\": " << (p.succeeded ? num(p.total_time_s / p.succeeded) : "null") << "}";
     }
     o << "},\n";

@@ -37,6 +37,7 @@ struct PlacementRecord {
     int attempted = 0;
     int succeeded = 0;
     int failed = 0;
+    int cut = 0;               // ended unfinished: the half's end or a new stoppage came first
     double total_time_s = 0.0; // of the succeeded ones
 };
 
@@ -50,6 +51,7 @@ public:
                  std::optional<Team> last_touch, int shots_blue, int shots_yellow, bool running);
     void placement_started(Team t);
     void placement_done(Team t, bool success, double time_s);
+    void placement_cut(Team t);
     void auto_placement(const std::string &reason)
     {
         ++auto_placements_;

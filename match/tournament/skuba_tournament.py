@@ -215,8 +215,11 @@ def report(jobs_rows):
         add("placements by the controller", [r["auto_placements"] for r in rows], "{:g}")
         add("real-time factor", [r["real_time_factor"] for r in rows], "{:.1f}")
         tot_a, tot_s = sum(a for a, _ in att), sum(b for _, b in att)
+        tot_f, tot_c = (sum(s.get("placements", {}).get(t, {}).get(k, 0) for s in sums for t in ("blue", "yellow"))
+                        for k in ("failed", "cut_short"))
         lines += ["", f"Team placements over all matches: {tot_s} of {tot_a} succeeded"
-                  + (f" ({100 * tot_s / tot_a:.0f} %)." if tot_a else "."), ""]
+                  + (f" ({100 * tot_s / tot_a:.1f} %)" if tot_a else "")
+                  + f", {tot_f} failed, {tot_c} cut short by the half's end or a new stoppage.", ""]
     return "\n".join(lines)
 
 

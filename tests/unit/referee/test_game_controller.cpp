@@ -271,6 +271,28 @@ TEST(GameControllerPlacement, ThePlacingTeamPlacesWithinTheToleranceAndItsFreeKi
     EXPECT_NEAR(p.total_time_s, 3.0, 0.05);
 }
 
+TEST(GameControllerPlacement, APlacementUnderWayWhenTheHalfEndsIsCutShortNotFailed)
+{
+    MatchScript m;
+    m.cfg.clock_runs_in_stoppages = true;
+    m.cfg.rules.half_us = 12'000'000;
+    m.to_running();
+    blue_puts_ball_out(m);
+    m.ball(0.0, 1.0);
+    ASSERT_TRUE(m.run_until_command(+R::COMMAND_BALL_PLACEMENT_YELLOW, 5.0));
+    ASSERT_LT(m.msg.stage_time_left_us, 30'000'000); // the half ends before the placement's 30 s
+    for (int i = 0; i < 3000 && m.msg.stage != +R::STAGE_NORMAL_HALF_TIME; ++i) {
+        m.step();
+    }
+    ASSERT_EQ(m.msg.stage, +R::STAGE_NORMAL_HALF_TIME);
+    EXPECT_EQ(m.count(+E::TYPE_PLACEMENT_FAILED), 0);
+    const auto &p = m.ref->statistics().placements[team_index(Team::Yellow)];
+    EXPECT_EQ(p.attempted, 1);
+    EXPECT_EQ(p.succeeded, 0);
+    EXPECT_EQ(p.failed, 0);
+    EXPECT_EQ(p.cut, 1);
+}
+
 TEST(GameControllerPlacement, BallSixteenCentimetresFromTheTargetIsNotPlaced)
 {
     MatchScript m;
