@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 
@@ -144,30 +145,28 @@ void report(const char *what, const Agreement &a)
                 a.worst_split);
 }
 
-TEST(SKUBA_REFERENCE_SUITE, ZeroFinalVelocityMeetsThePreviousSearchsContractWithin1msOnRandomCases)
+// 20,000 random cases with the default options, zero or nonzero final velocities.
+void expect_agrees_on_random_cases(std::uint64_t seed, bool nonzero_final_vel)
 {
-    std::mt19937_64 rng(20261217);
+    std::mt19937_64 rng(seed);
     Agreement a;
     for (int i = 0; i < 20000; ++i) {
         SCOPED_TRACE(::testing::Message() << "case " << i);
-        expect_agrees(random_case(rng, false), {}, a);
-        if (HasFailure())
+        expect_agrees(random_case(rng, nonzero_final_vel), {}, a);
+        if (::testing::Test::HasFailure())
             break;
     }
-    report("zero final velocity", a);
+    report(nonzero_final_vel ? "nonzero final velocity" : "zero final velocity", a);
+}
+
+TEST(SKUBA_REFERENCE_SUITE, ZeroFinalVelocityMeetsThePreviousSearchsContractWithin1msOnRandomCases)
+{
+    expect_agrees_on_random_cases(20261217, false);
 }
 
 TEST(SKUBA_REFERENCE_SUITE, NonzeroFinalVelocityMeetsThePreviousSearchsContractWithin1msOnRandomCases)
 {
-    std::mt19937_64 rng(20261218);
-    Agreement a;
-    for (int i = 0; i < 20000; ++i) {
-        SCOPED_TRACE(::testing::Message() << "case " << i);
-        expect_agrees(random_case(rng, true), {}, a);
-        if (HasFailure())
-            break;
-    }
-    report("nonzero final velocity", a);
+    expect_agrees_on_random_cases(20261218, true);
 }
 
 TEST(SKUBA_REFERENCE_SUITE, OtherFallbacksAndToleranceMeetThePreviousSearchsContract)
