@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace skuba::ai {
 
@@ -60,7 +61,9 @@ ErrtConfig errt_config(const ControlConfig &c)
 } // namespace
 
 ControlModule::ControlModule(const ControlConfig &config)
-    : config_(config), errt_(errt_config(config)), subgoal_(config.subgoal)
+    : config_(config),
+      map_(config.field, config.margins.planner_clearance_m(config.field), config.margins.wall_gap_m),
+      swept_(map_), shrunk_(map_), errt_(errt_config(config)), subgoal_(config.subgoal)
 {
 }
 
@@ -68,6 +71,14 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
 {
     ObstacleMap map(config_.field, config_.margins.planner_clearance_m(config_.field),
                     config_.margins.wall_gap_m);
+    fill_obstacle_map(goal, world, map);
+    return map;
+}
+
+void ControlModule::fill_obstacle_map(const NavigationGoal &goal, const WorldView &world,
+                                      ObstacleMap &map) const
+{
+    map.clear();
     map.reserve(world.robots_m.size() + 2 + goal.keep_out.size(), 2);
     for (const Vector2d &r : world.robots_m)
         map.add_robot(r);
@@ -83,7 +94,6 @@ ObstacleMap ControlModule::obstacle_map(const NavigationGoal &goal, const WorldV
         map.add_capsule(c);
     map.add_defense_areas(goal.avoid_own_defense_area, goal.avoid_opponent_defense_area,
                           goal.opponent_defense_extra_m);
-    return map;
 }
 
 namespace {
@@ -207,14 +217,16 @@ std::optional<std::pair<std::size_t, double>> ControlModule::first_conflict(cons
     const double total = path_length_m(path);
     const double contact = 2.0 * config_.field.robot_radius_m + config_.margins.obstacle_gap_m;
     // The robots that count as moving and the path's segment lengths do not change with t.
-    std::vector<std::size_t> moving;
+    std::vector<std::size_t> &moving = moving_;
+    moving.clear();
     for (std::size_t j = 0; j < world.robots_m.size() && j < world.robots_vel_m_s.size(); ++j) {
         if (!(world.robots_vel_m_s[j].norm() < config_.prediction_min_speed_m_s))
             moving.push_back(j);
     }
     if (moving.empty())
         return std::nullopt;
-    std::vector<double> seg(path.size(), 0.0);
+    std::vector<double> &seg = segment_m_;
+    seg.assign(path.size(), 0.0);
     for (std::size_t k = 1; k < path.size(); ++k)
         seg[k] = (path[k] - path[k - 1]).norm();
     for (double t = config_.prediction_step_s; t <= config_.prediction_horizon_s + 1e-9;
@@ -246,7 +258,8 @@ std::optional<std::pair<std::size_t, double>> ControlModule::first_conflict(cons
 RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goal, const WorldView &world)
 {
     RobotCommand cmd;
-    ObstacleMap map = obstacle_map(goal, world);
+    ObstacleMap &map = map_;
+    fill_obstacle_map(goal, world, map);
     const Vector2d p = robot.pos_m;
     ++counts_.frames;
 
@@ -273,8 +286,13 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
     // A shallow intrusion (up to shallow_intrusion_m) is left along the way instead.
     auto plan_from_free_start = [&](const ObstacleMap &m_full, const Vector2d &g, PlannerUsed &used,
                                     bool &reused) {
-        const ObstacleMap m =
-            m_full.point_free(p) ? m_full : m_full.shrunk_around(p, config_.shallow_intrusion_m);
+        const ObstacleMap *shrunk = &m_full;
+        if (!m_full.point_free(p)) {
+            shrunk_ = m_full;
+            shrunk_.shrink_around(p, config_.shallow_intrusion_m);
+            shrunk = &shrunk_;
+        }
+        const ObstacleMap &m = *shrunk;
         if (!m.point_free(p)) {
             const auto out = m.nearest_free_point(p, config_.escape_max_m);
             if (out && (*out - p).norm() > 1e-6) {
@@ -293,7 +311,8 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
     // time the path would meet it.
     if (const auto conflict = first_conflict(robot, cmd.path.waypoints_m, world)) {
         const auto [j, t] = *conflict;
-        ObstacleMap swept = map;
+        ObstacleMap &swept = swept_;
+        swept = map;
         const Vector2d &o = world.robots_m[j];
         // Swept from now until a while after the meeting (it keeps going).
         const double t_end = std::min(t + config_.prediction_after_s,
@@ -310,14 +329,15 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
             cmd.errt_reused = reused;
             cmd.avoided_motion = true;
             goal_m = g2;
-            map = std::move(swept);
+            std::swap(map_, swept_); // `map` now holds the swept path
         }
     }
 
     // Stable plans: keep the previous path while it stays free and not much longer.
     if (cmd.path.found() && previous_path_.size() >= 2 &&
         (previous_path_.back() - goal_m).norm() <= config_.keep_goal_shift_m) {
-        std::vector<Vector2d> old{p};
+        std::vector<Vector2d> &old = old_path_;
+        old.assign(1, p);
         // Drop the waypoints already passed (the next one is the first still ahead).
         std::size_t k = 1;
         while (k + 1 < previous_path_.size() && (previous_path_[k] - p).norm() < 0.05)
@@ -345,7 +365,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
             if (path_length_m(old) <=
                     config_.keep_path_ratio * cmd.path.length_m() + config_.keep_path_extra_m &&
                 old.size() >= 2) {
-                cmd.path.waypoints_m = std::move(old);
+                cmd.path.waypoints_m.swap(old);
                 cmd.kept_previous = true;
             }
         }
@@ -354,7 +374,8 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
     if (cmd.planner == PlannerUsed::ErrtPartial && previous_partial && previous_path_.size() >= 2 &&
         cmd.path.waypoints_m.size() >= 2 &&
         (unreachable_goal_ - goal_m).norm() <= config_.keep_goal_shift_m) {
-        std::vector<Vector2d> old{p};
+        std::vector<Vector2d> &old = old_path_;
+        old.assign(1, p);
         std::size_t k = 1;
         while (k + 1 < previous_path_.size() && (previous_path_[k] - p).norm() < 0.05)
             ++k;
@@ -363,7 +384,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         for (std::size_t i = 1; i < old.size() && free; ++i)
             free = map.segment_free(old[i - 1], old[i]);
         if (free && (old.back() - goal_m).norm() + 0.01 < (cmd.path.waypoints_m.back() - goal_m).norm()) {
-            cmd.path.waypoints_m = std::move(old);
+            cmd.path.waypoints_m.swap(old);
             cmd.kept_previous = true;
         }
     }

@@ -199,7 +199,18 @@ private:
                                                                  const std::vector<Eigen::Vector2d> &path,
                                                                  const WorldView &world) const;
 
+    // Fills `map` (cleared first) with the obstacles of this goal and world.
+    void fill_obstacle_map(const NavigationGoal &goal, const WorldView &world, ObstacleMap &map) const;
+
     ControlConfig config_;
+    // The maps of step(), rebuilt in place every frame so that their storage is reused:
+    // this frame's, the one with a robot's swept path, and one shrunk around the start.
+    ObstacleMap map_;
+    ObstacleMap swept_;
+    ObstacleMap shrunk_;
+    std::vector<Eigen::Vector2d> old_path_;   // the previous path from here (stable plans)
+    mutable std::vector<std::size_t> moving_; // first_conflict: the robots that move
+    mutable std::vector<double> segment_m_;   // first_conflict: the path's segment lengths
     ErrtPlanner errt_;
     SubGoalPlanner subgoal_;
     std::vector<Eigen::Vector2d> previous_path_;

@@ -280,6 +280,14 @@ void ObstacleMap::reserve(std::size_t capsules, std::size_t boxes)
     box_q_.reserve(boxes);
 }
 
+void ObstacleMap::clear()
+{
+    capsules_.clear();
+    capsule_q_.clear();
+    boxes_.clear();
+    box_q_.clear();
+}
+
 // clearance_at(p) >= 0 is min_i(v_i) - clearance >= 0 over the obstacles' values v_i, and
 // rounding is monotonic, so it holds exactly when v_i - clearance >= 0 for every i: the
 // obstacles are tested one by one (each exactly as clearance_at would, after the sure
@@ -359,15 +367,20 @@ ObstacleMap ObstacleMap::without_obstacles_at(const Vector2d &p) const
 ObstacleMap ObstacleMap::shrunk_around(const Vector2d &p, double max_depth_m) const
 {
     ObstacleMap m = *this;
+    m.shrink_around(p, max_depth_m);
+    return m;
+}
+
+void ObstacleMap::shrink_around(const Vector2d &p, double max_depth_m)
+{
     constexpr double kInside = 1e-3;
-    for (Capsule &c : m.capsules_) {
+    for (Capsule &c : capsules_) {
         const double d = distance_point_segment(p, c.a_m, c.b_m);
         const double depth = c.radius_m + clearance_ - d;
         if (depth > 0.0 && depth <= max_depth_m)
             c.radius_m = std::max(0.0, d - clearance_ - kInside);
     }
-    m.rebuild_queries();
-    return m;
+    rebuild_queries();
 }
 
 std::optional<Vector2d> ObstacleMap::nearest_free_point(const Vector2d &p, double max_radius_m,

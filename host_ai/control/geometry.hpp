@@ -113,6 +113,9 @@ public:
     bool clear_by(const Eigen::Vector2d &p, double gap_m) const;
     // Room for this many obstacles without reallocation (a map is built every frame).
     void reserve(std::size_t capsules, std::size_t boxes);
+    // No obstacles (the field, clearance and bounds stay); the storage is kept, so that a
+    // map rebuilt every frame in place does not allocate.
+    void clear();
     // A copy in which the obstacles that contain p no longer do (used when a robot starts
     // in collision, e.g. touching another robot or inside the ball's clearance): circles
     // and capsules shrink to just short of p, so that the robot may leave but not cross
@@ -121,6 +124,8 @@ public:
     // A copy in which circles and capsules that hold p by at most max_depth_m shrink to
     // just short of p (deeper ones, and boxes, stay as they are).
     ObstacleMap shrunk_around(const Eigen::Vector2d &p, double max_depth_m) const;
+    // The same in place.
+    void shrink_around(const Eigen::Vector2d &p, double max_depth_m);
     // The free point nearest to p (p itself when it is free): the exact projections of p
     // out of the obstacles that hold it (twice, for overlapping obstacles), and failing
     // those rings of growing radius around p; nullopt when nothing is free within
