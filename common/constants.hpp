@@ -17,6 +17,11 @@ constexpr std::int64_t kUsPerS = 1'000'000;
 // An angle in (-pi, pi]; 0 for a non-finite angle.
 inline double wrap_angle(double rad)
 {
+    // Already in (-pi, pi]: std::remainder would return it unchanged (its result is exact,
+    // and at |rad| = pi the quotient 0.5 rounds to the even 0).
+    if (rad > -kPi && rad <= kPi) {
+        return rad;
+    }
     if (!std::isfinite(rad)) {
         return 0.0;
     }
