@@ -633,6 +633,7 @@ void TeamAI::Impl::run_frame(double t_s)
     const std::vector<RobotTask> tasks = decide(in);
 
     ai_debug_t dbg = debug_header(in, utime);
+    dbg.robots.reserve(tasks.size());
     for (size_t i = 0; i < tasks.size(); ++i) {
         const RobotTask &task = tasks[i];
         ai_robot_debug_t rd;
