@@ -177,26 +177,14 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
             Eigen::Map<Lanes>(start_y_.data() + n * lanes + b) = vy;
         }
     }
-    // The response at each run's first lag: exp(-(t_mid - lag - t_k) / tau), one per run and
-    // candidate tau (decay_[n * lanes_ + j]; 1 in the other lanes); the next lags of the run,
-    // step_s earlier each, times exp(step_s / tau).
-    for (std::size_t n = 0; n < n_runs; ++n) {
-        double *dec = decay_.data() + n * lanes;
-        const std::size_t taus = runs_[n].held ? static_cast<std::size_t>(n_taus_) : 0;
-        for (std::size_t j = 0; j < taus; ++j) {
-            dec[j] = std::exp(runs_[n].neg_dt_s / lane_tau_s_[j]);
-        }
-        for (std::size_t j = taus; j < lanes; ++j) {
-            dec[j] = 1.0;
-        }
-    }
     // Information: how much the model velocity differs between the extreme lags. The smallest
-    // lag with tau_min_s is the first run's first candidate (tau index 0); the largest lag with
-    // tau_max_s has its own walk.
+    // lag with tau_min_s is the first run's first candidate (tau index 0, its response as
+    // below); the largest lag with tau_max_s has its own walk.
     Vector2d v_lo = Vector2d::Zero();
     if (runs_.front().held) {
         const Vector2d base = c[runs_.front().k].v;
-        v_lo = base + (Vector2d(start_x_[0], start_y_[0]) - base) * decay_[0];
+        v_lo = base + (Vector2d(start_x_[0], start_y_[0]) - base) *
+                          std::exp(runs_.front().neg_dt_s / lane_tau_s_[0]);
     }
     const Vector2d v_hi = model_velocity(r, t_mid, params_.max_s, params_.tau_max_s, n_taus_);
     const double info = (v_lo - v_hi).squaredNorm();
@@ -206,6 +194,20 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
     const int every = converged() ? params_.use_every_converged : params_.use_every;
     if (r.informative++ % std::max(1, every) != 0) {
         return;
+    }
+    // The response at each run's first lag: exp(-(t_mid - lag - t_k) / tau), one per run and
+    // candidate tau (decay_[n * lanes_ + j]; 1 in the other lanes); the next lags of the run,
+    // step_s earlier each, times exp(step_s / tau). Only for the detections used (after the
+    // tests above).
+    for (std::size_t n = 0; n < n_runs; ++n) {
+        double *dec = decay_.data() + n * lanes;
+        const std::size_t taus = runs_[n].held ? static_cast<std::size_t>(n_taus_) : 0;
+        for (std::size_t j = 0; j < taus; ++j) {
+            dec[j] = std::exp(runs_[n].neg_dt_s / lane_tau_s_[j]);
+        }
+        for (std::size_t j = taus; j < lanes; ++j) {
+            dec[j] = 1.0;
+        }
     }
     const double forget = has_time_ ? std::exp(-std::max(0.0, t_s - last_t_s_) / params_.forget_s) : 1.0;
     last_t_s_ = has_time_ ? std::max(last_t_s_, t_s) : t_s;
