@@ -1,8 +1,10 @@
 #include "host_ai/vision/tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace skuba::ai::detail {
 
@@ -54,26 +56,42 @@ void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, d
     std::array<bool, kRobotsPerTeam> seen{};
     for (const RobotDetection &d : dets)
         seen[static_cast<std::size_t>(d.id)] = true;
-    std::vector<const RobotDetection *> mine;
-    mine.reserve(4);
+    // One id's detections and which of them were used: on the stack for a few (always, from
+    // the cameras), on the heap only beyond that.
+    constexpr std::size_t kFew = 8;
+    std::array<const RobotDetection *, kFew> mine_few;
+    std::array<bool, kFew> used_few;
+    std::vector<const RobotDetection *> mine_many;
+    std::unique_ptr<bool[]> used_many;
     for (int id = 0; id < kRobotsPerTeam; ++id) {
         if (!seen[static_cast<std::size_t>(id)])
             continue;
-        mine.clear();
+        std::size_t n = 0;
+        for (const RobotDetection &d : dets)
+            n += d.id == id ? 1 : 0;
+        const RobotDetection **mine = mine_few.data();
+        bool *used = used_few.data();
+        if (n > kFew) {
+            mine_many.resize(n);
+            used_many = std::make_unique<bool[]>(n);
+            mine = mine_many.data();
+            used = used_many.get();
+        }
+        n = 0;
         for (const RobotDetection &d : dets)
             if (d.id == id)
-                mine.push_back(&d);
+                mine[n++] = &d;
+        std::fill(used, used + n, false);
         RobotSlot &slot = robots[static_cast<std::size_t>(ti)][static_cast<std::size_t>(id)];
         const CommandHistory *cmds =
             team == cfg.own_team ? &own_commands[static_cast<std::size_t>(id)] : nullptr;
 
         // 1. The confirmed track takes the detection nearest in Mahalanobis distance.
-        std::vector<bool> used(mine.size(), false);
         if (slot.track) {
             slot.track->predict(cfg.robot, t, cmds);
             int best = -1;
             double best_d2 = std::numeric_limits<double>::infinity();
-            for (std::size_t i = 0; i < mine.size(); ++i) {
+            for (std::size_t i = 0; i < n; ++i) {
                 double d2 = 0.0;
                 if (robot_gate(cfg, *slot.track, mine[i]->z, &d2) && d2 < best_d2) {
                     best_d2 = d2;
@@ -89,7 +107,7 @@ void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, d
                 // An own robot off its predicted path: maybe it does not follow its commands.
                 slot.track->distrust_commands(cfg.robot);
             }
-            for (std::size_t i = 0; i < mine.size(); ++i)
+            for (std::size_t i = 0; i < n; ++i)
                 if (!used[i])
                     ++counters.outliers_rejected;
         }
@@ -99,7 +117,7 @@ void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, d
         double best_d2 = std::numeric_limits<double>::infinity();
         if (slot.candidate) {
             slot.candidate->filter.predict(cfg.robot, t, cmds);
-            for (std::size_t i = 0; i < mine.size(); ++i) {
+            for (std::size_t i = 0; i < n; ++i) {
                 double d2 = 0.0;
                 if (!used[i] && robot_gate(cfg, slot.candidate->filter, mine[i]->z, &d2) && d2 < best_d2) {
                     best_d2 = d2;
@@ -115,7 +133,7 @@ void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, d
         } else if (!slot.candidate || slot.candidate->hits <= 1) {
             // Start a candidate from the most confident unused detection.
             int pick = -1;
-            for (std::size_t i = 0; i < mine.size(); ++i)
+            for (std::size_t i = 0; i < n; ++i)
                 if (!used[i] &&
                     (pick < 0 || mine[i]->confidence > mine[static_cast<std::size_t>(pick)]->confidence))
                     pick = static_cast<int>(i);
@@ -141,8 +159,22 @@ void Tracker::apply_robots(Team team, const std::vector<RobotDetection> &dets, d
 void Tracker::apply_ball(const std::vector<BallDetection> &dets_in, double t, const Config &cfg)
 {
     // Reject detections inside a robot (an orange-ish marker or a misclassification).
-    std::vector<Eigen::Vector2d> dets;
-    dets.reserve(dets_in.size());
+    // The detections kept and which of them were used: on the stack for a few, on the heap
+    // only beyond that.
+    constexpr std::size_t kFew = 8;
+    std::array<Eigen::Vector2d, kFew> dets_few;
+    std::array<bool, kFew> used_few;
+    std::vector<Eigen::Vector2d> dets_many;
+    std::unique_ptr<bool[]> used_many;
+    Eigen::Vector2d *dets = dets_few.data();
+    bool *used = used_few.data();
+    if (dets_in.size() > kFew) {
+        dets_many.resize(dets_in.size());
+        used_many = std::make_unique<bool[]>(dets_in.size());
+        dets = dets_many.data();
+        used = used_many.get();
+    }
+    std::size_t n = 0;
     for (const BallDetection &b : dets_in) {
         bool on_robot = false;
         for (const auto &team : robots) {
@@ -158,16 +190,15 @@ void Tracker::apply_ball(const std::vector<BallDetection> &dets_in, double t, co
         if (on_robot) {
             ++counters.ball_detections_on_robots;
         } else {
-            dets.push_back(b.pos_m);
+            dets[n++] = b.pos_m;
         }
     }
-
-    std::vector<bool> used(dets.size(), false);
+    std::fill(used, used + n, false);
     if (ball) {
         ball->predict(cfg.ball, cfg.ball_model, t);
         int best = -1;
         double best_d2 = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < dets.size(); ++i) {
+        for (std::size_t i = 0; i < n; ++i) {
             double d2 = 0.0;
             if (ball_gate(cfg, *ball, dets[i], &d2) && d2 < best_d2) {
                 best_d2 = d2;
@@ -183,7 +214,7 @@ void Tracker::apply_ball(const std::vector<BallDetection> &dets_in, double t, co
 
     // Remaining detections: candidates (a kicked ball leaves the gate of the old track).
     std::array<bool, kBallCandidates> cand_updated{};
-    for (std::size_t i = 0; i < dets.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
         if (used[i])
             continue;
         int best = -1;

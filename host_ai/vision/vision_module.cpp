@@ -28,6 +28,7 @@ void convert_robots(const std::vector<skuba::vision_robot_t> &in, int n,
                     std::vector<detail::RobotDetection> &out)
 {
     const std::size_t count = std::min(in.size(), static_cast<std::size_t>(std::max(0, n)));
+    out.reserve(out.size() + count);
     for (std::size_t i = 0; i < count; ++i) {
         const skuba::vision_robot_t &r = in[i];
         if (r.robot_id < 0 || r.robot_id > kMaxRobotId)
