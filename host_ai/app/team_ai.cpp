@@ -145,7 +145,14 @@ struct TeamAI::Impl {
     void on_vision(const vision_detection_t &msg)
     {
         if (cfg.vision_in_frame && !vision_driven) {
-            held_vision.push_back(msg); // taken in by the next frame (take_in_vision)
+            // Taken in by the next frame (take_in_vision); copied into a kept message, whose
+            // storage is reused.
+            if (n_held_vision < held_vision.size()) {
+                held_vision[n_held_vision] = msg;
+            } else {
+                held_vision.push_back(msg);
+            }
+            ++n_held_vision;
             return;
         }
         take_in_vision();
@@ -155,10 +162,10 @@ struct TeamAI::Impl {
     // The vision messages held since the previous frame, in the order they arrived.
     void take_in_vision()
     {
-        for (const vision_detection_t &m : held_vision) {
-            take_in(m);
+        for (std::size_t i = 0; i < n_held_vision; ++i) {
+            take_in(held_vision[i]);
         }
-        held_vision.clear();
+        n_held_vision = 0;
     }
 
     void take_in(const vision_detection_t &msg)
@@ -241,11 +248,12 @@ struct TeamAI::Impl {
     std::vector<RobotTask> decide(const StrategyInput &in);
     State2D start_state(const RobotView &me, double omega_rad_s) const;
     NavigationGoal navigation_goal(const RobotTask &task, const StrategyInput &in) const;
-    WorldView obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m = 0.0) const;
+    // The obstacles of one robot's frame, in obstacle_view (its storage reused).
+    const WorldView &obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m = 0.0);
     RadioCommand drive(const RobotTask &task, const RobotView &me, double omega_rad_s,
                        const StrategyInput &in, ai_robot_debug_t &rd);
     void send(const RobotTask &task, const RadioCommand &rc, const WorldState &ws, std::int64_t utime);
-    ai_debug_t debug_header(const StrategyInput &in, std::int64_t utime) const;
+    void debug_header(const StrategyInput &in, std::int64_t utime, ai_debug_t &dbg) const;
 
     struct RobotLinkState {
         bool has_ball = false;
@@ -261,6 +269,12 @@ struct TeamAI::Impl {
     Bus &bus; // the handlers' and flush()'s only: a frame's messages go to the outbox
     Outbox outbox;
     std::vector<vision_detection_t> held_vision; // cfg.vision_in_frame: not yet taken in
+    std::size_t n_held_vision = 0;               // of held_vision (the rest: storage to reuse)
+    // A frame's working storage, kept so that its vectors and strings are reused.
+    WorldView obstacle_view;
+    std::vector<Eigen::Vector2d> opponents_m, opponents_vel_m_s; // limit_closing_speed's
+    std::vector<double> own_omega;
+    ai_debug_t debug_msg;
     Frame frame_conv;
     VisionModule vision;
     GameStateTracker tracker;
@@ -352,6 +366,8 @@ StrategyInput TeamAI::Impl::strategy_input(const WorldState &ws, double t_s, std
     // The world in the team frame, own robots and the ball at the predicted time.
     StrategyInput in;
     in.t_s = t_s;
+    in.own.reserve(kMaxRobotId + 1);
+    in.opponents.reserve(kMaxRobotId + 1);
     for (int id = 0; id <= kMaxRobotId; ++id) {
         const RobotEstimate &e = ws.robot(us, id);
         if (!e.present) {
@@ -480,9 +496,12 @@ NavigationGoal TeamAI::Impl::navigation_goal(const RobotTask &task, const Strate
     return goal;
 }
 
-WorldView TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m) const
+const WorldView &TeamAI::Impl::obstacles(const StrategyInput &in, std::size_t self, double ignore_near_ball_m)
 {
-    WorldView world;
+    WorldView &world = obstacle_view;
+    world.robots_m.clear();
+    world.robots_vel_m_s.clear();
+    world.ball_m.reset();
     world.robots_m.reserve(in.own.size() + in.opponents.size());
     world.robots_vel_m_s.reserve(in.own.size() + in.opponents.size());
     // Robots at the ball are no obstacles when the task says so (the stand-off tie-breaker).
@@ -543,13 +562,8 @@ RadioCommand TeamAI::Impl::drive(const RobotTask &task, const RobotView &me, dou
         v *= task.max_speed_m_s / v.norm();
     }
     if (cfg.policy != Policy::Simple && cfg.limit_closing_speed && !in.opponents.empty()) {
-        std::vector<Eigen::Vector2d> others, others_vel;
-        others.reserve(in.opponents.size());
-        others_vel.reserve(in.opponents.size());
-        for (const RobotView &o : in.opponents) {
-            others.push_back(o.pos_m);
-            others_vel.push_back(o.vel_m_s);
-        }
+        const std::vector<Eigen::Vector2d> &others = opponents_m; // of in.opponents (run_frame)
+        const std::vector<Eigen::Vector2d> &others_vel = opponents_vel_m_s;
         const Eigen::Vector2d v_team = rotate(v, me.theta_rad);
         const StrategyConfig &sc = cfg.strategy;
         v = rotate(limit_closing_speed(me.pos_m, v_team, others, others_vel, sc.rules.crash_speed_m_s,
@@ -602,9 +616,8 @@ void TeamAI::Impl::send(const RobotTask &task, const RadioCommand &rc, const Wor
     link.last_cmd_frame = counters.frames;
 }
 
-ai_debug_t TeamAI::Impl::debug_header(const StrategyInput &in, std::int64_t utime) const
+void TeamAI::Impl::debug_header(const StrategyInput &in, std::int64_t utime, ai_debug_t &dbg) const
 {
-    ai_debug_t dbg;
     dbg.utime = utime;
     dbg.team = static_cast<int8_t>(cfg.team);
     dbg.play = play_name(in.game.play);
@@ -615,7 +628,6 @@ ai_debug_t TeamAI::Impl::debug_header(const StrategyInput &in, std::int64_t utim
     dbg.ball_y = ball_field.y();
     dbg.ball_vx = ball_vel_field.x();
     dbg.ball_vy = ball_vel_field.y();
-    return dbg;
 }
 
 void TeamAI::Impl::run_frame(double t_s)
@@ -628,15 +640,24 @@ void TeamAI::Impl::run_frame(double t_s)
 
     update_models(t_s);
     const WorldState ws = vision.estimate(t_s);
-    std::vector<double> own_omega;
     const StrategyInput in = strategy_input(ws, t_s, own_omega);
     const std::vector<RobotTask> tasks = decide(in);
+    opponents_m.clear();
+    opponents_vel_m_s.clear();
+    for (const RobotView &o : in.opponents) {
+        opponents_m.push_back(o.pos_m);
+        opponents_vel_m_s.push_back(o.vel_m_s);
+    }
 
-    ai_debug_t dbg = debug_header(in, utime);
-    dbg.robots.reserve(tasks.size());
+    // The debug message of the previous frame rewritten (every field is set below).
+    ai_debug_t &dbg = debug_msg;
+    debug_header(in, utime, dbg);
+    dbg.robots.resize(tasks.size());
     for (size_t i = 0; i < tasks.size(); ++i) {
         const RobotTask &task = tasks[i];
-        ai_robot_debug_t rd;
+        ai_robot_debug_t &rd = dbg.robots[i];
+        rd.path_x.clear();
+        rd.path_y.clear();
         rd.robot_id = static_cast<int8_t>(task.id);
         rd.role = role_name(task.role);
         rd.note = task.note;
@@ -654,7 +675,6 @@ void TeamAI::Impl::run_frame(double t_s)
         rd.kick = static_cast<int8_t>(task.stop ? 0 : static_cast<int>(task.kick));
         rd.kick_speed = task.stop ? 0.0 : task.kick_speed_m_s;
         rd.dribbler = task.stop ? 0.0 : task.dribbler;
-        dbg.robots.push_back(std::move(rd));
     }
     dbg.n_robots = static_cast<int16_t>(dbg.robots.size());
     dbg.frame_time_us = 0;
