@@ -424,7 +424,9 @@ PlanResult SubGoalPlanner::plan(const ObstacleMap &map_in, const Vector2d &start
     const ObstacleMap &map = *pre.map;
     if (!map.point_free(goal))
         return failure(PlanStatus::GoalBlocked, pre, 0);
-    std::vector<Vector2d> path{pre.start};
+    std::vector<Vector2d> path;
+    path.reserve(16); // the start and the sub-goals: room for most paths at once
+    path.push_back(pre.start);
     int calls = 0;
     if (!solve(map, pre.start, goal, config_.max_depth, path, calls)) {
         return failure(PlanStatus::NoPath, pre, calls);
