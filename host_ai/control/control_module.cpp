@@ -345,21 +345,22 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
         old.insert(old.end(), previous_path_.begin() + static_cast<std::ptrdiff_t>(k),
                    previous_path_.end() - 1);
         old.push_back(goal_m);
-        // Only from a free start (else the new path leaves the obstacle first), every
-        // segment free.
-        bool free = map.point_free(p);
-        for (std::size_t i = 1; i < old.size() && free; ++i)
-            free = map.segment_free(old[i - 1], old[i]);
-        // ...and the way to its next waypoint not grazing an obstacle (tracking error).
-        for (int k2 = 0; k2 <= 10 && free && old.size() >= 2; ++k2)
-            free = map.clear_by(old[0] + (old[1] - old[0]) * (k2 / 10.0), config_.keep_path_gap_m);
-        // Only against a flip: the new path passes on the other side of the straight line.
+        // Only against a flip: the new path passes on the other side of the straight line
+        // (tested first: the map queries below only matter then).
         auto side = [&](const std::vector<Vector2d> &w) {
             const Vector2d d = goal_m - p;
             return w.size() > 2 ? (d.x() * (w[1] - p).y() - d.y() * (w[1] - p).x() >= 0.0 ? 1 : -1) : 0;
         };
         const int s_old = side(old), s_new = side(cmd.path.waypoints_m);
-        free = free && s_old != 0 && s_new != 0 && s_old != s_new;
+        bool free = s_old != 0 && s_new != 0 && s_old != s_new;
+        // Only from a free start (else the new path leaves the obstacle first), every
+        // segment free.
+        free = free && map.point_free(p);
+        for (std::size_t i = 1; i < old.size() && free; ++i)
+            free = map.segment_free(old[i - 1], old[i]);
+        // ...and the way to its next waypoint not grazing an obstacle (tracking error).
+        for (int k2 = 0; k2 <= 10 && free && old.size() >= 2; ++k2)
+            free = map.clear_by(old[0] + (old[1] - old[0]) * (k2 / 10.0), config_.keep_path_gap_m);
         if (free) {
             // Not shortcut: a shortcut from here would graze the obstacle it went round.
             if (path_length_m(old) <=
