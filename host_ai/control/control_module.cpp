@@ -293,7 +293,7 @@ RobotCommand ControlModule::step(const State2D &robot, const NavigationGoal &goa
             shrunk = &shrunk_;
         }
         const ObstacleMap &m = *shrunk;
-        if (!m.point_free(p)) {
+        if (shrunk != &m_full && !m.point_free(p)) { // m_full holds p free
             const auto out = m.nearest_free_point(p, config_.escape_max_m);
             if (out && (*out - p).norm() > 1e-6) {
                 PlanResult r = plan(m, *out, g, used, reused);
