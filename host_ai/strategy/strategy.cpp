@@ -192,9 +192,6 @@ std::optional<Gap> widest_gap(const FieldGeometry &field, const GoalRays &g,
         }
         std::swap(open, next);
         n_open = n_next;
-        if (n_open == 0) {
-            break; // the mouth is closed: no opponent can open it again
-        }
     }
     const Gap *widest = std::max_element(
         open, open + n_open, [](const Gap &a, const Gap &b) { return a.hi - a.lo < b.hi - b.lo; });
