@@ -248,17 +248,25 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
 
 std::pair<int, int> LatencyEstimator::best_candidate() const
 {
+    if (best_samples_ == samples_) {
+        return best_;
+    }
     // The smallest error, the first one in (tau, lag) order on ties.
     int best_j = 0, best_i = 0;
+    double best_e = error_at(0, 0);
     for (int j = 0; j < n_taus_; ++j) {
         for (int i = 0; i < n_lags_; ++i) {
-            if (error_at(i, j) < error_at(best_i, best_j)) {
+            const double e = error_at(i, j);
+            if (e < best_e) {
                 best_j = j;
                 best_i = i;
+                best_e = e;
             }
         }
     }
-    return {best_j, best_i};
+    best_ = {best_j, best_i};
+    best_samples_ = samples_;
+    return best_;
 }
 
 double LatencyEstimator::tau_s() const

@@ -123,6 +123,10 @@ private:
     double last_t_s_ = 0.0;
     bool has_time_ = false;
     long samples_ = 0;
+    // best_candidate() as of best_samples_ samples (the errors change only with a sample;
+    // the frame asks for it twice, latency_s and tau_s).
+    mutable long best_samples_ = -1;
+    mutable std::pair<int, int> best_{0, 0};
 };
 
 // Ball decelerations from observed free balls: over sliding windows of raw ball
