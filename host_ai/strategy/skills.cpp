@@ -67,9 +67,17 @@ Intercept earliest_intercept(const Vector2d &ball_m, const Vector2d &ball_vel_m_
     Intercept out;
     if (v > 1e-9) {
         const Vector2d along = ball_vel_m_s / v;
-        const double horizon = std::min(ball_stop_time_s(ball_vel_m_s, decel_m_s2), 10.0);
+        const double stop_s = ball_stop_time_s(ball_vel_m_s, decel_m_s2);
+        const double horizon = std::min(stop_s, 10.0);
+        const double half_decel = 0.5 * std::max(decel_m_s2, 0.0);
         for (double t = 0.0; t <= horizon; t += step_s) {
-            const Vector2d b = ball_position_at(ball_m, ball_vel_m_s, decel_m_s2, t);
+            // ball_position_at(ball_m, ball_vel_m_s, decel_m_s2, t), its invariants taken
+            // out of the loop (the same operations).
+            Vector2d b = ball_m;
+            if (t > 0.0) {
+                const double tc = std::min(t, stop_s);
+                b = ball_m + along * (v * tc - half_decel * tc * tc);
+            }
             const Vector2d r = b + along * reach_m; // in front of the ball, facing it
             const Vector2d to = r - robot_m;
             const double dist = to.norm();
