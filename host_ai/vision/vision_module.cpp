@@ -94,11 +94,8 @@ void VisionModule::Impl::add_frame(detail::Frame f)
 
     if (history.empty() ||
         !frame_before(f.t_s, f.camera_id, history.back().frame.t_s, history.back().frame.camera_id)) {
-        // Built in place: one copy of the tracker (a temporary Entry would be copied twice).
-        Entry &e = history.emplace_back();
-        e.frame = std::move(f);
-        e.before = current;
-        current.apply(e.frame, cfg, commands);
+        history.push_back(Entry{std::move(f), current});
+        current.apply(history.back().frame, cfg, commands);
     } else if (has_committed && !frame_before(committed_t_s, committed_camera, f.t_s, f.camera_id)) {
         ++frames_dropped; // older than everything we can replay
         return;
