@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -38,6 +39,8 @@ LatencyEstimator::LatencyEstimator(const Params &p) : params_(p)
         lag_step_decay_.push_back(std::exp(p.step_s / lane_tau_s_.back()));
     }
     error_.assign(static_cast<std::size_t>(n_lags_ * lanes_), 0.0);
+    decay_cache_dt_s_.fill(std::numeric_limits<double>::quiet_NaN());
+    decay_cache_.assign(kDecayCache * static_cast<std::size_t>(lanes_), 0.0);
 }
 
 void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
@@ -53,9 +56,22 @@ void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
     }
     if (!c.empty()) {
         const double dt = t_s - c.back().t_s;
-        for (int j = 0; j < lanes_; ++j) {
-            r.decay.push_back(j <= n_taus_ ? std::exp(-dt / lane_tau_s_[static_cast<std::size_t>(j)]) : 1.0);
+        // The same interval as one of the last few: the same decays (exp of the same numbers).
+        const std::size_t lanes = static_cast<std::size_t>(lanes_);
+        std::size_t slot = 0;
+        while (slot < kDecayCache && !(decay_cache_dt_s_[slot] == dt))
+            ++slot;
+        if (slot == kDecayCache) {
+            slot = decay_cache_next_;
+            decay_cache_next_ = (decay_cache_next_ + 1) % kDecayCache;
+            decay_cache_dt_s_[slot] = dt;
+            for (std::size_t j = 0; j < lanes; ++j) {
+                decay_cache_[slot * lanes + j] =
+                    j <= static_cast<std::size_t>(n_taus_) ? std::exp(-dt / lane_tau_s_[j]) : 1.0;
+            }
         }
+        r.decay.insert(r.decay.end(), decay_cache_.begin() + static_cast<std::ptrdiff_t>(slot * lanes),
+                       decay_cache_.begin() + static_cast<std::ptrdiff_t>((slot + 1) * lanes));
     }
     c.push_back(Command{t_s, v});
     std::size_t drop = 0;

@@ -120,6 +120,13 @@ private:
     };
     std::vector<Run> runs_;
     std::vector<double> lag_step_decay_; // per lane: exp(step_s / tau)
+    // note_command's decays of the last few command intervals (the robots' commands of a
+    // frame come at the same intervals): kDecayCache intervals, their lanes at
+    // [slot * lanes_]; NaN for an empty slot.
+    static constexpr std::size_t kDecayCache = 4;
+    std::array<double, kDecayCache> decay_cache_dt_s_;
+    std::vector<double> decay_cache_;
+    std::size_t decay_cache_next_ = 0;
     double last_t_s_ = 0.0;
     bool has_time_ = false;
     long samples_ = 0;
