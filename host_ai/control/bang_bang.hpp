@@ -282,7 +282,7 @@ SKUBA_BB_INLINE void fill_profile(Profile1D &p, const Shape &s, double start_vel
     const double eps = 1e-12 * (1.0 + max_vel_m_s);
     const double vmin = std::min({start_vel_m_s, s.cruise_vel, s.v1});
     const double vmax = std::max({start_vel_m_s, s.cruise_vel, s.v1});
-    p.reverses = vmin < -eps && vmax > eps;
+    p.reverses = (vmin < -eps) & (vmax > eps);
 }
 
 // The profile of a shape.

@@ -239,20 +239,100 @@ struct AxisPair {
 };
 #endif
 
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+// Both axes' time-optimal profiles at the shares (sa, ca) in one pass, x in the low lane:
+// SearchAxis::shape's formulas (the same operations, so the same values) and
+// detail::fill_profile's, without branches (the direction, the brake and the cruise as lane
+// masks; each phase written at its profile's next free slot and kept only with a positive
+// duration, a phase without one written as {0, 0}, so the slots from the count on stay
+// zero). For final velocities within the caps at the shares (else SearchAxis::shape clamps
+// them). The profiles are default-initialised.
+SKUBA_BB_INLINE void axis_profiles(const SearchAxis &px, const SearchAxis &py, double sa, double ca,
+                                   Profile1D &prx, Profile1D &pry)
+{
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+    const __m128d share = _mm_set_pd(ca, sa);
+    const __m128d d = _mm_set_pd(py.d, px.d), v0 = _mm_set_pd(py.v0, px.v0), v1 = _mm_set_pd(py.v1, px.v1);
+    const __m128d v = _mm_mul_pd(_mm_set_pd(py.v_full, px.v_full), share);
+    const __m128d a = _mm_mul_pd(_mm_set_pd(py.a_full, px.a_full), share);
+    const __m128d inv_a = _mm_div_pd(_mm_set1_pd(1.0), a);
+    const __m128d abs_v0 = _mm_andnot_pd(sign, v0), v0_sign = _mm_and_pd(v0, sign);
+    const __m128d brakes = _mm_cmpgt_pd(abs_v0, v);
+    const __m128d brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_sub_pd(abs_v0, v), inv_a));
+    const __m128d brake_acc = _mm_and_pd(brakes, _mm_xor_pd(a, _mm_xor_pd(v0_sign, sign))); // v0 > 0: -a
+    const __m128d u = _mm_or_pd(_mm_and_pd(brakes, _mm_or_pd(v, v0_sign)), _mm_andnot_pd(brakes, v0));
+    const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(_mm_add_pd(v0, u), half), brake));
+    const __m128d s = _mm_add_pd(u, v1);
+    const __m128d rn = _mm_mul_pd(_mm_mul_pd(s, half), _mm_andnot_pd(sign, _mm_sub_pd(v1, u)));
+    const __m128d hs = _mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(v1, v1)));
+    const __m128d ramp_dist = _mm_mul_pd(rn, inv_a);
+    const __m128d up = _mm_or_pd(_mm_cmpgt_pd(dist, ramp_dist),
+                                 _mm_and_pd(_mm_cmpnlt_pd(dist, ramp_dist), _mm_cmpge_pd(s, zero)));
+    const __m128d flip = _mm_andnot_pd(up, sign);
+    const __m128d dd = _mm_xor_pd(dist, flip), u0 = _mm_xor_pd(u, flip), u1 = _mm_xor_pd(v1, flip);
+    const __m128d x = _mm_add_pd(_mm_mul_pd(a, dd), hs);
+    __m128d peak = _mm_sqrt_pd(_mm_max_pd(x, zero));
+    peak = _mm_max_pd(peak, _mm_max_pd(u0, u1));
+    const __m128d cruises = _mm_cmpgt_pd(peak, v);
+    peak = _mm_or_pd(_mm_andnot_pd(cruises, peak), _mm_and_pd(cruises, v));
+    const __m128d cruise = _mm_and_pd(
+        cruises,
+        _mm_max_pd(_mm_div_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)), v), zero));
+    const __m128d ramp1 = _mm_mul_pd(_mm_sub_pd(peak, u0), inv_a);
+    const __m128d ramp2 = _mm_mul_pd(_mm_sub_pd(peak, u1), inv_a);
+    const __m128d ramp1_acc = _mm_xor_pd(a, flip), ramp2_acc = _mm_xor_pd(a, _mm_xor_pd(flip, sign));
+    const __m128d cruise_vel = _mm_xor_pd(peak, flip);
+    const __m128d total = _mm_add_pd(brake, _mm_add_pd(cruise, _mm_add_pd(ramp1, ramp2)));
+    // Direction of travel changes somewhere (fill_profile's test).
+    const __m128d eps = _mm_mul_pd(_mm_set1_pd(1e-12), _mm_add_pd(_mm_set1_pd(1.0), v));
+    const __m128d vmin = _mm_min_pd(_mm_min_pd(v0, cruise_vel), v1);
+    const __m128d vmax = _mm_max_pd(_mm_max_pd(v0, cruise_vel), v1);
+    const int reverses =
+        _mm_movemask_pd(_mm_and_pd(_mm_cmplt_pd(vmin, _mm_xor_pd(eps, sign)), _mm_cmpgt_pd(vmax, eps)));
+    std::size_t nx = 0, ny = 0;
+    auto add = [&](__m128d duration, __m128d acc) SKUBA_BB_LAMBDA_INLINE {
+        const __m128d keep = _mm_cmpgt_pd(duration, zero);
+        const __m128d kd = _mm_and_pd(keep, duration), ka = _mm_and_pd(keep, acc);
+        const int k = _mm_movemask_pd(keep);
+        _mm_storeu_pd(&prx.phases[nx].duration_s, _mm_unpacklo_pd(kd, ka));
+        _mm_storeu_pd(&pry.phases[ny].duration_s, _mm_unpackhi_pd(kd, ka));
+        nx += static_cast<std::size_t>(k & 1);
+        ny += static_cast<std::size_t>(k >> 1);
+    };
+    add(brake, brake_acc);
+    add(ramp1, ramp1_acc);
+    add(cruise, zero);
+    add(ramp2, ramp2_acc);
+    const int braked = _mm_movemask_pd(_mm_cmpgt_pd(brake, zero));
+    prx.start_vel_m_s = px.v0;
+    pry.start_vel_m_s = py.v0;
+    prx.final_vel_m_s = px.v1;
+    pry.final_vel_m_s = py.v1;
+    prx.phase_count = nx;
+    pry.phase_count = ny;
+    _mm_storel_pd(&prx.total_time_s, total);
+    _mm_storeh_pd(&pry.total_time_s, total);
+    prx.braked_to_cap = (braked & 1) != 0;
+    pry.braked_to_cap = (braked & 2) != 0;
+    prx.reverses = (reverses & 1) != 0;
+    pry.reverses = (reverses & 2) != 0;
+}
+#endif
+
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
 // it gives is checked on the axes' times), so for |u| <= 8, where the search spends its
 // steps, it is (degree-7 Taylor polynomial of u/32)^32, five squarings: relative error
-// below 2e-8, no library call.
+// below 2e-8, no library call. The polynomial in Estrin's order (pairs of terms, then
+// powers x^2 and x^4): it lies on the chain of dependent operations of every search step,
+// and that takes four multiply-add levels where Horner's takes seven.
 SKUBA_BB_INLINE double exp_search(double u)
 {
     if (!(std::abs(u) <= 8.0))
         return std::exp(u);
     const double x = u * (1.0 / 32.0);
-    double e =
-        1.0 +
-        x * (1.0 +
-             x * (0.5 + x * (1.0 / 6.0 +
-                             x * (1.0 / 24.0 + x * (1.0 / 120.0 + x * (1.0 / 720.0 + x * (1.0 / 5040.0)))))));
+    const double x2 = x * x, x4 = x2 * x2;
+    double e = ((1.0 + x) + x2 * (0.5 + x * (1.0 / 6.0))) +
+               x4 * ((1.0 / 24.0 + x * (1.0 / 120.0)) + x2 * (1.0 / 720.0 + x * (1.0 / 5040.0)));
     e *= e;
     e *= e;
     e *= e;
@@ -459,13 +539,16 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         if (u != u_cur)
             w_cur = w0 * exp_search(u);
         u_cur = u;
+        // s = w/r, c = 1/r and their reciprocals r/w, r (r/1 is exact): two divisions each
+        // way, independent of each other (in SSE2 one each).
         const double r = std::sqrt(1.0 + w_cur * w_cur);
-        const double c = 1.0 / r;
-        const double s = w_cur * c;
         double gp = 0.0;
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+        const __m128d rr = _mm_set1_pd(r), w1 = _mm_set_pd(1.0, w_cur);
+        const __m128d share = _mm_div_pd(w1, rr);
+        const double s = _mm_cvtsd_f64(share), c = _mm_cvtsd_f64(_mm_unpackhi_pd(share, share));
         __m128d dt;
-        const __m128d t = pair.times<kSlope, kZeroFinal>(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur), &dt);
+        const __m128d t = pair.times<kSlope, kZeroFinal>(share, _mm_div_pd(rr, w1), &dt);
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
         if (kSlope) {
@@ -473,6 +556,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             gp = _mm_cvtsd_f64(_mm_add_sd(k, _mm_unpackhi_pd(k, k)));
         }
 #else
+        const double s = w_cur / r, c = 1.0 / r;
         double dtx = 0.0, dty = 0.0;
         const double tx = sx.time<kSlope>(s, r / w_cur, &dtx);
         const double ty = sy.time<kSlope>(c, r, &dty);
@@ -854,14 +938,21 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-    detail::fill_profile(tr.x,
-                         sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                                     : px.shape(sa),
-                         px.v0, px.v1, vxs);
-    detail::fill_profile(tr.y,
-                         sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                                     : py.shape(ca),
-                         py.v0, py.v1, vys);
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+    if (!sr.x_slowed && !sr.y_slowed && std::abs(px.v1) <= vxs && std::abs(py.v1) <= vys) {
+        axis_profiles(px, py, sa, ca, tr.x, tr.y);
+    } else
+#endif
+    {
+        detail::fill_profile(tr.x,
+                             sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                         : px.shape(sa),
+                             px.v0, px.v1, vxs);
+        detail::fill_profile(tr.y,
+                             sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                         : py.shape(ca),
+                             py.v0, py.v1, vys);
+    }
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
