@@ -603,7 +603,9 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             return r;
         }
         double g_lo = lo.g, g_hi = hi.g;
-        if (cur.g > 0.0) { // x slower: it needs a larger share
+        // (g > 0 exactly when t_x > t_y, also for infinite times; the times are known a
+        // division earlier than g.)
+        if (cur.tx > cur.ty) { // x slower: it needs a larger share
             if (last == -1)
                 g_hi *= 0.5;
             lo = cur;
