@@ -365,6 +365,36 @@ SKUBA_BB_INLINE double log_search(double x)
     return static_cast<double>(e) * 0.69314718055994531 + l;
 }
 
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+// log_search of both lanes in one pass (the same operations, so the same values); a lane
+// outside the positive normal range takes log_search's own path.
+SKUBA_BB_INLINE __m128d log_search_pair(__m128d x)
+{
+    const __m128d in_range = _mm_and_pd(_mm_cmpge_pd(x, _mm_set1_pd(std::numeric_limits<double>::min())),
+                                        _mm_cmple_pd(x, _mm_set1_pd(std::numeric_limits<double>::max())));
+    if (_mm_movemask_pd(in_range) != 3)
+        return _mm_set_pd(log_search(_mm_cvtsd_f64(_mm_unpackhi_pd(x, x))), log_search(_mm_cvtsd_f64(x)));
+    const __m128i b = _mm_castpd_si128(x);
+    // The biased exponents from the high halves, as two 32-bit integers, then doubles.
+    const __m128i high = _mm_shuffle_epi32(b, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128i biased = _mm_and_si128(_mm_srli_epi32(high, 20), _mm_set1_epi32(0x7ff));
+    __m128d e = _mm_cvtepi32_pd(_mm_sub_epi32(biased, _mm_set1_epi32(1023)));
+    __m128d m = _mm_castsi128_pd(
+        _mm_or_si128(_mm_and_si128(b, _mm_set1_epi64x(static_cast<long long>((std::uint64_t{1} << 52) - 1))),
+                     _mm_set1_epi64x(static_cast<long long>(std::uint64_t{1023} << 52))));
+    const __m128d one = _mm_set1_pd(1.0);
+    const __m128d big = _mm_cmpgt_pd(m, _mm_set1_pd(1.4142135623730951));
+    m = _mm_or_pd(_mm_andnot_pd(big, m), _mm_and_pd(big, _mm_mul_pd(m, _mm_set1_pd(0.5))));
+    e = _mm_add_pd(e, _mm_and_pd(big, one));
+    const __m128d z = _mm_div_pd(_mm_sub_pd(m, one), _mm_add_pd(m, one)), z2 = _mm_mul_pd(z, z);
+    auto term = [&](double c, __m128d rest) { return _mm_add_pd(_mm_set1_pd(c), _mm_mul_pd(z2, rest)); };
+    const __m128d poly = term(
+        1.0, term(1.0 / 3.0, term(1.0 / 5.0, term(1.0 / 7.0, term(1.0 / 9.0, _mm_set1_pd(1.0 / 11.0))))));
+    const __m128d l = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(2.0), z), poly);
+    return _mm_add_pd(_mm_mul_pd(e, _mm_set1_pd(0.69314718055994531)), l);
+}
+#endif
+
 struct Eval {
     double u, g, s, c, tx, ty;
     double gp = 0.0; // dg/du (the search's Newton slope; 0 when not computed)
@@ -515,14 +545,33 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy, with a
     // margin above the relative error of exp_search (2e-8), so that the split evaluated
     // at a bound still admits its final velocity.
-    const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-7);
-    const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-7);
-    const double u_min =
-        s_min > 0.0 ? log_search(s_min / (w0 * std::sqrt(std::max(1e-300, 1.0 - s_min * s_min)))) : -kUBound;
-    double u_max =
-        c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
-    if (u_max < u_min)
-        u_max = u_min; // final velocity on the ellipse: a single split
+    // (None with both final velocities zero.)
+    double u_min = -kUBound, u_max = kUBound;
+    if constexpr (!kZeroFinal) {
+        const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-7);
+        const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-7);
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+        // Both bounds' logarithms in one pass (a lane without a bound takes log 1).
+        const __m128d one = _mm_set1_pd(1.0), m = _mm_set_pd(c_min, s_min);
+        const __m128d root = _mm_sqrt_pd(_mm_max_pd(_mm_set1_pd(1e-300), _mm_sub_pd(one, _mm_mul_pd(m, m))));
+        const __m128d arg =
+            _mm_div_pd(_mm_move_sd(root, m), _mm_mul_pd(_mm_set1_pd(w0), _mm_move_sd(m, root)));
+        const __m128d bounded = _mm_cmpgt_pd(m, _mm_setzero_pd());
+        const __m128d logs =
+            log_search_pair(_mm_or_pd(_mm_and_pd(bounded, arg), _mm_andnot_pd(bounded, one)));
+        if (s_min > 0.0)
+            u_min = _mm_cvtsd_f64(logs);
+        if (c_min > 0.0)
+            u_max = _mm_cvtsd_f64(_mm_unpackhi_pd(logs, logs));
+#else
+        if (s_min > 0.0)
+            u_min = log_search(s_min / (w0 * std::sqrt(std::max(1e-300, 1.0 - s_min * s_min))));
+        if (c_min > 0.0)
+            u_max = log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0));
+#endif
+        if (u_max < u_min)
+            u_max = u_min; // final velocity on the ellipse: a single split
+    }
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
     const AxisPair pair(px, py);
 #else
