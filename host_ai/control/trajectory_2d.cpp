@@ -539,8 +539,24 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
     // distance counted from where the start velocity would stop. u is log tan(alpha)
     // relative to it: u = 0 at w0 = tan(alpha_0).
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+    const AxisPair pair(px, py);
+    // (e_x, e_y) in one pass with the pair's 1/A (the first step's split comes from them
+    // directly, see eval, so that w0 = e_x/e_y is not on its chain of operations).
+    const __m128d e_xy = _mm_add_pd(
+        _mm_mul_pd(
+            _mm_andnot_pd(
+                _mm_set1_pd(-0.0),
+                _mm_sub_pd(pair.d, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(0.5), pair.v0), pair.abs_v0),
+                                              pair.inv_a_full))),
+            pair.inv_a_full),
+        _mm_set1_pd(1e-12));
+    const double ex = _mm_cvtsd_f64(e_xy), ey = _mm_cvtsd_f64(_mm_unpackhi_pd(e_xy, e_xy));
+#else
+    const SearchAxis &sx = px, &sy = py;
     const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
     const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
+#endif
     const double w0 = ex / ey;
     // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy, with a
     // margin above the relative error of exp_search (2e-8), so that the split evaluated
@@ -572,11 +588,6 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         if (u_max < u_min)
             u_max = u_min; // final velocity on the ellipse: a single split
     }
-#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
-    const AxisPair pair(px, py);
-#else
-    const SearchAxis &sx = px, &sy = py;
-#endif
     SyncResult r;
     // w = tan(alpha) = exp(u). With kSlope also g' = dg/du (0 otherwise): with k = d log t /
     // d log share per axis, d log s/du = c^2 and d log c/du = -s^2, so d log(t_x/t_y)/du =
@@ -590,14 +601,23 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         u_cur = u;
         // s = w/r, c = 1/r and their reciprocals r/w, r (r/1 is exact): two divisions each
         // way, independent of each other (in SSE2 one each).
-        const double r = std::sqrt(1.0 + w_cur * w_cur);
         double gp = 0.0;
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
-        const __m128d rr = _mm_set1_pd(r), w1 = _mm_set_pd(1.0, w_cur);
-        const __m128d share = _mm_div_pd(w1, rr);
+        __m128d share, inv_share;
+        if (kSlope && u == 0.0) {
+            // The first guess itself: (s, c) = (e_x, e_y)/|e| and the reciprocals |e|/(e_x, e_y).
+            const __m128d e2 = _mm_mul_pd(e_xy, e_xy);
+            const __m128d h = _mm_sqrt_pd(_mm_add_pd(e2, _mm_shuffle_pd(e2, e2, 1)));
+            share = _mm_div_pd(e_xy, h);
+            inv_share = _mm_div_pd(h, e_xy);
+        } else {
+            const __m128d rr = _mm_set1_pd(std::sqrt(1.0 + w_cur * w_cur)), w1 = _mm_set_pd(1.0, w_cur);
+            share = _mm_div_pd(w1, rr);
+            inv_share = _mm_div_pd(rr, w1);
+        }
         const double s = _mm_cvtsd_f64(share), c = _mm_cvtsd_f64(_mm_unpackhi_pd(share, share));
         __m128d dt;
-        const __m128d t = pair.times<kSlope, kZeroFinal>(share, _mm_div_pd(rr, w1), &dt);
+        const __m128d t = pair.times<kSlope, kZeroFinal>(share, inv_share, &dt);
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
         if (kSlope) {
@@ -605,6 +625,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             gp = _mm_cvtsd_f64(_mm_add_sd(k, _mm_unpackhi_pd(k, k)));
         }
 #else
+        const double r = std::sqrt(1.0 + w_cur * w_cur);
         const double s = w_cur / r, c = 1.0 / r;
         double dtx = 0.0, dty = 0.0;
         const double tx = sx.time<kSlope>(s, r / w_cur, &dtx);
