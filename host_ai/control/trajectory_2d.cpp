@@ -397,7 +397,8 @@ SKUBA_BB_INLINE __m128d log_search_pair(__m128d x)
 
 struct Eval {
     double u, g, s, c, tx, ty;
-    double gp = 0.0; // dg/du (the search's Newton slope; 0 when not computed)
+    double gp = 0.0;     // dg/du (the search's Newton slope; 0 when not computed)
+    double newton = 0.0; // g / g' in one division (with the slope; see eval)
 };
 
 // The edges of an axis' gap in its arrival times where it cannot get far enough
@@ -620,18 +621,28 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         const __m128d t = pair.times<kSlope, kZeroFinal>(share, inv_share, &dt);
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
+        double newton = 0.0;
         if (kSlope) {
-            const __m128d k = _mm_mul_pd(_mm_div_pd(dt, t), _mm_set_pd(s * s, c * c));
+            const __m128d cs2 = _mm_set_pd(s * s, c * c);
+            const __m128d k = _mm_mul_pd(_mm_div_pd(dt, t), cs2);
             gp = _mm_cvtsd_f64(_mm_add_sd(k, _mm_unpackhi_pd(k, k)));
+            // The Newton step g / g' = n m / (2 (t'_x t_y c^2 + t'_y t_x s^2)), n = t_x - t_y,
+            // m = t_x + t_y (g = 2 n/m, g' = (1 - z^2) (t'_x/t_x c^2 + t'_y/t_y s^2) and
+            // 1 - z^2 = 4 t_x t_y / m^2): one division after the times instead of three in a row.
+            const __m128d q = _mm_mul_pd(_mm_mul_pd(dt, _mm_shuffle_pd(t, t, 1)), cs2);
+            newton = (tx - ty) * (tx + ty) / (2.0 * _mm_cvtsd_f64(_mm_add_sd(q, _mm_unpackhi_pd(q, q))));
         }
 #else
+        double newton = 0.0;
         const double r = std::sqrt(1.0 + w_cur * w_cur);
         const double s = w_cur / r, c = 1.0 / r;
         double dtx = 0.0, dty = 0.0;
         const double tx = sx.time<kSlope>(s, r / w_cur, &dtx);
         const double ty = sy.time<kSlope>(c, r, &dty);
-        if (kSlope)
+        if (kSlope) {
             gp = dtx / tx * (c * c) + dty / ty * (s * s);
+            newton = (tx - ty) * (tx + ty) / (2.0 * (dtx * ty * (c * c) + dty * tx * (s * s)));
+        }
 #endif
         // The search function: 2 (t_x - t_y)/(t_x + t_y) = 2 tanh(log(t_x/t_y)/2), log(t_x/t_y)
         // to third order and bounded (+-inf for an infinite time); its slope is
@@ -642,7 +653,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             g = tx > ty ? kInf : -kInf;
         if (kSlope)
             gp *= 1.0 - z * z;
-        return Eval{u, g, s, c, tx, ty, gp};
+        return Eval{u, g, s, c, tx, ty, gp, newton};
     };
     using WithSlope = std::true_type;
     using TimesOnly = std::false_type;
@@ -733,16 +744,19 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             // the secant through the last two points stepped 5 % further, or slope -3/4
             // (between the acceleration-limited -1/2 and the cruise-limited -1); then kept
             // inside the bounds.
-            double slope = -0.75, overshoot = 1.05;
+            double slope = -0.75;
             if (cur.gp < -0.05 && cur.gp > -20.0) {
-                slope = cur.gp; // Newton
-                overshoot = 1.0;
-            } else if (std::isfinite(prev_g) && std::isfinite(cur.g) && cur.u != prev_u) {
-                const double sl = (cur.g - prev_g) / (cur.u - prev_u);
-                if (sl < -0.05 && sl > -20.0)
-                    slope = sl;
+                next = cur.u - cur.newton; // Newton (g / g' formed in eval)
+            } else {
+                if (std::isfinite(prev_g) && std::isfinite(cur.g) && cur.u != prev_u) {
+                    const double sl = (cur.g - prev_g) / (cur.u - prev_u);
+                    if (sl < -0.05 && sl > -20.0)
+                        slope = sl;
+                }
+                next = cur.u - 1.05 * cur.g / slope;
             }
-            next = std::isfinite(cur.g) ? cur.u - overshoot * cur.g / slope : lo.u + 0.5 * w;
+            if (!std::isfinite(cur.g))
+                next = lo.u + 0.5 * w;
             // Strictly inside the bounds (progress), but not held a fixed share of the bound
             // interval away from the last point: with the bounds at +-60 that forced the first
             // step to 0.6, past the root of most rest-to-rest cases.
