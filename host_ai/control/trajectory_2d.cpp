@@ -239,20 +239,100 @@ struct AxisPair {
 };
 #endif
 
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+// Both axes' time-optimal profiles at the shares (sa, ca) in one pass, x in the low lane:
+// SearchAxis::shape's formulas (the same operations, so the same values) and
+// detail::fill_profile's, without branches (the direction, the brake and the cruise as lane
+// masks; each phase written at its profile's next free slot and kept only with a positive
+// duration, a phase without one written as {0, 0}, so the slots from the count on stay
+// zero). For final velocities within the caps at the shares (else SearchAxis::shape clamps
+// them). The profiles are default-initialised.
+SKUBA_BB_INLINE void axis_profiles(const SearchAxis &px, const SearchAxis &py, double sa, double ca,
+                                   Profile1D &prx, Profile1D &pry)
+{
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+    const __m128d share = _mm_set_pd(ca, sa);
+    const __m128d d = _mm_set_pd(py.d, px.d), v0 = _mm_set_pd(py.v0, px.v0), v1 = _mm_set_pd(py.v1, px.v1);
+    const __m128d v = _mm_mul_pd(_mm_set_pd(py.v_full, px.v_full), share);
+    const __m128d a = _mm_mul_pd(_mm_set_pd(py.a_full, px.a_full), share);
+    const __m128d inv_a = _mm_div_pd(_mm_set1_pd(1.0), a);
+    const __m128d abs_v0 = _mm_andnot_pd(sign, v0), v0_sign = _mm_and_pd(v0, sign);
+    const __m128d brakes = _mm_cmpgt_pd(abs_v0, v);
+    const __m128d brake = _mm_and_pd(brakes, _mm_mul_pd(_mm_sub_pd(abs_v0, v), inv_a));
+    const __m128d brake_acc = _mm_and_pd(brakes, _mm_xor_pd(a, _mm_xor_pd(v0_sign, sign))); // v0 > 0: -a
+    const __m128d u = _mm_or_pd(_mm_and_pd(brakes, _mm_or_pd(v, v0_sign)), _mm_andnot_pd(brakes, v0));
+    const __m128d dist = _mm_sub_pd(d, _mm_mul_pd(_mm_mul_pd(_mm_add_pd(v0, u), half), brake));
+    const __m128d s = _mm_add_pd(u, v1);
+    const __m128d rn = _mm_mul_pd(_mm_mul_pd(s, half), _mm_andnot_pd(sign, _mm_sub_pd(v1, u)));
+    const __m128d hs = _mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(u, u), _mm_mul_pd(v1, v1)));
+    const __m128d ramp_dist = _mm_mul_pd(rn, inv_a);
+    const __m128d up = _mm_or_pd(_mm_cmpgt_pd(dist, ramp_dist),
+                                 _mm_and_pd(_mm_cmpnlt_pd(dist, ramp_dist), _mm_cmpge_pd(s, zero)));
+    const __m128d flip = _mm_andnot_pd(up, sign);
+    const __m128d dd = _mm_xor_pd(dist, flip), u0 = _mm_xor_pd(u, flip), u1 = _mm_xor_pd(v1, flip);
+    const __m128d x = _mm_add_pd(_mm_mul_pd(a, dd), hs);
+    __m128d peak = _mm_sqrt_pd(_mm_max_pd(x, zero));
+    peak = _mm_max_pd(peak, _mm_max_pd(u0, u1));
+    const __m128d cruises = _mm_cmpgt_pd(peak, v);
+    peak = _mm_or_pd(_mm_andnot_pd(cruises, peak), _mm_and_pd(cruises, v));
+    const __m128d cruise = _mm_and_pd(
+        cruises,
+        _mm_max_pd(_mm_div_pd(_mm_sub_pd(dd, _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(v, v), hs), inv_a)), v), zero));
+    const __m128d ramp1 = _mm_mul_pd(_mm_sub_pd(peak, u0), inv_a);
+    const __m128d ramp2 = _mm_mul_pd(_mm_sub_pd(peak, u1), inv_a);
+    const __m128d ramp1_acc = _mm_xor_pd(a, flip), ramp2_acc = _mm_xor_pd(a, _mm_xor_pd(flip, sign));
+    const __m128d cruise_vel = _mm_xor_pd(peak, flip);
+    const __m128d total = _mm_add_pd(brake, _mm_add_pd(cruise, _mm_add_pd(ramp1, ramp2)));
+    // Direction of travel changes somewhere (fill_profile's test).
+    const __m128d eps = _mm_mul_pd(_mm_set1_pd(1e-12), _mm_add_pd(_mm_set1_pd(1.0), v));
+    const __m128d vmin = _mm_min_pd(_mm_min_pd(v0, cruise_vel), v1);
+    const __m128d vmax = _mm_max_pd(_mm_max_pd(v0, cruise_vel), v1);
+    const int reverses =
+        _mm_movemask_pd(_mm_and_pd(_mm_cmplt_pd(vmin, _mm_xor_pd(eps, sign)), _mm_cmpgt_pd(vmax, eps)));
+    std::size_t nx = 0, ny = 0;
+    auto add = [&](__m128d duration, __m128d acc) SKUBA_BB_LAMBDA_INLINE {
+        const __m128d keep = _mm_cmpgt_pd(duration, zero);
+        const __m128d kd = _mm_and_pd(keep, duration), ka = _mm_and_pd(keep, acc);
+        const int k = _mm_movemask_pd(keep);
+        _mm_storeu_pd(&prx.phases[nx].duration_s, _mm_unpacklo_pd(kd, ka));
+        _mm_storeu_pd(&pry.phases[ny].duration_s, _mm_unpackhi_pd(kd, ka));
+        nx += static_cast<std::size_t>(k & 1);
+        ny += static_cast<std::size_t>(k >> 1);
+    };
+    add(brake, brake_acc);
+    add(ramp1, ramp1_acc);
+    add(cruise, zero);
+    add(ramp2, ramp2_acc);
+    const int braked = _mm_movemask_pd(_mm_cmpgt_pd(brake, zero));
+    prx.start_vel_m_s = px.v0;
+    pry.start_vel_m_s = py.v0;
+    prx.final_vel_m_s = px.v1;
+    pry.final_vel_m_s = py.v1;
+    prx.phase_count = nx;
+    pry.phase_count = ny;
+    _mm_storel_pd(&prx.total_time_s, total);
+    _mm_storeh_pd(&pry.total_time_s, total);
+    prx.braked_to_cap = (braked & 1) != 0;
+    pry.braked_to_cap = (braked & 2) != 0;
+    prx.reverses = (reverses & 1) != 0;
+    pry.reverses = (reverses & 2) != 0;
+}
+#endif
+
 // exp(u) for the search variable. Only its smoothness and monotonicity matter (the split
 // it gives is checked on the axes' times), so for |u| <= 8, where the search spends its
 // steps, it is (degree-7 Taylor polynomial of u/32)^32, five squarings: relative error
-// below 2e-8, no library call.
+// below 2e-8, no library call. The polynomial in Estrin's order (pairs of terms, then
+// powers x^2 and x^4): it lies on the chain of dependent operations of every search step,
+// and that takes four multiply-add levels where Horner's takes seven.
 SKUBA_BB_INLINE double exp_search(double u)
 {
     if (!(std::abs(u) <= 8.0))
         return std::exp(u);
     const double x = u * (1.0 / 32.0);
-    double e =
-        1.0 +
-        x * (1.0 +
-             x * (0.5 + x * (1.0 / 6.0 +
-                             x * (1.0 / 24.0 + x * (1.0 / 120.0 + x * (1.0 / 720.0 + x * (1.0 / 5040.0)))))));
+    const double x2 = x * x, x4 = x2 * x2;
+    double e = ((1.0 + x) + x2 * (0.5 + x * (1.0 / 6.0))) +
+               x4 * ((1.0 / 24.0 + x * (1.0 / 120.0)) + x2 * (1.0 / 720.0 + x * (1.0 / 5040.0)));
     e *= e;
     e *= e;
     e *= e;
@@ -285,9 +365,40 @@ SKUBA_BB_INLINE double log_search(double x)
     return static_cast<double>(e) * 0.69314718055994531 + l;
 }
 
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+// log_search of both lanes in one pass (the same operations, so the same values); a lane
+// outside the positive normal range takes log_search's own path.
+SKUBA_BB_INLINE __m128d log_search_pair(__m128d x)
+{
+    const __m128d in_range = _mm_and_pd(_mm_cmpge_pd(x, _mm_set1_pd(std::numeric_limits<double>::min())),
+                                        _mm_cmple_pd(x, _mm_set1_pd(std::numeric_limits<double>::max())));
+    if (_mm_movemask_pd(in_range) != 3)
+        return _mm_set_pd(log_search(_mm_cvtsd_f64(_mm_unpackhi_pd(x, x))), log_search(_mm_cvtsd_f64(x)));
+    const __m128i b = _mm_castpd_si128(x);
+    // The biased exponents from the high halves, as two 32-bit integers, then doubles.
+    const __m128i high = _mm_shuffle_epi32(b, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128i biased = _mm_and_si128(_mm_srli_epi32(high, 20), _mm_set1_epi32(0x7ff));
+    __m128d e = _mm_cvtepi32_pd(_mm_sub_epi32(biased, _mm_set1_epi32(1023)));
+    __m128d m = _mm_castsi128_pd(
+        _mm_or_si128(_mm_and_si128(b, _mm_set1_epi64x(static_cast<long long>((std::uint64_t{1} << 52) - 1))),
+                     _mm_set1_epi64x(static_cast<long long>(std::uint64_t{1023} << 52))));
+    const __m128d one = _mm_set1_pd(1.0);
+    const __m128d big = _mm_cmpgt_pd(m, _mm_set1_pd(1.4142135623730951));
+    m = _mm_or_pd(_mm_andnot_pd(big, m), _mm_and_pd(big, _mm_mul_pd(m, _mm_set1_pd(0.5))));
+    e = _mm_add_pd(e, _mm_and_pd(big, one));
+    const __m128d z = _mm_div_pd(_mm_sub_pd(m, one), _mm_add_pd(m, one)), z2 = _mm_mul_pd(z, z);
+    auto term = [&](double c, __m128d rest) { return _mm_add_pd(_mm_set1_pd(c), _mm_mul_pd(z2, rest)); };
+    const __m128d poly = term(
+        1.0, term(1.0 / 3.0, term(1.0 / 5.0, term(1.0 / 7.0, term(1.0 / 9.0, _mm_set1_pd(1.0 / 11.0))))));
+    const __m128d l = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(2.0), z), poly);
+    return _mm_add_pd(_mm_mul_pd(e, _mm_set1_pd(0.69314718055994531)), l);
+}
+#endif
+
 struct Eval {
     double u, g, s, c, tx, ty;
-    double gp = 0.0; // dg/du (the search's Newton slope; 0 when not computed)
+    double gp = 0.0;     // dg/du (the search's Newton slope; 0 when not computed)
+    double newton = 0.0; // g / g' in one division (with the slope; see eval)
 };
 
 // The edges of an axis' gap in its arrival times where it cannot get far enough
@@ -429,25 +540,55 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
     // First guess: equal rest-to-rest times, |d_x| / (A_x s) = |d_y| / (A_y c), with the
     // distance counted from where the start velocity would stop. u is log tan(alpha)
     // relative to it: u = 0 at w0 = tan(alpha_0).
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+    const AxisPair pair(px, py);
+    // (e_x, e_y) in one pass with the pair's 1/A (the first step's split comes from them
+    // directly, see eval, so that w0 = e_x/e_y is not on its chain of operations).
+    const __m128d e_xy = _mm_add_pd(
+        _mm_mul_pd(
+            _mm_andnot_pd(
+                _mm_set1_pd(-0.0),
+                _mm_sub_pd(pair.d, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(0.5), pair.v0), pair.abs_v0),
+                                              pair.inv_a_full))),
+            pair.inv_a_full),
+        _mm_set1_pd(1e-12));
+    const double ex = _mm_cvtsd_f64(e_xy), ey = _mm_cvtsd_f64(_mm_unpackhi_pd(e_xy, e_xy));
+#else
+    const SearchAxis &sx = px, &sy = py;
     const double ex = std::abs(px.d - 0.5 * px.v0 * std::abs(px.v0) / ax) / ax + 1e-12;
     const double ey = std::abs(py.d - 0.5 * py.v0 * std::abs(py.v0) / ay) / ay + 1e-12;
+#endif
     const double w0 = ex / ey;
     // Splits whose caps admit the final velocities: s >= |v1x|/vx, c >= |v1y|/vy, with a
     // margin above the relative error of exp_search (2e-8), so that the split evaluated
     // at a bound still admits its final velocity.
-    const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-7);
-    const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-7);
-    const double u_min =
-        s_min > 0.0 ? log_search(s_min / (w0 * std::sqrt(std::max(1e-300, 1.0 - s_min * s_min)))) : -kUBound;
-    double u_max =
-        c_min > 0.0 ? log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0)) : kUBound;
-    if (u_max < u_min)
-        u_max = u_min; // final velocity on the ellipse: a single split
+    // (None with both final velocities zero.)
+    double u_min = -kUBound, u_max = kUBound;
+    if constexpr (!kZeroFinal) {
+        const double s_min = std::abs(px.v1) / vx * (1.0 + 1e-7);
+        const double c_min = std::abs(py.v1) / vy * (1.0 + 1e-7);
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
-    const AxisPair pair(px, py);
+        // Both bounds' logarithms in one pass (a lane without a bound takes log 1).
+        const __m128d one = _mm_set1_pd(1.0), m = _mm_set_pd(c_min, s_min);
+        const __m128d root = _mm_sqrt_pd(_mm_max_pd(_mm_set1_pd(1e-300), _mm_sub_pd(one, _mm_mul_pd(m, m))));
+        const __m128d arg =
+            _mm_div_pd(_mm_move_sd(root, m), _mm_mul_pd(_mm_set1_pd(w0), _mm_move_sd(m, root)));
+        const __m128d bounded = _mm_cmpgt_pd(m, _mm_setzero_pd());
+        const __m128d logs =
+            log_search_pair(_mm_or_pd(_mm_and_pd(bounded, arg), _mm_andnot_pd(bounded, one)));
+        if (s_min > 0.0)
+            u_min = _mm_cvtsd_f64(logs);
+        if (c_min > 0.0)
+            u_max = _mm_cvtsd_f64(_mm_unpackhi_pd(logs, logs));
 #else
-    const SearchAxis &sx = px, &sy = py;
+        if (s_min > 0.0)
+            u_min = log_search(s_min / (w0 * std::sqrt(std::max(1e-300, 1.0 - s_min * s_min))));
+        if (c_min > 0.0)
+            u_max = log_search(std::sqrt(std::max(1e-300, 1.0 - c_min * c_min)) / (c_min * w0));
 #endif
+        if (u_max < u_min)
+            u_max = u_min; // final velocity on the ellipse: a single split
+    }
     SyncResult r;
     // w = tan(alpha) = exp(u). With kSlope also g' = dg/du (0 otherwise): with k = d log t /
     // d log share per axis, d log s/du = c^2 and d log c/du = -s^2, so d log(t_x/t_y)/du =
@@ -459,25 +600,49 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
         if (u != u_cur)
             w_cur = w0 * exp_search(u);
         u_cur = u;
-        const double r = std::sqrt(1.0 + w_cur * w_cur);
-        const double c = 1.0 / r;
-        const double s = w_cur * c;
+        // s = w/r, c = 1/r and their reciprocals r/w, r (r/1 is exact): two divisions each
+        // way, independent of each other (in SSE2 one each).
         double gp = 0.0;
 #if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+        __m128d share, inv_share;
+        if (kSlope && u == 0.0) {
+            // The first guess itself: (s, c) = (e_x, e_y)/|e| and the reciprocals |e|/(e_x, e_y).
+            const __m128d e2 = _mm_mul_pd(e_xy, e_xy);
+            const __m128d h = _mm_sqrt_pd(_mm_add_pd(e2, _mm_shuffle_pd(e2, e2, 1)));
+            share = _mm_div_pd(e_xy, h);
+            inv_share = _mm_div_pd(h, e_xy);
+        } else {
+            const __m128d rr = _mm_set1_pd(std::sqrt(1.0 + w_cur * w_cur)), w1 = _mm_set_pd(1.0, w_cur);
+            share = _mm_div_pd(w1, rr);
+            inv_share = _mm_div_pd(rr, w1);
+        }
+        const double s = _mm_cvtsd_f64(share), c = _mm_cvtsd_f64(_mm_unpackhi_pd(share, share));
         __m128d dt;
-        const __m128d t = pair.times<kSlope, kZeroFinal>(_mm_set_pd(c, s), _mm_set_pd(r, r / w_cur), &dt);
+        const __m128d t = pair.times<kSlope, kZeroFinal>(share, inv_share, &dt);
         const double tx = _mm_cvtsd_f64(t);
         const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(t, t));
+        double newton = 0.0;
         if (kSlope) {
-            const __m128d k = _mm_mul_pd(_mm_div_pd(dt, t), _mm_set_pd(s * s, c * c));
+            const __m128d cs2 = _mm_set_pd(s * s, c * c);
+            const __m128d k = _mm_mul_pd(_mm_div_pd(dt, t), cs2);
             gp = _mm_cvtsd_f64(_mm_add_sd(k, _mm_unpackhi_pd(k, k)));
+            // The Newton step g / g' = n m / (2 (t'_x t_y c^2 + t'_y t_x s^2)), n = t_x - t_y,
+            // m = t_x + t_y (g = 2 n/m, g' = (1 - z^2) (t'_x/t_x c^2 + t'_y/t_y s^2) and
+            // 1 - z^2 = 4 t_x t_y / m^2): one division after the times instead of three in a row.
+            const __m128d q = _mm_mul_pd(_mm_mul_pd(dt, _mm_shuffle_pd(t, t, 1)), cs2);
+            newton = (tx - ty) * (tx + ty) / (2.0 * _mm_cvtsd_f64(_mm_add_sd(q, _mm_unpackhi_pd(q, q))));
         }
 #else
+        double newton = 0.0;
+        const double r = std::sqrt(1.0 + w_cur * w_cur);
+        const double s = w_cur / r, c = 1.0 / r;
         double dtx = 0.0, dty = 0.0;
         const double tx = sx.time<kSlope>(s, r / w_cur, &dtx);
         const double ty = sy.time<kSlope>(c, r, &dty);
-        if (kSlope)
+        if (kSlope) {
             gp = dtx / tx * (c * c) + dty / ty * (s * s);
+            newton = (tx - ty) * (tx + ty) / (2.0 * (dtx * ty * (c * c) + dty * tx * (s * s)));
+        }
 #endif
         // The search function: 2 (t_x - t_y)/(t_x + t_y) = 2 tanh(log(t_x/t_y)/2), log(t_x/t_y)
         // to third order and bounded (+-inf for an infinite time); its slope is
@@ -488,7 +653,7 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             g = tx > ty ? kInf : -kInf;
         if (kSlope)
             gp *= 1.0 - z * z;
-        return Eval{u, g, s, c, tx, ty, gp};
+        return Eval{u, g, s, c, tx, ty, gp, newton};
     };
     using WithSlope = std::true_type;
     using TimesOnly = std::false_type;
@@ -519,7 +684,9 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             return r;
         }
         double g_lo = lo.g, g_hi = hi.g;
-        if (cur.g > 0.0) { // x slower: it needs a larger share
+        // (g > 0 exactly when t_x > t_y, also for infinite times; the times are known a
+        // division earlier than g.)
+        if (cur.tx > cur.ty) { // x slower: it needs a larger share
             if (last == -1)
                 g_hi *= 0.5;
             lo = cur;
@@ -577,16 +744,19 @@ SyncResult synchronise(const SearchAxis &px, const SearchAxis &py, const Limits2
             // the secant through the last two points stepped 5 % further, or slope -3/4
             // (between the acceleration-limited -1/2 and the cruise-limited -1); then kept
             // inside the bounds.
-            double slope = -0.75, overshoot = 1.05;
+            double slope = -0.75;
             if (cur.gp < -0.05 && cur.gp > -20.0) {
-                slope = cur.gp; // Newton
-                overshoot = 1.0;
-            } else if (std::isfinite(prev_g) && std::isfinite(cur.g) && cur.u != prev_u) {
-                const double sl = (cur.g - prev_g) / (cur.u - prev_u);
-                if (sl < -0.05 && sl > -20.0)
-                    slope = sl;
+                next = cur.u - cur.newton; // Newton (g / g' formed in eval)
+            } else {
+                if (std::isfinite(prev_g) && std::isfinite(cur.g) && cur.u != prev_u) {
+                    const double sl = (cur.g - prev_g) / (cur.u - prev_u);
+                    if (sl < -0.05 && sl > -20.0)
+                        slope = sl;
+                }
+                next = cur.u - 1.05 * cur.g / slope;
             }
-            next = std::isfinite(cur.g) ? cur.u - overshoot * cur.g / slope : lo.u + 0.5 * w;
+            if (!std::isfinite(cur.g))
+                next = lo.u + 0.5 * w;
             // Strictly inside the bounds (progress), but not held a fixed share of the bound
             // interval away from the last point: with the bounds at +-60 that forced the first
             // step to 0.6, past the root of most rest-to-rest cases.
@@ -854,14 +1024,21 @@ Trajectory2D trajectory_2d(const State2D &start, const State2D &goal, const Limi
     const double ca = std::max(sr.cos_a, kMinShare);
     const double axs = lim.max_acc_x_m_s2 * sa, vxs = lim.max_vel_x_m_s * sa;
     const double ays = lim.max_acc_y_m_s2 * ca, vys = lim.max_vel_y_m_s * ca;
-    detail::fill_profile(tr.x,
-                         sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
-                                     : px.shape(sa),
-                         px.v0, px.v1, vxs);
-    detail::fill_profile(tr.y,
-                         sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
-                                     : py.shape(ca),
-                         py.v0, py.v1, vys);
+#if defined(__SSE2__) && !defined(SKUBA_TRAJ_2D_SCALAR)
+    if (!sr.x_slowed && !sr.y_slowed && std::abs(px.v1) <= vxs && std::abs(py.v1) <= vys) {
+        axis_profiles(px, py, sa, ca, tr.x, tr.y);
+    } else
+#endif
+    {
+        detail::fill_profile(tr.x,
+                             sr.x_slowed ? detail::solve_fixed_time(px.d, px.v0, px.v1, axs, vxs, sr.t_common)
+                                         : px.shape(sa),
+                             px.v0, px.v1, vxs);
+        detail::fill_profile(tr.y,
+                             sr.y_slowed ? detail::solve_fixed_time(py.d, py.v0, py.v1, ays, vys, sr.t_common)
+                                         : py.shape(ca),
+                             py.v0, py.v1, vys);
+    }
     tr.translation_time_s = std::max(tr.x.total_time_s, tr.y.total_time_s);
 
     // Rotation fitted inside the translation time, from angular velocity to angular velocity.
