@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -38,6 +39,8 @@ LatencyEstimator::LatencyEstimator(const Params &p) : params_(p)
         lag_step_decay_.push_back(std::exp(p.step_s / lane_tau_s_.back()));
     }
     error_.assign(static_cast<std::size_t>(n_lags_ * lanes_), 0.0);
+    decay_cache_dt_s_.fill(std::numeric_limits<double>::quiet_NaN());
+    decay_cache_.assign(kDecayCache * static_cast<std::size_t>(lanes_), 0.0);
 }
 
 void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
@@ -53,9 +56,22 @@ void LatencyEstimator::note_command(int id, double t_s, const Vector2d &v)
     }
     if (!c.empty()) {
         const double dt = t_s - c.back().t_s;
-        for (int j = 0; j < lanes_; ++j) {
-            r.decay.push_back(j <= n_taus_ ? std::exp(-dt / lane_tau_s_[static_cast<std::size_t>(j)]) : 1.0);
+        // The same interval as one of the last few: the same decays (exp of the same numbers).
+        const std::size_t lanes = static_cast<std::size_t>(lanes_);
+        std::size_t slot = 0;
+        while (slot < kDecayCache && !(decay_cache_dt_s_[slot] == dt))
+            ++slot;
+        if (slot == kDecayCache) {
+            slot = decay_cache_next_;
+            decay_cache_next_ = (decay_cache_next_ + 1) % kDecayCache;
+            decay_cache_dt_s_[slot] = dt;
+            for (std::size_t j = 0; j < lanes; ++j) {
+                decay_cache_[slot * lanes + j] =
+                    j <= static_cast<std::size_t>(n_taus_) ? std::exp(-dt / lane_tau_s_[j]) : 1.0;
+            }
         }
+        r.decay.insert(r.decay.end(), decay_cache_.begin() + static_cast<std::ptrdiff_t>(slot * lanes),
+                       decay_cache_.begin() + static_cast<std::ptrdiff_t>((slot + 1) * lanes));
     }
     c.push_back(Command{t_s, v});
     std::size_t drop = 0;
@@ -177,26 +193,14 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
             Eigen::Map<Lanes>(start_y_.data() + n * lanes + b) = vy;
         }
     }
-    // The response at each run's first lag: exp(-(t_mid - lag - t_k) / tau), one per run and
-    // candidate tau (decay_[n * lanes_ + j]; 1 in the other lanes); the next lags of the run,
-    // step_s earlier each, times exp(step_s / tau).
-    for (std::size_t n = 0; n < n_runs; ++n) {
-        double *dec = decay_.data() + n * lanes;
-        const std::size_t taus = runs_[n].held ? static_cast<std::size_t>(n_taus_) : 0;
-        for (std::size_t j = 0; j < taus; ++j) {
-            dec[j] = std::exp(runs_[n].neg_dt_s / lane_tau_s_[j]);
-        }
-        for (std::size_t j = taus; j < lanes; ++j) {
-            dec[j] = 1.0;
-        }
-    }
     // Information: how much the model velocity differs between the extreme lags. The smallest
-    // lag with tau_min_s is the first run's first candidate (tau index 0); the largest lag with
-    // tau_max_s has its own walk.
+    // lag with tau_min_s is the first run's first candidate (tau index 0, its response as
+    // below); the largest lag with tau_max_s has its own walk.
     Vector2d v_lo = Vector2d::Zero();
     if (runs_.front().held) {
         const Vector2d base = c[runs_.front().k].v;
-        v_lo = base + (Vector2d(start_x_[0], start_y_[0]) - base) * decay_[0];
+        v_lo = base + (Vector2d(start_x_[0], start_y_[0]) - base) *
+                          std::exp(runs_.front().neg_dt_s / lane_tau_s_[0]);
     }
     const Vector2d v_hi = model_velocity(r, t_mid, params_.max_s, params_.tau_max_s, n_taus_);
     const double info = (v_lo - v_hi).squaredNorm();
@@ -206,6 +210,20 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
     const int every = converged() ? params_.use_every_converged : params_.use_every;
     if (r.informative++ % std::max(1, every) != 0) {
         return;
+    }
+    // The response at each run's first lag: exp(-(t_mid - lag - t_k) / tau), one per run and
+    // candidate tau (decay_[n * lanes_ + j]; 1 in the other lanes); the next lags of the run,
+    // step_s earlier each, times exp(step_s / tau). Only for the detections used (after the
+    // tests above).
+    for (std::size_t n = 0; n < n_runs; ++n) {
+        double *dec = decay_.data() + n * lanes;
+        const std::size_t taus = runs_[n].held ? static_cast<std::size_t>(n_taus_) : 0;
+        for (std::size_t j = 0; j < taus; ++j) {
+            dec[j] = std::exp(runs_[n].neg_dt_s / lane_tau_s_[j]);
+        }
+        for (std::size_t j = taus; j < lanes; ++j) {
+            dec[j] = 1.0;
+        }
     }
     const double forget = has_time_ ? std::exp(-std::max(0.0, t_s - last_t_s_) / params_.forget_s) : 1.0;
     last_t_s_ = has_time_ ? std::max(last_t_s_, t_s) : t_s;
@@ -246,17 +264,25 @@ void LatencyEstimator::note_detection(int id, double t_s, const Vector2d &pos_m)
 
 std::pair<int, int> LatencyEstimator::best_candidate() const
 {
+    if (best_samples_ == samples_) {
+        return best_;
+    }
     // The smallest error, the first one in (tau, lag) order on ties.
     int best_j = 0, best_i = 0;
+    double best_e = error_at(0, 0);
     for (int j = 0; j < n_taus_; ++j) {
         for (int i = 0; i < n_lags_; ++i) {
-            if (error_at(i, j) < error_at(best_i, best_j)) {
+            const double e = error_at(i, j);
+            if (e < best_e) {
                 best_j = j;
                 best_i = i;
+                best_e = e;
             }
         }
     }
-    return {best_j, best_i};
+    best_ = {best_j, best_i};
+    best_samples_ = samples_;
+    return best_;
 }
 
 double LatencyEstimator::tau_s() const

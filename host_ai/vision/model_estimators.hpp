@@ -120,9 +120,20 @@ private:
     };
     std::vector<Run> runs_;
     std::vector<double> lag_step_decay_; // per lane: exp(step_s / tau)
+    // note_command's decays of the last few command intervals (the robots' commands of a
+    // frame come at the same intervals): kDecayCache intervals, their lanes at
+    // [slot * lanes_]; NaN for an empty slot.
+    static constexpr std::size_t kDecayCache = 4;
+    std::array<double, kDecayCache> decay_cache_dt_s_;
+    std::vector<double> decay_cache_;
+    std::size_t decay_cache_next_ = 0;
     double last_t_s_ = 0.0;
     bool has_time_ = false;
     long samples_ = 0;
+    // best_candidate() as of best_samples_ samples (the errors change only with a sample;
+    // the frame asks for it twice, latency_s and tau_s).
+    mutable long best_samples_ = -1;
+    mutable std::pair<int, int> best_{0, 0};
 };
 
 // Ball decelerations from observed free balls: over sliding windows of raw ball

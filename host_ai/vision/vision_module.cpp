@@ -28,6 +28,7 @@ void convert_robots(const std::vector<skuba::vision_robot_t> &in, int n,
                     std::vector<detail::RobotDetection> &out)
 {
     const std::size_t count = std::min(in.size(), static_cast<std::size_t>(std::max(0, n)));
+    out.reserve(out.size() + count);
     for (std::size_t i = 0; i < count; ++i) {
         const skuba::vision_robot_t &r = in[i];
         if (r.robot_id < 0 || r.robot_id > kMaxRobotId)
@@ -93,7 +94,7 @@ void VisionModule::Impl::add_frame(detail::Frame f)
 
     if (history.empty() ||
         !frame_before(f.t_s, f.camera_id, history.back().frame.t_s, history.back().frame.camera_id)) {
-        history.push_back(Entry{f, current});
+        history.push_back(Entry{std::move(f), current});
         current.apply(history.back().frame, cfg, commands);
     } else if (has_committed && !frame_before(committed_t_s, committed_camera, f.t_s, f.camera_id)) {
         ++frames_dropped; // older than everything we can replay
