@@ -1,6 +1,7 @@
 #include "sim/world.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -407,6 +408,9 @@ struct World::Impl {
         // body has a contact (then ODE steps it, else step_free_robot does).
         ChassisLoad load;
         bool in_contact = false;
+        // step_free_robot's yaw not yet set on the ODE body (settle_rotation): only ODE
+        // reads the body's rotation, in a collision test of its geom and in ODE's step.
+        bool rotation_left = false;
     };
 
     WorldConfig cfg;
@@ -446,7 +450,8 @@ struct World::Impl {
     std::vector<std::unique_ptr<RobotBody>> bodies;
     std::vector<std::unique_ptr<RobotPlant>> plants;
 
-    std::vector<RobotState> states; // of the step being taken, per robot
+    std::vector<RobotState> states;             // of the step being taken, per robot
+    std::vector<std::array<double, 2>> body_xy; // broadphase's: the bodies' positions
     // Per robot: the work after the latest ODE step still left for the caller
     // (World::step_to_leaving_robots): the body's planar step or fix-up, and the charger,
     // battery and sensor latch; the step's length.
@@ -639,6 +644,7 @@ struct World::Impl {
         dBodyID b = bodies.at(i)->body.get();
         dBodySetPosition(b, pose.x_m, pose.y_m, 0.0);
         bodies.at(i)->yaw = set_yaw(b, pose.theta_rad); // wrapped to (-pi, pi]
+        bodies.at(i)->rotation_left = false;
         dBodySetLinearVel(b, v.vx_m_s, v.vy_m_s, 0.0);
         dBodySetAngularVel(b, 0.0, 0.0, v.omega_rad_s);
         const ChassisParams &p = cfg.chassis;
@@ -744,6 +750,7 @@ struct World::Impl {
                 dBodyDisable(body);
                 continue;
             }
+            settle_rotation(rb);
             dBodyEnable(body);
             const ChassisLoad &load = rb.load;
             if (load.traction) {
@@ -793,8 +800,20 @@ struct World::Impl {
         dBodySetAngularVel(b, 0.0, 0.0, wz);
         const double hw = 0.5 * h * wz;
         rb.yaw = yaw_from_quaternion(rb.yaw.q0 - hw * rb.yaw.q3, rb.yaw.q3 + hw * rb.yaw.q0);
-        dQuaternion q = {rb.yaw.q0, 0.0, 0.0, rb.yaw.q3};
-        dBodySetQuaternion(b, q);
+        rb.rotation_left = true; // onto the body when ODE needs it (settle_rotation)
+    }
+
+    // The yaw step_free_robot left, onto the ODE body, as dBodySetQuaternion there would
+    // have set it (the same quaternion: ODE normalises it and derives the rotation matrix
+    // from it alone). Only a collision test of the body's geom and ODE's step read it; the
+    // world reads rb.yaw.
+    static void settle_rotation(RobotBody &rb)
+    {
+        if (rb.rotation_left) {
+            dQuaternion q = {rb.yaw.q0, 0.0, 0.0, rb.yaw.q3};
+            dBodySetQuaternion(rb.body.get(), q);
+            rb.rotation_left = false;
+        }
     }
 
     void for_each_robot(const std::function<void(std::size_t)> &fn)
@@ -848,6 +867,11 @@ struct World::Impl {
         } else {
             return;
         }
+        for (const GeomTag *t : {ta, tb}) {
+            if (t->kind == Kind::Robot) {
+                settle_rotation(*bodies[static_cast<std::size_t>(t->index)]);
+            }
+        }
         dContactGeom geoms[kMaxContacts];
         const int n = dCollide(a, b, max_contacts, geoms, sizeof(dContactGeom));
         if (n > 0 && ta->kind == Kind::Ball && tb->kind == Kind::Floor) {
@@ -886,11 +910,19 @@ struct World::Impl {
                 collide(ball_geom.get(), walls[w].get());
             }
         }
+        // The bodies' positions (no collision test moves a body), read once.
+        body_xy.resize(bodies.size());
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            if (bodies[i]->present) {
+                const dReal *p = dBodyGetPosition(bodies[i]->body.get());
+                body_xy[i] = {p[0], p[1]};
+            }
+        }
         for (std::size_t i = 0; i < bodies.size(); ++i) {
             if (!bodies[i]->present) {
                 continue;
             }
-            const dReal *pi = dBodyGetPosition(bodies[i]->body.get());
+            const double *pi = body_xy[i].data();
             if (square(bp[0] - pi[0]) + square(bp[1] - pi[1]) < square(reach + rb) &&
                 bp[2] < cfg.chassis.height_m + rb + 0.01) {
                 collide(ball_geom.get(), bodies[i]->geom.get());
@@ -904,7 +936,7 @@ struct World::Impl {
                 if (!bodies[j]->present) {
                     continue;
                 }
-                const dReal *pj = dBodyGetPosition(bodies[j]->body.get());
+                const double *pj = body_xy[j].data();
                 if (square(pi[0] - pj[0]) + square(pi[1] - pj[1]) < square(2.0 * reach)) {
                     collide(bodies[i]->geom.get(), bodies[j]->geom.get());
                 }
@@ -1027,6 +1059,7 @@ struct World::Impl {
         dBodySetLinearVel(b, vel[0], vel[1], 0.0);
         dBodySetAngularVel(b, 0.0, 0.0, w[2]);
         rb.yaw = set_yaw(b, theta);
+        rb.rotation_left = false;
     }
 };
 
@@ -1166,6 +1199,7 @@ skuba::ground_truth_t World::ground_truth() const
     }
     skuba::ground_truth_t gt{};
     gt.utime = impl_->time_us;
+    gt.robots.reserve(impl_->plants.size());
     for (std::size_t i = 0; i < impl_->plants.size(); ++i) {
         const RobotState s = robot_state(i);
         const RobotPlant &p = *impl_->plants[i];
