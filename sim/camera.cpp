@@ -79,6 +79,9 @@ skuba::vision_detection_t CameraSystem::capture(int camera, const VisionScene &s
             }
         }
     }
+    // Room for every robot on either team (one allocation each, not one per doubling).
+    f.robots_yellow.reserve(scene.robots.size());
+    f.robots_blue.reserve(scene.robots.size());
     for (const VisionScene::Robot &r : scene.robots) {
         const double drop = uniform01(rng);
         const double nx = standard_normal(rng);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "sim/random.hpp"
 
@@ -12,10 +13,37 @@ RadioChannel::RadioChannel(const RadioChannelConfig &config, std::uint64_t run_s
 {
 }
 
+namespace {
+
+constexpr std::size_t kMaxSpareBuffers = 16;
+
+} // namespace
+
 void RadioChannel::schedule(RadioDelivery d)
 {
-    const std::int64_t t = d.time_us;
-    queue_.emplace(std::make_pair(t, insertion_++), std::move(d));
+    auto at = queue_.end();
+    while (at != queue_.begin() && std::prev(at)->time_us > d.time_us) {
+        --at;
+    }
+    queue_.insert(at, std::move(d));
+}
+
+void RadioChannel::keep_buffer(std::vector<std::uint8_t> &&buffer)
+{
+    if (buffer.capacity() > 0 && spare_.size() < kMaxSpareBuffers) {
+        spare_.push_back(std::move(buffer));
+    }
+}
+
+std::uint64_t RadioChannel::send(std::int64_t time_us, const std::uint8_t *data, std::size_t size)
+{
+    std::vector<std::uint8_t> payload;
+    if (!spare_.empty()) {
+        payload = std::move(spare_.back());
+        spare_.pop_back();
+    }
+    payload.assign(data, data + size);
+    return send(time_us, std::move(payload));
 }
 
 std::uint64_t RadioChannel::send(std::int64_t time_us, std::vector<std::uint8_t> payload)
@@ -58,18 +86,29 @@ std::uint64_t RadioChannel::send(std::int64_t time_us, std::vector<std::uint8_t>
 
 std::vector<RadioDelivery> RadioChannel::receive(std::int64_t time_us)
 {
+    std::vector<RadioDelivery> out;
+    receive(time_us, out);
+    return out;
+}
+
+void RadioChannel::receive(std::int64_t time_us, std::vector<RadioDelivery> &out)
+{
+    for (RadioDelivery &d : out) {
+        keep_buffer(std::move(d.payload));
+    }
+    out.clear();
     if (held_ && time_us >= held_->sent_us +
                                 static_cast<std::int64_t>(std::llround(config_.reorder_hold_max_s * 1e6))) {
         RadioDelivery d = std::move(held_->delivery);
         held_.reset();
         schedule(std::move(d));
     }
-    std::vector<RadioDelivery> out;
-    while (!queue_.empty() && queue_.begin()->first.first <= time_us) {
-        out.push_back(std::move(queue_.begin()->second));
-        queue_.erase(queue_.begin());
+    std::size_t arrived = 0;
+    while (arrived < queue_.size() && queue_[arrived].time_us <= time_us) {
+        out.push_back(std::move(queue_[arrived]));
+        ++arrived;
     }
-    return out;
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(arrived));
 }
 
 } // namespace skuba::sim

@@ -3,8 +3,8 @@
 // A link is two channels with their own streams (host -> robot, robot -> host).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <random>
 #include <utility>
@@ -41,8 +41,14 @@ public:
 
     // Hands a frame to the radio at time_us; returns its sequence number.
     std::uint64_t send(std::int64_t time_us, std::vector<std::uint8_t> payload);
+    // The same with the frame's bytes copied into a buffer the channel kept (see receive).
+    std::uint64_t send(std::int64_t time_us, const std::uint8_t *data, std::size_t size);
     // Every frame that has arrived by time_us, in arrival order.
     std::vector<RadioDelivery> receive(std::int64_t time_us);
+    // The same into `out`: what `out` held (an earlier receive's deliveries) goes first,
+    // its payload buffers kept for later sends, so that a channel used with the same
+    // `out` and the send above allocates nothing once it has warmed up.
+    void receive(std::int64_t time_us, std::vector<RadioDelivery> &out);
 
     const RadioChannelStats &stats() const { return stats_; }
     const RadioChannelConfig &config() const { return config_; }
@@ -50,12 +56,15 @@ public:
 
 private:
     void schedule(RadioDelivery d);
+    void keep_buffer(std::vector<std::uint8_t> &&buffer);
 
     RadioChannelConfig config_;
     std::mt19937_64 rng_;
     std::uint64_t next_sequence_ = 0;
-    std::uint64_t insertion_ = 0;
-    std::map<std::pair<std::int64_t, std::uint64_t>, RadioDelivery> queue_;
+    // Frames in flight by arrival time, those of one time in the order scheduled (a new
+    // frame goes after every one that arrives no later: nearly always at the end).
+    std::vector<RadioDelivery> queue_;
+    std::vector<std::vector<std::uint8_t>> spare_; // payload buffers for send
     struct Held {
         RadioDelivery delivery;
         std::int64_t sent_us;

@@ -151,15 +151,20 @@ void FirmwareRobot::main_board_tick(std::int64_t now_us)
 void FirmwareRobot::kicker_board_tick(std::int64_t now_us)
 {
     // The serial link between the boards: bytes arrive within the tick (460800 baud
-    // carries a 14-byte frame in 0.3 ms).
+    // carries a 14-byte frame in 0.3 ms). An empty queue moves nothing (most ticks of one
+    // direction or the other).
     std::uint8_t buf[HAL_SIM_QUEUE_BYTES];
-    std::size_t n = hal_sim_queue_pop(&hal_.kicker_tx, buf, sizeof buf);
-    if (!kicker_link_cut_) {
-        hal_sim_queue_push(&kicker_hal_.link_rx, buf, n);
+    if (hal_.kicker_tx.count != 0u) {
+        const std::size_t n = hal_sim_queue_pop(&hal_.kicker_tx, buf, sizeof buf);
+        if (!kicker_link_cut_) {
+            hal_sim_queue_push(&kicker_hal_.link_rx, buf, n);
+        }
     }
-    n = hal_sim_queue_pop(&kicker_hal_.link_tx, buf, sizeof buf);
-    if (!kicker_link_cut_) {
-        hal_sim_queue_push(&hal_.kicker_rx, buf, n);
+    if (kicker_hal_.link_tx.count != 0u) {
+        const std::size_t n = hal_sim_queue_pop(&kicker_hal_.link_tx, buf, sizeof buf);
+        if (!kicker_link_cut_) {
+            hal_sim_queue_push(&hal_.kicker_rx, buf, n);
+        }
     }
 
     kicker_hal_sim_set_time(&kicker_hal_, firmware_time(now_us));
@@ -184,9 +189,15 @@ void FirmwareRobot::radio_receive(const std::vector<std::uint8_t> &bytes)
 
 std::vector<std::uint8_t> FirmwareRobot::radio_transmit()
 {
-    std::vector<std::uint8_t> out(hal_.radio_tx.count);
-    out.resize(hal_sim_queue_pop(&hal_.radio_tx, out.data(), out.size()));
+    std::vector<std::uint8_t> out;
+    radio_transmit(out);
     return out;
+}
+
+void FirmwareRobot::radio_transmit(std::vector<std::uint8_t> &out)
+{
+    out.resize(hal_.radio_tx.count);
+    out.resize(hal_sim_queue_pop(&hal_.radio_tx, out.data(), out.size()));
 }
 
 } // namespace skuba::sim

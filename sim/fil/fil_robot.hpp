@@ -58,6 +58,8 @@ public:
     // Radio bytes arriving at the robot's radio module / sent by it since the last call.
     void radio_receive(const std::vector<std::uint8_t> &bytes);
     std::vector<std::uint8_t> radio_transmit();
+    // The same into `out` (replaced; its capacity kept).
+    void radio_transmit(std::vector<std::uint8_t> &out);
 
     void set_estop(bool pressed) { hal_.estop = pressed; }
     // A crashed soft core: the main board's firmware stops running (its outputs stay as

@@ -43,15 +43,20 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
         robots_.emplace_back(*world_, i, 0, cfg_.configure_robot);
     }
     to_host_.resize(robots_.size());
+    radio_scratch_.resize(robots_.size());
     rebuild_sensors(describe().realism);
 
     place_initial_formation();
 
     for (const Team team : {Team::Blue, Team::Yellow}) {
-        bus_.subscribe<skuba::radio_frame_t>(channel::radio_command(team),
+        radio_command_channel_[team_index(team)] = channel::radio_command(team);
+        radio_feedback_channel_[team_index(team)] = channel::radio_feedback(team);
+    }
+    for (const Team team : {Team::Blue, Team::Yellow}) {
+        bus_.subscribe<skuba::radio_frame_t>(radio_command_channel_[team_index(team)],
                                              [this, team](const skuba::radio_frame_t &f) {
                                                  if (!replaying_) {
-                                                     record(channel::radio_command(team), f);
+                                                     record(radio_command_channel_[team_index(team)], f);
                                                      consume_radio(team, f);
                                                  }
                                              });
@@ -229,7 +234,9 @@ void Simulation::main_boards(std::int64_t now_clocks)
         flush_pending();
     }
     for (auto &r : robots_) {
-        for (const RadioDelivery &d : links_[r.index()]->to_robot.receive(now_us)) {
+        std::vector<RadioDelivery> &delivered = radio_scratch_[r.index()].to_robot;
+        links_[r.index()]->to_robot.receive(now_us, delivered);
+        for (const RadioDelivery &d : delivered) {
             r.radio_receive(d.payload);
         }
     }
@@ -289,22 +296,25 @@ void Simulation::radio_to_host(FirmwareRobot &r, std::int64_t now_us)
     // sent at now_us onto the channel to the host, and the frames that reach the host by
     // then, encoded for the bus.
     RadioLink &link = *links_[r.index()];
-    std::vector<uint8_t> tx = r.radio_transmit();
-    if (!tx.empty()) {
-        link.to_host.send(now_us, std::move(tx));
+    RadioScratch &scratch = radio_scratch_[r.index()];
+    r.radio_transmit(scratch.tx);
+    if (!scratch.tx.empty()) {
+        link.to_host.send(now_us, scratch.tx.data(), scratch.tx.size());
     }
     const RobotPlant &p = world_->robot(r.index());
     Outbox &out = to_host_[r.index()];
-    for (RadioDelivery &d : link.to_host.receive(now_us)) {
+    link.to_host.receive(now_us, scratch.to_host);
+    for (RadioDelivery &d : scratch.to_host) {
         skuba::radio_frame_t f;
         f.utime = d.time_us;
         f.team = static_cast<int8_t>(p.team());
         f.robot_id = static_cast<int8_t>(p.id());
         f.direction = skuba::radio_frame_t::DIR_ROBOT_TO_HOST;
         f.sequence = static_cast<int32_t>(d.sequence);
-        f.payload = std::move(d.payload);
+        f.payload.swap(d.payload); // lent to the frame while it is encoded
         f.length = static_cast<int16_t>(f.payload.size());
-        out.add(channel::radio_feedback(p.team()), f);
+        out.add(radio_feedback_channel_[team_index(p.team())], f);
+        f.payload.swap(d.payload);
     }
 }
 
@@ -336,7 +346,7 @@ void Simulation::consume_radio(Team team, const skuba::radio_frame_t &f)
     if (r == nullptr || f.direction != skuba::radio_frame_t::DIR_HOST_TO_ROBOT) {
         return; // no such robot on the field: the frame goes nowhere
     }
-    links_[r->index()]->to_robot.send(now_us(), f.payload);
+    links_[r->index()]->to_robot.send(now_us(), f.payload.data(), f.payload.size());
 }
 
 template <class Msg> void Simulation::record(const std::string &channel, const Msg &msg)
@@ -459,7 +469,7 @@ void Simulation::publish_truth()
 {
     flush_pending();
     bus_.set_time(now_us());
-    bus_.publish(channel::kGroundTruth, world_->ground_truth());
+    bus_.publish(ground_truth_channel_, world_->ground_truth());
 }
 
 SimulationStats Simulation::stats() const

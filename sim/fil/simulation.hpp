@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "common/channels.hpp"
 #include "lcm_types/bus/bus.hpp"
 #include "lcm_types/bus/outbox.hpp"
 #include "sim/camera.hpp"
@@ -181,6 +182,19 @@ private:
     std::vector<PendingTick> pending_done_; // finish_pending's (kept for its capacity)
     skuba::sim_input_t record_;             // record's message (kept for its buffers' capacity)
     std::vector<Outbox> to_host_;           // by robot index: radio frames for the bus (radio_to_host)
+    // Channel names longer than a string holds in place, built once (not for every
+    // message): the radio channels by team index, the ground truth.
+    std::string radio_command_channel_[2];
+    std::string radio_feedback_channel_[2];
+    const std::string ground_truth_channel_ = channel::kGroundTruth;
+    // By robot index, kept for their capacity: what its main board sent (radio_to_host) and
+    // the deliveries of its two channels (RadioChannel::receive keeps their buffers).
+    struct RadioScratch {
+        std::vector<std::uint8_t> tx;
+        std::vector<RadioDelivery> to_robot;
+        std::vector<RadioDelivery> to_host;
+    };
+    std::vector<RadioScratch> radio_scratch_;
 };
 
 } // namespace skuba::sim

@@ -157,5 +157,36 @@ TEST(SimRadio, LinkDirectionsUseIndependentStreams)
     EXPECT_LT(same, static_cast<int>(std::min(a.size(), b.size()))); // not the same frames lost
 }
 
+TEST(SimRadio, ReceiveIntoAKeptVectorDeliversWhatReceiveReturns)
+{
+    RadioChannelConfig cfg;
+    cfg.jitter_s = 0.01;
+    cfg.loss_probability = 0.1;
+    cfg.duplicate_probability = 0.1;
+    cfg.reorder_probability = 0.1;
+    RadioChannel a(cfg, 9, 2);
+    RadioChannel b(cfg, 9, 2);
+    std::vector<RadioDelivery> kept;
+    std::size_t delivered = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const std::int64_t t = k * 1667LL;
+        const std::uint8_t bytes[3] = {static_cast<std::uint8_t>(k), static_cast<std::uint8_t>(k >> 8), 7};
+        const std::size_t n = 1u + static_cast<std::size_t>(k % 3); // frames of 1 to 3 bytes
+        a.send(t, std::vector<std::uint8_t>(bytes, bytes + n));
+        b.send(t, bytes, n); // into a buffer the channel kept
+        const std::vector<RadioDelivery> got = a.receive(t);
+        b.receive(t, kept);
+        ASSERT_EQ(got.size(), kept.size()) << "at " << t << " us";
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            EXPECT_EQ(got[i].time_us, kept[i].time_us);
+            EXPECT_EQ(got[i].sequence, kept[i].sequence);
+            EXPECT_EQ(got[i].payload, kept[i].payload);
+        }
+        delivered += got.size();
+        EXPECT_EQ(a.in_flight(), b.in_flight());
+    }
+    EXPECT_GT(delivered, 1500u);
+}
+
 } // namespace
 } // namespace skuba::sim
