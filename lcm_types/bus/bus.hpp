@@ -68,22 +68,31 @@ public:
 
     // Calls handler for every message of type Msg on `channel`; undecodable messages
     // (including those whose decoding throws) are counted (undecodable()) and dropped.
+    //
+    // Each subscription decodes into a message of its own, kept from one message to the
+    // next so that its arrays keep their capacity (no allocation per message once they
+    // have grown). It is emptied first by assigning an empty message: the generated
+    // decoders set every field except an array whose length field is zero, which they
+    // leave as it was, so the handler sees what a fresh message would hold. A message
+    // dispatched while the handler runs (a nested handle_ready) gets a fresh one.
     template <class Msg> void subscribe(const std::string &channel, std::function<void(const Msg &)> handler)
     {
-        subscribe_raw(channel, [this, handler = std::move(handler)](const void *data, size_t len) {
-            Msg msg;
-            try {
-                // The generated decoders return -1 on hostile lengths (lcm_types/
-                // harden_cpp.py); an exception (memory exhausted) is counted the same.
-                if (msg.decode(data, 0, static_cast<int>(len)) < 0) {
-                    ++undecodable_;
-                    return;
-                }
-            } catch (const std::exception &) {
-                ++undecodable_;
+        subscribe_raw(channel, [this, handler = std::move(handler), kept = Msg{},
+                                busy = false](const void *data, size_t len) mutable {
+            if (busy) {
+                Msg fresh{};
+                decode_and_handle(fresh, data, len, handler);
                 return;
             }
-            handler(msg);
+            struct Busy {
+                bool &flag;
+                explicit Busy(bool &f) : flag(f) { flag = true; }
+                ~Busy() { flag = false; }
+                Busy(const Busy &) = delete;
+                Busy &operator=(const Busy &) = delete;
+            } const in_use(busy);
+            kept = empty_message<Msg>();
+            decode_and_handle(kept, data, len, handler);
         });
     }
 
@@ -97,6 +106,29 @@ public:
     uint64_t undecodable() const { return undecodable_; }
 
 private:
+    template <class Msg> static const Msg &empty_message()
+    {
+        static const Msg empty{};
+        return empty;
+    }
+    template <class Msg>
+    void decode_and_handle(Msg &msg, const void *data, size_t len,
+                           const std::function<void(const Msg &)> &handler)
+    {
+        try {
+            // The generated decoders return -1 on hostile lengths (lcm_types/
+            // harden_cpp.py); an exception (memory exhausted) is counted the same.
+            if (msg.decode(data, 0, static_cast<int>(len)) < 0) {
+                ++undecodable_;
+                return;
+            }
+        } catch (const std::exception &) {
+            ++undecodable_;
+            return;
+        }
+        handler(msg);
+    }
+
     struct Handler {
         std::function<void(const void *, size_t)> fn;
     };

@@ -41,6 +41,42 @@ TEST(Bus, MemqDeliversPublishedMessagesInOrderToTypedSubscribers)
     EXPECT_EQ(bus.handle_ready(), 0);
 }
 
+TEST(Bus, ASubscriptionSeesAnEmptyPayloadAfterALongerOne)
+{
+    // Each subscription decodes into a kept message; a zero-length array, which the
+    // generated decoder leaves alone, must still arrive empty.
+    Bus bus("memq://");
+    std::vector<std::vector<uint8_t>> got;
+    bus.subscribe<skuba::radio_frame_t>("X", [&](const auto &m) { got.push_back(m.payload); });
+    skuba::radio_frame_t empty = frame(1);
+    empty.payload.clear();
+    empty.length = 0;
+    bus.publish("X", frame(0));
+    bus.publish("X", empty);
+    bus.publish("X", frame(2));
+    EXPECT_EQ(bus.handle_ready(), 3);
+    EXPECT_EQ(got, (std::vector<std::vector<uint8_t>>{{1, 2, 3, 0}, {}, {1, 2, 3, 2}}));
+}
+
+TEST(Bus, AHandlerThatDispatchesAgainGetsBothMessagesWhole)
+{
+    Bus bus("memq://");
+    std::vector<int32_t> got;
+    bool nested = false;
+    bus.subscribe<skuba::radio_frame_t>("X", [&](const skuba::radio_frame_t &m) {
+        if (!nested) {
+            nested = true;
+            bus.publish("X", frame(7));
+            bus.handle_ready(); // delivers frame 7 while m is still in use
+        }
+        got.push_back(m.sequence);
+        got.push_back(m.payload.back());
+    });
+    bus.publish("X", frame(3));
+    bus.handle_ready();
+    EXPECT_EQ(got, (std::vector<int32_t>{7, 7, 3, 3}));
+}
+
 TEST(Bus, CountsUndecodableMessages)
 {
     Bus bus("memq://");
