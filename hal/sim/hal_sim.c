@@ -63,7 +63,9 @@ size_t hal_sim_queue_push(hal_sim_queue_t *q, const uint8_t *buf, size_t len)
     const size_t first = n < HAL_SIM_QUEUE_BYTES - tail ? n : HAL_SIM_QUEUE_BYTES - tail;
     if (n > 0u) {
         memcpy(&q->data[tail], buf, first);
-        memcpy(&q->data[0], buf + first, n - first);
+        if (n > first) { /* the ring's wrap: rare */
+            memcpy(&q->data[0], buf + first, n - first);
+        }
     }
     q->count = (uint16_t)(q->count + n);
     q->overruns += (uint32_t)(len - n);
@@ -78,7 +80,9 @@ size_t hal_sim_queue_pop(hal_sim_queue_t *q, uint8_t *buf, size_t cap)
     }
     const size_t first = n < HAL_SIM_QUEUE_BYTES - q->head ? n : HAL_SIM_QUEUE_BYTES - q->head;
     memcpy(buf, &q->data[q->head], first);
-    memcpy(buf + first, &q->data[0], n - first);
+    if (n > first) { /* the ring's wrap: rare */
+        memcpy(buf + first, &q->data[0], n - first);
+    }
     q->head = (uint16_t)((q->head + n) & HAL_SIM_QUEUE_MASK);
     q->count = (uint16_t)(q->count - n);
     return n;
