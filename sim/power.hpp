@@ -1,6 +1,8 @@
 // Robot power: the 4-cell LiPo shared by every load, and an i^2 t fuse.
 #pragma once
 
+#include <array>
+
 namespace skuba::sim {
 
 struct BatteryParams {
@@ -60,6 +62,10 @@ private:
     double tau_s_;
     double heat_a2s_ = 0.0;
     bool blown_ = false;
+    // exp(-dt / tau) of the last two updates' dt (the physics steps' two lengths).
+    std::array<double, 2> decay_dt_s_{-1.0, -1.0};
+    std::array<double, 2> decay_{};
+    unsigned decay_next_ = 0; // the entry replaced next
 };
 
 } // namespace skuba::sim
