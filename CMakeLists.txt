@@ -29,6 +29,10 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The math functions are not asked to set errno (nothing reads it): GCC then inlines sqrt as
+# one instruction, without the test and library call for a negative argument, and may treat
+# the other functions as pure. The IEEE results are the same (no fast-math, no contraction).
+add_compile_options(-fno-math-errno)
 
 option(SKUBA_ENABLE_PIL "Cross-compile and run processor-in-the-loop tests under qemu" ON)
 option(SKUBA_ENABLE_FUZZ "Build libFuzzer targets with clang" ON)
