@@ -113,3 +113,36 @@ function(skuba_fw_image name)
       --objects ${objs}
     COMMAND_EXPAND_LISTS VERBATIM)
 endfunction()
+
+# skuba_optimise_for_speed(<library>...)
+# Libraries a long simulation spends its time in, compiled at -O3 and, with GCC, for
+# link-time optimisation: the firmware's and the HAL's small functions (quadrature_step,
+# pi_step, the queues, the frame parser) are inlined into the simulator's calls, and the
+# AI's into each other, across translation units. The objects carry both GCC's IR and
+# native code (-ffat-lto-objects): an executable with the property SKUBA_LTO (bench_fil,
+# skuba-match, skuba-sim; `set_target_properties(X PROPERTIES SKUBA_LTO ON)` for another)
+# links them with -flto, every other one (the tests) with -fno-lto, from the native code,
+# as fast to link as without (unless it is built with INTERPROCEDURAL_OPTIMIZATION itself).
+# No fast-math and no FMA contraction on x86-64's baseline: the same IEEE results, so a
+# match's log is the same bit for bit either way. Native builds only.
+function(skuba_optimise_for_speed)
+  if(SKUBA_SOFTCORE)
+    return()
+  endif()
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT lto_ok LANGUAGES C CXX)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "GNU" OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(lto_ok OFF)
+  endif()
+  foreach(t IN LISTS ARGN)
+    if(NOT TARGET ${t})
+      message(FATAL_ERROR "skuba_optimise_for_speed: no library ${t}")
+    endif()
+    target_compile_options(${t} PRIVATE -O3)
+    if(lto_ok)
+      target_compile_options(${t} PRIVATE -flto=auto -ffat-lto-objects)
+      target_link_options(${t} INTERFACE
+        "$<IF:$<OR:$<BOOL:$<TARGET_PROPERTY:SKUBA_LTO>>,$<BOOL:$<TARGET_PROPERTY:INTERPROCEDURAL_OPTIMIZATION>>>,-flto=auto,-fno-lto>")
+    endif()
+  endforeach()
+endfunction()
