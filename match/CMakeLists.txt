@@ -11,8 +11,4 @@ target_link_libraries(skuba-match PRIVATE skuba_match)
 target_compile_options(skuba-match PRIVATE -Wall -Wextra -Werror)
 set_target_properties(skuba-match PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
                                              SKUBA_LTO ON) # sim/fil/CMakeLists.txt: link-time optimisation
-# The rest of a match's time: the two AIs, the referee, the bus (as the simulator's
-# libraries in sim/fil/CMakeLists.txt). The AIs' results are the same bit for bit.
-skuba_optimise_for_speed(skuba_match skuba_referee skuba_ai_team skuba_ai_control skuba_ai_vision
-    skuba_ai_strategy skuba_ai_radio skuba_ai_calibration skuba_bus skuba_common)
 add_subdirectory(tournament)

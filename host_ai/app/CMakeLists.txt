@@ -10,5 +10,4 @@ target_compile_options(skuba_ai_team PRIVATE -Wall -Wextra -Werror)
 add_executable(skuba-ai skuba_ai_main.cpp)
 target_link_libraries(skuba-ai PRIVATE skuba_ai_team skuba_ai_calibration skuba_interop)
 target_compile_options(skuba-ai PRIVATE -Wall -Wextra -Werror)
-set_target_properties(skuba-ai PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
-                                          SKUBA_LTO ON) # skuba_optimise_for_speed in match/CMakeLists.txt
+set_target_properties(skuba-ai PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
