@@ -92,7 +92,7 @@ BldcMotor::BldcMotor(const MotorParams &params, PwmMode mode)
       phase_inductance_h_(params.terminal_inductance_h / 2.0),
       // Two phases in series on their flat tops give the line back-EMF speed / kn.
       phase_ke_v_s_(0.5 / params.speed_constant_rad_s_per_v),
-      tau_s_(phase_inductance_h_ / phase_resistance_ohm_)
+      tau_s_(phase_inductance_h_ / phase_resistance_ohm_), decay_over_(tau_s_)
 {
     set_angle_rad(0.0);
 }
@@ -483,23 +483,6 @@ inline void BldcMotor::end_diode_conduction(int n, int zero_phase)
     current_a_[q] = -loop;
 }
 
-// The circuit's decay over an interval of length h (>= 0), exp(-h / tau): the same
-// quotient and the same exp as before when h repeats, so the same bits.
-inline double BldcMotor::decay_over(double h)
-{
-    if (h == decay_h_[0]) {
-        return decay_[0];
-    }
-    if (h == decay_h_[1]) {
-        return decay_[1];
-    }
-    const unsigned k = decay_next_;
-    decay_next_ ^= 1u;
-    decay_h_[k] = h;
-    decay_[k] = std::exp(-h / tau_s_);
-    return decay_[k];
-}
-
 // The rotor turns by speed x h; a hall edge at the interval's end changes the sector.
 inline void BldcMotor::move_rotor(double h, double t, bool edge_event)
 {
@@ -557,7 +540,7 @@ inline bool BldcMotor::two_phase_interval(double &h, double t, double we, double
     const double i_inf = (v[p] - v[q] - e_p + e_q) / (2.0 * phase_resistance_ohm_);
 
     const double tau = tau_s_;
-    const double decay = decay_over(h);
+    const double decay = decay_over_(h);
     const double integral = i_inf * h + (i0 - i_inf) * tau * (1.0 - decay);
     torque_integral += phase_ke_v_s_ * shape_p * integral;
     supply_charge += supply_fraction[p] * integral;
@@ -634,7 +617,7 @@ MotorStepResult BldcMotor::advance(double dt_s, double supply_v)
         const bool edge_event = !zero_event && t_edge <= h;
 
         if (n > 0) {
-            integrate(h, decay_over(h), n, p, q, conducting, i_inf, shape, terms.supply_fraction,
+            integrate(h, decay_over_(h), n, p, q, conducting, i_inf, shape, terms.supply_fraction,
                       torque_integral, supply_charge);
         }
         if (zero_event) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "motor/quadrature.h"
+#include "sim/decay.hpp"
 #include "skuba/hal.h"
 
 namespace skuba::sim {
@@ -153,7 +154,6 @@ private:
                             double &supply_charge);
     void update_encoder_lines();
     void refresh_pwm_schedule();
-    double decay_over(double h);
     std::int64_t encoder_line_position() const;
 
     MotorParams params_;
@@ -165,12 +165,9 @@ private:
     double phase_inductance_h_;
     double phase_ke_v_s_; // per-phase back-EMF constant at shape 1, V / (rad/s)
     double tau_s_;        // L / R of a phase
-    // exp(-h / tau) of the last two interval lengths h (decay_over): a whole step without
-    // an event (most of them) is one of the two step lengths (600 steps a second in whole
-    // microseconds: 1666 and 1667 us in turn).
-    std::array<double, 2> decay_h_{-1.0, -1.0};
-    std::array<double, 2> decay_{};
-    unsigned decay_next_ = 0; // the entry replaced next
+    // The circuit's exp(-h / tau) over an interval h: a whole step without an event (most
+    // of them) is one of the two step lengths.
+    DecayOverInterval decay_over_;
 
     std::array<double, 3> current_a_{};
     double speed_rad_s_ = 0.0;

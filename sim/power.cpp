@@ -26,7 +26,8 @@ void Battery::update(double current_a, double dt_s)
 
 Fuse::Fuse(const FuseParams &params)
     : params_(params), tau_s_(params.melting_i2t_a2s / ((params.min_fusing_ratio * params.rated_current_a) *
-                                                        (params.min_fusing_ratio * params.rated_current_a)))
+                                                        (params.min_fusing_ratio * params.rated_current_a))),
+      decay_over_(tau_s_)
 {
 }
 
@@ -37,14 +38,7 @@ void Fuse::update(double current_a, double dt_s)
     }
     const double i2 = current_a * current_a;
     const double steady = i2 * tau_s_;
-    unsigned k = dt_s == decay_dt_s_[0] ? 0u : dt_s == decay_dt_s_[1] ? 1u : 2u;
-    if (k == 2u) { // a new length: the same quotient and exp as for every update before
-        k = decay_next_;
-        decay_next_ ^= 1u;
-        decay_dt_s_[k] = dt_s;
-        decay_[k] = std::exp(-dt_s / tau_s_);
-    }
-    heat_a2s_ = steady + (heat_a2s_ - steady) * decay_[k];
+    heat_a2s_ = steady + (heat_a2s_ - steady) * decay_over_(dt_s);
     if (heat_a2s_ >= params_.melting_i2t_a2s) {
         blown_ = true;
     }

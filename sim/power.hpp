@@ -1,7 +1,7 @@
 // Robot power: the 4-cell LiPo shared by every load, and an i^2 t fuse.
 #pragma once
 
-#include <array>
+#include "sim/decay.hpp"
 
 namespace skuba::sim {
 
@@ -62,10 +62,7 @@ private:
     double tau_s_;
     double heat_a2s_ = 0.0;
     bool blown_ = false;
-    // exp(-dt / tau) of the last two updates' dt (the physics steps' two lengths).
-    std::array<double, 2> decay_dt_s_{-1.0, -1.0};
-    std::array<double, 2> decay_{};
-    unsigned decay_next_ = 0; // the entry replaced next
+    DecayOverInterval decay_over_; // exp(-dt / tau) of an update
 };
 
 } // namespace skuba::sim
