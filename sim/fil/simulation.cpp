@@ -51,8 +51,6 @@ Simulation::Simulation(const SimulationConfig &config, Bus &bus)
     for (const Team team : {Team::Blue, Team::Yellow}) {
         radio_command_channel_[team_index(team)] = channel::radio_command(team);
         radio_feedback_channel_[team_index(team)] = channel::radio_feedback(team);
-    }
-    for (const Team team : {Team::Blue, Team::Yellow}) {
         bus_.subscribe<skuba::radio_frame_t>(radio_command_channel_[team_index(team)],
                                              [this, team](const skuba::radio_frame_t &f) {
                                                  if (!replaying_) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,57 @@ TEST(Bus, CountsUndecodableMessages)
     bus.handle_ready();
     EXPECT_EQ(ok, 0);
     EXPECT_EQ(bus.undecodable(), 1u);
+}
+
+TEST(Bus, AMessageAfterHostileBytesArrivesWholeThoughTheKeptMessageWasHalfDecoded)
+{
+    // The kept message of a subscription may be left half written by a decode that
+    // fails; the next message must still arrive exactly as published.
+    Bus bus("memq://");
+    std::vector<skuba::radio_frame_t> got;
+    bus.subscribe<skuba::radio_frame_t>("X", [&](const auto &m) { got.push_back(m); });
+    std::vector<uint8_t> bytes(static_cast<size_t>(frame(5).getEncodedSize()));
+    ASSERT_GT(frame(5).encode(bytes.data(), 0, static_cast<int>(bytes.size())), 0);
+    std::mt19937 rng(11);
+    std::vector<skuba::radio_frame_t> sent;
+    for (int k = 0; k < 200; ++k) {
+        // Hostile: the frame cut short after its fields (the payload half read), or it
+        // with random bytes written over a random span.
+        std::vector<uint8_t> bad = bytes;
+        if (k % 2 == 0) {
+            bad.resize(bad.size() - 2);
+        } else {
+            const size_t from = rng() % bad.size();
+            for (size_t i = from; i < bad.size(); ++i) {
+                bad[i] = static_cast<uint8_t>(rng());
+            }
+        }
+        bus.publish_raw("X", bad.data(), bad.size());
+        skuba::radio_frame_t good = frame(k);
+        good.payload.resize(static_cast<size_t>(k % 5)); // 0 to 4 bytes, shorter than the cut one's
+        good.length = static_cast<int16_t>(good.payload.size());
+        bus.publish("X", good);
+        sent.push_back(good);
+    }
+    bus.handle_ready();
+    // Some overwritten frames still decode (their bytes happen to form a valid frame):
+    // every frame published whole arrives whole, in order, after whatever decoded before it.
+    std::vector<skuba::radio_frame_t> whole;
+    for (const auto &m : got) {
+        if (m.robot_id == 3 && m.sequence == m.utime && m.sequence < 200 &&
+            m.payload.size() == static_cast<size_t>(m.sequence % 5) &&
+            m.sequence == static_cast<int32_t>(whole.size())) {
+            whole.push_back(m);
+        }
+    }
+    ASSERT_EQ(whole.size(), sent.size());
+    for (size_t i = 0; i < sent.size(); ++i) {
+        EXPECT_EQ(whole[i].sequence, sent[i].sequence);
+        EXPECT_EQ(whole[i].length, sent[i].length);
+        EXPECT_EQ(whole[i].payload, sent[i].payload);
+    }
+    EXPECT_GE(bus.undecodable(), 100u); // at least every cut-short frame
+    EXPECT_EQ(got.size() + bus.undecodable(), 400u);
 }
 
 TEST(Bus, LogHoldsEveryPublishedEventStampedWithSimulatedTime)
