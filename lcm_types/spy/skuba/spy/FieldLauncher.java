@@ -73,7 +73,15 @@ public final class FieldLauncher {
                 return;
             }
             for (int row = 0; row < table.getRowCount(); ++row) {
-                if (!channel.equals(String.valueOf(table.getValueAt(row, 0)))) {
+                String name;
+                try {
+                    name = String.valueOf(table.getValueAt(row, 0));
+                } catch (IndexOutOfBoundsException racing) {
+                    // lcm-spy adds rows from its LCM thread, and its sorter's index can lag
+                    // the model's rows for a moment: look again at the next poll.
+                    return;
+                }
+                if (!channel.equals(name)) {
                     continue;
                 }
                 Rectangle r = table.getCellRect(row, 0, true);
